@@ -94,9 +94,15 @@ impl RunResult {
 
 /// Runs one setup with one controller into a preallocated trace.
 pub fn run_one(setup: &Setup, scenario: &str, controller: ControllerKind) -> Result<RunResult, SimError> {
+    let n = setup.sim.samples();
+    if n > crate::sim::MAX_TRACE_SAMPLES {
+        return Err(SimError::TraceTooLong {
+            samples: n,
+            limit: crate::sim::MAX_TRACE_SAMPLES,
+        });
+    }
     let mut ctrl = controller.build(setup);
-    let n = (setup.sim.t_end / setup.sim.control_period).ceil() as usize + 2;
-    let mut trace = Trace::with_capacity(n);
+    let mut trace = Trace::with_capacity(n + 1);
     let t0 = Instant::now();
     let outcome = setup.run(ctrl.as_mut(), &mut trace)?;
     let wall_time = t0.elapsed();

@@ -39,6 +39,13 @@ impl Wall {
             0.0
         }
     }
+
+    /// Energy stored in the wall's spring, `½ k_e (x_N − x_e)²` while in contact (J).
+    /// The damping and the one-sided clipping only ever remove energy.
+    pub fn potential_energy(&self, x_n: f64) -> f64 {
+        let pen = (x_n - self.x_e).max(0.0);
+        0.5 * self.k_e * pen * pen
+    }
 }
 
 /// Small deterministic PRNG (SplitMix64) with Box–Muller Gaussian samples. Kept inline

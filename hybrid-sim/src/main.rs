@@ -19,11 +19,9 @@ use std::time::Instant;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use hybrid_sim::compare::{self, force_label, RunResult};
-use hybrid_sim::metrics::Metrics;
 use hybrid_sim::output::{metrics_text, write_trace_csv_file};
 use hybrid_sim::plot::{self, Curve};
 use hybrid_sim::scenario::Scenario;
-use hybrid_sim::sim::Trace;
 use hybrid_sim::trajectory::ForceShape;
 use miette::{miette, IntoDiagnostic, Result, WrapErr};
 
@@ -227,14 +225,31 @@ fn main() -> Result<()> {
     }
 }
 
-fn stem_of(name: &str, path: &std::path::Path) -> String {
-    if name.is_empty() {
-        path.file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "scenario".into())
-    } else {
-        name.to_string()
+/// The file-name stem of a scenario loaded from `path` (sanitised: always inside `--out`).
+fn stem_of(sc: &Scenario, path: &std::path::Path) -> String {
+    let fallback = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    sc.file_stem(&fallback)
+}
+
+/// Loads a scenario file; prints its warnings to stderr.
+fn load(path: &std::path::Path) -> Result<Scenario> {
+    let (sc, warnings) = Scenario::load_with_warnings(path).into_diagnostic()?;
+    for w in warnings {
+        eprintln!("warning: {w}");
     }
+    Ok(sc)
+}
+
+/// Parses a built-in scenario; prints its warnings to stderr.
+fn builtin(path: &str, text: &str) -> Result<Scenario> {
+    let (sc, warnings) = Scenario::parse(text, &format!("built-in {path}")).into_diagnostic()?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    Ok(sc)
 }
 
 fn controller_title(kind: compare::ControllerKind) -> &'static str {
@@ -273,25 +288,21 @@ fn compare_cmd(
     let mut loaded = Vec::new();
     if scenarios.is_empty() {
         for (path, text) in SHIPPED {
-            let sc = Scenario::from_toml_str(text)
-                .into_diagnostic()
-                .wrap_err_with(|| format!("built-in scenario {path}"))?;
-            loaded.push((stem_of(&sc.name, std::path::Path::new(path)), sc));
+            let sc = builtin(path, text)?;
+            loaded.push((stem_of(&sc, std::path::Path::new(path)), sc));
         }
     } else {
         for path in &scenarios {
-            let sc = Scenario::load(path)
-                .into_diagnostic()
-                .wrap_err_with(|| format!("loading scenario {}", path.display()))?;
-            loaded.push((stem_of(&sc.name, path), sc));
+            let sc = load(path)?;
+            loaded.push((stem_of(&sc, path), sc));
         }
     }
     if let Some(d) = duration {
-        if !(d.is_finite() && d > 0.0) {
-            return Err(miette!("--duration must be positive, got {d}"));
-        }
-        for (_, sc) in &mut loaded {
+        for (name, sc) in &mut loaded {
             sc.sim.t_end = d;
+            sc.validate()
+                .into_diagnostic()
+                .wrap_err_with(|| format!("--duration {d} for scenario {name}"))?;
         }
     }
     let forces = if forces.is_empty() {
@@ -398,15 +409,17 @@ fn compare_cmd(
 }
 
 fn run(path: PathBuf, kind: ControllerKind, force: ForceArg, out: PathBuf) -> Result<()> {
-    let sc = Scenario::load(&path)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("loading scenario {}", path.display()))?;
+    use hybrid_sim::metrics::MetricsObserver;
+    use hybrid_sim::output::CsvObserver;
+    use hybrid_sim::sim::FnObserver;
+
+    let sc = load(&path)?;
     let setup = sc
         .build(force.shape())
         .into_diagnostic()
         .wrap_err("building scenario")?;
     let mut ctrl = kind.kind().build(&setup);
-    let stem = stem_of(&setup.name, &path);
+    let stem = stem_of(&sc, &path);
     eprintln!(
         "running {stem} with {} controller, {} force profile: {} s, dt = {} s, controller {} Hz",
         kind.label(),
@@ -415,27 +428,49 @@ fn run(path: PathBuf, kind: ControllerKind, force: ForceArg, out: PathBuf) -> Re
         setup.sim.dt,
         1.0 / setup.sim.control_period
     );
-    let mut trace = Trace::default();
+    std::fs::create_dir_all(&out)
+        .into_diagnostic()
+        .wrap_err_with(|| format!("creating {}", out.display()))?;
+    let base = format!("{stem}_{}_{}", kind.label(), force.label());
+    let csv_path = out.join(format!("{base}.csv"));
+    let file = std::fs::File::create(&csv_path)
+        .into_diagnostic()
+        .wrap_err_with(|| format!("creating {}", csv_path.display()))?;
+    // The trace streams to the CSV file; the metrics are accumulated as the run goes.
+    let mut csv = CsvObserver::new(std::io::BufWriter::new(file));
+    let mut metrics = MetricsObserver::new(setup.reference.force.final_force());
+    let samples = setup.sim.samples();
+    let pb = indicatif::ProgressBar::new(samples as u64);
+    pb.set_style(
+        indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {percent} % simulated, ETA {eta}")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    let stride = (samples / 1000).max(1);
+    let mut seen = 0usize;
+    let mut progress = FnObserver(|_: &hybrid_sim::sim::TraceRow| {
+        seen += 1;
+        if seen % stride == 0 {
+            pb.set_position(seen as u64);
+        }
+    });
     let t0 = Instant::now();
     let outcome = setup
-        .run(ctrl.as_mut(), &mut trace)
+        .run(ctrl.as_mut(), &mut (&mut csv, (&mut metrics, &mut progress)))
         .into_diagnostic()
         .wrap_err("simulation settings")?;
     let elapsed = t0.elapsed();
+    pb.finish_and_clear();
+    csv.finish()
+        .into_diagnostic()
+        .wrap_err_with(|| format!("writing {}", csv_path.display()))?;
     eprintln!(
         "finished in {:.3} s wall time ({} controller samples): {}",
         elapsed.as_secs_f64(),
         outcome.samples,
         outcome.status
     );
-    let metrics = Metrics::from_trace(&trace, setup.reference.force.final_force());
-
-    std::fs::create_dir_all(&out)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("creating {}", out.display()))?;
-    let base = format!("{stem}_{}_{}", kind.label(), force.label());
-    let csv_path = out.join(format!("{base}.csv"));
-    write_trace_csv_file(&trace, &csv_path).into_diagnostic()?;
+    let metrics = metrics.metrics();
     let mut text = metrics_text(&metrics);
     text.push_str(&format!("status = \"{}\"\n", outcome.status));
     let metrics_path = out.join(format!("{base}_metrics.toml"));
@@ -457,27 +492,17 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
 
     let t_all = Instant::now();
     let (label, mut sc) = match &a.scenario {
-        Some(path) => (
-            path.display().to_string(),
-            Scenario::load(path)
-                .into_diagnostic()
-                .wrap_err_with(|| format!("loading scenario {}", path.display()))?,
-        ),
+        Some(path) => (path.display().to_string(), load(path)?),
         None => {
             let (path, text) = SHIPPED[1];
-            (
-                format!("built-in {path}"),
-                Scenario::from_toml_str(text)
-                    .into_diagnostic()
-                    .wrap_err_with(|| format!("built-in scenario {path}"))?,
-            )
+            (format!("built-in {path}"), builtin(path, text)?)
         }
     };
     if sc.name.is_empty() {
         sc.name = a
             .scenario
             .as_deref()
-            .map(|p| stem_of("", p))
+            .map(|p| stem_of(&sc, p))
             .unwrap_or_else(|| "scenario".into());
     }
     if let Some(d) = a.duration {
@@ -511,9 +536,6 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     sc.validate()
         .into_diagnostic()
         .wrap_err_with(|| format!("sweep settings (base scenario {label} and options)"))?;
-    if a.runs == 0 {
-        return Err(miette!("--runs must be at least 1"));
-    }
     let mut cfg = SweepConfig::new(a.runs, a.seed);
     if !a.force.is_empty() {
         cfg.forces = a.force.iter().map(|f| f.shape()).collect();
@@ -521,6 +543,7 @@ fn sweep_cmd(a: SweepArgs) -> Result<()> {
     if !a.controller.is_empty() {
         cfg.controllers = a.controller.iter().map(|c| c.kind()).collect();
     }
+    cfg.check().map_err(|e| miette!("--runs: {e}"))?;
     std::fs::create_dir_all(&a.out)
         .into_diagnostic()
         .wrap_err_with(|| format!("creating {}", a.out.display()))?;

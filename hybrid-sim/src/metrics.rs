@@ -5,7 +5,7 @@
 //! Errors use the *true* position and force (not the noisy sensor reading).
 
 use crate::control::Mode;
-use crate::sim::Trace;
+use crate::sim::{Observer, Trace, TraceRow};
 
 /// Width of the settling band, relative to `F`.
 pub const SETTLING_BAND: f64 = 0.02;
@@ -35,41 +35,11 @@ pub struct Metrics {
 impl Metrics {
     /// Computes the metrics; `f_final` is the desired force level `F` (N).
     pub fn from_trace(trace: &Trace, f_final: f64) -> Self {
-        let rows = &trace.rows;
-        let n = rows.len().max(1) as f64;
-        let rms_t = (rows.iter().map(|r| r.e_t * r.e_t).sum::<f64>() / n).sqrt();
-        let max_t = rows.iter().map(|r| r.e_t.abs()).fold(0.0, f64::max);
-        let start = rows.iter().position(|r| r.mode == Mode::Contact);
-        let (rms_f, max_f, over, settle, lost, t_sw) = match start {
-            None => (f64::NAN, f64::NAN, f64::NAN, None, false, None),
-            Some(i0) => {
-                let c = &rows[i0..];
-                let t_sw = c[0].t;
-                let m = c.len() as f64;
-                let rms_f = (c.iter().map(|r| r.e_f * r.e_f).sum::<f64>() / m).sqrt();
-                let max_f = c.iter().map(|r| r.e_f.abs()).fold(0.0, f64::max);
-                let over = c.iter().map(|r| r.f - f_final).fold(0.0, f64::max);
-                let band = SETTLING_BAND * f_final.abs();
-                let last_out = c.iter().rposition(|r| (r.f - f_final).abs() > band);
-                let settle = match last_out {
-                    None => Some(0.0),
-                    Some(k) if k + 1 < c.len() => Some(c[k + 1].t - t_sw),
-                    Some(_) => None,
-                };
-                let lost = c.iter().any(|r| r.f <= 0.0);
-                (rms_f, max_f, over, settle, lost, Some(t_sw))
-            }
-        };
-        Self {
-            rms_tangent_error_m: rms_t,
-            max_tangent_error_m: max_t,
-            rms_force_error_n: rms_f,
-            max_force_error_n: max_f,
-            force_overshoot_n: over,
-            settling_time_s: settle,
-            contact_lost: lost,
-            t_sw,
+        let mut acc = MetricsObserver::new(f_final);
+        for r in &trace.rows {
+            acc.observe(r);
         }
+        acc.metrics()
     }
 
     /// `(name, value)` pairs for printing; `None` is shown as "none".
@@ -85,6 +55,100 @@ impl Metrics {
             ("contact_lost", self.contact_lost.to_string()),
             ("t_sw", opt(self.t_sw)),
         ]
+    }
+}
+
+/// Computes [`Metrics`] while a run goes, in constant memory (an [`Observer`]); gives
+/// exactly what [`Metrics::from_trace`] gives on the recorded trace (same sums in the
+/// same order).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MetricsObserver {
+    f_final: f64,
+    n: usize,
+    sum_t2: f64,
+    max_t: f64,
+    /// Contact part: `t_sw`, samples, Σ e_f², max |e_f|, max (f − F), lost, settling.
+    t_sw: Option<f64>,
+    m: usize,
+    sum_f2: f64,
+    max_f: f64,
+    over: f64,
+    lost: bool,
+    /// Time of the first sample back in the band after the last one outside it.
+    settle_at: Option<f64>,
+    /// The last sample was outside the band.
+    outside: bool,
+}
+
+impl MetricsObserver {
+    /// An empty accumulator; `f_final` is the desired force level `F` (N).
+    pub fn new(f_final: f64) -> Self {
+        Self {
+            f_final,
+            n: 0,
+            sum_t2: 0.0,
+            max_t: 0.0,
+            t_sw: None,
+            m: 0,
+            sum_f2: 0.0,
+            max_f: 0.0,
+            over: 0.0,
+            lost: false,
+            settle_at: None,
+            outside: false,
+        }
+    }
+
+    /// The metrics of the samples seen so far.
+    pub fn metrics(&self) -> Metrics {
+        let n = self.n.max(1) as f64;
+        let rms_t = (self.sum_t2 / n).sqrt();
+        let (rms_f, max_f, over, settle) = match self.t_sw {
+            None => (f64::NAN, f64::NAN, f64::NAN, None),
+            Some(t_sw) => {
+                let settle = if self.outside {
+                    None
+                } else {
+                    Some(self.settle_at.map_or(0.0, |t| t - t_sw))
+                };
+                ((self.sum_f2 / self.m as f64).sqrt(), self.max_f, self.over, settle)
+            }
+        };
+        Metrics {
+            rms_tangent_error_m: rms_t,
+            max_tangent_error_m: self.max_t,
+            rms_force_error_n: rms_f,
+            max_force_error_n: max_f,
+            force_overshoot_n: over,
+            settling_time_s: settle,
+            contact_lost: self.lost,
+            t_sw: self.t_sw,
+        }
+    }
+}
+
+impl Observer for MetricsObserver {
+    fn observe(&mut self, r: &TraceRow) {
+        self.n += 1;
+        self.sum_t2 += r.e_t * r.e_t;
+        self.max_t = f64::max(self.max_t, r.e_t.abs());
+        if self.t_sw.is_none() && r.mode == Mode::Contact {
+            self.t_sw = Some(r.t);
+        }
+        if self.t_sw.is_none() {
+            return;
+        }
+        self.m += 1;
+        self.sum_f2 += r.e_f * r.e_f;
+        self.max_f = f64::max(self.max_f, r.e_f.abs());
+        self.over = f64::max(self.over, r.f - self.f_final);
+        self.lost |= r.f <= 0.0;
+        if (r.f - self.f_final).abs() > SETTLING_BAND * self.f_final.abs() {
+            self.outside = true;
+        } else if self.outside {
+            self.outside = false;
+            self.settle_at = Some(r.t);
+        }
     }
 }
 

@@ -50,6 +50,43 @@ pub fn write_trace_csv_file(trace: &Trace, path: &Path) -> Result<(), OutputErro
     write_trace_csv(trace, std::io::BufWriter::new(file)).map_err(|source| OutputError::Csv { path: p, source })
 }
 
+/// Streams trace rows to a CSV writer as a run goes (an [`crate::sim::Observer`]): the
+/// trace is never held in memory. The first write error is kept and reported by
+/// [`CsvObserver::finish`]; later rows are dropped.
+pub struct CsvObserver<W: Write> {
+    writer: csv::Writer<W>,
+    error: Option<csv::Error>,
+}
+
+impl<W: Write> CsvObserver<W> {
+    /// A CSV observer on `w` (header = [`crate::sim::TraceRow`] field names).
+    pub fn new(w: W) -> Self {
+        Self {
+            writer: csv::Writer::from_writer(w),
+            error: None,
+        }
+    }
+
+    /// Flushes; the first error of the run, if any.
+    pub fn finish(mut self) -> Result<(), csv::Error> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.writer.flush()?;
+        Ok(())
+    }
+}
+
+impl<W: Write> crate::sim::Observer for CsvObserver<W> {
+    fn observe(&mut self, row: &crate::sim::TraceRow) {
+        if self.error.is_none() {
+            if let Err(e) = self.writer.serialize(row) {
+                self.error = Some(e);
+            }
+        }
+    }
+}
+
 /// Metrics as `name = value` lines (TOML-compatible except for "none"/NaN values, which
 /// are written as comments-free strings).
 pub fn metrics_text(m: &Metrics) -> String {

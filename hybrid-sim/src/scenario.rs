@@ -6,10 +6,11 @@
 //! The force-profile shape (exponential/step) is *not* part of the file: it is a run
 //! parameter passed to [`Scenario::build`].
 
+use std::ops::Range;
 use std::path::Path;
 
 use nalgebra::Vector2;
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 use thiserror::Error;
 
 use crate::control::fuzzy::{FuzzyGains, FuzzyHybrid, FuzzyLoop, SelfTuningRules};
@@ -32,6 +33,14 @@ pub enum ScenarioError {
         /// Underlying error.
         source: std::io::Error,
     },
+    /// The file is larger than [`MAX_FILE_BYTES`] or not a regular file.
+    #[error("scenario file {path}: {reason}")]
+    NotAScenarioFile {
+        /// File path.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
     /// TOML syntax error, unknown field, or wrong type (the message names the field).
     #[error("invalid scenario file: {0}")]
     Parse(toml::de::Error),
@@ -49,6 +58,146 @@ pub enum ScenarioError {
     /// A trajectory could not be built.
     #[error("task: {0}")]
     Trajectory(TrajectoryError),
+    /// An error at a place in a scenario text: `origin:line:column: error`.
+    #[error("{origin}:{line}:{column}: {error}")]
+    At {
+        /// File path, or a description of the text (`built-in scenarios/nominal.toml`).
+        origin: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column (in characters).
+        column: usize,
+        /// Byte range in the text.
+        span: Range<usize>,
+        /// The error.
+        error: Box<ScenarioError>,
+    },
+}
+
+impl ScenarioError {
+    /// The error without its location.
+    pub fn inner(&self) -> &ScenarioError {
+        match self {
+            Self::At { error, .. } => error.inner(),
+            e => e,
+        }
+    }
+
+    /// The dotted field the error is about, if any.
+    pub fn field(&self) -> Option<&'static str> {
+        match self.inner() {
+            Self::Invalid { field, .. } => Some(field),
+            Self::Kinematics(_) => Some("task.start"),
+            _ => None,
+        }
+    }
+
+    /// Attaches the place in `text` (the TOML the scenario came from) where the error is:
+    /// the span of a TOML error, or the value of the field the error names (its table
+    /// header, or the top of the file, if the field is not written).
+    pub fn located(self, origin: &str, text: &str) -> Self {
+        if matches!(self, Self::At { .. } | Self::Io { .. } | Self::NotAScenarioFile { .. }) {
+            return self;
+        }
+        let span = match &self {
+            Self::Parse(e) => e.span(),
+            _ => self.field().map(|f| field_span(text, f)),
+        }
+        .unwrap_or(0..0);
+        let (line, column) = line_column(text, span.start);
+        Self::At {
+            origin: origin.to_string(),
+            line,
+            column,
+            span,
+            error: Box::new(self),
+        }
+    }
+}
+
+/// A warning about a legitimate but questionable scenario (see [`Scenario::check`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Warning {
+    /// Dotted field path the warning is about.
+    pub field: &'static str,
+    /// What is questionable, with the numbers.
+    pub message: String,
+}
+
+impl Warning {
+    /// `origin:line:column: field: message`, the field located in `text`.
+    pub fn located(&self, origin: &str, text: &str) -> String {
+        let (line, column) = line_column(text, field_span(text, self.field).start);
+        format!("{origin}:{line}:{column}: `{}`: {}", self.field, self.message)
+    }
+}
+
+/// 1-based line and column (in characters) of byte `offset` in `text`.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Byte span of the value of dotted `field` (`wall.k_e`) in the TOML `text`; the
+/// table's header if the key is absent, the start of the text if the table is too (or
+/// the text does not parse).
+pub fn field_span(text: &str, field: &str) -> Range<usize> {
+    let Ok(doc) = toml::de::DeTable::parse(text) else {
+        return 0..0;
+    };
+    let mut table = doc.get_ref();
+    let mut best = 0..0;
+    for part in field.split('.') {
+        let Some((k, v)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == part) else {
+            return best;
+        };
+        best = match v.get_ref() {
+            toml::de::DeValue::Table(_) => k.span(),
+            _ => v.span(),
+        };
+        match v.get_ref() {
+            toml::de::DeValue::Table(t) => table = t,
+            _ => return best,
+        }
+    }
+    best
+}
+
+/// Largest scenario file read (bytes); a scenario is a few kilobytes.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
+/// Most RK4 steps (`sim.t_end / sim.dt`) one run may take: 10⁸, about 15 s of
+/// computation (10⁴ s simulated at the default 0.1 ms).
+pub const MAX_STEPS: f64 = 1e8;
+
+/// Longest scenario name kept in file names (characters).
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// The file-name stem for a scenario `name`: path separators and `.`/`..` components
+/// dropped, every character outside `[A-Za-z0-9_.-]` replaced by `_`, no leading `.`,
+/// at most [`MAX_NAME_CHARS`] characters, so `<out>/<stem>…` always stays inside `<out>`.
+/// `None` when nothing usable is left (e.g. `..`, `/`, or only dots).
+pub fn file_stem(name: &str) -> Option<String> {
+    let parts: Vec<&str> = name
+        .split(['/', '\\'])
+        .filter(|p| !p.is_empty() && *p != "." && *p != "..")
+        .collect();
+    let joined = parts.join("_");
+    let cleaned: String = joined
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    let stem: String = cleaned.trim_start_matches('.').chars().take(MAX_NAME_CHARS).collect();
+    (!stem.is_empty() && stem.chars().any(|c| c.is_ascii_alphanumeric())).then_some(stem)
 }
 
 // Manual `From` impls (not `#[from]`) so that the inner message, already part of the
@@ -104,8 +253,10 @@ pub struct PlantSection {
     /// Point payload at the tip of link 2 (kg). Default 0.
     pub payload_kg: f64,
     /// Viscous joint friction per joint (N·m·s/rad). Default [0, 0].
+    #[serde(deserialize_with = "exact_pair")]
     pub viscous_friction: [f64; 2],
     /// Coulomb joint friction per joint (N·m). Default [0, 0].
+    #[serde(deserialize_with = "exact_pair")]
     pub coulomb_friction: [f64; 2],
 }
 
@@ -149,8 +300,10 @@ pub struct ControllerSection {
     /// Payload the controller's model assumes (kg). Default 0.
     pub payload_kg: f64,
     /// Viscous friction the model assumes (N·m·s/rad). Default [0, 0].
+    #[serde(deserialize_with = "exact_pair")]
     pub viscous_friction: [f64; 2],
     /// Coulomb friction the model assumes (N·m). Default [0, 0].
+    #[serde(deserialize_with = "exact_pair")]
     pub coulomb_friction: [f64; 2],
     /// Estimate `k̂_e` of the wall stiffness (N/m). Default 1000.
     pub ke_hat: f64,
@@ -245,8 +398,10 @@ impl FuzzySection {
 #[serde(deny_unknown_fields, default)]
 pub struct TaskSection {
     /// Start position of the end effector `[x, y]` (m). Default [1.0, 0.2].
+    #[serde(deserialize_with = "exact_pair")]
     pub start: [f64; 2],
     /// Start velocity of the end effector `[ẋ, ẏ]` (m/s), also the quintics' ẏ(0). Default [0, 0].
+    #[serde(deserialize_with = "exact_pair")]
     pub start_velocity: [f64; 2],
     /// Elbow branch for the start pose: "down" (q2 ≥ 0) or "up". Default "down".
     pub elbow: Elbow,
@@ -409,30 +564,128 @@ fn finite(v: &[f64], field: &'static str) -> Result<(), ScenarioError> {
     check(v.iter().all(|x| x.is_finite()), field, "must be finite")
 }
 
+/// Deserialises a `[f64; 2]` field from an array of exactly two numbers (serde's
+/// fixed-size arrays would ignore extra elements).
+pub fn exact_pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    match v[..] {
+        [a, b] => Ok([a, b]),
+        _ => Err(serde::de::Error::invalid_length(
+            v.len(),
+            &"an array of exactly 2 numbers",
+        )),
+    }
+}
+
+/// Largest `|λ| dt` of the stiffest contact mode accepted by [`Scenario::check`]; RK4's
+/// stability region reaches 2.78 on the negative real axis and 2.83 on the imaginary one.
+pub const RK4_STABLE_LIMIT: f64 = 2.5;
+
+/// Above this `|λ| dt` [`Scenario::check`] warns that RK4 is stable but inaccurate
+/// (per-step amplitude error of the contact oscillation above ~1e-4).
+pub const RK4_ACCURATE_LIMIT: f64 = 0.5;
+
+/// A start inside the wall is refused when its contact force exceeds this many times the
+/// desired force `max(|F|, 1 N)` (and warned about otherwise).
+pub const START_FORCE_FACTOR: f64 = 10.0;
+
+/// The stiffest contact mode of the arm on the wall, for the RK4 stability check.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactMode {
+    /// Smallest effective mass of the end effector along the wall normal,
+    /// `1/(J M⁻¹ Jᵀ)_NN` over the contact poses checked (kg).
+    pub m_eff: f64,
+    /// Largest eigenvalue modulus of the contact spring–damper on that mass,
+    /// `c/2m + √((c/2m)² + k_e/m)` (1/s).
+    pub lambda: f64,
+    /// `lambda · dt`.
+    pub lambda_dt: f64,
+}
+
 impl Scenario {
-    /// Parses a scenario from TOML text.
+    /// Parses and checks a scenario from TOML text (errors are not located; see
+    /// [`Scenario::parse`]). This is the function fuzzed as "scenario TOML → validate":
+    /// any text gives `Ok` or `Err`, never a panic.
     pub fn from_toml_str(text: &str) -> Result<Self, ScenarioError> {
         let s: Scenario = toml::from_str(text)?;
         s.validate()?;
         Ok(s)
     }
 
-    /// Reads and parses a scenario file.
-    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
-        let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.display().to_string(),
-            source,
-        })?;
-        Self::from_toml_str(&text)
+    /// [`Scenario::from_toml_str`] with the error located in `text` (`origin` names it, a
+    /// path or `built-in …`), and the warnings of [`Scenario::check`], located.
+    pub fn parse(text: &str, origin: &str) -> Result<(Self, Vec<String>), ScenarioError> {
+        let s = Self::from_toml_str(text).map_err(|e| e.located(origin, text))?;
+        let warnings = s.check().map_err(|e| e.located(origin, text))?;
+        Ok((s, warnings.iter().map(|w| w.located(origin, text)).collect()))
     }
 
-    /// Checks value ranges; errors name the offending field.
+    /// Reads a scenario file (a regular file of at most [`MAX_FILE_BYTES`]) as text.
+    pub fn read(path: impl AsRef<Path>) -> Result<String, ScenarioError> {
+        use std::io::Read;
+        let path = path.as_ref();
+        let io = |source| ScenarioError::Io {
+            path: path.display().to_string(),
+            source,
+        };
+        let not = |reason: String| ScenarioError::NotAScenarioFile {
+            path: path.display().to_string(),
+            reason,
+        };
+        let meta = std::fs::metadata(path).map_err(io)?;
+        if !meta.is_file() {
+            return Err(not("not a regular file".into()));
+        }
+        let file = std::fs::File::open(path).map_err(io)?;
+        let mut bytes = Vec::new();
+        file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(io)?;
+        if bytes.len() as u64 > MAX_FILE_BYTES {
+            return Err(not(format!("larger than {MAX_FILE_BYTES} bytes")));
+        }
+        String::from_utf8(bytes).map_err(|e| not(format!("not UTF-8 text ({e})")))
+    }
+
+    /// Reads, parses and checks a scenario file; errors are located (`path:line:column`).
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        Self::load_with_warnings(path).map(|(s, _)| s)
+    }
+
+    /// [`Scenario::load`] and the located warnings.
+    pub fn load_with_warnings(path: impl AsRef<Path>) -> Result<(Self, Vec<String>), ScenarioError> {
+        let path = path.as_ref();
+        let text = Self::read(path)?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The file-name stem of this scenario ([`file_stem`] of its name; `fallback`, e.g.
+    /// the file's stem, when the name is empty).
+    pub fn file_stem(&self, fallback: &str) -> String {
+        let name = if self.name.is_empty() { fallback } else { &self.name };
+        file_stem(name).unwrap_or_else(|| "scenario".into())
+    }
+
+    /// Checks value ranges and set-ups that cannot be simulated; errors name the
+    /// offending field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.check().map(|_| ())
+    }
+
+    /// [`Scenario::validate`], and warnings for questionable but runnable set-ups.
+    pub fn check(&self) -> Result<Vec<Warning>, ScenarioError> {
+        if !self.name.is_empty() && file_stem(&self.name).is_none() {
+            return Err(ScenarioError::Invalid {
+                field: "name",
+                reason: format!(
+                    "{:?} cannot be made a file name (it has no letter or digit outside path separators and dots)",
+                    self.name
+                ),
+            });
+        }
         positive(self.sim.t_end, "sim.t_end")?;
         positive(self.sim.dt, "sim.dt")?;
         positive(self.sim.control_rate_hz, "sim.control_rate_hz")?;
         positive(self.sim.max_joint_speed, "sim.max_joint_speed")?;
+        self.check_steps()?;
         non_negative(self.plant.payload_kg, "plant.payload_kg")?;
         for v in self.plant.viscous_friction {
             non_negative(v, "plant.viscous_friction")?;
@@ -470,7 +723,145 @@ impl Scenario {
         positive(self.fuzzy.g_def, "fuzzy.g_def")?;
         positive(self.fuzzy.g_uf, "fuzzy.g_uf")?;
         self.sweep.validate()?;
-        Ok(())
+        self.check_physics()
+    }
+
+    /// Step and sample counts: at most [`MAX_STEPS`] RK4 steps, and a controller period
+    /// that is a whole multiple of `dt` and no longer than the run.
+    fn check_steps(&self) -> Result<(), ScenarioError> {
+        let sim = &self.sim;
+        let steps = sim.t_end / sim.dt;
+        check(
+            steps <= MAX_STEPS,
+            if sim.dt < crate::integrator::DEFAULT_DT {
+                "sim.dt"
+            } else {
+                "sim.t_end"
+            },
+            &format!(
+                "t_end / dt = {} / {} = {steps:.3e} RK4 steps, more than the limit of {MAX_STEPS:.0e} per run",
+                sim.t_end, sim.dt
+            ),
+        )?;
+        let period = 1.0 / sim.control_rate_hz;
+        check(
+            period <= sim.t_end,
+            "sim.control_rate_hz",
+            &format!(
+                "the controller period 1/{} Hz = {period:.3e} s is longer than the run (t_end = {} s)",
+                sim.control_rate_hz, sim.t_end
+            ),
+        )?;
+        let ratio = period / sim.dt;
+        let n = ratio.round();
+        check(
+            n >= 1.0 && (ratio - n).abs() < 1e-6 * n,
+            "sim.control_rate_hz",
+            &format!(
+                "the controller period 1/{} Hz = {period:.3e} s is not a whole multiple of dt = {} s",
+                sim.control_rate_hz, sim.dt
+            ),
+        )
+    }
+
+    /// Physically degenerate set-ups: a start deep inside the wall (error; warning when
+    /// slightly inside), a contact mode RK4
+    /// cannot integrate at `dt` (error) or integrates inaccurately (warning), an
+    /// approach that never reaches the wall (warning).
+    fn check_physics(&self) -> Result<Vec<Warning>, ScenarioError> {
+        let mut warnings = Vec::new();
+        let t = &self.task;
+        let x_e = self.wall.x_e;
+        let p0 = t.start[0] - x_e;
+        if p0 > 0.0 {
+            let f0 = self.wall.k_e * p0;
+            let limit = START_FORCE_FACTOR * t.force_n.abs().max(1.0);
+            let what = format!(
+                "the start x = {} m is {p0:.4} m inside the wall (wall.x_e = {x_e} m): {f0:.4} N at t = 0",
+                t.start[0]
+            );
+            if f0 > limit {
+                return Err(ScenarioError::Invalid {
+                    field: "task.start",
+                    reason: format!(
+                        "{what}, more than {START_FORCE_FACTOR} × the desired force ({limit} N); start outside the wall (x < x_e)"
+                    ),
+                });
+            }
+            warnings.push(Warning {
+                field: "task.start",
+                message: format!("{what} (in contact from the start)"),
+            });
+        }
+        if t.normal_target_x < x_e {
+            warnings.push(Warning {
+                field: "task.normal_target_x",
+                message: format!(
+                    "the approach ends at x = {} m, before the wall (x_e = {x_e} m): contact is made only by tracking error",
+                    t.normal_target_x
+                ),
+            });
+        }
+        if let Some(mode) = self.contact_mode() {
+            let dt = self.sim.dt;
+            let numbers = format!(
+                "k_e = {} N/m, damping {} N·s/m on the smallest effective mass {:.4} kg give |λ| = {:.4e} 1/s, \
+                 |λ|·dt = {:.4} at dt = {dt} s",
+                self.wall.k_e, self.wall.damping, mode.m_eff, mode.lambda, mode.lambda_dt
+            );
+            if mode.lambda_dt > RK4_STABLE_LIMIT {
+                return Err(ScenarioError::Invalid {
+                    field: "wall.k_e",
+                    reason: format!(
+                        "explicit RK4 is unstable on the contact mode: {numbers} (limit {RK4_STABLE_LIMIT}); \
+                         reduce sim.dt below {:.3e} s or the stiffness",
+                        RK4_STABLE_LIMIT / mode.lambda
+                    ),
+                });
+            }
+            if mode.lambda_dt > RK4_ACCURATE_LIMIT {
+                warnings.push(Warning {
+                    field: "wall.k_e",
+                    message: format!(
+                        "RK4 is stable but inaccurate on the contact mode: {numbers} (accurate below {RK4_ACCURATE_LIMIT}); \
+                         dt ≤ {:.3e} s recommended",
+                        RK4_ACCURATE_LIMIT / mode.lambda
+                    ),
+                });
+            }
+        }
+        Ok(warnings)
+    }
+
+    /// The stiffest contact mode: the effective mass of the true arm along the wall
+    /// normal, `m = 1/(J M⁻¹ Jᵀ)_NN` (eqs. 2, 5), minimised over contact poses on the wall
+    /// between the start and target heights, and the spring–damper `k_e`, `c` on it.
+    /// `None` if no contact pose is reachable (then the wall is never touched).
+    pub fn contact_mode(&self) -> Option<ContactMode> {
+        let arm = ArmParams::paper().with_payload(self.plant.payload_kg);
+        let (y0, y1) = (self.task.start[1], self.task.tangent_target_y);
+        let m_eff = (0..=16)
+            .filter_map(|i| {
+                let y = y0 + (y1 - y0) * f64::from(i) / 16.0;
+                let q = arm
+                    .inverse_kinematics(&Vector2::new(self.wall.x_e, y), self.task.elbow)
+                    .ok()?;
+                let m_inv = arm.M(&q).try_inverse()?;
+                let j = arm.J(&q);
+                let lam_inv = (j * m_inv * j.transpose())[(0, 0)];
+                (lam_inv > 0.0 && lam_inv.is_finite()).then(|| 1.0 / lam_inv)
+            })
+            .fold(f64::INFINITY, f64::min);
+        if !m_eff.is_finite() {
+            return None;
+        }
+        let half = self.wall.damping / (2.0 * m_eff);
+        let lambda = half + (half * half + self.wall.k_e / m_eff).sqrt();
+        Some(ContactMode {
+            m_eff,
+            lambda,
+            lambda_dt: lambda * self.sim.dt,
+        })
     }
 
     /// Builds a runnable [`Setup`] with the given force-profile shape.
@@ -574,7 +965,7 @@ mod tests {
 
     #[test]
     fn unreachable_start_is_an_error() {
-        let s = Scenario::from_toml_str("[task]\nstart = [3.0, 0.0]\n").unwrap();
+        let s = Scenario::from_toml_str("[task]\nstart = [-3.0, 0.0]\n").unwrap();
         let e = s.build(ForceShape::Step).unwrap_err();
         assert!(matches!(
             e,

@@ -37,7 +37,30 @@ pub enum SimError {
     /// Initial state not finite.
     #[error("initial state is not finite")]
     BadInitialState,
+    /// More samples than an in-memory trace may hold.
+    #[error("{samples} controller samples exceed the in-memory trace limit of {limit} (use `hybrid-sim run`, which streams to disk, or a shorter t_end)")]
+    TraceTooLong {
+        /// Samples of the run.
+        samples: usize,
+        /// [`MAX_TRACE_SAMPLES`].
+        limit: usize,
+    },
+    /// More RK4 steps than [`MAX_STEPS`].
+    #[error("t_end / dt = {0:.3e} RK4 steps, more than the limit of {MAX_STEPS:.0e} per run")]
+    TooManySteps(f64),
 }
+
+/// Most RK4 steps one run may take (see [`crate::scenario::MAX_STEPS`]).
+pub const MAX_STEPS: f64 = crate::scenario::MAX_STEPS;
+
+/// The energy guard trips when the plant's mechanical energy (arm + wall spring) exceeds
+/// its initial value plus the work of the joint torques by more than
+/// `ENERGY_GUARD_ABS + ENERGY_GUARD_REL × (|E₀| + Σ|work| + E_max)`: friction, wall damping and
+/// the one-sided contact only remove energy, so only a numerically unstable integration can
+/// create it.
+pub const ENERGY_GUARD_REL: f64 = 0.1;
+/// Absolute part of the energy guard (J); see [`ENERGY_GUARD_REL`].
+pub const ENERGY_GUARD_ABS: f64 = 1.0;
 
 /// Simulation settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -125,6 +148,35 @@ impl Observer for NullObserver {
     fn observe(&mut self, _row: &TraceRow) {}
 }
 
+/// Hands every sample to both observers, in order.
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn observe(&mut self, row: &TraceRow) {
+        self.0.observe(row);
+        self.1.observe(row);
+    }
+}
+
+/// Hands every sample to a closure (e.g. a progress bar).
+#[derive(Debug, Clone, Copy)]
+pub struct FnObserver<F>(pub F);
+
+impl<F: FnMut(&TraceRow)> Observer for FnObserver<F> {
+    fn observe(&mut self, row: &TraceRow) {
+        (self.0)(row);
+    }
+}
+
+impl<O: Observer + ?Sized> Observer for &mut O {
+    fn observe(&mut self, row: &TraceRow) {
+        (**self).observe(row);
+    }
+}
+
+/// Most samples an in-memory [`Trace`] is allowed to hold for `compare` (its figures need
+/// the whole trace): 10⁶ samples, about 190 MB. `run` streams to disk and `sweep` keeps
+/// only running metrics, so neither is limited by it.
+pub const MAX_TRACE_SAMPLES: usize = 1_000_000;
+
 /// A recorded time series.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Trace {
@@ -133,10 +185,23 @@ pub struct Trace {
 }
 
 impl Trace {
-    /// An empty trace with room for `n` rows (no reallocation during a run of `n` samples).
+    /// An empty trace with room for `n` rows (no reallocation during a run of `n` samples),
+    /// at most [`MAX_TRACE_SAMPLES`] reserved.
     pub fn with_capacity(n: usize) -> Self {
         Self {
-            rows: Vec::with_capacity(n),
+            rows: Vec::with_capacity(n.min(MAX_TRACE_SAMPLES)),
+        }
+    }
+}
+
+impl SimConfig {
+    /// Number of controller samples of a run (`t_end / control_period + 1`), saturating.
+    pub fn samples(&self) -> usize {
+        let n = (self.t_end / self.control_period).floor();
+        if (0.0..1e15).contains(&n) {
+            n as usize + 1
+        } else {
+            usize::MAX
         }
     }
 }
@@ -153,6 +218,14 @@ pub enum Divergence {
     /// The state became NaN or infinite.
     #[error("state became non-finite")]
     NonFiniteState,
+    /// The plant gained energy that no torque supplied (numerical instability).
+    #[error("mechanical energy {energy:.4e} J exceeds the initial energy plus the work of the joint torques, {budget:.4e} J")]
+    EnergyGain {
+        /// Energy of the arm and the wall's spring (J).
+        energy: f64,
+        /// Initial energy plus the work done by the torques (J).
+        budget: f64,
+    },
     /// A joint speed exceeded the guard.
     #[error("joint speed {speed:.3e} rad/s exceeds the limit {limit:.3e} rad/s")]
     JointSpeed {
@@ -242,8 +315,16 @@ pub fn run(
     if !initial.is_finite() {
         return Err(SimError::BadInitialState);
     }
+    let steps = (cfg.t_end / cfg.dt).round();
+    if steps > MAX_STEPS {
+        return Err(SimError::TooManySteps(steps));
+    }
     let n_sub = n_sub as u64;
-    let n_total = (cfg.t_end / cfg.dt).round() as u64;
+    let n_total = steps as u64;
+    let energy = |s: &State| plant.arm.total_energy(&s.q, &s.qd) + plant.wall.potential_energy(plant.position(s)[0]);
+    let e0 = energy(&initial);
+    let (mut work, mut work_abs, mut e_max) = (0.0, 0.0, e0.abs());
+    let mut sample_q = initial.q;
 
     controller.reset();
     sensor.reset();
@@ -261,6 +342,22 @@ pub fn run(
         let t = k as f64 * cfg.dt;
         t_final = t;
         if k % n_sub == 0 {
+            // Energy guard (see ENERGY_GUARD_REL): the torque held since the last sample
+            // did exactly τ·Δq of work.
+            let dw = tau.dot(&(state.q - sample_q));
+            sample_q = state.q;
+            work += dw;
+            work_abs += dw.abs();
+            let e = energy(&state);
+            e_max = e_max.max(e.abs());
+            let budget = e0 + work;
+            if e - budget > ENERGY_GUARD_ABS + ENERGY_GUARD_REL * (e0.abs() + work_abs + e_max) {
+                status = RunStatus::Diverged {
+                    t,
+                    reason: Divergence::EnergyGain { energy: e, budget },
+                };
+                break;
+            }
             let f_true = plant.contact_force(&state)[0];
             let f_meas = sensor.read(f_true);
             let meas = Measurement {

@@ -23,9 +23,9 @@ use rayon::prelude::*;
 use serde::Deserialize;
 
 use crate::compare::{force_label, sig_digits, ControllerKind};
-use crate::metrics::Metrics;
+use crate::metrics::{Metrics, MetricsObserver};
 use crate::scenario::{Scenario, ScenarioError};
-use crate::sim::{RunStatus, Trace};
+use crate::sim::RunStatus;
 use crate::trajectory::ForceShape;
 
 /// How the wall stiffness is drawn.
@@ -48,11 +48,14 @@ pub enum StiffnessDistribution {
 pub struct SweepSection {
     /// Unmodelled point payload at the tip of link 2 of the true arm (kg), written to
     /// `plant.payload_kg`. Default [0, 3].
+    #[serde(deserialize_with = "crate::scenario::exact_pair")]
     pub payload_kg: [f64; 2],
     /// Unmodelled viscous joint friction of the true arm (N·m·s/rad), one value drawn
     /// per run and applied to both joints (`plant.viscous_friction`). Default [0, 5].
+    #[serde(deserialize_with = "crate::scenario::exact_pair")]
     pub viscous_friction: [f64; 2],
     /// True wall stiffness `k_e` (N/m), `wall.k_e`. Default [300, 5000].
+    #[serde(deserialize_with = "crate::scenario::exact_pair")]
     pub k_e: [f64; 2],
     /// Distribution of `k_e`: "log-uniform" (default) or "uniform".
     pub k_e_distribution: StiffnessDistribution,
@@ -60,9 +63,11 @@ pub struct SweepSection {
     /// (`controller.ke_hat`). Default 1000.
     pub ke_hat: f64,
     /// Desired force level `F` (N), `task.force_n`. Default [5, 20].
+    #[serde(deserialize_with = "crate::scenario::exact_pair")]
     pub force_n: [f64; 2],
     /// How far past the wall the normal approach quintic aims (mm):
     /// `task.normal_target_x = wall.x_e + overshoot`. Default [0.5, 5].
+    #[serde(deserialize_with = "crate::scenario::exact_pair")]
     pub overshoot_mm: [f64; 2],
 }
 
@@ -256,6 +261,9 @@ impl SweepRun {
     }
 }
 
+/// Most draws of one sweep (10⁶ draws × 6 runs of 8 ms ≈ 13 core-hours).
+pub const MAX_DRAWS: usize = 1_000_000;
+
 /// What to sweep.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SweepConfig {
@@ -284,9 +292,25 @@ impl SweepConfig {
         }
     }
 
-    /// Total number of runs (draws × profiles × controllers).
+    /// Total number of runs (draws × profiles × controllers), saturating.
     pub fn total_runs(&self) -> usize {
-        self.runs * self.forces.len() * self.controllers.len()
+        self.runs
+            .saturating_mul(self.forces.len())
+            .saturating_mul(self.controllers.len())
+    }
+
+    /// Checks the counts: 1 to [`MAX_DRAWS`] draws, at least one profile and controller.
+    pub fn check(&self) -> Result<(), String> {
+        if self.runs == 0 || self.runs > MAX_DRAWS {
+            return Err(format!(
+                "the number of draws must be 1 to {MAX_DRAWS}, got {}",
+                self.runs
+            ));
+        }
+        if self.forces.is_empty() || self.controllers.is_empty() {
+            return Err("at least one force profile and one controller are needed".into());
+        }
+        Ok(())
     }
 }
 
@@ -307,11 +331,9 @@ pub fn run_draw(base: &Scenario, draw: &Draw, force: ForceShape, controller: Con
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
         let mut ctrl = controller.build(&setup);
-        let n = (setup.sim.t_end / setup.sim.control_period).ceil() as usize + 2;
-        let mut trace = Trace::with_capacity(n);
-        let outcome = setup.run(ctrl.as_mut(), &mut trace)?;
-        let metrics = Metrics::from_trace(&trace, setup.reference.force.final_force());
-        Ok::<_, crate::sim::SimError>((outcome, metrics))
+        let mut acc = MetricsObserver::new(setup.reference.force.final_force());
+        let outcome = setup.run(ctrl.as_mut(), &mut acc)?;
+        Ok::<_, crate::sim::SimError>((outcome, acc.metrics()))
     }));
     match result {
         Ok(Ok((outcome, metrics))) => {

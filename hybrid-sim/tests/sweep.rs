@@ -70,7 +70,7 @@ fn deterministic_across_thread_counts() {
 #[test]
 fn failed_runs_are_recorded_and_do_not_abort() {
     // An unreachable start pose: every run fails at setup, the sweep still finishes.
-    let mut base = Scenario::from_toml_str("[task]\nstart = [3.0, 0.0]\n").unwrap();
+    let mut base = Scenario::from_toml_str("[task]\nstart = [-3.0, 0.0]\n").unwrap();
     base.sim.t_end = 0.5;
     let cfg = SweepConfig::new(3, 1);
     let runs = run_sweep(&base, &cfg, &|| {});
