@@ -48,50 +48,66 @@ impl Expr {
                 None => (quote!(f64::NAN), Level::Atom),
             },
             Kind::Unary(UnOp::Neg, a) => {
-                let a = at(a, Level::Unary);
+                // `-(-x)`, not `- -x` (rustc's `double_negations` lint)
+                let a = at(a, Level::Atom);
                 (quote!(-#a), Level::Unary)
             }
+            // A comparison with a literal NaN has a known result: written as such, since
+            // rustc warns about `x == f64::NAN` (`invalid_nan_comparisons`).
+            Kind::Unary(UnOp::Not, a) if a.is_nan_literal() => (quote!(0.0), Level::Atom),
             Kind::Unary(UnOp::Not, a) => {
                 let a = at(a, Level::Add);
                 (quote!(f64::from(#a == 0.0)), Level::Atom)
             }
+            Kind::Binary(op @ (BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne), a, b)
+                if a.is_nan_literal() || b.is_nan_literal() =>
+            {
+                let v = if *op == BinOp::Ne { quote!(1.0) } else { quote!(0.0) };
+                (v, Level::Atom)
+            }
             Kind::Binary(op, a, b) => {
-                let arith = |min_a: Level, min_b: Level| (at(a, min_a), at(b, min_b));
+                let (ta, tb) = (at(a, Level::Add), at(b, Level::Add));
                 match op {
                     BinOp::Add | BinOp::Sub => {
-                        let (a, b) = arith(Level::Add, Level::Mul);
+                        let (ta, tb) = (at(a, Level::Add), at(b, Level::Mul));
                         let t = if *op == BinOp::Add {
-                            quote!(#a + #b)
+                            quote!(#ta + #tb)
                         } else {
-                            quote!(#a - #b)
+                            quote!(#ta - #tb)
                         };
                         (t, Level::Add)
                     }
                     BinOp::Mul | BinOp::Div => {
-                        let (a, b) = arith(Level::Mul, Level::Unary);
+                        let (ta, tb) = (at(a, Level::Mul), at(b, Level::Unary));
                         let t = if *op == BinOp::Mul {
-                            quote!(#a * #b)
+                            quote!(#ta * #tb)
                         } else {
-                            quote!(#a / #b)
+                            quote!(#ta / #tb)
                         };
                         (t, Level::Mul)
                     }
-                    BinOp::Rem | BinOp::Pow => {
-                        let (a, b) = arith(Level::Add, Level::Add);
-                        let f = if *op == BinOp::Rem { quote!(fmod) } else { quote!(pow) };
-                        (quote!(#libm::#f(#a, #b)), Level::Atom)
-                    }
-                    _ => {
-                        let (a, b) = arith(Level::Add, Level::Add);
-                        let t = match op {
-                            BinOp::Lt => quote!(#a < #b),
-                            BinOp::Le => quote!(#a <= #b),
-                            BinOp::Gt => quote!(#a > #b),
-                            BinOp::Ge => quote!(#a >= #b),
-                            BinOp::Eq => quote!(#a == #b),
-                            BinOp::Ne => quote!(#a != #b),
-                            BinOp::And => quote!(#a != 0.0 && #b != 0.0),
-                            _ => quote!(#a != 0.0 || #b != 0.0),
+                    BinOp::Rem => (quote!(#libm::fmod(#ta, #tb)), Level::Atom),
+                    BinOp::Pow => (quote!(#libm::pow(#ta, #tb)), Level::Atom),
+                    BinOp::Lt => (quote!(f64::from(#ta < #tb)), Level::Atom),
+                    BinOp::Le => (quote!(f64::from(#ta <= #tb)), Level::Atom),
+                    BinOp::Gt => (quote!(f64::from(#ta > #tb)), Level::Atom),
+                    BinOp::Ge => (quote!(f64::from(#ta >= #tb)), Level::Atom),
+                    BinOp::Eq => (quote!(f64::from(#ta == #tb)), Level::Atom),
+                    BinOp::Ne => (quote!(f64::from(#ta != #tb)), Level::Atom),
+                    BinOp::And | BinOp::Or => {
+                        // NaN is true (non-zero); written as `true`, see above.
+                        let truth = |e: &Expr, t: TokenStream| {
+                            if e.is_nan_literal() {
+                                quote!(true)
+                            } else {
+                                quote!(#t != 0.0)
+                            }
+                        };
+                        let (ta, tb) = (truth(a, ta), truth(b, tb));
+                        let t = if *op == BinOp::And {
+                            quote!(#ta && #tb)
+                        } else {
+                            quote!(#ta || #tb)
                         };
                         (quote!(f64::from(#t)), Level::Atom)
                     }
@@ -102,6 +118,17 @@ impl Expr {
                 let args: Vec<TokenStream> = args.iter().map(|a| at(a, Level::Add)).collect();
                 (quote!(#libm::#name(#(#args),*)), Level::Atom)
             }
+        }
+    }
+}
+
+impl Expr {
+    /// Whether this is the literal `nan`.
+    fn is_nan_literal(&self) -> bool {
+        match self.kind {
+            Kind::Const(Const::Nan) => true,
+            Kind::Number(v) => v.is_nan(),
+            _ => false,
         }
     }
 }
