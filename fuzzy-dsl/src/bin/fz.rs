@@ -1,5 +1,5 @@
 //! `fz`: check, evaluate, print, plot and convert fuzzy systems (`.fz`, MATLAB `.fis`,
-//! IEC 61131-7 `.fcl`; the format is chosen by the file's extension).
+//! IEC 61131-7 `.fcl`, fuzzylite `.fll`; the format is chosen by the file's extension).
 
 use clap::{Parser, Subcommand};
 use fuzzy_dsl::diagnostic::{Diagnostic, Diagnostics, Severity};
@@ -14,7 +14,7 @@ use std::process::ExitCode;
 #[command(
     name = "fz",
     version,
-    about = "Check, evaluate, print, plot and convert fuzzy-logic systems (.fz, .fis, .fcl)"
+    about = "Check, evaluate, print, plot and convert fuzzy-logic systems (.fz, .fis, .fcl, .fll)"
 )]
 struct Cli {
     /// Read .fis files with the source tool's own sampled defuzzification (MATLAB: 101
@@ -44,7 +44,7 @@ enum Command {
         #[arg(long)]
         at: Option<String>,
     },
-    /// Convert between .fz, .fis and .fcl (by extension); refuses what the target cannot express.
+    /// Convert between .fz, .fis, .fcl and .fll (by extension); refuses what the target cannot express.
     Convert {
         /// The file to read.
         input: PathBuf,
@@ -399,8 +399,12 @@ fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliEr
         io::stdout().write_all(show::model_text(&model).as_bytes())?;
         return Ok(());
     }
-    let format = Format::from_path(output)
-        .ok_or_else(|| CliError::Usage(format!("`{}` is not a .fz, .fis or .fcl file name", output.display())))?;
+    let format = Format::from_path(output).ok_or_else(|| {
+        CliError::Usage(format!(
+            "`{}` is not a .fz, .fis, .fcl or .fll file name",
+            output.display()
+        ))
+    })?;
     let text = interop::export(&model, format)?;
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());

@@ -1,6 +1,7 @@
-//! Other fuzzy-system formats: MATLAB `.fis` and IEC 61131-7 FCL (`.fcl`).
+//! Other fuzzy-system formats: MATLAB `.fis`, IEC 61131-7 FCL (`.fcl`) and fuzzylite's FLL
+//! (`.fll`).
 //!
-//! Both importers translate their text into the same parse tree as a `.fz` file
+//! The importers translate their text into the same parse tree as a `.fz` file
 //! ([`crate::ast`]), with spans pointing into the original text, and then run the ordinary
 //! checker — so an imported file gets exactly the validation and the located diagnostics
 //! of a `.fz` file, and everything downstream (interpreter, code generator, plots) works
@@ -12,6 +13,7 @@
 
 pub mod fcl;
 pub mod fis;
+pub mod fll;
 
 use crate::diagnostic::{Diagnostic, Diagnostics, SourceFile};
 use crate::model::{Model, Span};
@@ -26,6 +28,8 @@ pub enum Format {
     Fis,
     /// IEC 61131-7 Fuzzy Control Language `.fcl`.
     Fcl,
+    /// fuzzylite's FuzzyLite Language `.fll`.
+    Fll,
 }
 
 impl Format {
@@ -36,6 +40,7 @@ impl Format {
             "fz" => Some(Format::Fz),
             "fis" => Some(Format::Fis),
             "fcl" => Some(Format::Fcl),
+            "fll" => Some(Format::Fll),
             _ => None,
         }
     }
@@ -46,6 +51,7 @@ impl Format {
             Format::Fz => "fz",
             Format::Fis => "fis",
             Format::Fcl => "fcl",
+            Format::Fll => "fll",
         }
     }
 }
@@ -79,8 +85,11 @@ pub fn load_path(path: &str, bytes: &[u8], options: ImportOptions) -> Result<(Mo
         Some(format) => load_as(format, path, bytes, options),
         None => {
             let file = SourceFile::new(path, "");
-            let d = Diagnostic::error(format!("`{path}` is not a .fz, .fis or .fcl file"), Span::new(0, 0))
-                .with_hint("the format is chosen by the file's extension: .fz, .fis or .fcl");
+            let d = Diagnostic::error(
+                format!("`{path}` is not a .fz, .fis, .fcl or .fll file"),
+                Span::new(0, 0),
+            )
+            .with_hint("the format is chosen by the file's extension: .fz, .fis, .fcl or .fll");
             Err(Diagnostics::new(file, vec![d]))
         }
     }
@@ -103,6 +112,7 @@ pub fn load_as(
         Format::Fz => return crate::load(path, text),
         Format::Fis => fis::parse(&file, options),
         Format::Fcl => fcl::parse(&file, options),
+        Format::Fll => return fll::load(&file, options),
     };
     match tree {
         Ok(tree) => crate::check::check(&file, &tree),
@@ -116,5 +126,6 @@ pub fn export(model: &Model, format: Format) -> Result<String, ExportError> {
         Format::Fz => Ok(crate::show::model_text(model)),
         Format::Fis => fis::export(model),
         Format::Fcl => fcl::export(model),
+        Format::Fll => fll::export(model),
     }
 }

@@ -1,0 +1,1088 @@
+//! FLL text → `.fz` parse tree. See the parent module for the mapping.
+
+use super::{
+    activation_supported, aggregation_name, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS,
+};
+use crate::ast::{self, Condition, Ident, Item, Number};
+use crate::diagnostic::{Diagnostic, SourceFile};
+use crate::interop::fis::sanitize_name;
+use crate::interop::ImportOptions;
+use crate::model::Span;
+
+/// Parse `file` as an FLL file: the parse tree and the importer's warnings, or every error.
+pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
+    let mut p = Importer {
+        text: file.text(),
+        diags: Vec::new(),
+        options,
+    };
+    let blocks = p.blocks();
+    let tree = p.file(&blocks);
+    if p.diags.iter().any(Diagnostic::is_error) {
+        Err(p.diags)
+    } else {
+        Ok((tree.unwrap_or(ast::File { systems: Vec::new() }), p.diags))
+    }
+}
+
+// ---- lines and blocks -------------------------------------------------------------------
+
+/// A piece of text with its byte offset in the file.
+#[derive(Debug, Clone, Copy)]
+struct Piece<'t> {
+    text: &'t str,
+    start: usize,
+}
+
+impl<'t> Piece<'t> {
+    fn span(&self) -> Span {
+        Span::new(self.start, self.start + self.text.len())
+    }
+
+    fn sub(&self, from: usize, to: usize) -> Piece<'t> {
+        Piece {
+            text: &self.text[from..to],
+            start: self.start + from,
+        }
+    }
+
+    fn trim(&self) -> Piece<'t> {
+        let lead = self.text.len() - self.text.trim_start().len();
+        Piece {
+            text: self.text.trim(),
+            start: self.start + lead,
+        }
+    }
+
+    /// The whitespace-separated words.
+    fn words(&self) -> Vec<Piece<'t>> {
+        let mut out = Vec::new();
+        let mut start = None;
+        for (i, c) in self.text.char_indices() {
+            if c.is_whitespace() {
+                if let Some(s) = start.take() {
+                    out.push(self.sub(s, i));
+                }
+            } else if start.is_none() {
+                start = Some(i);
+            }
+        }
+        if let Some(s) = start {
+            out.push(self.sub(s, self.text.len()));
+        }
+        out
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Engine,
+    Input,
+    Output,
+    RuleBlock,
+}
+
+/// `key: value`, comment removed.
+#[derive(Debug, Clone, Copy)]
+struct Line<'t> {
+    key: Piece<'t>,
+    value: Piece<'t>,
+    /// The whole line without its comment.
+    line: Piece<'t>,
+    /// `# fz: ...` after the value: the text after `fz:`.
+    pragma: Option<Piece<'t>>,
+}
+
+#[derive(Debug)]
+struct Block<'t> {
+    kind: Kind,
+    head: Line<'t>,
+    lines: Vec<Line<'t>>,
+    span: Span,
+}
+
+struct Importer<'t> {
+    text: &'t str,
+    diags: Vec<Diagnostic>,
+    options: ImportOptions,
+}
+
+impl<'t> Importer<'t> {
+    fn error(&mut self, msg: impl Into<String>, span: Span, label: &str, hint: impl Into<String>) {
+        self.diags
+            .push(Diagnostic::error(msg, span).with_label(label).with_hint(hint));
+    }
+
+    /// A "not supported yet" error naming the construct.
+    fn unsupported(&mut self, what: impl Into<String>, span: Span, hint: impl Into<String>) {
+        let what = what.into();
+        self.error(format!("{what} is not supported yet"), span, "not supported yet", hint);
+    }
+
+    fn error_count(&self) -> usize {
+        self.diags.iter().filter(|d| d.is_error()).count()
+    }
+
+    fn blocks(&mut self) -> Vec<Block<'t>> {
+        let text = self.text;
+        let mut blocks: Vec<Block<'t>> = Vec::new();
+        let mut offset = 0;
+        for raw in text.split_inclusive('\n') {
+            let start = offset;
+            offset += raw.len();
+            let mut line = Piece {
+                text: raw.trim_end_matches(['\n', '\r']),
+                start,
+            };
+            if start == 0 {
+                if let Some(rest) = line.text.strip_prefix('\u{feff}') {
+                    line = line.sub(line.text.len() - rest.len(), line.text.len());
+                }
+            }
+            let (content, comment) = match line.text.find('#') {
+                Some(c) => (line.sub(0, c), Some(line.sub(c + 1, line.text.len()).trim())),
+                None => (line, None),
+            };
+            let pragma = comment.and_then(|c| {
+                c.text
+                    .strip_prefix("fz:")
+                    .map(|rest| c.sub(c.text.len() - rest.len(), c.text.len()).trim())
+            });
+            let content = content.trim();
+            if content.text.is_empty() {
+                continue;
+            }
+            let Some(colon) = content.text.find(':') else {
+                self.error(
+                    "expected `key: value`",
+                    content.span(),
+                    "not a key-value line",
+                    "every FLL line reads `key: value`, e.g. `range: 0.000 1.000`",
+                );
+                continue;
+            };
+            let l = Line {
+                key: content.sub(0, colon).trim(),
+                value: content.sub(colon + 1, content.text.len()).trim(),
+                line: content,
+                pragma,
+            };
+            let kind = match l.key.text {
+                "Engine" => Some(Kind::Engine),
+                "InputVariable" => Some(Kind::Input),
+                "OutputVariable" => Some(Kind::Output),
+                "RuleBlock" => Some(Kind::RuleBlock),
+                _ => None,
+            };
+            if let Some(kind) = kind {
+                blocks.push(Block {
+                    kind,
+                    head: l,
+                    lines: Vec::new(),
+                    span: content.span(),
+                });
+                continue;
+            }
+            match blocks.last_mut() {
+                Some(b) => {
+                    b.span.end = content.span().end;
+                    b.lines.push(l);
+                }
+                None => self.error(
+                    format!("`{}` outside any block", l.key.text),
+                    l.key.span(),
+                    "before the first block",
+                    "an FLL file starts with `Engine: name`, then `InputVariable:`, `OutputVariable:` and `RuleBlock:` blocks",
+                ),
+            }
+        }
+        blocks
+    }
+
+    fn unknown_key(&mut self, l: &Line<'t>, block: &str, known: &[&str]) {
+        self.error(
+            format!("`{}` is not a key of {block}", l.key.text),
+            l.key.span(),
+            "unknown key",
+            format!("{block} takes {}", known.join(", ")),
+        );
+    }
+
+    // ---- values ---------------------------------------------------------------------
+
+    fn number(&mut self, p: Piece<'t>) -> Option<Number> {
+        match parse_number(p.text) {
+            Some(value) => Some(Number { value, span: p.span() }),
+            None => {
+                self.error(
+                    format!("`{}` is not a number", p.text),
+                    p.span(),
+                    "not a number",
+                    "numbers read like 1, -0.5, .25, 2.5e-3, nan or inf",
+                );
+                None
+            }
+        }
+    }
+
+    fn boolean(&mut self, p: Piece<'t>) -> Option<bool> {
+        match p.text {
+            "true" => Some(true),
+            "false" => Some(false),
+            _ => {
+                self.error(
+                    format!("`{}` is not `true` or `false`", p.text),
+                    p.span(),
+                    "not a boolean",
+                    "write true or false",
+                );
+                None
+            }
+        }
+    }
+
+    /// `enabled: false` (of anything) is not supported; `true` is the default.
+    fn enabled(&mut self, l: &Line<'t>, what: &str) {
+        if self.boolean(l.value) == Some(false) {
+            self.unsupported(
+                format!("a disabled {what} (`enabled: false`)"),
+                l.line.span(),
+                "remove the disabled part, or enable it",
+            );
+        }
+    }
+
+    fn ident(&self, p: Piece<'t>) -> Ident {
+        Ident {
+            name: sanitize_name(p.text),
+            span: p.span(),
+        }
+    }
+
+    // ---- the file -------------------------------------------------------------------
+
+    fn file(&mut self, blocks: &[Block<'t>]) -> Option<ast::File> {
+        let engines: Vec<&Block<'t>> = blocks.iter().filter(|b| b.kind == Kind::Engine).collect();
+        if let [_, second, ..] = engines.as_slice() {
+            self.error(
+                "a second `Engine:` in one file",
+                second.head.key.span(),
+                "second engine",
+                "an FLL file holds one engine; split the file",
+            );
+        }
+        let (name, span) = match engines.first() {
+            Some(e) => {
+                for l in &e.lines {
+                    if l.key.text != "description" {
+                        self.unknown_key(l, "Engine", &["description"]);
+                    }
+                }
+                let name = if e.head.value.text.is_empty() {
+                    Ident {
+                        name: "engine".to_string(),
+                        span: e.head.key.span(),
+                    }
+                } else {
+                    self.ident(e.head.value)
+                };
+                (name, Span::new(e.span.start, self.text.len()))
+            }
+            None => {
+                let at = blocks.first().map_or(Span::new(0, 0), |b| b.head.key.span());
+                self.error(
+                    "the file has no `Engine:` line",
+                    at,
+                    "expected `Engine: name` first",
+                    "an FLL file starts with `Engine: name`",
+                );
+                return None;
+            }
+        };
+        if let Some(first) = blocks.first() {
+            if first.kind != Kind::Engine {
+                self.error(
+                    format!("`{}:` before `Engine:`", first.head.key.text),
+                    first.head.key.span(),
+                    "before the engine",
+                    "an FLL file starts with `Engine: name`",
+                );
+            }
+        }
+        let mut items = Vec::new();
+        let inputs: Vec<String> = blocks
+            .iter()
+            .filter(|b| b.kind == Kind::Input)
+            .map(|b| sanitize_name(b.head.value.text))
+            .collect();
+        let outputs: Vec<String> = blocks
+            .iter()
+            .filter(|b| b.kind == Kind::Output)
+            .map(|b| sanitize_name(b.head.value.text))
+            .collect();
+        let mut out_settings: Option<(Option<ast::Setting>, Option<ast::Setting>, Span)> = None;
+        for b in blocks {
+            match b.kind {
+                Kind::Input => {
+                    if let Some(v) = self.variable(b, true, &inputs, &outputs) {
+                        items.push(Item::Input(v.0));
+                    }
+                }
+                Kind::Output => {
+                    if let Some((v, agg, defuzz)) = self.variable(b, false, &inputs, &outputs) {
+                        items.push(Item::Output(v));
+                        self.same_per_system(&mut out_settings, agg, defuzz, b.head.key.span());
+                    }
+                }
+                Kind::Engine | Kind::RuleBlock => {}
+            }
+        }
+        let mut block_ops: Option<(Vec<ast::Setting>, Span)> = None;
+        for b in blocks.iter().filter(|b| b.kind == Kind::RuleBlock) {
+            let (ops, rules) = self.rule_block(b);
+            match &block_ops {
+                None => {
+                    items.extend(ops.iter().cloned().map(Item::Setting));
+                    block_ops = Some((ops, b.head.key.span()));
+                }
+                Some((first, at)) => {
+                    let key = |s: &ast::Setting| (s.key.name.clone(), s.value.name.clone());
+                    if first.iter().map(key).ne(ops.iter().map(key)) {
+                        let line = SourceFile::new("", self.text).line_col(at.start).0;
+                        self.unsupported(
+                            "rule blocks with different operators",
+                            b.head.key.span(),
+                            format!("the model has one set of operators per system; the first block (line {line}) sets them"),
+                        );
+                    }
+                }
+            }
+            items.extend(rules.into_iter().map(Item::Rule));
+        }
+        let (agg, defuzz) = out_settings.map_or((None, None), |(a, d, _)| (a, d));
+        let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
+        match agg {
+            Some(a) if weighted => self.weighted_aggregation(&a, &items),
+            Some(a) => items.push(Item::Setting(a)),
+            None => {}
+        }
+        items.extend(defuzz.map(Item::Setting));
+        Some(ast::File {
+            systems: vec![ast::SystemDecl { name, items, span }],
+        })
+    }
+
+    /// A weighted output's aggregation: pyfuzzylite 8 aggregates the activations of one term
+    /// with it, the model counts each; they agree unless a term is concluded twice (or the
+    /// aggregation is the plain sum).
+    fn weighted_aggregation(&mut self, agg: &ast::Setting, items: &[Item]) {
+        if agg.value.name == "sum" {
+            return;
+        }
+        let mut seen: Vec<(&str, &str)> = Vec::new();
+        for item in items {
+            let Item::Rule(r) = item else { continue };
+            for (o, t) in &r.consequents {
+                let key = (o.name.as_str(), t.name.as_str());
+                if seen.contains(&key) {
+                    let norm = self.text.get(agg.value.span.start..agg.value.span.end).unwrap_or("");
+                    let line = SourceFile::new("", self.text).line_col(agg.span.start).0;
+                    self.unsupported(
+                        format!("aggregating repeated activations of `{}` with `{norm}` (line {line})", t.name),
+                        Span::new(o.span.start, t.span.end),
+                        "a weighted output's aggregation is honoured only when no term is concluded twice; use `aggregation: none` or `UnboundedSum`",
+                    );
+                    return;
+                }
+                seen.push(key);
+            }
+        }
+    }
+
+    /// Aggregation and defuzzifier are per output in FLL, per system in the model.
+    fn same_per_system(
+        &mut self,
+        seen: &mut Option<(Option<ast::Setting>, Option<ast::Setting>, Span)>,
+        agg: Option<ast::Setting>,
+        defuzz: Option<ast::Setting>,
+        at: Span,
+    ) {
+        let Some((a0, d0, first)) = seen else {
+            *seen = Some((agg, defuzz, at));
+            return;
+        };
+        let text = |s: &Option<ast::Setting>| {
+            s.as_ref()
+                .map(|s| (s.value.name.clone(), s.arg.map(|a| a.value.to_bits())))
+        };
+        let line = SourceFile::new("", self.text).line_col(first.start).0;
+        for (mine, theirs, what) in [(&agg, &*a0, "aggregation"), (&defuzz, &*d0, "defuzzifier")] {
+            if text(mine) != text(theirs) {
+                let span = mine.as_ref().map_or(at, |s| s.span);
+                self.unsupported(
+                    format!("a different {what} for each output"),
+                    span,
+                    format!("the model has one {what} per system; the output on line {line} sets it"),
+                );
+            }
+        }
+    }
+
+    /// An input or output block: the declaration, and for outputs the aggregation and
+    /// defuzzifier settings.
+    #[allow(clippy::type_complexity)]
+    fn variable(
+        &mut self,
+        b: &Block<'t>,
+        input: bool,
+        inputs: &[String],
+        outputs: &[String],
+    ) -> Option<(ast::VarDecl, Option<ast::Setting>, Option<ast::Setting>)> {
+        let before = self.error_count();
+        let block = if input { "InputVariable" } else { "OutputVariable" };
+        let known: &[&str] = if input {
+            &["description", "enabled", "range", "lock-range", "term"]
+        } else {
+            &[
+                "description",
+                "enabled",
+                "range",
+                "lock-range",
+                "aggregation",
+                "defuzzifier",
+                "default",
+                "lock-previous",
+                "term",
+            ]
+        };
+        if b.head.value.text.is_empty() {
+            self.error(
+                format!("`{block}:` without a name"),
+                b.head.line.span(),
+                "no name",
+                format!("write `{block}: name`"),
+            );
+        }
+        let name = self.ident(b.head.value);
+        let mut range = None;
+        let mut default = None;
+        let mut terms = Vec::new();
+        let (mut agg, mut defuzz) = (None, None);
+        for l in &b.lines {
+            match l.key.text {
+                "description" => {}
+                "enabled" => self.enabled(l, if input { "input" } else { "output" }),
+                "range" => range = self.range(l),
+                "lock-range" => {
+                    // fz always clips inputs to their range (fuzzylite: `lock-range: true`);
+                    // clipping outputs is not in the model yet.
+                    if self.boolean(l.value) == Some(true) && !input {
+                        self.unsupported(
+                            "`lock-range: true` on an output (clipping the output to its range)",
+                            l.line.span(),
+                            "remove the line; the defuzzified value of a set on the range lies in the range anyway, except for Sugeno outputs",
+                        );
+                    }
+                }
+                "lock-previous" if !input => {
+                    if self.boolean(l.value) == Some(true) {
+                        self.unsupported(
+                            "`lock-previous: true` (holding the last value when no rule fires)",
+                            l.line.span(),
+                            "set it to false; fz returns the output's default when no rule fires",
+                        );
+                    }
+                }
+                "default" if !input => default = self.default(l),
+                "aggregation" if !input => agg = self.norm(l, "aggregation", false),
+                "defuzzifier" if !input => defuzz = self.defuzzifier(l),
+                "term" => {
+                    if let Some(t) = self.term(l, inputs, outputs) {
+                        terms.push(t);
+                    }
+                }
+                _ => self.unknown_key(l, block, known),
+            }
+        }
+        if self.error_count() > before {
+            return None;
+        }
+        let Some((lo, hi, universe_span)) = range else {
+            self.error(
+                format!("`{}` has no `range`", b.head.value.text),
+                b.head.line.span(),
+                "no range",
+                "add a line `range: lo hi`",
+            );
+            return None;
+        };
+        let decl = ast::VarDecl {
+            name,
+            lo,
+            hi,
+            universe_span,
+            default,
+            terms: ast::TermSet::Explicit(terms),
+            span: b.span,
+        };
+        Some((decl, agg, defuzz))
+    }
+
+    fn range(&mut self, l: &Line<'t>) -> Option<(Number, Number, Span)> {
+        let words = l.value.words();
+        if words.len() != 2 {
+            self.error(
+                format!("a range is two numbers, got {}", words.len()),
+                l.value.span(),
+                "expected `lo hi`",
+                "write `range: 0.000 1.000`",
+            );
+            return None;
+        }
+        let lo = self.number(words[0])?;
+        let hi = self.number(words[1])?;
+        Some((lo, hi, l.value.span()))
+    }
+
+    /// `default: X`; `nan` (fuzzylite's "no value") becomes the model's default, with a warning.
+    fn default(&mut self, l: &Line<'t>) -> Option<Number> {
+        let n = self.number(l.value)?;
+        if n.value.is_nan() {
+            self.diags.push(
+                Diagnostic::warning("`default: nan` is not supported yet: fz returns the middle of the range when no rule fires", n.span)
+                    .with_label("fuzzylite returns NaN here")
+                    .with_hint("write the value fuzzylite should return when no rule fires, e.g. `default: 0.000`, to silence this"),
+            );
+            return None;
+        }
+        Some(n)
+    }
+
+    fn setting(&self, key: &str, l: &Line<'t>, value: &str, span: Span) -> ast::Setting {
+        ast::Setting {
+            key: Ident {
+                name: key.to_string(),
+                span: l.key.span(),
+            },
+            value: Ident {
+                name: value.to_string(),
+                span,
+            },
+            arg: None,
+            grid: None,
+            span: l.line.span(),
+        }
+    }
+
+    /// A T-norm or S-norm line as a setting (`none` gives none).
+    fn norm(&mut self, l: &Line<'t>, key: &str, tnorm: bool) -> Option<ast::Setting> {
+        let words = l.value.words();
+        let name = words.first().copied()?;
+        if name.text == "none" {
+            return None;
+        }
+        let mapped = match key {
+            "and" | "implication" => and_name(name.text),
+            "or" => or_name(name.text),
+            _ => aggregation_name(name.text),
+        };
+        let family = if tnorm { TNORMS } else { SNORMS };
+        match mapped {
+            Some(v) if words.len() == 1 => Some(self.setting(key, l, v, name.span())),
+            _ if family.contains(&name.text) || name.text.ends_with("Function") => {
+                let kind = if tnorm { "T-norm" } else { "S-norm" };
+                self.unsupported(
+                    format!("the {kind} `{}` as {}", l.value.text, l.key.text),
+                    l.value.span(),
+                    format!("supported as {}: {}", l.key.text, supported_norms(key)),
+                );
+                None
+            }
+            _ => {
+                let kind = if tnorm { "T-norm" } else { "S-norm" };
+                self.error(
+                    format!("`{}` is not a {kind}", name.text),
+                    name.span(),
+                    "unknown norm",
+                    format!("fuzzylite's {kind}s are {}", family.join(", ")),
+                );
+                None
+            }
+        }
+    }
+
+    /// `defuzzifier: Centroid [resolution]`, `WeightedAverage [type]`, ...
+    fn defuzzifier(&mut self, l: &Line<'t>) -> Option<ast::Setting> {
+        let words = l.value.words();
+        let name = words.first().copied()?;
+        if name.text == "none" {
+            return None;
+        }
+        let Some((fz, integral)) = defuzzifier_name(name.text) else {
+            self.error(
+                format!("`{}` is not a defuzzifier", name.text),
+                name.span(),
+                "unknown defuzzifier",
+                "fuzzylite's defuzzifiers are Centroid, Bisector, MeanOfMaximum, SmallestOfMaximum, LargestOfMaximum, WeightedAverage, WeightedSum",
+            );
+            return None;
+        };
+        let mut s = self.setting("defuzzifier", l, fz, name.span());
+        match (integral, words.get(1), words.get(2)) {
+            (_, _, Some(extra)) => {
+                self.error(
+                    format!("unexpected `{}`", extra.text),
+                    extra.span(),
+                    "one parameter at most",
+                    "write e.g. `defuzzifier: Centroid 100` or `defuzzifier: WeightedAverage TakagiSugeno`",
+                );
+                return None;
+            }
+            (true, Some(res), None) => {
+                let n = self.number(*res)?;
+                if !(n.value >= 1.0 && n.value.fract() == 0.0 && n.value <= f64::from(u32::MAX)) {
+                    self.error(
+                        format!("the resolution `{}` is not a whole number of samples", res.text),
+                        res.span(),
+                        "not a resolution",
+                        "the resolution is how many samples fuzzylite takes, e.g. 100",
+                    );
+                    return None;
+                }
+                let sampled = l.pragma.is_some_and(|p| p.text == "sampled");
+                if self.options.native_sampling || sampled {
+                    s.arg = Some(n);
+                    s.grid = Some(Ident {
+                        name: "midpoint".to_string(),
+                        span: n.span,
+                    });
+                }
+            }
+            (false, Some(ty), None) => match ty.text {
+                "Automatic" | "TakagiSugeno" => {}
+                "Tsukamoto" => {
+                    self.unsupported(
+                        "Tsukamoto inference (`Tsukamoto`)",
+                        ty.span(),
+                        "use `TakagiSugeno` or `Automatic` with Constant and Linear output terms",
+                    );
+                    return None;
+                }
+                other => {
+                    self.error(
+                        format!("`{other}` is not a weighted-defuzzifier type"),
+                        ty.span(),
+                        "unknown type",
+                        "the types are Automatic, TakagiSugeno and Tsukamoto",
+                    );
+                    return None;
+                }
+            },
+            (_, None, None) => {}
+        }
+        if let Some(p) = l.pragma.filter(|p| p.text != "sampled") {
+            self.error(
+                format!("`# fz: {}` is not understood here", p.text),
+                p.span(),
+                "unknown fz comment",
+                "the only `# fz:` comment of a defuzzifier line is `# fz: sampled`",
+            );
+        }
+        Some(s)
+    }
+
+    /// `term: name Class parameters...`.
+    fn term(&mut self, l: &Line<'t>, inputs: &[String], outputs: &[String]) -> Option<ast::TermDecl> {
+        let words = l.value.words();
+        let (Some(name), Some(class)) = (words.first().copied(), words.get(1).copied()) else {
+            self.error(
+                format!("`{}` is not a term", l.value.text),
+                l.value.span(),
+                "expected `name Class parameters`",
+                "a term reads `term: LOW Triangle 0.000 0.250 0.500`",
+            );
+            return None;
+        };
+        let rest = l
+            .value
+            .sub(class.start + class.text.len() - l.value.start, l.value.text.len())
+            .trim();
+        if class.text == "Function" {
+            // Check the formula now, so a typo is reported where it is.
+            let mut scope: Vec<&str> = inputs.iter().chain(outputs).map(String::as_str).collect();
+            scope.push("x");
+            match crate::expr::parse(rest.text, rest.start, &scope) {
+                Err(mut ds) => self.diags.append(&mut ds),
+                Ok(_) => self.unsupported(
+                    "the term `Function` (an expression term)",
+                    class.span(),
+                    "the expression language exists (fuzzy_dsl::expr) but terms cannot use it yet; see issue 11",
+                ),
+            }
+            return None;
+        }
+        let Some((shape, order)) = term_spec(class.text) else {
+            let known = super::TERMS.contains(&class.text);
+            if known {
+                self.unsupported(
+                    format!("the term `{}`", class.text),
+                    class.span(),
+                    format!("supported terms: {}", super::supported_terms()),
+                );
+            } else {
+                self.error(
+                    format!("`{}` is not a fuzzylite term", class.text),
+                    class.span(),
+                    "unknown term",
+                    format!("supported terms: {}", super::supported_terms()),
+                );
+            }
+            return None;
+        };
+        let mut params = Vec::new();
+        let mut ok = true;
+        for w in rest.words() {
+            match self.number(w) {
+                Some(n) => params.push(n),
+                None => ok = false,
+            }
+        }
+        if !ok {
+            return None;
+        }
+        // An extra last parameter is the term's height.
+        if let Some(n) = order.map(<[usize]>::len) {
+            if params.len() == n + 1 {
+                let h = params[n];
+                if h.value != 1.0 {
+                    self.unsupported(
+                        format!("a term height other than 1 (`{}`)", rest.words()[n].text),
+                        h.span,
+                        "drop the height, or scale the consequent with the rule's `with` weight",
+                    );
+                    return None;
+                }
+                params.pop();
+            }
+        } else if shape == "points" && params.len() % 2 == 1 {
+            let h = params[params.len() - 1];
+            if h.value != 1.0 {
+                self.unsupported(
+                    "a term height other than 1",
+                    h.span,
+                    "drop the height, or scale the consequent with the rule's `with` weight",
+                );
+                return None;
+            }
+            params.pop();
+        }
+        let params = match order {
+            Some(order) if params.len() == order.len() => order.iter().map(|&i| params[i]).collect(),
+            _ => params,
+        };
+        Some(ast::TermDecl {
+            name: self.ident(name),
+            shape: Ident {
+                name: shape.to_string(),
+                span: class.span(),
+            },
+            params,
+            params_span: if rest.text.is_empty() {
+                class.span()
+            } else {
+                rest.span()
+            },
+            span: l.line.span(),
+        })
+    }
+
+    // ---- rule blocks ----------------------------------------------------------------
+
+    fn rule_block(&mut self, b: &Block<'t>) -> (Vec<ast::Setting>, Vec<ast::RuleDecl>) {
+        let mut ops = Vec::new();
+        let mut rules = Vec::new();
+        for l in &b.lines {
+            match l.key.text {
+                "description" => {}
+                "enabled" => self.enabled(l, "rule block"),
+                "conjunction" => ops.extend(self.norm(l, "and", true)),
+                "disjunction" => ops.extend(self.norm(l, "or", false)),
+                "implication" => ops.extend(self.norm(l, "implication", true)),
+                "activation" => {
+                    let name = l.value.words().first().map_or("", |w| w.text);
+                    if !activation_supported(name) {
+                        self.unsupported(
+                            format!("the activation method `{}`", l.value.text),
+                            l.value.span(),
+                            "supported: General (every rule fires with its strength), or none",
+                        );
+                    }
+                }
+                "rule" => {
+                    if let Some(r) = self.rule(l) {
+                        rules.push(r);
+                    }
+                }
+                _ => self.unknown_key(
+                    l,
+                    "RuleBlock",
+                    &[
+                        "description",
+                        "enabled",
+                        "conjunction",
+                        "disjunction",
+                        "implication",
+                        "activation",
+                        "rule",
+                    ],
+                ),
+            }
+        }
+        (ops, rules)
+    }
+
+    fn rule(&mut self, l: &Line<'t>) -> Option<ast::RuleDecl> {
+        let toks = rule_tokens(l.value);
+        let mut r = RuleParser {
+            toks: &toks,
+            pos: 0,
+            end: l.value.span(),
+            imp: self,
+        };
+        let out = r.rule();
+        out.map(|(condition, consequents, weight)| ast::RuleDecl {
+            condition,
+            consequents,
+            weight,
+            span: l.line.span(),
+        })
+    }
+}
+
+/// The tokens of a rule: words and `(`, `)`.
+fn rule_tokens(p: Piece<'_>) -> Vec<Piece<'_>> {
+    let mut out = Vec::new();
+    let mut start = None;
+    for (i, c) in p.text.char_indices() {
+        let paren = c == '(' || c == ')';
+        if c.is_whitespace() || paren {
+            if let Some(s) = start.take() {
+                out.push(p.sub(s, i));
+            }
+            if paren {
+                out.push(p.sub(i, i + 1));
+            }
+        } else if start.is_none() {
+            start = Some(i);
+        }
+    }
+    if let Some(s) = start {
+        out.push(p.sub(s, p.text.len()));
+    }
+    out
+}
+
+/// At most this many parentheses inside one another in a rule.
+const MAX_RULE_NESTING: usize = 64;
+
+/// `if A is x and (B is not y or C is z) then D is w and E is v with 0.5`.
+struct RuleParser<'a, 't, 'i> {
+    toks: &'a [Piece<'t>],
+    pos: usize,
+    /// The rule's text, for errors at its end.
+    end: Span,
+    imp: &'i mut Importer<'t>,
+}
+
+type Parsed = (Condition, Vec<(Ident, Ident)>, Option<Number>);
+
+impl<'t> RuleParser<'_, 't, '_> {
+    fn peek(&self) -> Option<Piece<'t>> {
+        self.toks.get(self.pos).copied()
+    }
+
+    fn here(&self) -> Span {
+        self.peek().map_or(Span::new(self.end.end, self.end.end), |t| t.span())
+    }
+
+    /// A located "expected ..." error; always `None`.
+    fn expected<T>(&mut self, what: &str) -> Option<T> {
+        let found = self
+            .peek()
+            .map_or("the end of the rule".to_string(), |t| format!("`{}`", t.text));
+        let at = self.here();
+        self.imp.error(
+            format!("expected {what}, found {found}"),
+            at,
+            "unexpected here",
+            "a rule reads `if VAR is TERM and (VAR is not TERM or ...) then OUT is TERM and OUT2 is TERM with 0.5`",
+        );
+        None
+    }
+
+    fn eat(&mut self, word: &str) -> bool {
+        if self.peek().is_some_and(|t| t.text == word) {
+            self.pos += 1;
+            true
+        } else {
+            false
+        }
+    }
+
+    fn rule(&mut self) -> Option<Parsed> {
+        if !self.eat("if") {
+            return self.expected("`if`");
+        }
+        let condition = self.disjunction(0)?;
+        if !self.eat("then") {
+            return self.expected("`and`, `or` or `then`");
+        }
+        let mut consequents = vec![self.consequent()?];
+        while self.eat("and") {
+            consequents.push(self.consequent()?);
+        }
+        let weight = if self.eat("with") {
+            let Some(w) = self.peek() else {
+                return self.expected("a weight");
+            };
+            self.pos += 1;
+            Some(self.imp.number(w)?)
+        } else {
+            None
+        };
+        if self.peek().is_some() {
+            return self.expected("`and`, `with` or the end of the rule");
+        }
+        Some((condition, consequents, weight))
+    }
+
+    fn disjunction(&mut self, depth: usize) -> Option<Condition> {
+        let mut parts = vec![self.conjunction(depth)?];
+        while self.eat("or") {
+            parts.push(self.conjunction(depth)?);
+        }
+        Some(if parts.len() == 1 {
+            parts.remove(0)
+        } else {
+            Condition::Or(parts)
+        })
+    }
+
+    fn conjunction(&mut self, depth: usize) -> Option<Condition> {
+        let mut parts = vec![self.atom(depth)?];
+        while self.eat("and") {
+            parts.push(self.atom(depth)?);
+        }
+        Some(if parts.len() == 1 {
+            parts.remove(0)
+        } else {
+            Condition::And(parts)
+        })
+    }
+
+    fn atom(&mut self, depth: usize) -> Option<Condition> {
+        if self.peek().is_some_and(|t| t.text == "(") {
+            if depth >= MAX_RULE_NESTING {
+                let at = self.here();
+                self.imp.error(
+                    format!("the rule nests more than {MAX_RULE_NESTING} parentheses deep"),
+                    at,
+                    "too deep",
+                    "simplify the condition",
+                );
+                return None;
+            }
+            self.pos += 1;
+            let inner = self.disjunction(depth + 1)?;
+            if !self.eat(")") {
+                return self.expected("`)`, `and` or `or`");
+            }
+            return Some(inner);
+        }
+        let (var, negations, term) = self.proposition()?;
+        let span = Span::new(var.span.start, term.span.end);
+        let is = Condition::Is {
+            var,
+            negated: negations % 2 == 1,
+            term,
+            span,
+        };
+        Some(is)
+    }
+
+    /// `VAR is [hedges] TERM`: the names and how many `not`s.
+    fn proposition(&mut self) -> Option<(Ident, usize, Ident)> {
+        let Some(var) = self.peek().filter(|t| is_name(t.text)) else {
+            return self.expected("a variable");
+        };
+        self.pos += 1;
+        if !self.eat("is") {
+            return self.expected("`is`");
+        }
+        let mut negations = 0;
+        while let Some(h) = self.peek().filter(|t| HEDGES.contains(&t.text)) {
+            self.pos += 1;
+            if h.text == "not" {
+                negations += 1;
+            } else {
+                self.imp.unsupported(
+                    format!("the hedge `{}`", h.text),
+                    h.span(),
+                    "only `not` is supported as a hedge for now",
+                );
+                return None;
+            }
+        }
+        let Some(term) = self.peek().filter(|t| is_name(t.text)) else {
+            return self.expected("a term");
+        };
+        self.pos += 1;
+        Some((self.imp.ident(var), negations, self.imp.ident(term)))
+    }
+
+    fn consequent(&mut self) -> Option<(Ident, Ident)> {
+        let start = self.here();
+        let (var, negations, term) = self.proposition()?;
+        if negations > 0 {
+            self.imp.error(
+                "a negated conclusion is not supported",
+                Span::new(start.start, term.span.end),
+                "`not` in a conclusion",
+                "a rule can conclude `OUT is TERM`, not `OUT is not TERM`",
+            );
+            return None;
+        }
+        Some((var, term))
+    }
+}
+
+fn is_name(s: &str) -> bool {
+    !matches!(s, "(" | ")" | "if" | "then" | "and" | "or" | "with" | "is") && !HEDGES.contains(&s)
+}
+
+/// A number as fuzzylite writes it, including `nan`, `inf` and `-inf`.
+pub(super) fn parse_number(s: &str) -> Option<f64> {
+    match s {
+        "nan" | "NaN" => return Some(f64::NAN),
+        "inf" | "+inf" => return Some(f64::INFINITY),
+        "-inf" => return Some(f64::NEG_INFINITY),
+        _ => {}
+    }
+    let ok = !s.is_empty()
+        && s.bytes()
+            .all(|b| b.is_ascii_digit() || matches!(b, b'.' | b'-' | b'+' | b'e' | b'E'))
+        && s.bytes().any(|b| b.is_ascii_digit());
+    if ok {
+        s.parse().ok()
+    } else {
+        None
+    }
+}
+
+fn supported_norms(key: &str) -> &'static str {
+    match key {
+        "and" | "implication" => "Minimum, AlgebraicProduct",
+        "or" => "Maximum, AlgebraicSum",
+        _ => "Maximum, AlgebraicSum, BoundedSum, NormalizedSum, UnboundedSum",
+    }
+}

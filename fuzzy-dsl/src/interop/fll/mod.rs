@@ -1,0 +1,257 @@
+//! fuzzylite's own format, the FuzzyLite Language (`.fll`), as written by fuzzylite 6/7 and
+//! pyfuzzylite 8 (`FllExporter`) and read by their `FllImporter`.
+//!
+//! # Import
+//!
+//! [`parse`] reads the blocks `Engine:`, `InputVariable:`, `OutputVariable:` and `RuleBlock:`
+//! (one `key: value` per line, `#` starts a comment, indentation free) into the parse tree of
+//! the equivalent `.fz` file, every span pointing into the `.fll` text, so the ordinary
+//! checker's diagnostics (unknown terms in rules, terms out of order, ...) point at the `.fll`
+//! line with a caret.
+//!
+//! | FLL | `.fz` |
+//! | --- | --- |
+//! | `Engine: name` | `system name` (names sanitised like `.fis` names, [`super::fis::sanitize_name`]); `description:` ignored |
+//! | `InputVariable: x`, `range: lo hi`, `term: ...` | `input x in [lo, hi] { ... }`. `lock-range` is accepted either way: fz always clips inputs to their range (fuzzylite only with `lock-range: true`) |
+//! | `OutputVariable: y`, `default: v` | `output y in [lo, hi] default v`; `default: nan` (fuzzylite's "no value", in every example) is accepted with a located warning: fz returns the middle of the range when no rule fires |
+//! | `term: t Triangle a b c`, `Trapezoid a b c d`, `Gaussian mean sigma`, `GaussianProduct m1 s1 m2 s2`, `SShape`, `ZShape`, `PiShape` | the same `.fz` shapes, same order |
+//! | `Bell center width slope`, `Sigmoid inflection slope`, `SigmoidDifference`/`SigmoidProduct left rising falling right` | `bell(width, slope, center)`, `sigmoid(slope, inflection)`, `dsigmoid`/`psigmoid(rising, left, falling, right)` |
+//! | `Discrete x1 y1 x2 y2 ...` | `points(x1, y1, x2, y2, ...)` |
+//! | `Constant c`, `Linear c1 ... cn c0` | `constant(c)`, `linear(c1, ..., cn, c0)` |
+//! | a term's last extra parameter (its height) | accepted when it is 1 |
+//! | `conjunction:` / `implication: Minimum`, `AlgebraicProduct` | `and` / `implication = min`, `product` |
+//! | `disjunction: Maximum`, `AlgebraicSum` | `or = max`, `probor` |
+//! | `aggregation: Maximum`, `AlgebraicSum`, `BoundedSum`, `UnboundedSum`, `NormalizedSum` | `aggregation = max`, `probor`, `bounded_sum`, `sum`, `bounded_sum` — fuzzylite folds the S-norm pairwise over the implied sets, and its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum |
+//! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples |
+//! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
+//! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
+//! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their operators agree |
+//! | `enabled: true`, `lock-previous: false`, `lock-range: false` on outputs, `none` operators | the `.fz` behaviour (nothing to write) |
+//!
+//! The aggregation of a weighted (Sugeno) output is not used by the model: pyfuzzylite 8
+//! aggregates the activations of one term with it, which changes the result only when a term
+//! is concluded by two rules — such a file is refused unless the aggregation is `none` or
+//! `UnboundedSum` (which counts every activation, as the model does).
+//!
+//! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
+//! them to the language): the terms `Arc`, `Binary`, `Concave`, `Cosine`, `Function` (its
+//! formula is parsed with [`crate::expr`] first, so a typo is located), `Ramp`, `Rectangle`,
+//! `SemiEllipse`, `Spike`; heights other than 1; the hedges `very`, `somewhat`, `extremely`,
+//! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
+//! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
+//! `EinsteinSum`, `HamacherSum`, `NilpotentMaximum` (and `AlgebraicSum` anywhere it has no
+//! model counterpart), norm functions; activation methods other than `General`; Tsukamoto;
+//! `lock-previous: true`; `lock-range: true` on outputs; `enabled: false`; different
+//! aggregations or defuzzifiers for the outputs of one engine; rule blocks whose operators
+//! differ. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
+//! `Engine:`) are located too.
+//!
+//! # Export
+//!
+//! [`export`] writes the model's only system as one engine: the reverse of the table above,
+//! every key written out as fuzzylite's exporter does, `lock-range: true` on inputs (fz clips
+//! them), the defaults as numbers, `singleton(x)` Sugeno outputs as `Constant x`, tables
+//! expanded into one rule per cell, weights as `with`. Exact defuzzifiers are written without
+//! a resolution (fuzzylite then uses its own default); sampled midpoint ones as
+//! `Centroid N # fz: sampled`, which the importer reads back exactly. Refused with an
+//! [`ExportError`]: several systems, `points` whose memberships are not in [0, 1] cannot occur,
+//! `linspace` sampling (fuzzylite samples midpoints), `singleton` Mamdani terms, `not (...)` of
+//! a compound condition (fuzzylite negates only propositions), and names that are FLL words.
+
+mod export;
+mod import;
+
+use super::{ExportError, ImportOptions};
+use crate::ast;
+use crate::diagnostic::{Diagnostic, SourceFile};
+use crate::model::{Model, System};
+
+/// Parse an FLL file into the parse tree of the equivalent `.fz` file and the importer's
+/// warnings, or every error.
+pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
+    import::parse(file, options)
+}
+
+/// `model` as FLL text: its one system (an FLL file holds one engine).
+pub fn export(model: &Model) -> Result<String, ExportError> {
+    match model.systems.as_slice() {
+        [only] => export_system(only),
+        systems => Err(ExportError::Unsupported {
+            format: "FLL",
+            system: systems.iter().map(|s| s.name.as_str()).collect::<Vec<_>>().join(", "),
+            what: format!(
+                "{} systems in one file (an .fll file holds one engine; export them one by one with `interop::fll::export_system`)",
+                systems.len()
+            ),
+        }),
+    }
+}
+
+/// One system as FLL text.
+pub fn export_system(system: &System) -> Result<String, ExportError> {
+    export::system(system)
+}
+
+/// Every term class of fuzzylite 7 / pyfuzzylite 8.
+const TERMS: &[&str] = &[
+    "Arc",
+    "Bell",
+    "Binary",
+    "Concave",
+    "Constant",
+    "Cosine",
+    "Discrete",
+    "Function",
+    "Gaussian",
+    "GaussianProduct",
+    "Linear",
+    "PiShape",
+    "Ramp",
+    "Rectangle",
+    "SemiEllipse",
+    "Sigmoid",
+    "SigmoidDifference",
+    "SigmoidProduct",
+    "Spike",
+    "SShape",
+    "Trapezoid",
+    "Triangle",
+    "ZShape",
+];
+
+/// The fuzzylite terms the model has: class, `.fz` shape, and for each `.fz` parameter the
+/// index of the fuzzylite parameter it is (`None`: the list is taken as it is, no height).
+const TERM_MAP: &[(&str, &str, Option<&[usize]>)] = &[
+    ("Triangle", "triangle", Some(&[0, 1, 2])),
+    ("Trapezoid", "trapezoid", Some(&[0, 1, 2, 3])),
+    ("Gaussian", "gaussian", Some(&[0, 1])),
+    ("GaussianProduct", "gauss2", Some(&[0, 1, 2, 3])),
+    ("Bell", "bell", Some(&[1, 2, 0])),
+    ("Sigmoid", "sigmoid", Some(&[1, 0])),
+    ("SigmoidDifference", "dsigmoid", Some(&[1, 0, 2, 3])),
+    ("SigmoidProduct", "psigmoid", Some(&[1, 0, 2, 3])),
+    ("SShape", "s_shape", Some(&[0, 1])),
+    ("ZShape", "z_shape", Some(&[0, 1])),
+    ("PiShape", "pi_shape", Some(&[0, 1, 2, 3])),
+    ("Discrete", "points", None),
+    ("Constant", "constant", None),
+    ("Linear", "linear", None),
+];
+
+/// The `.fz` shape and parameter order of a fuzzylite term class, if the model has it.
+fn term_spec(class: &str) -> Option<(&'static str, Option<&'static [usize]>)> {
+    TERM_MAP.iter().find(|t| t.0 == class).map(|t| (t.1, t.2))
+}
+
+fn supported_terms() -> String {
+    TERM_MAP.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
+}
+
+/// fuzzylite's T-norms.
+const TNORMS: &[&str] = &[
+    "AlgebraicProduct",
+    "BoundedDifference",
+    "DrasticProduct",
+    "EinsteinProduct",
+    "HamacherProduct",
+    "Minimum",
+    "NilpotentMinimum",
+];
+
+/// fuzzylite's S-norms.
+const SNORMS: &[&str] = &[
+    "AlgebraicSum",
+    "BoundedSum",
+    "DrasticSum",
+    "EinsteinSum",
+    "HamacherSum",
+    "Maximum",
+    "NilpotentMaximum",
+    "NormalizedSum",
+    "UnboundedSum",
+];
+
+/// fuzzylite's hedges (the words between `is` and a term).
+const HEDGES: &[&str] = &["any", "extremely", "not", "seldom", "somewhat", "very"];
+
+/// The `.fz` value of a conjunction or implication T-norm.
+fn and_name(norm: &str) -> Option<&'static str> {
+    match norm {
+        "Minimum" => Some("min"),
+        "AlgebraicProduct" => Some("product"),
+        _ => None,
+    }
+}
+
+/// The `.fz` value of a disjunction S-norm.
+fn or_name(norm: &str) -> Option<&'static str> {
+    match norm {
+        "Maximum" => Some("max"),
+        "AlgebraicSum" => Some("probor"),
+        _ => None,
+    }
+}
+
+/// The `.fz` value of an aggregation S-norm.
+fn aggregation_name(norm: &str) -> Option<&'static str> {
+    match norm {
+        "Maximum" => Some("max"),
+        "AlgebraicSum" => Some("probor"),
+        "BoundedSum" | "NormalizedSum" => Some("bounded_sum"),
+        "UnboundedSum" => Some("sum"),
+        _ => None,
+    }
+}
+
+/// The `.fz` defuzzifier of a fuzzylite one, and whether it integrates (has a resolution).
+fn defuzzifier_name(name: &str) -> Option<(&'static str, bool)> {
+    Some(match name {
+        "Centroid" => ("centroid", true),
+        "Bisector" => ("bisector", true),
+        "MeanOfMaximum" => ("mom", true),
+        "SmallestOfMaximum" => ("som", true),
+        "LargestOfMaximum" => ("lom", true),
+        "WeightedAverage" => ("weighted_average", false),
+        "WeightedSum" => ("weighted_sum", false),
+        _ => return None,
+    })
+}
+
+/// Whether the activation method is the model's (every rule fires with its strength).
+fn activation_supported(name: &str) -> bool {
+    matches!(name, "General" | "none" | "")
+}
+
+/// Words an FLL name cannot be (they structure rules).
+const FLL_WORDS: &[&str] = &[
+    "if",
+    "then",
+    "and",
+    "or",
+    "with",
+    "is",
+    "any",
+    "extremely",
+    "not",
+    "seldom",
+    "somewhat",
+    "very",
+    "none",
+];
+
+/// Read `file` as FLL and check it: the model with every warning (the importer's and the
+/// checker's, in source order), or every error.
+pub(super) fn load(
+    file: &SourceFile,
+    options: ImportOptions,
+) -> Result<(Model, crate::Diagnostics), crate::Diagnostics> {
+    let (tree, warnings) = parse(file, options).map_err(|d| crate::Diagnostics::new(file.clone(), d))?;
+    let with_ours = |ds: crate::Diagnostics| {
+        let items = warnings.iter().cloned().chain(ds.items).collect();
+        crate::Diagnostics::new(file.clone(), items)
+    };
+    match crate::check::check(file, &tree) {
+        Ok((model, ds)) => Ok((model, with_ours(ds))),
+        Err(ds) => Err(with_ours(ds)),
+    }
+}
