@@ -70,6 +70,9 @@ fn syntax_error(text: &str, offset: usize, e: &pest::error::Error<Rule>) -> Diag
     d.span = Span::new(d.span.start + offset, d.span.end + offset);
     if text.trim().is_empty() {
         d.message = "empty expression".to_string();
+    } else if let Some(m) = d.message.strip_suffix("found end of file") {
+        // the expression may sit inside a longer line of its host file
+        d.message = format!("{m}found the end of the expression");
     }
     d
 }

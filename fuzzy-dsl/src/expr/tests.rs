@@ -160,7 +160,7 @@ fn error_messages() {
     assert_eq!(err("1 < 2 < 3").span, Span::new(6, 7), "comparisons do not chain");
     assert_eq!(
         err("(1 + 2").message,
-        "expected `)`, `and`, `or`, a comparison or an operator, found end of file"
+        "expected `)`, `and`, `or`, a comparison or an operator, found the end of the expression"
     );
     assert_eq!(err("2x").span, Span::new(1, 2));
     // every unknown name is reported

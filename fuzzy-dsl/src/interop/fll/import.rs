@@ -418,7 +418,7 @@ impl<'t> Importer<'t> {
         let line = SourceFile::new("", self.text).line_col(first.start).0;
         for (mine, theirs, what) in [(&agg, &*a0, "aggregation"), (&defuzz, &*d0, "defuzzifier")] {
             if text(mine) != text(theirs) {
-                let span = mine.as_ref().map_or(at, |s| s.span);
+                let span = mine.as_ref().map_or(at, |s| s.value.span);
                 self.unsupported(
                     format!("a different {what} for each output"),
                     span,

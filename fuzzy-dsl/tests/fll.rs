@@ -1,0 +1,497 @@
+//! fuzzylite's FLL import and export through the public interop API.
+
+use fuzzy_dsl::interop::{export, load_as, load_path, Format, ImportOptions};
+use fuzzy_dsl::interpret::evaluate;
+use fuzzy_dsl::model::*;
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+fn crate_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn data(name: &str) -> String {
+    let path = crate_dir().join("tests/data/fll").join(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+fn exact() -> ImportOptions {
+    ImportOptions::default()
+}
+
+/// The model and its warnings, or the errors; each diagnostic as `message (t.fll:line:col)`
+/// followed by its rendering.
+fn fll_with(text: &str, options: ImportOptions) -> Result<(Model, String), String> {
+    let located = |ds: &fuzzy_dsl::Diagnostics| {
+        ds.items
+            .iter()
+            .map(|d| {
+                let (line, col) = ds.file.line_col(d.span.start);
+                format!("{} (t.fll:{line}:{col})\n{}", d.message, ds.render_one(d))
+            })
+            .collect::<String>()
+    };
+    load_as(Format::Fll, "t.fll", text.as_bytes(), options)
+        .map(|(m, w)| (m, located(&w)))
+        .map_err(|d| located(&d))
+}
+
+fn fll(text: &str) -> Model {
+    fll_with(text, exact()).unwrap_or_else(|e| panic!("{e}")).0
+}
+
+fn fll_err(text: &str) -> String {
+    match fll_with(text, exact()) {
+        Ok((m, _)) => panic!("expected an error, got {m:?}"),
+        Err(e) => e,
+    }
+}
+
+fn fz(text: &str) -> Model {
+    fuzzy_dsl::load("t.fz", text).unwrap_or_else(|d| panic!("{d}")).0
+}
+
+/// Seeded points in and up to 20 % outside every input's universe.
+fn points(s: &System, n: usize) -> Vec<Vec<f64>> {
+    let mut seed = 0x9E37_79B9_7F4A_7C15_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n)
+        .map(|_| {
+            s.inputs
+                .iter()
+                .map(|v| v.universe.lo - 0.2 * v.universe.width() + 1.4 * v.universe.width() * next())
+                .collect()
+        })
+        .collect()
+}
+
+/// Both systems give bit-identical outputs on `n` points.
+fn same_outputs(a: &System, b: &System, n: usize) {
+    for x in points(a, n) {
+        let (ya, yb) = (evaluate(a, &x).unwrap(), evaluate(b, &x).unwrap());
+        let bits = |v: &[f64]| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&ya), bits(&yb), "at {x:?}: {ya:?} vs {yb:?}");
+    }
+}
+
+const HEATER_FZ: &str = r"
+system heater {
+    input error in [-5, 5] {
+        cold = trapezoid(-5, -5, -3, 0)
+        ok   = triangle(-2, 0, 2)
+        hot  = trapezoid(0, 3, 5, 5)
+    }
+    input rate in [-1, 1] {
+        falling = sigmoid(-10, -0.2)
+        steady  = gaussian(0, 0.3)
+        rising  = bell(0.4, 3, 0.6)
+    }
+    output valve in [0, 100] default 50 {
+        shut = triangle(0, 0, 40)
+        half = pi_shape(20, 45, 55, 80)
+        open = points(60, 0, 100, 1)
+    }
+    and = min
+    or = probor
+    implication = product
+    aggregation = max
+    defuzzifier = centroid
+    if error is cold then valve is open
+    if error is ok and rate is steady then valve is half
+    if error is hot or rate is rising then valve is shut
+    if error is not hot and (rate is falling or error is cold) then valve is open with 0.5
+}
+";
+
+const MIXER_FZ: &str = r"
+system mixer {
+    input level in [0, 1] {
+        low  = z_shape(0.2, 0.6)
+        high = s_shape(0.4, 0.8)
+    }
+    input flow in [0, 10] {
+        small = gauss2(0, 1, 2, 1.5)
+        large = dsigmoid(2, 4, -3, 9)
+    }
+    output pump in [0, 1] default 0 {
+        off  = constant(0)
+        on   = constant(1)
+        ramp = linear(0.5, 0.05, 0.1)
+    }
+    output drain in [-1, 1] {
+        closed = constant(-1)
+        trim   = linear(-0.25, 0.02, 0)
+    }
+    and = product
+    or = max
+    defuzzifier = weighted_average
+    if level is low and flow is small then pump is on, drain is closed
+    if level is high then pump is off, drain is trim with 0.75
+    if flow is large then pump is ramp
+}
+";
+
+#[test]
+fn heater_equals_its_fz_translation() {
+    let m = fll(&data("heater.fll"));
+    let want = fz(HEATER_FZ);
+    assert_eq!(m.systems[0].ops, want.systems[0].ops);
+    for (a, b) in m.systems[0].inputs.iter().zip(&want.systems[0].inputs) {
+        let shapes = |v: &Variable| {
+            v.terms
+                .iter()
+                .map(|t| (t.name.clone(), t.shape.clone()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(shapes(a), shapes(b), "parameter order of `{}`", a.name);
+    }
+    same_outputs(&m.systems[0], &want.systems[0], 2000);
+}
+
+#[test]
+fn heater_native_sampling_is_fuzzylites_midpoint_rule() {
+    let (m, _) = fll_with(&data("heater.fll"), ImportOptions { native_sampling: true }).unwrap();
+    assert_eq!(
+        m.systems[0].ops.defuzzifier,
+        Defuzzifier::Centroid(Some(Sampling::midpoint(200)))
+    );
+}
+
+#[test]
+fn mixer_equals_its_fz_translation_and_warns_about_nan_default() {
+    let (m, warnings) = fll_with(&data("mixer.fll"), exact()).unwrap();
+    assert!(warnings.contains("`default: nan` is not supported yet"), "{warnings}");
+    assert!(warnings.contains("t.fll:23:12"), "{warnings}");
+    same_outputs(&m.systems[0], &fz(MIXER_FZ).systems[0], 2000);
+}
+
+// ---- round trips ---------------------------------------------------------------------
+
+fn round_trip(m: &Model, what: &str) {
+    let text = export(m, Format::Fll).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let again = fll_with(&text, exact())
+        .unwrap_or_else(|e| panic!("{what}:\n{e}\n{text}"))
+        .0;
+    same_outputs(&m.systems[0], &again.systems[0], 300);
+    assert_eq!(export(&again, Format::Fll).unwrap(), text, "{what}: export is stable");
+    // and back to .fz text, which reads as the same system
+    let fz_text = fuzzy_dsl::show::model_text(&again);
+    same_outputs(&again.systems[0], &fz(&fz_text).systems[0], 50);
+}
+
+#[test]
+fn fz_to_fll_to_fz_round_trips() {
+    let paper = std::fs::read_to_string(crate_dir().join("../rules/self_tuning.fz")).unwrap();
+    let paper = fz(&paper);
+    for s in &paper.systems {
+        round_trip(
+            &Model {
+                systems: vec![s.clone()],
+            },
+            &s.name,
+        );
+    }
+    for name in ["shapes.fz", "general.fz", "grid3.fz", "grid_variants.fz"] {
+        let text = std::fs::read_to_string(crate_dir().join("../tests/fixtures").join(name)).unwrap();
+        for s in fz(&text).systems {
+            let what = format!("{name}: {}", s.name);
+            let m = Model { systems: vec![s] };
+            match export(&m, Format::Fll) {
+                Ok(_) => round_trip(&m, &what),
+                // only `linspace` sampling and singleton Mamdani terms have no FLL form
+                Err(e) => assert!(
+                    e.to_string().contains("linspace") || e.to_string().contains("`singleton` has no fuzzylite term"),
+                    "{what}: {e}"
+                ),
+            }
+        }
+    }
+    round_trip(&fll(&data("heater.fll")), "heater");
+    round_trip(&fll(&data("mixer.fll")), "mixer");
+    round_trip(&fz(&HEATER_FZ.replace("centroid", "centroid(100)")), "sampled");
+}
+
+#[test]
+fn export_reads_like_fuzzylites_own() {
+    let text = export(&fz(HEATER_FZ), Format::Fll).unwrap();
+    for line in [
+        "Engine: heater\n",
+        "InputVariable: error\n  enabled: true\n  range: -5 5\n  lock-range: true\n",
+        "  term: falling Sigmoid -0.2 -10\n",
+        "  term: rising Bell 0.6 0.4 3\n",
+        "  term: half PiShape 20 45 55 80\n",
+        "  term: open Discrete 60 0 100 1\n",
+        "  aggregation: Maximum\n  defuzzifier: Centroid\n  default: 50\n  lock-previous: false\n",
+        "  conjunction: Minimum\n  disjunction: AlgebraicSum\n  implication: AlgebraicProduct\n  activation: General\n",
+        "  rule: if error is not hot and (rate is falling or error is cold) then valve is open with 0.5\n",
+    ] {
+        assert!(text.contains(line), "{line:?} in\n{text}");
+    }
+    let sugeno = export(&fz(MIXER_FZ), Format::Fll).unwrap();
+    assert!(sugeno.contains("  term: ramp Linear 0.5 0.05 0.1\n"), "{sugeno}");
+    assert!(
+        sugeno.contains("  defuzzifier: WeightedAverage TakagiSugeno\n"),
+        "{sugeno}"
+    );
+    assert!(sugeno.contains("then pump is on and drain is closed\n"), "{sugeno}");
+}
+
+#[test]
+fn export_refuses_what_fll_cannot_say() {
+    let refuse = |text: &str| export(&fz(text), Format::Fll).unwrap_err().to_string();
+    let e = refuse(&HEATER_FZ.replace("defuzzifier = centroid", "defuzzifier = centroid(101, linspace)"));
+    assert!(e.contains("fuzzylite samples midpoints"), "{e}");
+    let e = refuse(&HEATER_FZ.replace(
+        "if error is cold then valve is open",
+        "if not (error is cold and rate is steady) then valve is open",
+    ));
+    assert!(e.contains("fuzzylite negates propositions only"), "{e}");
+    let e = refuse(
+        &HEATER_FZ
+            .replace("ok   = triangle", "very = triangle")
+            .replace("error is ok", "error is very"),
+    );
+    assert!(e.contains("the name `very`"), "{e}");
+    let two = format!("{HEATER_FZ}\n{}", HEATER_FZ.replace("system heater", "system other"));
+    assert!(refuse(&two).contains("2 systems in one file"));
+}
+
+// ---- errors ----------------------------------------------------------------------------
+
+const MINI: &str = "Engine: mini
+InputVariable: x
+  range: 0 1
+  term: lo Triangle 0 0 1
+  term: hi Triangle 0 1 1
+OutputVariable: y
+  range: 0 1
+  defuzzifier: Centroid 100
+  default: 0
+  term: a Triangle 0 0 1
+  term: b Triangle 0 1 1
+RuleBlock:
+  implication: Minimum
+  rule: if x is lo then y is a
+  rule: if x is hi then y is b
+";
+
+/// The first error of MINI with `from` replaced by `to`: message and `line:col`.
+fn first_error(from: &str, to: &str) -> String {
+    assert!(MINI.contains(from), "{from}");
+    fll_err(&MINI.replacen(from, to, 1))
+}
+
+#[test]
+fn constructs_not_in_the_language_are_named_and_located() {
+    for (from, to, want) in [
+        (
+            "x is lo then",
+            "x is very lo then",
+            "the hedge `very` is not supported yet (t.fll:14:17)",
+        ),
+        (
+            "lo Triangle 0 0 1",
+            "lo Ramp 0 1",
+            "the term `Ramp` is not supported yet (t.fll:4:12)",
+        ),
+        (
+            "lo Triangle 0 0 1",
+            "lo Triangle 0 0 1 0.5",
+            "a term height other than 1 (`0.5`) is not supported yet (t.fll:4:27)",
+        ),
+        (
+            "implication: Minimum",
+            "implication: EinsteinProduct",
+            "the T-norm `EinsteinProduct` as implication is not supported yet (t.fll:13:16)",
+        ),
+        (
+            "implication: Minimum",
+            "activation: Highest",
+            "the activation method `Highest` is not supported yet (t.fll:13:15)",
+        ),
+        (
+            "default: 0",
+            "lock-previous: true",
+            "`lock-previous: true` (holding the last value when no rule fires) is not supported yet (t.fll:9:3)",
+        ),
+        ("default: 0", "lock-range: true", "`lock-range: true` on an output"),
+        (
+            "default: 0",
+            "enabled: false",
+            "a disabled output (`enabled: false`) is not supported yet (t.fll:9:3)",
+        ),
+        (
+            "Centroid 100",
+            "WeightedAverage Tsukamoto",
+            "Tsukamoto inference (`Tsukamoto`) is not supported yet (t.fll:8:32)",
+        ),
+        (
+            "a Triangle 0 0 1",
+            "a Function x + 1",
+            "the term `Function` (an expression term) is not supported yet (t.fll:10:11)",
+        ),
+    ] {
+        let e = first_error(from, to);
+        assert!(e.contains(want), "{to}: want {want:?} in\n{e}");
+    }
+}
+
+#[test]
+fn malformed_files_get_located_errors() {
+    for (from, to, want) in [
+        ("then y is a", "y is a", "expected `and`, `or` or `then`, found `y` (t.fll:14:20)"),
+        ("if x is lo", "if x lo", "expected `is`, found `lo` (t.fll:14:14)"),
+        ("then y is a", "then y is a with", "expected a weight, found the end of the rule (t.fll:14:36)"),
+        ("then y is a", "then y is a or", "expected `and`, `with` or the end of the rule, found `or` (t.fll:14:32)"),
+        ("x is lo then", "(x is lo then", "expected `)`, `and` or `or`, found `then` (t.fll:14:21)"),
+        ("x is lo then", "x is lx then", "unknown term `lx` of input `x` (t.fll:14:17)"),
+        ("range: 0 1\n  term: lo", "range: 0\n  term: lo", "a range is two numbers, got 1 (t.fll:3:10)"),
+        ("range: 0 1\n  term: lo", "range: 0 one\n  term: lo", "`one` is not a number (t.fll:3:12)"),
+        ("range: 0 1\n  term: lo", "rnage: 0 1\n  term: lo", "`rnage` is not a key of InputVariable (t.fll:3:3)"),
+        ("lo Triangle 0 0 1", "lo Triangel 0 0 1", "`Triangel` is not a fuzzylite term (t.fll:4:12)"),
+        ("lo Triangle 0 0 1", "lo Triangle 0 1", "takes 3 parameters"),
+        ("lo Triangle 0 0 1", "lo Triangle 1 0 0", "t.fll:4:"),
+        ("Centroid 100", "Centroid 1.5", "the resolution `1.5` is not a whole number of samples (t.fll:8:25)"),
+        ("Centroid 100", "Centre", "`Centre` is not a defuzzifier (t.fll:8:16)"),
+        ("implication: Minimum", "implication: Minimal", "`Minimal` is not a T-norm (t.fll:13:16)"),
+        ("Engine: mini", "Engine: mini\nEngine: two", "a second `Engine:` in one file (t.fll:2:1)"),
+        ("Engine: mini", "", "the file has no `Engine:` line"),
+        ("  term: hi Triangle 0 1 1\n", "  term hi\n", "expected `key: value` (t.fll:5:3)"),
+        ("a Triangle 0 0 1", "a Function sin(x", "expected `)`, `,`, `and`, `or`, a comparison or an operator, found the end of the expression (t.fll:10:25)"),
+        ("a Triangle 0 0 1", "a Function foo(x)", "unknown function `foo` (t.fll:10:20)"),
+    ] {
+        let e = first_error(from, to);
+        assert!(e.contains(want), "{to}: want {want:?} in\n{e}");
+    }
+}
+
+#[test]
+fn different_settings_per_output_are_refused() {
+    let two = MINI.replace(
+        "RuleBlock:",
+        "OutputVariable: z\n  range: 0 1\n  defuzzifier: Bisector\n  term: c Triangle 0 0 1\nRuleBlock:",
+    );
+    let e = fll_err(&two);
+    assert!(
+        e.contains("a different defuzzifier for each output is not supported yet (t.fll:14:16)"),
+        "{e}"
+    );
+    let sugeno = data("mixer.fll").replace("if flow is large then pump is ramp", "if flow is large then pump is on");
+    let sugeno = sugeno.replacen("aggregation: none", "aggregation: Maximum", 2);
+    let e = fll_err(&sugeno);
+    assert!(
+        e.contains("aggregating repeated activations of `on` with `Maximum`"),
+        "{e}"
+    );
+    // without a repeated term the aggregation is harmless and accepted
+    fll(&data("mixer.fll").replacen("aggregation: none", "aggregation: Maximum", 2));
+}
+
+#[test]
+fn fz_commands_read_fll_by_extension() {
+    let path = crate_dir().join("tests/data/fll/heater.fll");
+    let (m, _) = load_path(&path.display().to_string(), data("heater.fll").as_bytes(), exact()).unwrap();
+    assert_eq!(m.systems[0].name, "heater");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["eval", &path.display().to_string(), "--at", "error=-1,rate=0.1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let want = evaluate(&m.systems[0], &[-1.0, 0.1]).unwrap()[0];
+    assert_eq!(csv, format!("error,rate,valve\n-1,0.1,{want}\n"));
+    let dir = std::env::temp_dir().join(format!("fz-fll-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let target = dir.join("heater.fz");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["convert", &path.display().to_string(), &target.display().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    same_outputs(
+        &m.systems[0],
+        &fz(&std::fs::read_to_string(&target).unwrap()).systems[0],
+        500,
+    );
+    let back = dir.join("again.fll");
+    let st = std::process::Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["convert", &target.display().to_string(), &back.display().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    assert_eq!(
+        std::fs::read_to_string(&back).unwrap(),
+        export(&m, Format::Fll).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fuzzy_macro_expands_fll_files() {
+    let path = crate_dir().join("tests/data/fll/heater.fll");
+    let tokens = fuzzy_dsl::codegen::expand(
+        "tests/data/fll/heater.fll",
+        &path.display().to_string(),
+        std::fs::read(&path),
+        proc_macro2::Span::call_site(),
+    )
+    .to_string();
+    assert!(!tokens.contains("compile_error"), "{tokens}");
+    assert!(
+        tokens.contains("pub mod heater"),
+        "{}",
+        &tokens[..tokens.len().min(400)]
+    );
+}
+
+// ---- robustness ------------------------------------------------------------------------
+
+fn never_panics(text: &str) -> Result<(), TestCaseError> {
+    if let Err(e) = load_as(Format::Fll, "m.fll", text.as_bytes(), exact()) {
+        prop_assert!(e.has_errors());
+        for d in &e.items {
+            prop_assert!(
+                d.span.start <= d.span.end && d.span.end <= text.len(),
+                "{:?} in {} bytes",
+                d.span,
+                text.len()
+            );
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_truncation_gets_a_result_or_located_errors() {
+    for name in ["heater.fll", "mixer.fll"] {
+        let text = data(name);
+        for cut in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            never_panics(&text[..cut]).unwrap();
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1500))]
+
+    #[test]
+    fn mutated_fixtures_never_panic(
+        which in 0usize..3,
+        at in 0usize..2000,
+        len in 0usize..12,
+        insert in prop::sample::select(vec!["", "(", ")", " and ", " or ", " very ", "#", ":", "\n", "nan", "-", "1e999", "é", "term: t Function (x", "RuleBlock:", "Engine: e"]),
+    ) {
+        let text = [data("heater.fll"), data("mixer.fll"), MINI.to_string()][which].clone();
+        let mut at = at.min(text.len());
+        while !text.is_char_boundary(at) { at -= 1; }
+        let mut end = (at + len).min(text.len());
+        while !text.is_char_boundary(end) { end -= 1; }
+        let mutated = format!("{}{insert}{}", &text[..at], &text[end..]);
+        never_panics(&mutated)?;
+    }
+}
