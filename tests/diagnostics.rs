@@ -36,6 +36,39 @@ fn broken_files() {
     });
 }
 
+/// The same for fuzzylite's FLL (`tests/broken/fll/`): the importer's own errors and the
+/// checker's, located in the `.fll` text.
+#[test]
+fn broken_fll_files() {
+    insta::glob!("broken/fll/*.fll", |path| {
+        let src = std::fs::read(path).expect("readable fixture");
+        let name = relative(path);
+        let diags = match fuzzy_dsl::interop::load_path(&name, &src, Default::default()) {
+            Ok((_, warnings)) => warnings,
+            Err(errors) => errors,
+        };
+        let file_name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+        assert!(!diags.items.is_empty(), "{name}: expected a diagnostic");
+        assert_eq!(
+            diags.has_errors(),
+            !file_name.starts_with("warning_"),
+            "{name}:\n{diags}"
+        );
+        for d in &diags.items {
+            assert!(
+                d.span.start <= d.span.end && d.span.end <= src.len(),
+                "{name}: span out of the file"
+            );
+            assert!(
+                d.hint.is_some(),
+                "{name}: every diagnostic carries a hint: {}",
+                d.message
+            );
+        }
+        insta::assert_snapshot!(diags.render());
+    });
+}
+
 #[test]
 fn non_utf8_is_located() {
     let bytes = b"system s {\n  input e in [0, 1] = triangles(a\xff, b)\n}\n";
