@@ -22,7 +22,7 @@ use std::fmt;
 use std::sync::Arc;
 
 /// How bad a diagnostic is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
     /// The model is usable; something looks unintended.
     Warning,
@@ -210,37 +210,188 @@ impl fmt::Display for Diagnostics {
 }
 
 /// Render `d` against `file`: header, `--> path:line:col`, the source line(s) and a caret
-/// line under the offending text, then the hint.
+/// line under the offending text, then the hint. A very long line is shown as a window
+/// around the span (see [`SourceFile::excerpt`]).
 pub fn render(file: &SourceFile, d: &Diagnostic) -> String {
     let kind = match d.severity {
         Severity::Error => "error",
         Severity::Warning => "warning",
     };
     let (line, col) = file.line_col(d.span.start);
-    let (end_line, end_col) = file.line_col(d.span.end);
-    let text = file.line_text(line);
+    let shown = file.excerpt(d.span);
     let gutter = line.to_string().len();
     let pad = " ".repeat(gutter);
     let mut out = format!(
         "{kind}: {}\n{pad}--> {}:{line}:{col}\n{pad} |\n",
-        d.message,
+        shorten(&d.message),
         file.path()
     );
-    out.push_str(&format!("{line} | {}\n", text.replace('\t', " ")));
+    out.push_str(&format!("{line} | {}\n", shown.text.replace('\t', " ")));
     // The caret covers the span on its first line (at least one character).
-    let line_chars = text.chars().count();
-    let width = if end_line == line {
-        end_col.saturating_sub(col)
-    } else {
-        (line_chars + 1).saturating_sub(col)
-    };
+    let before = shown.text[..shown.start].chars().count();
+    let width = shown.text[shown.start..shown.end].chars().count();
     let carets = "^".repeat(width.max(1));
-    let label = d.label.as_deref().map(|l| format!(" {l}")).unwrap_or_default();
-    out.push_str(&format!("{pad} | {}{carets}{label}\n", " ".repeat(col - 1)));
+    let label = d
+        .label
+        .as_deref()
+        .map(|l| format!(" {}", shorten(l)))
+        .unwrap_or_default();
+    out.push_str(&format!("{pad} | {}{carets}{label}\n", " ".repeat(before)));
     if let Some(h) = &d.hint {
-        out.push_str(&format!("{pad} = hint: {h}\n"));
+        out.push_str(&format!("{pad} = hint: {}\n", shorten(h)));
     }
     out
+}
+
+/// Lines longer than this many bytes are shown as a window around the span.
+pub const MAX_SHOWN_LINE: usize = 160;
+
+/// The part of one source line shown under a diagnostic.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Excerpt {
+    /// The shown text: the whole line, or a window of it with `…` where it was cut.
+    pub text: String,
+    /// Byte range of the span's first line within `text`.
+    pub start: usize,
+    /// End of that range (at most the end of `text`, before any trailing `…`).
+    pub end: usize,
+}
+
+impl SourceFile {
+    /// The line holding `span.start`, cut to a window of about [`MAX_SHOWN_LINE`] bytes
+    /// around the span when it is longer, so a diagnostic on a megabyte-long line stays
+    /// short (and renderers with column limits never see a huge column).
+    pub fn excerpt(&self, span: Span) -> Excerpt {
+        let start = self.clamp(span.start);
+        let end = self.clamp(span.end).max(start);
+        let (line, _) = self.line_col(start);
+        let line_start = self.inner.line_starts[line - 1];
+        let text = self.line_text(line);
+        let rel_start = (start - line_start).min(text.len());
+        let rel_end = (end - line_start).min(text.len());
+        if text.len() <= MAX_SHOWN_LINE {
+            return Excerpt {
+                text: text.to_string(),
+                start: rel_start,
+                end: rel_end,
+            };
+        }
+        let floor = |mut i: usize| {
+            while !text.is_char_boundary(i) {
+                i -= 1;
+            }
+            i
+        };
+        let from = floor(rel_start.saturating_sub(MAX_SHOWN_LINE / 2));
+        let to = floor((from + MAX_SHOWN_LINE).min(text.len()));
+        let prefix = if from > 0 { "…" } else { "" };
+        let suffix = if to < text.len() { "…" } else { "" };
+        let clip = |i: usize| prefix.len() + i.clamp(from, to) - from;
+        Excerpt {
+            text: format!("{prefix}{}{suffix}", &text[from..to]),
+            start: clip(rel_start),
+            end: clip(rel_end),
+        }
+    }
+}
+
+/// Quoted parts (`` `…` ``) longer than this many characters are elided in messages.
+pub const MAX_QUOTED: usize = 48;
+/// Messages and hints are cut after this many characters.
+pub const MAX_MESSAGE: usize = 400;
+
+/// `text` fit for one diagnostic line: each quoted part longer than [`MAX_QUOTED`]
+/// characters keeps its start and end around a `…`, and the whole is cut after
+/// [`MAX_MESSAGE`] characters (a megabyte-long name must not make a megabyte-long message).
+pub fn shorten(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(MAX_MESSAGE + 8));
+    for (i, part) in text.split('`').enumerate() {
+        if i > 0 {
+            out.push('`');
+        }
+        let n = part.chars().count();
+        if i % 2 == 1 && n > MAX_QUOTED {
+            let head: String = part.chars().take(MAX_QUOTED / 2).collect();
+            let tail: String = part.chars().skip(n - MAX_QUOTED / 4).collect();
+            out.push_str(&format!("{head}…{tail}"));
+        } else {
+            out.push_str(part);
+        }
+        if out.len() > 4 * MAX_MESSAGE {
+            break;
+        }
+    }
+    match out.char_indices().nth(MAX_MESSAGE) {
+        Some((i, _)) => format!("{}…", &out[..i]),
+        None => out,
+    }
+}
+
+/// The kind of a diagnostic: its severity and its message with every `quoted` part
+/// replaced by `…`, so "term `t1` is never used" and "term `t2` is never used" are one kind.
+pub fn kind_of(d: &Diagnostic) -> (Severity, String) {
+    let mut out = String::with_capacity(d.message.len());
+    for (i, part) in d.message.split('`').enumerate() {
+        if i % 2 == 0 {
+            out.push_str(&without_numbers(part));
+        } else {
+            out.push_str("`…`");
+        }
+    }
+    (d.severity, out)
+}
+
+/// `text` with each number (a run of digits, `.`, `e`, `+`, `-` holding a digit) as `…`.
+fn without_numbers(text: &str) -> String {
+    let numeric = |c: char| c.is_ascii_digit() || matches!(c, '.' | 'e' | 'E' | '+' | '-');
+    let mut out = String::with_capacity(text.len());
+    let mut run = String::new();
+    let flush = |run: &mut String, out: &mut String| {
+        if run.chars().any(|c| c.is_ascii_digit()) {
+            out.push('…');
+        } else {
+            out.push_str(run);
+        }
+        run.clear();
+    };
+    for c in text.chars() {
+        if numeric(c) {
+            run.push(c);
+        } else {
+            flush(&mut run, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut run, &mut out);
+    out
+}
+
+/// The diagnostics to print when at most `cap` of each kind ([`kind_of`]) are shown, in
+/// order, and for each kind with more, its severity, message pattern and how many were left
+/// out (in order of first appearance).
+pub fn cap_by_kind(items: &[Diagnostic], cap: usize) -> (Vec<&Diagnostic>, Vec<(Severity, String, usize)>) {
+    let mut counts: std::collections::HashMap<(Severity, String), usize> = std::collections::HashMap::new();
+    let mut order = Vec::new();
+    let mut shown = Vec::new();
+    for d in items {
+        let key = kind_of(d);
+        let n = counts.entry(key.clone()).or_insert(0);
+        *n += 1;
+        if *n == cap + 1 {
+            order.push(key);
+        }
+        if *n <= cap {
+            shown.push(d);
+        }
+    }
+    let hidden = order
+        .into_iter()
+        .map(|k| {
+            let left = counts[&k] - cap;
+            (k.0, k.1, left)
+        })
+        .collect();
+    (shown, hidden)
 }
 
 #[cfg(test)]
@@ -268,5 +419,42 @@ mod tests {
         assert_eq!(f.line_col(3), (2, 1));
         assert_eq!(f.line_col(1), (1, 1)); // inside 'é': clamped back
         assert_eq!(f.line_col(99), (2, 2));
+    }
+
+    #[test]
+    fn long_lines_are_windowed_around_the_span() {
+        let text = format!("{}bad{}\n", " ".repeat(100_000), "x".repeat(100_000));
+        let f = SourceFile::new("a.fz", &text);
+        let d = Diagnostic::error("oops", Span::new(100_000, 100_003));
+        let e = f.excerpt(d.span);
+        assert!(e.text.len() <= MAX_SHOWN_LINE + 2 * "…".len(), "{}", e.text.len());
+        assert_eq!(&e.text[e.start..e.end], "bad");
+        assert!(e.text.starts_with('…') && e.text.ends_with('…'));
+        let r = render(&f, &d);
+        assert!(r.contains("a.fz:1:100001"), "{r}");
+        let long = format!("unknown term `{}` of `e`, {}", "x".repeat(1_000_000), "y ".repeat(1000));
+        let short = shorten(&long);
+        assert!(
+            short.starts_with("unknown term `xxx") && short.contains("x…x") && short.contains("` of `e`"),
+            "{short}"
+        );
+        assert!(short.chars().count() <= MAX_MESSAGE + 1, "{short}");
+        assert!(r.len() < 600, "{r}");
+    }
+
+    #[test]
+    fn caps_each_kind() {
+        let items: Vec<Diagnostic> = (0..25)
+            .map(|i| Diagnostic::warning(format!("term `t{i}` is never used"), Span::new(i, i)))
+            .chain([Diagnostic::error("other", Span::new(0, 0))])
+            .collect();
+        let (shown, hidden) = cap_by_kind(&items, 10);
+        assert_eq!(shown.len(), 11);
+        assert_eq!(
+            hidden,
+            vec![(Severity::Warning, "term `…` is never used".to_string(), 15)]
+        );
+        let gap = Diagnostic::warning("no term of `e` covers at -1.5e-05 or [2, 3]", Span::new(0, 0));
+        assert_eq!(kind_of(&gap).1, "no term of `…` covers at … or […, …]");
     }
 }

@@ -15,6 +15,7 @@ pub mod codegen;
 pub mod diagnostic;
 pub mod interop;
 pub mod interpret;
+pub mod limits;
 pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]

@@ -19,6 +19,7 @@ type P<'i> = Pair<'i, Rule>;
 
 /// Parse a whole file into its parse tree, or the first syntax error.
 pub fn parse(file: &SourceFile) -> Result<ast::File, Diagnostic> {
+    crate::limits::check_nesting(file.text(), crate::limits::Syntax::Fz)?;
     let mut pairs = FzParser::parse(Rule::file, file.text()).map_err(|e| syntax_error(file, e))?;
     let systems = pairs
         .next()

@@ -2,10 +2,10 @@
 //! IEC 61131-7 `.fcl`; the format is chosen by the file's extension).
 
 use clap::{Parser, Subcommand};
-use fuzzy_dsl::diagnostic::{Diagnostic, Diagnostics, Severity};
+use fuzzy_dsl::diagnostic::{shorten, Diagnostic, Diagnostics, Severity};
 use fuzzy_dsl::interop::{self, Format, ImportOptions};
 use fuzzy_dsl::{interpret, show, Model, System};
-use miette::{LabeledSpan, NamedSource};
+use miette::LabeledSpan;
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -21,6 +21,9 @@ struct Cli {
     /// points including both bounds) instead of the exact centroid.
     #[arg(long, global = true)]
     native_sampling: bool,
+    /// Print every diagnostic; by default at most 10 of each kind are printed, then a count.
+    #[arg(long, global = true)]
+    all_diagnostics: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -98,8 +101,15 @@ enum CliError {
     Plot(#[from] fuzzy_dsl::plot::PlotError),
 }
 
+/// At most this many diagnostics of one kind are printed unless `--all-diagnostics`.
+const SHOWN_PER_KIND: usize = 10;
+
+/// Set once from `--all-diagnostics`.
+static ALL_DIAGNOSTICS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    ALL_DIAGNOSTICS.store(cli.all_diagnostics, std::sync::atomic::Ordering::Relaxed);
     let opts = ImportOptions {
         native_sampling: cli.native_sampling,
     };
@@ -130,7 +140,7 @@ fn main() -> ExitCode {
 struct Report {
     message: String,
     severity: Severity,
-    src: NamedSource<String>,
+    src: Excerpt,
     label: LabeledSpan,
     hint: Option<String>,
 }
@@ -153,29 +163,136 @@ impl miette::Diagnostic for Report {
     }
 }
 
-fn report(ds: &Diagnostics, d: &Diagnostic) -> Report {
-    let (line, col) = ds.file.line_col(d.span.start);
-    let len = d.span.end.saturating_sub(d.span.start);
-    Report {
-        // The location is in the message too, so it survives any rendering (and grep).
-        message: format!("{} ({}:{line}:{col})", d.message, ds.file.path()),
-        severity: d.severity,
-        src: NamedSource::new(ds.file.path(), ds.file.text().to_string()),
-        label: LabeledSpan::new(d.label.clone(), d.span.start, len),
-        hint: d.hint.clone(),
+/// The lines around a diagnostic, each cut to a short window (see
+/// `SourceFile::excerpt`), reporting the file's own line and column numbers to miette. The
+/// renderer sees a few short lines however long the file and its lines are.
+#[derive(Debug)]
+struct Excerpt {
+    name: String,
+    /// The line before (if any), the span's line and the line after (if any).
+    text: String,
+    /// 0-based line number of the first line of `text` in the file.
+    first_line: usize,
+    /// 0-based index in `text` of the span's line.
+    span_line: usize,
+    /// Add to a (byte) column on the span's line to get the file's column.
+    column_shift: isize,
+}
+
+impl miette::SourceCode for Excerpt {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let inner = self.text.read_span(span, before, after)?;
+        let column = if inner.line() == self.span_line {
+            inner.column().saturating_add_signed(self.column_shift)
+        } else {
+            inner.column()
+        };
+        Ok(Box::new(miette::MietteSpanContents::new_named(
+            self.name.clone(),
+            inner.data(),
+            *inner.span(),
+            inner.line() + self.first_line,
+            column,
+            inner.line_count(),
+        )))
     }
 }
 
-fn print_diagnostics(ds: &Diagnostics) {
-    for d in &ds.items {
-        eprintln!("{:?}", miette::Report::new(report(ds, d)));
+fn report(ds: &Diagnostics, d: &Diagnostic) -> Report {
+    let file = &ds.file;
+    let (line, col) = file.line_col(d.span.start);
+    let shown = file.excerpt(d.span);
+    // Neighbouring lines give context; they are cut short too.
+    let clip = |l: usize| {
+        let t = file.line_text(l);
+        match t.char_indices().nth(fuzzy_dsl::diagnostic::MAX_SHOWN_LINE) {
+            Some((i, _)) => format!("{}…", &t[..i]),
+            None => t.to_string(),
+        }
+    };
+    let mut text = String::new();
+    let mut first_line = line - 1;
+    if line > 1 {
+        text.push_str(&clip(line - 1));
+        text.push('\n');
+        first_line -= 1;
     }
+    let offset = text.len();
+    text.push_str(&shown.text);
+    let last_line = file.line_col(file.text().len()).0;
+    if line < last_line {
+        text.push('\n');
+        text.push_str(&clip(line + 1));
+    }
+    let column_shift = (col - 1) as isize - shown.start as isize;
+    let len = shown.end - shown.start;
+    Report {
+        // The location is in the message too, so it survives any rendering (and grep).
+        message: format!("{} ({}:{line}:{col})", shorten(&d.message), file.path()),
+        severity: d.severity,
+        src: Excerpt {
+            name: file.path().to_string(),
+            text,
+            first_line,
+            span_line: line - 1 - first_line,
+            column_shift,
+        },
+        label: LabeledSpan::new(d.label.as_deref().map(shorten), offset + shown.start, len),
+        hint: d.hint.as_deref().map(shorten),
+    }
+}
+
+/// Print `ds` to stderr through one buffer: at most [`SHOWN_PER_KIND`] diagnostics of each
+/// kind (unless `--all-diagnostics`), then one line per kind saying how many were left out.
+fn print_diagnostics(ds: &Diagnostics) {
+    let all = ALL_DIAGNOSTICS.load(std::sync::atomic::Ordering::Relaxed);
+    let cap = if all { usize::MAX } else { SHOWN_PER_KIND };
+    let (shown, hidden) = fuzzy_dsl::diagnostic::cap_by_kind(&ds.items, cap);
+    let stderr = io::stderr();
+    let mut w = io::BufWriter::new(stderr.lock());
+    // A failed write to stderr leaves nothing better to report it to.
+    for d in shown {
+        let _ = writeln!(w, "{:?}", miette::Report::new(report(ds, d)));
+    }
+    for (severity, pattern, left) in hidden {
+        let what = match (severity, left) {
+            (Severity::Error, 1) => "error",
+            (Severity::Error, _) => "errors",
+            (Severity::Warning, 1) => "warning",
+            (Severity::Warning, _) => "warnings",
+        };
+        let _ = writeln!(
+            w,
+            "… and {} more {what} of this kind in {}: {pattern} (--all-diagnostics prints them all)",
+            thousands(left),
+            ds.file.path()
+        );
+    }
+    let _ = w.flush();
+}
+
+/// `9000` as `9,000`.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// Read and check one file (any format, by extension), printing its diagnostics.
 fn load(path: &Path, opts: ImportOptions) -> Result<Model, CliError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| CliError::Read {
+    let bytes = fuzzy_dsl::limits::read_source(path).map_err(|source| CliError::Read {
         path: name.clone(),
         source,
     })?;
@@ -195,7 +312,7 @@ fn check(files: &[PathBuf], opts: ImportOptions) -> ExitCode {
     let mut failed = 0;
     for f in files {
         let name = f.display().to_string();
-        let bytes = match std::fs::read(f) {
+        let bytes = match fuzzy_dsl::limits::read_source(f) {
             Ok(b) => b,
             Err(source) => {
                 eprintln!("{:?}", miette::Report::new(CliError::Read { path: name, source }));

@@ -83,6 +83,7 @@ type P<'i> = Pair<'i, Rule>;
 ///
 /// `options` is ignored: see the [module docs](self).
 pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec<Diagnostic>> {
+    crate::limits::check_nesting(file.text(), crate::limits::Syntax::Fcl).map_err(|d| vec![d])?;
     let _ = options;
     let mut pairs = FclParser::parse(Rule::file, file.text()).map_err(|e| vec![syntax_error(file, e)])?;
     let mut errors = Vec::new();

@@ -160,24 +160,15 @@ fn points_at(points: &[(f64, f64)], x: f64) -> f64 {
     if x > xl {
         return yl;
     }
-    let mut hit = f64::NEG_INFINITY;
-    for (i, &(xi, yi)) in points.iter().enumerate() {
-        if xi == x {
-            hit = hit.max(yi);
-        } else if xi < x {
-            if let Some(&(xj, yj)) = points.get(i + 1) {
-                if x < xj {
-                    return line(xi, yi, xj, yj, x);
-                }
-            }
-        } else {
-            break;
-        }
+    // Binary search (the points are sorted by x): a file may hold 100,000 of them.
+    let at = points.partition_point(|p| p.0 < x);
+    let tied = points[at..].iter().take_while(|p| p.0 == x);
+    if let Some(hit) = tied.map(|p| p.1).reduce(f64::max) {
+        return hit;
     }
-    if hit >= 0.0 {
-        hit
-    } else {
-        0.0
+    match (at.checked_sub(1).map(|i| points[i]), points.get(at)) {
+        (Some((xi, yi)), Some(&(xj, yj))) if xi < x && x < xj => line(xi, yi, xj, yj, x),
+        _ => 0.0,
     }
 }
 
