@@ -16,6 +16,7 @@ pub mod diagnostic;
 pub mod expr;
 pub mod interop;
 pub mod interpret;
+pub mod limits;
 pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]
