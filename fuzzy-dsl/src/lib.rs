@@ -13,8 +13,11 @@ pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod fmt;
 pub mod interop;
 pub mod interpret;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]

@@ -399,6 +399,45 @@ fn is_test(p: P) -> Condition {
     }
 }
 
+/// The comments of `text`, in order, or `None` if it does not parse. Comments are silent in
+/// the grammar, so they are found in the gaps between the parse's tokens (where only
+/// whitespace, punctuation and comments can be); used by [`crate::fmt`].
+pub(crate) fn comment_spans(text: &str) -> Option<Vec<Span>> {
+    fn leaves(p: P, out: &mut Vec<(usize, usize)>) {
+        // Only real tokens: a childless pair such as an empty `term_block` spans its
+        // comments too.
+        if matches!(
+            p.as_rule(),
+            Rule::number | Rule::ident | Rule::word | Rule::op_key | Rule::kw_not
+        ) || is_keyword(p.as_rule())
+        {
+            out.push((p.as_span().start(), p.as_span().end()));
+            return;
+        }
+        for c in p.into_inner() {
+            leaves(c, out);
+        }
+    }
+    let mut tokens = Vec::new();
+    for p in FzParser::parse(Rule::file, text).ok()? {
+        leaves(p, &mut tokens);
+    }
+    let mut comments = Vec::new();
+    let mut at = 0;
+    for (start, end) in tokens.into_iter().chain([(text.len(), text.len())]) {
+        let gap = text.get(at..start).unwrap_or("");
+        let mut i = 0;
+        while let Some(k) = gap[i..].find(['#', '/']) {
+            let c = i + k;
+            let line_end = gap[c..].find('\n').map_or(gap.len(), |n| c + n);
+            comments.push(Span::new(at + c, at + line_end));
+            i = line_end;
+        }
+        at = at.max(end);
+    }
+    Some(comments)
+}
+
 // ---- syntax errors in words -----------------------------------------------------------
 
 /// What a person would call the thing a grammar rule matches, or `None` for rules that

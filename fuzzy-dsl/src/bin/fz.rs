@@ -70,6 +70,18 @@ enum Command {
         #[arg(long, value_enum)]
         format: Vec<PlotFormat>,
     },
+    /// Lay out .fz files canonically (aligned tables, comments kept); in place, or stdin to
+    /// stdout when no file (or `-`) is given.
+    Fmt {
+        /// Change nothing: print a diff for each file that is not formatted, exit 1 if any.
+        #[arg(long)]
+        check: bool,
+        /// The files to format.
+        files: Vec<PathBuf>,
+    },
+    /// Run the language server on stdin/stdout (for editors).
+    #[cfg(feature = "lsp")]
+    Lsp,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -114,6 +126,9 @@ fn main() -> ExitCode {
             out,
             format,
         } => plot(&file, system.as_deref(), &out, &format, opts),
+        Command::Fmt { check, files } => return fmt_files(&files, check),
+        #[cfg(feature = "lsp")]
+        Command::Lsp => fuzzy_dsl::lsp::run_stdio().map_err(|e| CliError::Usage(e.to_string())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -405,4 +420,64 @@ fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliEr
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());
     Ok(())
+}
+
+/// `fz fmt`: format `files` in place (or stdin to stdout), or with `check` report the ones
+/// that are not formatted. Exit 1 on a syntax error or, with `check`, an unformatted file.
+fn fmt_files(files: &[PathBuf], check: bool) -> ExitCode {
+    let stdin = [PathBuf::from("-")];
+    let files = if files.is_empty() { &stdin[..] } else { files };
+    let mut failed = false;
+    for f in files {
+        let name = if f.as_os_str() == "-" {
+            "<stdin>".to_string()
+        } else {
+            f.display().to_string()
+        };
+        let text = if f.as_os_str() == "-" {
+            let mut s = String::new();
+            io::stdin().read_to_string(&mut s).map(|_| s)
+        } else {
+            std::fs::read_to_string(f)
+        };
+        let text = match text {
+            Ok(t) => t,
+            Err(source) => {
+                eprintln!("{:?}", miette::Report::new(CliError::Read { path: name, source }));
+                failed = true;
+                continue;
+            }
+        };
+        let formatted = match fuzzy_dsl::fmt::format_source(&name, &text) {
+            Ok(t) => t,
+            Err(d) => {
+                let file = fuzzy_dsl::diagnostic::SourceFile::new(&name, &text);
+                print_diagnostics(&Diagnostics::new(file, vec![d]));
+                failed = true;
+                continue;
+            }
+        };
+        let written = if check {
+            if formatted != text {
+                print!("{}", fuzzy_dsl::fmt::diff(&name, &text, &formatted));
+                failed = true;
+            }
+            Ok(())
+        } else if f.as_os_str() == "-" {
+            io::stdout().write_all(formatted.as_bytes())
+        } else if formatted != text {
+            std::fs::write(f, &formatted)
+        } else {
+            Ok(())
+        };
+        if let Err(e) = written {
+            eprintln!("{:?}", miette::Report::new(CliError::Write(e)));
+            failed = true;
+        }
+    }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
 }
