@@ -182,7 +182,7 @@ impl Checker<'_> {
         if self.error_count() > errors_before {
             return None;
         }
-        self.coverage_warnings(&inputs);
+        self.coverage_warnings(&inputs, &outputs, &rules);
         self.usage_warnings(&inputs, &outputs, &rules, sugeno);
         let outputs = outputs
             .into_iter()
@@ -1068,19 +1068,40 @@ impl Checker<'_> {
 
     // ---- warnings ---------------------------------------------------------------------
 
-    fn coverage_warnings(&mut self, inputs: &[VarInfo]) {
-        for v in inputs {
-            for (lo, hi) in coverage_gaps(&v.var) {
-                let at = if lo == hi {
-                    format!("at {lo}")
+    /// Whole-space coverage ([`crate::coverage`]): for each output some rule concludes
+    /// about, the boxes of the input space where none of those rules fires.
+    fn coverage_warnings(&mut self, inputs: &[VarInfo], outputs: &[VarInfo], rules: &[Rule]) {
+        const LISTED: usize = 8;
+        let vars = inputs_vars(inputs);
+        for (o, out) in outputs.iter().enumerate() {
+            if !rules.iter().any(|r| r.consequents.iter().any(|c| c.output == o)) {
+                continue; // "no rule concludes about output" says it already
+            }
+            let crate::coverage::Coverage::Gaps { regions, more } = crate::coverage::uncovered(&vars, rules, o) else {
+                continue;
+            };
+            let u = out.var.universe;
+            let default = out.default.unwrap_or(0.5 * (u.lo + u.hi));
+            let name = &out.var.name;
+            for r in regions.iter().take(LISTED) {
+                self.warning(
+                    format!("no rule for `{name}` fires where {}", r.text(&vars)),
+                    out.var.span,
+                    &format!("`{name}` takes its default ({default}) there"),
+                    "add a rule that fires there, or widen the terms of the inputs",
+                );
+            }
+            if regions.len() > LISTED || more {
+                let count = if more {
+                    format!("more than {}", regions.len() - LISTED.min(regions.len()))
                 } else {
-                    format!("on [{lo}, {hi}]")
+                    (regions.len() - LISTED).to_string()
                 };
                 self.warning(
-                    format!("no term of `{}` covers {at}", v.var.name),
-                    v.var.span,
-                    "coverage gap",
-                    "no rule can fire there, so every output takes its default; widen or add terms",
+                    format!("no rule for `{name}` fires in {count} further regions of the input space"),
+                    out.var.span,
+                    &format!("`{name}` takes its default ({default}) there"),
+                    "the first regions are listed above; add rules that fire there, or widen the terms of the inputs",
                 );
             }
         }
@@ -1252,87 +1273,4 @@ fn points_top(points: &[(f64, f64)]) -> (f64, f64) {
         points[last].0
     };
     (lo, hi)
-}
-
-/// Where a [`Shape::DiffSigmoid`] is 0: where the two sigmoids are equal,
-/// `slope1 (x - center1) = slope2 (x - center2)` (none for equal slopes).
-fn dsigmoid_zero(slope1: f64, center1: f64, slope2: f64, center2: f64) -> Option<f64> {
-    let x = (slope1 * center1 - slope2 * center2) / (slope1 - slope2);
-    (slope1 != slope2 && x.is_finite()).then_some(x)
-}
-
-/// Whether `shape` has membership > 0 at `x`, mathematically: exact for piecewise-linear
-/// shapes and the splines (`s_shape` is > 0 for `x > a`, `z_shape` for `x < b`, `pi_shape`
-/// on `(a, d)`); the other smooth shapes are positive everywhere, except a `dsigmoid` where
-/// its two sigmoids are equal.
-fn covers(shape: &Shape, x: f64) -> bool {
-    match *shape {
-        Shape::Triangle { a, b, c } => x == b || (a < x && x < c),
-        Shape::Trapezoid { a, b, c, d } => (b <= x && x <= c) || (a < x && x < d),
-        Shape::Singleton { x: s } => x == s,
-        Shape::SShape { a, .. } => x > a,
-        Shape::ZShape { b, .. } => x < b,
-        Shape::PiShape { a, d, .. } => a < x && x < d,
-        Shape::Points { .. } => crate::interpret::membership(shape, x) > 0.0,
-        Shape::DiffSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => dsigmoid_zero(slope1, center1, slope2, center2) != Some(x),
-        Shape::Gaussian { .. }
-        | Shape::Bell { .. }
-        | Shape::Sigmoid { .. }
-        | Shape::Gauss2 { .. }
-        | Shape::ProdSigmoid { .. } => true,
-        Shape::Constant { .. } | Shape::Linear { .. } => false,
-    }
-}
-
-/// The points where `covers` may change for `shape` (a superset is harmless).
-fn coverage_breakpoints(shape: &Shape) -> Vec<f64> {
-    match *shape {
-        Shape::Points { ref points } => points.iter().map(|p| p.0).collect(),
-        Shape::DiffSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => dsigmoid_zero(slope1, center1, slope2, center2).into_iter().collect(),
-        _ => shape.params(),
-    }
-}
-
-/// The parts of a variable's universe where no term has membership > 0, as closed
-/// intervals `(lo, hi)` (`lo == hi` for a single point).
-pub fn coverage_gaps(v: &Variable) -> Vec<(f64, f64)> {
-    let u = v.universe;
-    let mut pts: Vec<f64> = v
-        .terms
-        .iter()
-        .flat_map(|t| coverage_breakpoints(&t.shape))
-        .filter(|p| *p > u.lo && *p < u.hi)
-        .collect();
-    pts.push(u.lo);
-    pts.push(u.hi);
-    pts.sort_by(f64::total_cmp);
-    pts.dedup();
-    let covered = |x: f64| v.terms.iter().any(|t| covers(&t.shape, x));
-    // Test each breakpoint and each open interval between breakpoints (by its midpoint).
-    let mut gaps: Vec<(f64, f64)> = Vec::new();
-    let mut push = |lo: f64, hi: f64| match gaps.last_mut() {
-        Some(last) if last.1 == lo => last.1 = hi,
-        _ => gaps.push((lo, hi)),
-    };
-    for (i, &p) in pts.iter().enumerate() {
-        if !covered(p) {
-            push(p, p);
-        }
-        if let Some(&next) = pts.get(i + 1) {
-            if !covered(0.5 * (p + next)) {
-                push(p, next);
-            }
-        }
-    }
-    gaps
 }

@@ -12,6 +12,7 @@
 pub mod ast;
 pub mod check;
 pub mod codegen;
+pub mod coverage;
 pub mod diagnostic;
 pub mod interop;
 pub mod interpret;
