@@ -296,7 +296,7 @@ impl SourceFile {
 }
 
 /// Quoted parts (`` `…` ``) longer than this many characters are elided in messages.
-pub const MAX_QUOTED: usize = 48;
+pub const MAX_QUOTED: usize = 120;
 /// Messages and hints are cut after this many characters.
 pub const MAX_MESSAGE: usize = 400;
 
