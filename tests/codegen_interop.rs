@@ -5,10 +5,10 @@ use fuzzy_dsl::interop::{load_path, ImportOptions};
 use fuzzy_dsl::interpret::Evaluator;
 
 mod fis {
-    fuzzy_macros::fuzzy!("../fuzzy-dsl/tests/data/fis/tipper.fis");
+    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fis/tipper.fis");
 }
 mod fcl {
-    fuzzy_macros::fuzzy!("../fuzzy-dsl/tests/data/fcl/tipper.fcl");
+    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fcl/tipper.fcl");
 }
 
 fn model(path: &str) -> fuzzy_dsl::Model {

@@ -1,9 +1,32 @@
-//! The generated code needs only `core`: every fixture's expansion is compiled by `rustc`
-//! as a `#![no_std]` library (with warnings denied, so the generated code is also
-//! warning-free). The macro path itself is built as `no_std` by `examples/outside-crate`.
+//! The generated code needs only `core` and the kernel: every fixture's expansion is
+//! compiled by `rustc` as a `#![no_std]` library (with warnings denied, so the generated
+//! code is also warning-free) against the `fuzzy` facade this test crate is built with. The
+//! macro path itself is built as `no_std` by `examples/outside-crate`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
+
+/// The directory of this test's dependencies (`target/<profile>/deps`) and the newest
+/// `libfuzzy-*.rlib` in it (the facade crate, built as a dependency of this test).
+fn facade() -> (PathBuf, PathBuf) {
+    let exe = std::env::current_exe().expect("test binary path");
+    let deps = exe.parent().expect("deps directory").to_path_buf();
+    let newest = std::fs::read_dir(&deps)
+        .expect("deps directory lists")
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+            name.starts_with("libfuzzy-") && name.ends_with(".rlib")
+        })
+        .max_by_key(|p| p.metadata().and_then(|m| m.modified()).ok())
+        .expect("libfuzzy-*.rlib next to the test binary");
+    (deps, newest)
+}
+
+fn dependency_arg(deps: &Path) -> String {
+    format!("dependency={}", deps.display())
+}
 
 fn build_no_std(name: &str, path: &str, src: &str, uses: &str) {
     let (model, _) = fuzzy_dsl::load(path, src).unwrap_or_else(|d| panic!("{}", d.render()));
@@ -14,6 +37,7 @@ fn build_no_std(name: &str, path: &str, src: &str, uses: &str) {
     let file = dir.join(format!("{name}.rs"));
     std::fs::write(&file, text).unwrap();
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let (deps, rlib) = facade();
     let out = Command::new(rustc)
         .args([
             "--edition",
@@ -25,6 +49,10 @@ fn build_no_std(name: &str, path: &str, src: &str, uses: &str) {
             "--crate-name",
             name,
         ])
+        .arg("-L")
+        .arg(dependency_arg(&deps))
+        .arg("--extern")
+        .arg(format!("fuzzy={}", rlib.display()))
         .arg("-o")
         .arg(dir.join(format!("lib{name}.rmeta")))
         .arg(&file)

@@ -25,19 +25,8 @@ fn grid_variants() {
 
 #[test]
 fn general_rules() {
-    // The general strategy, without the embedded `rt` module (it is the text of
-    // fuzzy-dsl/src/codegen/rt.rs).
+    // The general strategy: memberships and strengths in line, then calls into the kernel.
     let code = expansion("tests/fixtures/general.fz", include_str!("fixtures/general.fz"));
-    let code: String = code
-        .split("\n    #[doc(hidden)]\n    mod rt {")
-        .map(|part| match part.find("\n    }\n}\n") {
-            Some(end) if part.starts_with('\n') => format!(
-                "\n    mod rt {{ /* fuzzy-dsl/src/codegen/rt.rs */ }}{}",
-                &part[end + 6..]
-            ),
-            _ => part.to_string(),
-        })
-        .collect();
     insta::assert_snapshot!("general", code);
 }
 

@@ -17,11 +17,11 @@
 //!   form by straight-line code specialised to the output's peaks; otherwise the firing
 //!   cells feed the general defuzzifier below.
 //! - **general**: memberships and every rule's firing strength in straight-line code, then
-//!   a port of the interpreter's defuzzifier (module [`rt`], embedded in the generated code).
+//!   the kernel's defuzzifier (`fuzzy_kernel`, which the generated code reaches as
+//!   `::fuzzy::kernel` through the facade crate), the same code the interpreter calls.
 //!
-//! Both agree with [`crate::interpret`] to rounding (the tests check `1e-12`).
-
-pub mod rt;
+//! The general path agrees with [`crate::interpret`] bit for bit, the grid path to
+//! rounding (the tests check `1e-12`).
 
 mod doc;
 mod general;
@@ -45,7 +45,7 @@ pub(crate) struct Parts {
     pub fire: TokenStream,
     /// One `fn __out_<name>(f: &__Fired) -> f64` per output.
     pub outputs: Vec<TokenStream>,
-    /// Whether the `rt` support module is used.
+    /// Whether the kernel (`::fuzzy::kernel`) is used.
     pub needs_rt: bool,
 }
 
@@ -116,11 +116,18 @@ pub fn generate_system(sys: &System) -> TokenStream {
         })
         .collect();
     let infer_doc = doc::infer_doc(sys);
-    let rt = if needs_rt { runtime_module() } else { TokenStream::new() };
+    let kernel = if needs_rt {
+        quote!(
+            use ::fuzzy::kernel;
+        )
+    } else {
+        TokenStream::new()
+    };
     quote! {
         #[doc = #doc]
         #[allow(non_snake_case, non_upper_case_globals, clippy::all)]
         pub mod #name {
+            #kernel
             #header
             #prelude
 
@@ -147,8 +154,6 @@ pub fn generate_system(sys: &System) -> TokenStream {
             }
 
             #(#outputs)*
-
-            #rt
         }
     }
 }
@@ -200,19 +205,6 @@ fn header_items(sys: &System) -> TokenStream {
         #[derive(Debug, Clone, Copy, PartialEq)]
         pub struct Output {
             #(#fields),*
-        }
-    }
-}
-
-/// The embedded support module `rt` (the text of [`rt`] without its tests).
-fn runtime_module() -> TokenStream {
-    let src = include_str!("codegen/rt.rs");
-    let src = src.split("#[cfg(test)]").next().unwrap_or(src);
-    let body: TokenStream = src.parse().expect("rt.rs tokenizes");
-    quote! {
-        #[doc(hidden)]
-        mod rt {
-            #body
         }
     }
 }
@@ -519,13 +511,6 @@ mod tests {
         assert_eq!(f64_lit(-1.5).to_string(), "- 1.5");
         assert_eq!(f64_lit(0.0).to_string(), "0.0");
         assert_eq!(f64_lit(1.0 / 3.0).to_string(), "0.3333333333333333");
-    }
-
-    #[test]
-    fn runtime_tokenizes_without_tests() {
-        let s = runtime_module().to_string();
-        assert!(s.contains("fn pwl"));
-        assert!(!s.contains("float_functions_match_std"));
     }
 
     #[test]

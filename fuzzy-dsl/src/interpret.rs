@@ -246,25 +246,47 @@
 //! by hand are ignored (an antecedent on a missing term has membership 0, a consequent on
 //! a missing output or term is skipped).
 
-mod membership;
-mod pwl;
-mod sampled;
-mod smooth;
-
 #[doc(hidden)]
 pub mod examples;
 
+mod grid;
+#[cfg(test)]
+mod membership_tests;
 #[cfg(test)]
 mod tests;
 
-pub use membership::membership;
-pub use pwl::Seg;
-
 use crate::model::Aggregation;
 use crate::model::{AndOp, Antecedent, Defuzzifier, Implication, OrOp, Output, Shape, System, Term, Universe};
+use fuzzy_kernel::defuzzify::{self, PwlScratch, SmoothScratch};
+use fuzzy_kernel::{Method, Mf, Piece, Sizes};
 
-/// Tolerance (relative to `max(1, m)`) under which a value counts as the maximum `m`.
-pub(crate) const MAX_TOLERANCE: f64 = 1e-12;
+/// One straight piece of a piecewise-linear aggregate (the kernel's).
+pub type Seg = fuzzy_kernel::Seg<f64>;
+
+/// One rule's (or, with max aggregation, one term's) contribution to an output: the
+/// consequent term (`term`, its index within the output) and the strength it is implied
+/// with (`strength`, weight included, `> 0`). The kernel's type.
+pub type ImpliedSet = fuzzy_kernel::ImpliedSet<f64>;
+
+/// Membership of `x` in `shape` (see the [module documentation](self#membership-functions)),
+/// computed by the kernel.
+///
+/// `x` is used as given (callers clip inputs to their universe first). NaN `x`, and any
+/// NaN that a formula produces from extreme parameters, give 0. Sugeno-only shapes
+/// ([`Shape::Constant`], [`Shape::Linear`]) have no membership function and give 0.
+///
+/// ```
+/// use fuzzy_dsl::interpret::membership;
+/// use fuzzy_dsl::model::Shape;
+/// let t = Shape::Triangle { a: 0.0, b: 1.0, c: 3.0 };
+/// assert_eq!(membership(&t, 0.5), 0.5);
+/// assert_eq!(membership(&t, 2.0), 0.5);
+/// assert_eq!(membership(&t, f64::NAN), 0.0);
+/// ```
+#[inline]
+pub fn membership(shape: &Shape, x: f64) -> f64 {
+    shape.to_mf().at(x)
+}
 
 /// Why an evaluation could not be done.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -289,26 +311,6 @@ pub enum EvalError {
         /// The index asked for.
         index: usize,
     },
-}
-
-/// One rule's (or, with max aggregation, one term's) contribution to an output: the
-/// consequent term and the strength it is implied with.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ImpliedSet {
-    /// Term index within the output.
-    pub term: usize,
-    /// Firing strength (weight included), `> 0`.
-    pub strength: f64,
-}
-
-/// What a defuzzifier looks for (the resolution aside).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Kind {
-    Centroid,
-    Bisector,
-    Smallest,
-    Largest,
-    Mean,
 }
 
 /// How one output is evaluated, decided once per system.
@@ -363,10 +365,45 @@ pub struct Evaluator<'s> {
     strengths: Vec<f64>,
     act: Vec<f64>,
     sets: Vec<ImpliedSet>,
-    pwl: pwl::PwlScratch,
-    pieces: Vec<smooth::Piece>,
-    pts: Vec<f64>,
+    /// Every input's terms as the kernel evaluates them, in the order of `mu`.
+    in_mf: Vec<Mf<'s, f64>>,
+    /// Every output's terms as the kernel evaluates them.
+    out_mf: Vec<Vec<Mf<'s, f64>>>,
+    /// The kernel's scratch space, sized once for the most demanding output.
+    points: Vec<f64>,
+    lines: Vec<(f64, f64)>,
+    splits: Vec<f64>,
+    pieces: Vec<Piece<f64>>,
     out: Vec<f64>,
+    /// The fast path of a grid system (what the generator specialises), for [`Evaluator::evaluate`]
+    /// and [`Evaluator::evaluate_output`].
+    grid: Option<grid::FastGrid<'s>>,
+}
+
+/// The scratch space the kernel needs for `out` with at most `sets` implied sets at once
+/// (the interpreter and the generator size it with this one function).
+pub(crate) fn scratch_sizes(out: &Output, ops: crate::model::Operators, sets: usize) -> Sizes {
+    let terms = &out.var.terms;
+    let per_set = terms
+        .iter()
+        .map(|t| t.shape.to_mf().special_point_capacity())
+        .max()
+        .unwrap_or(6);
+    let smooth = ops.aggregation == Aggregation::ProbSum || !terms.iter().all(|t| t.shape.is_piecewise_linear());
+    let method = if ops.defuzzifier.resolution().is_some() {
+        Method::Sampled
+    } else {
+        Method::Exact
+    };
+    let mut sizes = Sizes::of(per_set, sets, smooth, method);
+    if !matches!(
+        ops.defuzzifier.kind(),
+        Some(fuzzy_kernel::Kind::Centroid | fuzzy_kernel::Kind::Bisector)
+    ) {
+        // The maximum search needs no quadrature.
+        sizes.pieces = 0;
+    }
+    sizes
 }
 
 impl<'s> Evaluator<'s> {
@@ -410,6 +447,32 @@ impl<'s> Evaluator<'s> {
             };
             compiled.push((how, rule.weight));
         }
+        let in_mf = system
+            .inputs
+            .iter()
+            .flat_map(|v| &v.terms)
+            .map(|t| t.shape.to_mf())
+            .collect();
+        let out_mf = system
+            .outputs
+            .iter()
+            .map(|o| o.var.terms.iter().map(|t| t.shape.to_mf()).collect())
+            .collect();
+        let sizes: Vec<Sizes> = system
+            .outputs
+            .iter()
+            .enumerate()
+            .map(|(o, out)| {
+                // At most one implied set per term with max aggregation, else one per consequent.
+                let sets = if system.ops.aggregation == Aggregation::Max {
+                    out.var.terms.len()
+                } else {
+                    by_output[o].len()
+                };
+                scratch_sizes(out, system.ops, sets)
+            })
+            .collect();
+        let most = |f: fn(&Sizes) -> usize| sizes.iter().map(f).max().unwrap_or(0);
         Evaluator {
             system,
             modes,
@@ -423,11 +486,31 @@ impl<'s> Evaluator<'s> {
             strengths: vec![0.0; system.rules.len()],
             act: vec![0.0; max_terms],
             sets: Vec::with_capacity(system.rules.len()),
-            pwl: pwl::PwlScratch::default(),
-            pieces: Vec::new(),
-            pts: Vec::new(),
+            in_mf,
+            out_mf,
+            points: vec![0.0; most(|s| s.points)],
+            lines: vec![(0.0, 0.0); most(|s| s.lines)],
+            splits: vec![0.0; most(|s| s.splits)],
+            pieces: vec![Piece::ZERO; most(|s| s.pieces)],
+            grid: grid::FastGrid::new(system),
             out: vec![0.0; n_out],
         }
+    }
+
+    /// An evaluator for `system` without the grid fast path: every evaluation goes through
+    /// the kernel as the generated code's general strategy does (for cross-checks).
+    pub fn general(system: &'s System) -> Self {
+        Evaluator {
+            grid: None,
+            ..Evaluator::new(system)
+        }
+    }
+
+    /// Whether [`Evaluator::evaluate`] takes the grid fast path (the rules of the system
+    /// form a grid over triangular partitions, as the generator's specialised strategy
+    /// requires).
+    pub fn has_fast_path(&self) -> bool {
+        self.grid.is_some()
     }
 
     /// The system being evaluated.
@@ -437,6 +520,12 @@ impl<'s> Evaluator<'s> {
 
     /// Every output at `inputs`, in output order (see the [module docs](self)).
     pub fn evaluate(&mut self, inputs: &[f64]) -> Result<&[f64], EvalError> {
+        if self.fast_path(inputs)? {
+            if let Some(g) = &mut self.grid {
+                g.evaluate(inputs, &mut self.out);
+            }
+            return Ok(&self.out);
+        }
         self.load(inputs)?;
         for o in 0..self.out.len() {
             self.out[o] = self.output_value(o);
@@ -447,8 +536,35 @@ impl<'s> Evaluator<'s> {
     /// Output number `output` only at `inputs`.
     pub fn evaluate_output(&mut self, output: usize, inputs: &[f64]) -> Result<f64, EvalError> {
         self.check_output(output)?;
+        if self.fast_path(inputs)? {
+            if let Some(g) = &mut self.grid {
+                return Ok(g.evaluate_output(output, inputs));
+            }
+        }
         self.load(inputs)?;
         Ok(self.output_value(output))
+    }
+
+    /// Whether `inputs` go through the grid fast path (a grid system, no NaN); checks the
+    /// arity first.
+    fn fast_path(&self, inputs: &[f64]) -> Result<bool, EvalError> {
+        if self.grid.is_none() {
+            return Ok(false);
+        }
+        self.check_arity(inputs)?;
+        Ok(!inputs.iter().any(|x| x.is_nan()))
+    }
+
+    fn check_arity(&self, inputs: &[f64]) -> Result<(), EvalError> {
+        let sys = self.system;
+        if inputs.len() != sys.inputs.len() {
+            return Err(EvalError::Arity {
+                system: sys.name.clone(),
+                expected: sys.inputs.len(),
+                got: inputs.len(),
+            });
+        }
+        Ok(())
     }
 
     /// Firing strength of every rule (weight included) at `inputs`, in rule order.
@@ -482,13 +598,7 @@ impl<'s> Evaluator<'s> {
     /// Check arity, clip the inputs, and compute every membership and firing strength.
     fn load(&mut self, inputs: &[f64]) -> Result<(), EvalError> {
         let sys = self.system;
-        if inputs.len() != sys.inputs.len() {
-            return Err(EvalError::Arity {
-                system: sys.name.clone(),
-                expected: sys.inputs.len(),
-                got: inputs.len(),
-            });
-        }
+        self.check_arity(inputs)?;
         self.nan = inputs.iter().any(|x| x.is_nan());
         if self.nan {
             self.strengths.iter_mut().for_each(|w| *w = 0.0);
@@ -498,8 +608,8 @@ impl<'s> Evaluator<'s> {
         for (i, v) in sys.inputs.iter().enumerate() {
             let x = v.universe.clip(inputs[i]);
             self.x[i] = x;
-            for t in &v.terms {
-                self.mu[k] = membership(&t.shape, x);
+            for m in &self.in_mf[k..k + v.terms.len()] {
+                self.mu[k] = m.at(x);
                 k += 1;
             }
         }
@@ -597,73 +707,29 @@ impl<'s> Evaluator<'s> {
         if self.sets.is_empty() {
             return None;
         }
-        let sys = self.system;
-        let ops = sys.ops;
-        let var = &sys.outputs[o].var;
-        let u = var.universe;
-        let terms = &var.terms[..];
-        let (kind, resolution) = match ops.defuzzifier {
-            Defuzzifier::Centroid(n) => (Kind::Centroid, n),
-            Defuzzifier::Bisector(n) => (Kind::Bisector, n),
-            Defuzzifier::SmallestOfMaximum(n) => (Kind::Smallest, n),
-            Defuzzifier::LargestOfMaximum(n) => (Kind::Largest, n),
-            Defuzzifier::MeanOfMaximum(n) => (Kind::Mean, n),
-            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => return None,
-        };
+        let ops = self.system.ops;
+        let u = self.system.outputs[o].var.universe;
+        let terms = &self.out_mf[o][..];
+        let kind = ops.defuzzifier.kind()?;
+        let (imp, agg) = (ops.implication.kernel(), ops.aggregation.kernel());
         let sets = &self.sets[..];
-        let f = |y: f64| aggregate_at(terms, sets, ops.implication, ops.aggregation, y);
-        if let Some(sampling) = resolution {
-            return sampled::defuzzify(&f, u.lo, u.hi, sampling, kind);
+        if let Some(s) = ops.defuzzifier.resolution() {
+            let f = |y: f64| fuzzy_kernel::aggregate_at(terms, sets, imp, agg, y);
+            return defuzzify::sampled(&f, u.lo, u.hi, s.n, s.grid.kernel(), kind);
         }
-        let pick = |extremes: Option<(f64, f64)>| {
-            extremes.map(|(som, lom)| match kind {
-                Kind::Smallest => som,
-                Kind::Largest => lom,
-                _ => 0.5 * (som + lom),
-            })
-        };
         if mode == Mode::Pwl {
-            pwl::build(terms, sets, ops.implication, ops.aggregation, u, &mut self.pwl);
-            let segs = &self.pwl.segs;
-            match kind {
-                Kind::Centroid => pwl::centroid(segs),
-                Kind::Bisector => pwl::bisector(segs),
-                _ => pick(pwl::maxima(segs)),
-            }
+            let mut scratch = PwlScratch {
+                points: &mut self.points,
+                lines: &mut self.lines,
+                splits: &mut self.splits,
+            };
+            defuzzify::pwl(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
         } else {
-            self.pts.clear();
-            self.pts.push(u.lo);
-            self.pts.push(u.hi);
-            for s in sets {
-                membership::special_points(&terms[s.term].shape, ops.implication, s.strength, &mut self.pts);
-            }
-            self.pts.retain(|&y| y >= u.lo && y <= u.hi);
-            self.pts.sort_unstable_by(f64::total_cmp);
-            self.pts.dedup();
-            // Kinks where the largest implied set changes (`Max`) or the sum reaches 1
-            // (`BoundedSum`); `Sum` and `ProbSum` add none.
-            match ops.aggregation {
-                Aggregation::Max => {
-                    let label = |y: f64| {
-                        let (mut best, mut arg) = (0.0, usize::MAX);
-                        for s in sets {
-                            let v = membership::imply(ops.implication, s.strength, membership(&terms[s.term].shape, y));
-                            if v > best {
-                                (best, arg) = (v, s.term);
-                            }
-                        }
-                        arg
-                    };
-                    smooth::add_crossings(&label, &mut self.pts);
-                }
-                Aggregation::BoundedSum => smooth::add_crossings(&|y: f64| usize::from(f(y) >= 1.0), &mut self.pts),
-                Aggregation::Sum | Aggregation::ProbSum => {}
-            }
-            match kind {
-                Kind::Centroid => smooth::centroid(&f, &self.pts, &mut self.pieces),
-                Kind::Bisector => smooth::bisector(&f, &self.pts, &mut self.pieces),
-                _ => pick(smooth::maxima(&f, &self.pts, u.lo, u.hi)),
-            }
+            let mut scratch = SmoothScratch {
+                points: &mut self.points,
+                pieces: &mut self.pieces,
+            };
+            defuzzify::smooth(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
         }
     }
 }
@@ -753,7 +819,7 @@ fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -
     stack.last().copied().unwrap_or(0.0)
 }
 
-/// `x > 0`, false for NaN (the tests that decide "nothing fired" / "zero area").
+/// `x > 0`, false for NaN (the test that decides "nothing fired").
 #[inline]
 pub(crate) fn positive(x: f64) -> bool {
     x > 0.0
@@ -786,8 +852,8 @@ fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
     }
 }
 
-/// The aggregated membership at `y` of implied sets on `terms` (see the module docs).
-/// Sets whose term index is out of range are ignored.
+/// The aggregated membership at `y` of implied sets on `terms` (see the module docs),
+/// computed by the kernel. Sets whose term index is out of range are ignored.
 pub fn aggregate_at(
     terms: &[Term],
     sets: &[ImpliedSet],
@@ -795,17 +861,8 @@ pub fn aggregate_at(
     aggregation: Aggregation,
     y: f64,
 ) -> f64 {
-    let implied = sets.iter().filter_map(|s| {
-        terms
-            .get(s.term)
-            .map(|t| membership::imply(implication, s.strength, membership(&t.shape, y)))
-    });
-    match aggregation {
-        Aggregation::Max => implied.fold(0.0, f64::max),
-        Aggregation::Sum => implied.sum(),
-        Aggregation::BoundedSum => implied.sum::<f64>().min(1.0),
-        Aggregation::ProbSum => implied.fold(0.0, |a, b| a + b - a * b),
-    }
+    let mf: Vec<Mf<'_, f64>> = terms.iter().map(|t| t.shape.to_mf()).collect();
+    fuzzy_kernel::aggregate_at(&mf, sets, implication.kernel(), aggregation.kernel(), y)
 }
 
 /// Firing strength of every rule (weight included) at `inputs`, in rule order. All zero
@@ -850,6 +907,7 @@ pub fn aggregated_set(
     let ops = system.ops;
     let var = &system.outputs[output].var;
     let u = var.universe;
+    let (imp, agg) = (ops.implication.kernel(), ops.aggregation.kernel());
     let step = if samples > 1 {
         u.width() / (samples - 1) as f64
     } else {
@@ -862,10 +920,7 @@ pub fn aggregated_set(
             } else {
                 u.lo + i as f64 * step
             };
-            (
-                y,
-                aggregate_at(&var.terms, &ev.sets, ops.implication, ops.aggregation, y),
-            )
+            (y, fuzzy_kernel::aggregate_at(&ev.out_mf[output], &ev.sets, imp, agg, y))
         })
         .collect())
 }

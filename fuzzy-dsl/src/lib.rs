@@ -17,6 +17,7 @@ pub mod interop;
 pub mod interpret;
 pub mod model;
 pub mod parse;
+mod plan;
 #[cfg(feature = "cli")]
 pub mod plot;
 pub mod show;

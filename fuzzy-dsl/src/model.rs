@@ -330,6 +330,43 @@ impl Shape {
         )
     }
 
+    /// The shape as the kernel evaluates it (borrowing the points of [`Shape::Points`]);
+    /// Sugeno terms have no membership function and give [`Mf::None`](fuzzy_kernel::Mf::None).
+    pub fn to_mf(&self) -> fuzzy_kernel::Mf<'_, f64> {
+        use fuzzy_kernel::Mf;
+        match *self {
+            Shape::Triangle { a, b, c } => Mf::Tri(a, b, c),
+            Shape::Trapezoid { a, b, c, d } => Mf::Trap(a, b, c, d),
+            Shape::Gaussian { mean, sigma } => Mf::Gauss(mean, sigma),
+            Shape::Bell { a, b, c } => Mf::Bell(a, b, c),
+            Shape::Sigmoid { slope, center } => Mf::Sig(slope, center),
+            Shape::Gauss2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => Mf::Gauss2(mean1, sigma1, mean2, sigma2),
+            Shape::DiffSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => Mf::DSig(slope1, center1, slope2, center2),
+            Shape::ProdSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => Mf::PSig(slope1, center1, slope2, center2),
+            Shape::SShape { a, b } => Mf::S(a, b),
+            Shape::ZShape { a, b } => Mf::Z(a, b),
+            Shape::PiShape { a, b, c, d } => Mf::Pi(a, b, c, d),
+            Shape::Points { ref points } => Mf::Pts(points),
+            Shape::Singleton { x } => Mf::Single(x),
+            Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
+        }
+    }
+
     /// The shape's keyword in the `.fz` language.
     pub fn keyword(&self) -> &'static str {
         match self {
@@ -483,17 +520,38 @@ impl Sampling {
     /// `lo + i * (hi - lo) / (n - 1)`, exactly `lo` for `i == 0` and `hi` for `i == n - 1`.
     #[inline]
     pub fn point(&self, lo: f64, hi: f64, i: u32) -> f64 {
-        match self.grid {
-            Grid::Midpoint => lo + (f64::from(i) + 0.5) * ((hi - lo) / f64::from(self.n)),
-            Grid::Linspace => {
-                if i == 0 {
-                    lo
-                } else if i + 1 >= self.n {
-                    hi
-                } else {
-                    lo + f64::from(i) * (hi - lo) / f64::from(self.n - 1)
-                }
-            }
+        self.grid.kernel().point(lo, hi, self.n, i)
+    }
+}
+
+impl Grid {
+    /// The kernel's grid.
+    pub fn kernel(self) -> fuzzy_kernel::Grid {
+        match self {
+            Grid::Midpoint => fuzzy_kernel::Grid::Midpoint,
+            Grid::Linspace => fuzzy_kernel::Grid::Linspace,
+        }
+    }
+}
+
+impl Implication {
+    /// The kernel's implication.
+    pub fn kernel(self) -> fuzzy_kernel::Imp {
+        match self {
+            Implication::Min => fuzzy_kernel::Imp::Min,
+            Implication::Product => fuzzy_kernel::Imp::Product,
+        }
+    }
+}
+
+impl Aggregation {
+    /// The kernel's aggregation.
+    pub fn kernel(self) -> fuzzy_kernel::Agg {
+        match self {
+            Aggregation::Max => fuzzy_kernel::Agg::Max,
+            Aggregation::BoundedSum => fuzzy_kernel::Agg::BoundedSum,
+            Aggregation::Sum => fuzzy_kernel::Agg::Sum,
+            Aggregation::ProbSum => fuzzy_kernel::Agg::ProbSum,
         }
     }
 }
@@ -535,6 +593,19 @@ impl Defuzzifier {
     /// Whether this defuzzifier is for Sugeno systems.
     pub fn is_sugeno(&self) -> bool {
         matches!(self, Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum)
+    }
+
+    /// What the kernel looks for, for the Mamdani variants (`None` for Sugeno).
+    pub fn kind(&self) -> Option<fuzzy_kernel::Kind> {
+        use fuzzy_kernel::Kind;
+        Some(match self {
+            Defuzzifier::Centroid(_) => Kind::Centroid,
+            Defuzzifier::Bisector(_) => Kind::Bisector,
+            Defuzzifier::SmallestOfMaximum(_) => Kind::Smallest,
+            Defuzzifier::LargestOfMaximum(_) => Kind::Largest,
+            Defuzzifier::MeanOfMaximum(_) => Kind::Mean,
+            Defuzzifier::WeightedAverage | Defuzzifier::WeightedSum => return None,
+        })
     }
 }
 

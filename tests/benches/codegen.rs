@@ -18,11 +18,11 @@ use criterion::{black_box, criterion_group, Criterion};
 use std::time::{Duration, Instant};
 
 mod paper {
-    fuzzy_macros::fuzzy!("../rules/self_tuning.fz");
+    fuzzy::fuzzy!("../rules/self_tuning.fz");
 }
 mod grids {
-    fuzzy_macros::fuzzy!("fixtures/grid3.fz");
-    fuzzy_macros::fuzzy!("fixtures/grid4.fz");
+    fuzzy::fuzzy!("fixtures/grid3.fz");
+    fuzzy::fuzzy!("fixtures/grid4.fz");
 }
 
 const N: usize = 10_000;

@@ -1,5 +1,5 @@
 //! The general strategy: every membership and every rule's firing strength in straight-line
-//! code, then the interpreter's defuzzifiers (ported to `core` in [`super::rt`]).
+//! code, then the kernel's defuzzifiers (`::fuzzy::kernel`, the interpreter's too).
 
 use super::{f64_lit, usize_lit, Parts};
 use crate::model::*;
@@ -7,43 +7,23 @@ use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
 
-/// A term as an `rt::Mf` constant expression.
+/// A term as a `kernel::Mf` constant expression.
 fn mf(shape: &Shape) -> TokenStream {
-    let p: Vec<TokenStream> = shape.params().into_iter().map(f64_lit).collect();
-    match shape {
-        Shape::Triangle { .. } => quote!(rt::Mf::Tri(#(#p),*)),
-        Shape::Trapezoid { .. } => quote!(rt::Mf::Trap(#(#p),*)),
-        Shape::Gaussian { .. } => quote!(rt::Mf::Gauss(#(#p),*)),
-        Shape::Bell { .. } => quote!(rt::Mf::Bell(#(#p),*)),
-        Shape::Sigmoid { .. } => quote!(rt::Mf::Sig(#(#p),*)),
-        Shape::Gauss2 { .. } => quote!(rt::Mf::Gauss2(#(#p),*)),
-        Shape::DiffSigmoid { .. } => quote!(rt::Mf::DSig(#(#p),*)),
-        Shape::ProdSigmoid { .. } => quote!(rt::Mf::PSig(#(#p),*)),
-        Shape::SShape { .. } => quote!(rt::Mf::S(#(#p),*)),
-        Shape::ZShape { .. } => quote!(rt::Mf::Z(#(#p),*)),
-        Shape::PiShape { .. } => quote!(rt::Mf::Pi(#(#p),*)),
-        Shape::Points { points } => {
-            let pairs = points.iter().map(|&(x, m)| {
-                let (x, m) = (f64_lit(x), f64_lit(m));
-                quote!((#x, #m))
-            });
-            quote!(rt::Mf::Pts(&[#(#pairs),*]))
-        }
-        Shape::Singleton { .. } => quote!(rt::Mf::Single(#(#p),*)),
-        Shape::Constant { .. } | Shape::Linear { .. } => quote!(rt::Mf::None),
+    let m = shape.to_mf();
+    let (name, params, n) = m.parts();
+    let name = format_ident!("{}", name);
+    if let fuzzy_kernel::Mf::Pts(points) = m {
+        let pairs = points.iter().map(|&(x, m)| {
+            let (x, m) = (f64_lit(x), f64_lit(m));
+            quote!((#x, #m))
+        });
+        return quote!(kernel::Mf::Pts(&[#(#pairs),*]));
     }
-}
-
-/// At most how many special points one implied set on `shape` pushes (see
-/// `rt::special_points`); at least 6, the most of the original shapes.
-fn special_point_capacity(shape: &Shape) -> usize {
-    match shape {
-        // Every point, and one clip crossing per segment.
-        Shape::Points { points } => (2 * points.len()).saturating_sub(1).max(6),
-        Shape::DiffSigmoid { .. } => 7,
-        Shape::PiShape { .. } => 8,
-        _ => 6,
+    if n == 0 {
+        return quote!(kernel::Mf::#name);
     }
+    let p = params[..n].iter().map(|&x| f64_lit(x));
+    quote!(kernel::Mf::#name(#(#p),*))
 }
 
 fn mu_ident(input: usize, term: usize) -> Ident {
@@ -112,7 +92,7 @@ pub(crate) fn emit(sys: &System) -> Parts {
         let nt = v.terms.len();
         let ts = v.terms.iter().map(|t| mf(&t.shape));
         let d = format!(" The terms of `{}`.", v.name);
-        prelude.extend(quote!(#[doc = #d] const #c: [rt::Mf; #nt] = [#(#ts),*];));
+        prelude.extend(quote!(#[doc = #d] const #c: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];));
     }
     let xs: Vec<Ident> = (0..n).map(|i| format_ident!("__x{}", i)).collect();
     let mut body = TokenStream::new();
@@ -130,7 +110,7 @@ pub(crate) fn emit(sys: &System) -> Parts {
         let c = format_ident!("IN_{}_TERMS", v.name);
         let x = &xs[i];
         let tl = usize_lit(t);
-        body.extend(quote!(let #m = rt::mf(&#c[#tl], #x);));
+        body.extend(quote!(let #m = #c[#tl].at(#x);));
     }
     let strengths = sys.rules.iter().map(|r| {
         let a = antecedent(sys, &r.antecedent);
@@ -266,14 +246,14 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         }
         let items = (0..nt).map(|t| {
             let tl = usize_lit(t);
-            quote!((#tl, l[#tl]))
+            quote!(kernel::ImpliedSet::new(#tl, l[#tl]))
         });
         s.extend(quote!(let sets = [#(#items),*];));
         (s, nt)
     } else {
         let items = cons.iter().map(|&(r, t)| {
             let (rl, tl) = (usize_lit(r), usize_lit(t));
-            quote!((#tl, f.w[#rl]))
+            quote!(kernel::ImpliedSet::new(#tl, f.w[#rl]))
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
@@ -288,69 +268,77 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     (p, f)
 }
 
-/// The defuzzification of Mamdani output `out` from a local `sets: [(usize, f64); k]`
-/// (term index, strength; zero strengths are ignored; index `nt` is "no term"), and the
-/// constant term table it uses.
+/// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;
+/// k]` (zero strengths are ignored), and the constant term table it uses.
 pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream, TokenStream) {
     let name = &out.var.name;
     let ops = sys.ops;
     let terms = &out.var.terms;
     let tab = format_ident!("OUT_{}_TERMS", name);
-    let nt1 = terms.len() + 1;
+    let nt = terms.len();
     let ts = terms.iter().map(|t| mf(&t.shape));
-    let d = format!(" The terms of `{name}` (and a last, empty one).");
-    let prelude = quote!(#[doc = #d] static #tab: [rt::Mf; #nt1] = [#(#ts,)* rt::Mf::None];);
+    let d = format!(" The terms of `{name}`.");
+    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
     let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
     let default = f64_lit(out.default);
-    let imp = match ops.implication {
-        Implication::Min => quote!(rt::Imp::Min),
-        Implication::Product => quote!(rt::Imp::Product),
-    };
-    let agg = match ops.aggregation {
-        Aggregation::Max => quote!(rt::Agg::Max),
-        Aggregation::Sum => quote!(rt::Agg::Sum),
-        Aggregation::BoundedSum => quote!(rt::Agg::BoundedSum),
-        Aggregation::ProbSum => quote!(rt::Agg::ProbSum),
-    };
-    let kind = match ops.defuzzifier {
-        Defuzzifier::Centroid(_) => quote!(rt::Kind::Centroid),
-        Defuzzifier::Bisector(_) => quote!(rt::Kind::Bisector),
-        Defuzzifier::SmallestOfMaximum(_) => quote!(rt::Kind::Smallest),
-        Defuzzifier::LargestOfMaximum(_) => quote!(rt::Kind::Largest),
-        _ => quote!(rt::Kind::Mean),
-    };
+    let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let kind = format_ident!(
+        "{}",
+        format!("{:?}", ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean))
+    );
+    let args = quote!(&#tab, &sets, kernel::Imp::#imp, kernel::Agg::#agg);
     let pwl = ops.aggregation != Aggregation::ProbSum && terms.iter().all(|t| t.shape.is_piecewise_linear());
-    let per_set = terms
-        .iter()
-        .map(|t| special_point_capacity(&t.shape))
-        .max()
-        .unwrap_or(6);
-    let b = usize_lit(2 + per_set * k);
-    // The smooth path adds at most `CROSS_SAMPLES` crossings per interval.
-    let bs = usize_lit((2 + per_set * k) * (super::rt::CROSS_SAMPLES + 1));
-    let kl = usize_lit(k.max(1));
-    let s = usize_lit(2 + k * k.saturating_sub(1) / 2);
-    let agg_fn = quote!(|y: f64| rt::aggregate_at(&#tab, &sets, #imp, #agg, y));
-    let value = match ops.defuzzifier.resolution() {
-        Some(Sampling {
-            n,
-            grid: Grid::Midpoint,
-        }) => {
-            let n = proc_macro2::Literal::u32_unsuffixed(n);
-            quote!(rt::sampled(&#agg_fn, #lo, #hi, #n, #kind))
+    let sizes = crate::interpret::scratch_sizes(out, ops, k);
+    let scratch = format_ident!("OUT_{}_SCRATCH", name);
+    let fuzzy_kernel::Sizes {
+        points,
+        lines,
+        splits,
+        pieces,
+    } = sizes;
+    let (points, lines, splits, pieces) = (
+        usize_lit(points),
+        usize_lit(lines),
+        usize_lit(splits),
+        usize_lit(pieces),
+    );
+    let sizes_item = {
+        let d = format!(" The kernel's scratch space for `{name}` (at most {k} implied sets at once).");
+        quote! {
+            #[doc = #d]
+            const #scratch: kernel::Sizes = kernel::Sizes { points: #points, lines: #lines, splits: #splits, pieces: #pieces };
         }
-        Some(Sampling {
-            n,
-            grid: Grid::Linspace,
-        }) => {
-            let n = proc_macro2::Literal::u32_unsuffixed(n);
-            quote!(rt::sampled_on(&#agg_fn, #lo, #hi, #n, rt::Grid::Linspace, #kind))
-        }
-        None if pwl => quote!(rt::pwl::<#b, #kl, #s>(&#tab, &sets, #imp, #agg, #lo, #hi, #kind)),
-        None => quote!({
-            let pts = rt::smooth_points::<#b, #bs>(&#tab, &sets, #imp, #agg, #lo, #hi);
-            rt::smooth(&#agg_fn, pts.as_slice(), #lo, #hi, #kind)
-        }),
     };
-    (prelude, quote!(rt::finish(#value, #lo, #hi, #default)))
+    let value = match ops.defuzzifier.resolution() {
+        Some(Sampling { n, grid }) => {
+            let n = proc_macro2::Literal::u32_unsuffixed(n);
+            let grid = format_ident!("{}", format!("{:?}", grid.kernel()));
+            quote! {
+                let v = kernel::defuzzify::sampled(
+                    &|y: f64| kernel::aggregate_at(#args, y), #lo, #hi, #n, kernel::Grid::#grid, kernel::Kind::#kind
+                );
+            }
+        }
+        None if pwl => {
+            prelude.extend(sizes_item);
+            quote! {
+                let mut points = [0.0f64; #scratch.points];
+                let mut lines = [(0.0f64, 0.0f64); #scratch.lines];
+                let mut splits = [0.0f64; #scratch.splits];
+                let mut scratch = kernel::defuzzify::PwlScratch { points: &mut points, lines: &mut lines, splits: &mut splits };
+                let v = kernel::defuzzify::pwl(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);
+            }
+        }
+        None => {
+            prelude.extend(sizes_item);
+            quote! {
+                let mut points = [0.0f64; #scratch.points];
+                let mut pieces = [kernel::Piece::ZERO; #scratch.pieces];
+                let mut scratch = kernel::defuzzify::SmoothScratch { points: &mut points, pieces: &mut pieces };
+                let v = kernel::defuzzify::smooth(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);
+            }
+        }
+    };
+    (prelude, quote!(#value kernel::finish(v, #lo, #hi, #default)))
 }

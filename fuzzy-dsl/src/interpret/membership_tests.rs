@@ -1,0 +1,394 @@
+//! Unit tests of the membership functions, their linear pieces and special points, through
+//! the model's shapes (the formulas live in `fuzzy-kernel`).
+
+use crate::interpret::membership;
+use crate::model::{Implication, Shape};
+
+fn linear_piece(shape: &Shape, p: f64, q: f64) -> (f64, f64) {
+    shape.to_mf().linear_piece(p, q)
+}
+
+fn special_points(shape: &Shape, imp: Implication, w: f64, out: &mut Vec<f64>) {
+    shape.to_mf().special_points(imp.kernel(), w, &mut |y| out.push(y));
+}
+
+#[test]
+fn triangle_values() {
+    let t = Shape::Triangle { a: 0.0, b: 1.0, c: 3.0 };
+    assert_eq!(membership(&t, -1.0), 0.0);
+    assert_eq!(membership(&t, 0.0), 0.0);
+    assert_eq!(membership(&t, 0.25), 0.25);
+    assert_eq!(membership(&t, 1.0), 1.0);
+    assert_eq!(membership(&t, 2.5), 0.25);
+    assert_eq!(membership(&t, 3.0), 0.0);
+    // Shoulders.
+    let l = Shape::Triangle { a: 0.0, b: 0.0, c: 1.0 };
+    assert_eq!(membership(&l, 0.0), 1.0);
+    assert_eq!(membership(&l, -0.1), 0.0);
+    assert_eq!(membership(&l, 0.5), 0.5);
+    let r = Shape::Triangle { a: 0.0, b: 1.0, c: 1.0 };
+    assert_eq!(membership(&r, 1.0), 1.0);
+    assert_eq!(membership(&r, 1.1), 0.0);
+    // a == b == c.
+    let p = Shape::Triangle { a: 0.5, b: 0.5, c: 0.5 };
+    assert_eq!(membership(&p, 0.5), 1.0);
+    assert_eq!(membership(&p, 0.5000001), 0.0);
+}
+
+#[test]
+fn trapezoid_values() {
+    let t = Shape::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 4.0,
+    };
+    assert_eq!(membership(&t, 0.5), 0.5);
+    assert_eq!(membership(&t, 1.0), 1.0);
+    assert_eq!(membership(&t, 2.0), 1.0);
+    assert_eq!(membership(&t, 3.0), 0.5);
+    assert_eq!(membership(&t, 4.0), 0.0);
+    let tri = Shape::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 1.0,
+        d: 2.0,
+    };
+    assert_eq!(membership(&tri, 1.0), 1.0);
+    assert_eq!(membership(&tri, 1.5), 0.5);
+    let point = Shape::Trapezoid {
+        a: 1.0,
+        b: 1.0,
+        c: 1.0,
+        d: 1.0,
+    };
+    assert_eq!(membership(&point, 1.0), 1.0);
+    assert_eq!(membership(&point, 0.0), 0.0);
+}
+
+#[test]
+fn smooth_values() {
+    let g = Shape::Gaussian { mean: 1.0, sigma: 2.0 };
+    assert_eq!(membership(&g, 1.0), 1.0);
+    assert!((membership(&g, 3.0) - (-0.5f64).exp()).abs() < 1e-15);
+    let b = Shape::Bell { a: 2.0, b: 1.5, c: 1.0 };
+    assert_eq!(membership(&b, 1.0), 1.0);
+    assert!((membership(&b, 3.0) - 0.5).abs() < 1e-15);
+    let s = Shape::Sigmoid {
+        slope: 3.0,
+        center: 1.0,
+    };
+    assert_eq!(membership(&s, 1.0), 0.5);
+    assert!(membership(&s, 1e300) == 1.0);
+    assert!(membership(&s, -1e300) == 0.0);
+    let s = Shape::Singleton { x: 2.0 };
+    assert_eq!(membership(&s, 2.0), 1.0);
+    assert_eq!(membership(&s, 2.1), 0.0);
+    assert_eq!(membership(&Shape::Constant { c: 1.0 }, 1.0), 0.0);
+    assert_eq!(membership(&Shape::Linear { coeffs: vec![1.0, 0.0] }, 1.0), 0.0);
+}
+
+#[test]
+fn never_nan() {
+    let shapes = [
+        Shape::Triangle {
+            a: -1e308,
+            b: 0.0,
+            c: 1e308,
+        },
+        Shape::Trapezoid {
+            a: -1e308,
+            b: 0.0,
+            c: 0.0,
+            d: 1e308,
+        },
+        Shape::Gaussian {
+            mean: 0.0,
+            sigma: 1e-300,
+        },
+        Shape::Gaussian { mean: 0.0, sigma: 0.0 },
+        Shape::Bell {
+            a: 1e-300,
+            b: 1e300,
+            c: 0.0,
+        },
+        Shape::Sigmoid {
+            slope: 0.0,
+            center: 0.0,
+        },
+        Shape::Sigmoid {
+            slope: 1e300,
+            center: -1e308,
+        },
+    ];
+    for s in &shapes {
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -1e308, 0.0, 1e308, 1e-300] {
+            let m = membership(s, x);
+            assert!((0.0..=1.0).contains(&m), "{s:?} at {x}: {m}");
+        }
+    }
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-15
+}
+
+#[test]
+fn gauss2_values() {
+    let g = Shape::Gauss2 {
+        mean1: 2.0,
+        sigma1: 1.0,
+        mean2: 4.0,
+        sigma2: 2.0,
+    };
+    for x in [2.0, 3.0, 4.0] {
+        assert_eq!(membership(&g, x), 1.0);
+    }
+    assert!(close(membership(&g, 1.0), (-0.5f64).exp()));
+    assert!(close(membership(&g, 8.0), (-2.0f64).exp()));
+    // mean1 > mean2: both flanks at once, the top is below 1.
+    let g = Shape::Gauss2 {
+        mean1: 4.0,
+        sigma1: 1.0,
+        mean2: 2.0,
+        sigma2: 1.0,
+    };
+    assert!(close(membership(&g, 3.0), (-1.0f64).exp()));
+    assert!(close(membership(&g, 5.0), (-4.5f64).exp()));
+}
+
+#[test]
+fn two_sigmoid_values() {
+    // sig(2, 1) - sig(2, 5) at 3 is (1 - e^-4) / (1 + e^-4) = tanh 2; the absolute value
+    // makes the order irrelevant.
+    let d = |s1, c1, s2, c2| Shape::DiffSigmoid {
+        slope1: s1,
+        center1: c1,
+        slope2: s2,
+        center2: c2,
+    };
+    assert!(close(membership(&d(2.0, 1.0, 2.0, 5.0), 3.0), 2.0f64.tanh()));
+    assert!(close(membership(&d(2.0, 5.0, 2.0, 1.0), 3.0), 2.0f64.tanh()));
+    assert!(close(
+        membership(&d(2.0, 1.0, 2.0, 5.0), 1.0),
+        0.5 - 1.0 / (1.0 + 8.0f64.exp())
+    ));
+    // Different slopes: zero where the sigmoids cross, 2 (x - 1) = 4 (x - 2) at x = 3.
+    assert_eq!(membership(&d(2.0, 1.0, 4.0, 2.0), 3.0), 0.0);
+    let p = Shape::ProdSigmoid {
+        slope1: 2.0,
+        center1: 1.0,
+        slope2: -2.0,
+        center2: 5.0,
+    };
+    let s = 1.0 / (1.0 + (-4.0f64).exp());
+    assert!(close(membership(&p, 3.0), s * s));
+    assert!(close(membership(&p, 1.0), 0.5 / (1.0 + (-8.0f64).exp())));
+}
+
+#[test]
+fn spline_values() {
+    let s = Shape::SShape { a: 0.0, b: 2.0 };
+    let z = Shape::ZShape { a: 0.0, b: 2.0 };
+    for (x, want) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (0.5, 0.125),
+        (1.0, 0.5),
+        (1.5, 0.875),
+        (2.0, 1.0),
+        (3.0, 1.0),
+    ] {
+        assert_eq!(membership(&s, x), want, "smf at {x}");
+        assert_eq!(membership(&z, x), 1.0 - want, "zmf at {x}");
+    }
+    let pi = Shape::PiShape {
+        a: 0.0,
+        b: 2.0,
+        c: 4.0,
+        d: 8.0,
+    };
+    for (x, want) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (1.0, 0.5),
+        (2.0, 1.0),
+        (3.0, 1.0),
+        (4.0, 1.0),
+        (5.0, 0.875),
+        (6.0, 0.5),
+        (7.0, 0.125),
+        (8.0, 0.0),
+        (9.0, 0.0),
+    ] {
+        assert_eq!(membership(&pi, x), want, "pimf at {x}");
+    }
+}
+
+#[test]
+fn points_values() {
+    // A vertical edge at 2 (from 1 down to 0.5): the largest value there.
+    let p = Shape::Points {
+        points: vec![(0.0, 0.0), (2.0, 1.0), (2.0, 0.5), (4.0, 0.5), (6.0, 0.0)],
+    };
+    for (x, want) in [
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (1.0, 0.5),
+        (2.0, 1.0),
+        (3.0, 0.5),
+        (4.0, 0.5),
+        (5.0, 0.25),
+        (6.0, 0.0),
+        (7.0, 0.0),
+    ] {
+        assert_eq!(membership(&p, x), want, "at {x}");
+    }
+    assert_eq!(membership(&p, f64::NAN), 0.0);
+    // Constant beyond the ends (IEC 61131-7).
+    let q = Shape::Points {
+        points: vec![(1.0, 0.25), (3.0, 0.75)],
+    };
+    assert_eq!(membership(&q, -1e300), 0.25);
+    assert_eq!(membership(&q, 2.0), 0.5);
+    assert_eq!(membership(&q, f64::INFINITY), 0.75);
+    // linsmf / linzmf as points agree with the triangle's edges.
+    let up = Shape::Points {
+        points: vec![(1.0, 0.0), (5.0, 1.0)],
+    };
+    let tri = Shape::Triangle { a: 1.0, b: 5.0, c: 5.0 };
+    for i in 0..=40 {
+        let x = 1.0 + 0.1 * f64::from(i);
+        assert_eq!(membership(&up, x), membership(&tri, x), "at {x}");
+    }
+}
+
+/// No jumps: at every special point, the values just left and right agree.
+#[test]
+fn smooth_shapes_are_continuous() {
+    let shapes = [
+        Shape::Gauss2 {
+            mean1: 2.0,
+            sigma1: 0.5,
+            mean2: 4.0,
+            sigma2: 2.0,
+        },
+        Shape::Gauss2 {
+            mean1: 4.0,
+            sigma1: 0.5,
+            mean2: 2.0,
+            sigma2: 2.0,
+        },
+        Shape::DiffSigmoid {
+            slope1: 3.0,
+            center1: 2.0,
+            slope2: 1.0,
+            center2: 6.0,
+        },
+        Shape::ProdSigmoid {
+            slope1: 3.0,
+            center1: 2.0,
+            slope2: -1.0,
+            center2: 6.0,
+        },
+        Shape::SShape { a: 1.0, b: 4.0 },
+        Shape::ZShape { a: 1.0, b: 4.0 },
+        Shape::PiShape {
+            a: 1.0,
+            b: 3.0,
+            c: 3.0,
+            d: 7.0,
+        },
+        Shape::Points {
+            points: vec![(0.0, 0.25), (2.0, 1.0), (3.0, 1.0), (3.5, 0.0), (8.0, 0.5)],
+        },
+    ];
+    for s in &shapes {
+        let mut pts = Vec::new();
+        special_points(s, Implication::Min, 0.3, &mut pts);
+        for x in pts {
+            let (l, m, r) = (membership(s, x - 1e-9), membership(s, x), membership(s, x + 1e-9));
+            assert!(
+                (l - m).abs() < 1e-7 && (r - m).abs() < 1e-7,
+                "{s:?} at {x}: {l} {m} {r}"
+            );
+        }
+    }
+}
+
+/// The clip crossings are where the shape equals the strength.
+#[test]
+fn clip_crossings() {
+    for w in [0.1, 0.3, 0.7, 0.95] {
+        for (s, n) in [
+            (Shape::SShape { a: 1.0, b: 4.0 }, 1),
+            (Shape::ZShape { a: 1.0, b: 4.0 }, 1),
+            (
+                Shape::PiShape {
+                    a: 1.0,
+                    b: 3.0,
+                    c: 5.0,
+                    d: 9.0,
+                },
+                2,
+            ),
+            (
+                Shape::Gauss2 {
+                    mean1: 2.0,
+                    sigma1: 0.5,
+                    mean2: 4.0,
+                    sigma2: 2.0,
+                },
+                2,
+            ),
+            (
+                Shape::Points {
+                    points: vec![(0.0, 0.0), (2.0, 1.0), (2.0, 0.0), (6.0, 1.0), (8.0, 1.0)],
+                },
+                2,
+            ),
+        ] {
+            let (mut plain, mut clipped) = (Vec::new(), Vec::new());
+            special_points(&s, Implication::Product, w, &mut plain);
+            special_points(&s, Implication::Min, w, &mut clipped);
+            let extra: Vec<f64> = clipped.iter().copied().filter(|x| !plain.contains(x)).collect();
+            assert_eq!(extra.len(), n, "{s:?} at {w}: {extra:?}");
+            for &x in &extra {
+                assert!((membership(&s, x) - w).abs() < 1e-12, "{s:?} at {w}: μ({x})");
+            }
+        }
+    }
+}
+
+#[test]
+fn points_pieces() {
+    let p = Shape::Points {
+        points: vec![(0.0, 0.0), (2.0, 1.0), (2.0, 0.5), (4.0, 0.5)],
+    };
+    assert_eq!(linear_piece(&p, -1.0, 0.0), (0.0, 0.0));
+    assert_eq!(linear_piece(&p, 1.0, 2.0), (0.5, 1.0));
+    assert_eq!(linear_piece(&p, 2.0, 3.0), (0.5, 0.5));
+    assert_eq!(linear_piece(&p, 4.0, 5.0), (0.5, 0.5));
+    let q = Shape::Points {
+        points: vec![(1.0, 1.0), (3.0, 0.0)],
+    };
+    assert_eq!(linear_piece(&q, 0.0, 1.0), (1.0, 1.0));
+    assert_eq!(linear_piece(&q, 1.0, 2.0), (1.0, 0.5));
+}
+
+#[test]
+fn pieces_are_one_sided_limits() {
+    // Left shoulder at 0: on (0, 0.5) the piece is the falling edge starting at 1.
+    let l = Shape::Triangle { a: 0.0, b: 0.0, c: 1.0 };
+    assert_eq!(linear_piece(&l, 0.0, 0.5), (1.0, 0.5));
+    assert_eq!(linear_piece(&l, -1.0, 0.0), (0.0, 0.0));
+    let t = Shape::Trapezoid {
+        a: 0.0,
+        b: 1.0,
+        c: 2.0,
+        d: 4.0,
+    };
+    assert_eq!(linear_piece(&t, 0.0, 1.0), (0.0, 1.0));
+    assert_eq!(linear_piece(&t, 1.0, 2.0), (1.0, 1.0));
+    assert_eq!(linear_piece(&t, 2.0, 3.0), (1.0, 0.5));
+}

@@ -1,0 +1,24 @@
+//! Fuzzy controllers compiled from `.fz` rule files at build time.
+//!
+//! This is the crate to depend on: one line in `Cargo.toml`,
+//!
+//! ```toml
+//! [dependencies]
+//! fuzzy = { path = "../fuzzy" }
+//! ```
+//!
+//! then
+//!
+//! ```ignore
+//! fuzzy::fuzzy!("rules/self_tuning.fz"); // relative to the crate's Cargo.toml
+//!
+//! let out = self_tuning::infer(e, de); // one module per system, one argument per input
+//! let (u, alpha) = (out.u, out.alpha); // one field per output
+//! ```
+//!
+//! The generated code calls [`kernel`] (the `no_std` inference kernel, re-exported here)
+//! by absolute path, `::fuzzy::kernel::...`, so it needs nothing but this crate and `core`.
+#![no_std]
+
+pub use fuzzy_kernel as kernel;
+pub use fuzzy_macros::fuzzy;
