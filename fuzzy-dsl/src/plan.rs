@@ -3,7 +3,9 @@
 //!
 //! [`Grid`]: a (possibly partial) grid of AND rules over inputs whose terms are triangular
 //! partitions, which is what a rule table gives. The generator turns it into straight-line
-//! code (`codegen::grid`), the interpreter into its fast path (`interpret::grid`).
+//! code (`codegen::grid`), the interpreter into its fast path (`interpret::grid`); the
+//! closed-form centroids' coefficients ([`max_centroid_sums`], [`sum_centroid_tables`]) are
+//! computed here once for both.
 
 use crate::model::*;
 
@@ -115,4 +117,135 @@ impl Grid {
     pub(crate) fn offset(&self, j: usize) -> usize {
         (0..self.m.len()).map(|i| self.bit(j, i) * self.strides[i]).sum()
     }
+}
+
+/// A quantity of the max-aggregation closed form, per term `j` or neighbour pair `k`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Q {
+    /// Min implication: `l - l²/2` of term `j`.
+    A(usize),
+    /// Min implication: `l/2 - l³/6` of term `j`.
+    Sm(usize),
+    /// Product implication: the level of term `j`.
+    L(usize),
+    /// The overlap of pair `k` (area part).
+    C(usize),
+    /// Product implication: the overlap of pair `k` (moment part).
+    Cm(usize),
+}
+
+/// Keep the terms whose coefficient exceeds `eps` in magnitude (the generator drops the
+/// rounding residue of its constant folding the same way).
+fn kept(terms: Vec<(f64, Q)>, eps: f64) -> Vec<(f64, Q)> {
+    terms.into_iter().filter(|(c, _)| c.abs() > eps).collect()
+}
+
+/// The closed-form centroid of a max aggregate over a triangular-partition output with
+/// implication `imp`: `(area, moment)` as sums `Σ c q` over the quantities [`Q`] (see
+/// `docs/codegen.md`): per term the area and moment of its implied set, minus, per pair of
+/// neighbours, the part where both overlap. Moment coefficients below `1e-14` of the
+/// universe's scale (rounding residue of the constant folding, e.g. where two widths differ
+/// in their last bit) are dropped, zero coefficients everywhere.
+pub(crate) fn max_centroid_sums(out: &Output, imp: Implication) -> (Vec<(f64, Q)>, Vec<(f64, Q)>) {
+    let nt = out.var.terms.len();
+    let q = peaks(&out.var);
+    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
+    let u = out.var.universe;
+    let eps = 1e-14 * u.width() * u.width().max(u.lo.abs().max(u.hi.abs()));
+    let (mut area, mut moment) = (Vec::new(), Vec::new());
+    for j in 0..nt {
+        let hl = if j > 0 { h[j - 1] } else { 0.0 };
+        let hr = if j + 1 < nt { h[j] } else { 0.0 };
+        let ql = if j > 0 { q[j - 1] } else { 0.0 };
+        match imp {
+            Implication::Min => {
+                let (cs, cg) = (hl * hl, hr * hr);
+                area.push((hl + hr, Q::A(j)));
+                moment.push((hl * ql + hr * q[j] + cg, Q::A(j)));
+                if (cs - cg).abs() > eps {
+                    moment.push((cs - cg, Q::Sm(j)));
+                }
+            }
+            Implication::Product => {
+                area.push((0.5 * (hl + hr), Q::L(j)));
+                moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), Q::L(j)));
+            }
+        }
+    }
+    for k in 0..nt.saturating_sub(1) {
+        match imp {
+            Implication::Min => {
+                area.push((-h[k], Q::C(k)));
+                moment.push((-h[k] * (q[k] + 0.5 * h[k]), Q::C(k)));
+            }
+            Implication::Product => {
+                area.push((-1.0, Q::C(k)));
+                moment.push((-1.0, Q::Cm(k)));
+            }
+        }
+    }
+    (kept(area, 0.0), kept(moment, eps))
+}
+
+/// The per-term area, moment and skew coefficient tables of a sum aggregate over a
+/// triangular-partition output with implication `imp` (one extra zero entry for "no
+/// rule"): the aggregate is a sum, so its area and moment are sums over the firing cells.
+pub(crate) fn sum_centroid_tables(out: &Output, imp: Implication) -> [Vec<f64>; 3] {
+    let nt = out.var.terms.len();
+    let q = peaks(&out.var);
+    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
+    let (mut c1, mut c2, mut c3) = (vec![], vec![], vec![]);
+    for j in 0..nt {
+        let hl = if j > 0 { h[j - 1] } else { 0.0 };
+        let hr = if j + 1 < nt { h[j] } else { 0.0 };
+        let ql = if j > 0 { q[j - 1] } else { 0.0 };
+        match imp {
+            Implication::Min => {
+                c1.push(hl + hr);
+                c2.push(hl * ql + hr * q[j] + hr * hr);
+                c3.push(hl * hl - hr * hr);
+            }
+            Implication::Product => {
+                c1.push(0.5 * (hl + hr));
+                c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
+                c3.push(0.0);
+            }
+        }
+    }
+    for c in [&mut c1, &mut c2, &mut c3] {
+        c.push(0.0);
+    }
+    [c1, c2, c3]
+}
+
+/// The Sugeno tables of an output over `n_in` inputs: the constant part of each term
+/// (singleton, constant, a linear term's last coefficient) and, when some term is linear,
+/// each term's input coefficients; one extra zero entry each for "no rule".
+#[allow(clippy::type_complexity)]
+pub(crate) fn sugeno_tables(n_in: usize, out: &Output) -> (Vec<f64>, Option<Vec<Vec<f64>>>) {
+    let consts = out
+        .var
+        .terms
+        .iter()
+        .map(|t| match &t.shape {
+            Shape::Singleton { x } => *x,
+            Shape::Constant { c } => *c,
+            Shape::Linear { coeffs } => coeffs.get(n_in).copied().unwrap_or(0.0),
+            _ => 0.0,
+        })
+        .chain([0.0])
+        .collect();
+    let any_linear = out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }));
+    let coeffs = any_linear.then(|| {
+        out.var
+            .terms
+            .iter()
+            .map(|t| match &t.shape {
+                Shape::Linear { coeffs } => (0..n_in).map(|i| coeffs.get(i).copied().unwrap_or(0.0)).collect(),
+                _ => vec![0.0; n_in],
+            })
+            .chain([vec![0.0; n_in]])
+            .collect()
+    });
+    (consts, coeffs)
 }

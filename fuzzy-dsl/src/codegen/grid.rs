@@ -6,7 +6,7 @@ use crate::model::*;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
-pub(crate) use crate::plan::{peaks, Grid};
+pub(crate) use crate::plan::{peaks, Grid, Q};
 
 impl Grid {
     /// Emit the code of the system.
@@ -285,33 +285,19 @@ fn sugeno_output(
     let n_in = sys.inputs.len();
     let zc = format_ident!("OUT_{}_CONST", name);
     let zk = format_ident!("OUT_{}_COEFFS", name);
-    let any_linear = out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }));
-    let consts = out
-        .var
-        .terms
-        .iter()
-        .map(|t| match &t.shape {
-            Shape::Singleton { x } => *x,
-            Shape::Constant { c } => *c,
-            Shape::Linear { coeffs } => coeffs.get(n_in).copied().unwrap_or(0.0),
-            _ => 0.0,
-        })
-        .chain([0.0])
-        .map(f64_lit);
+    let (consts, coeffs) = crate::plan::sugeno_tables(n_in, out);
+    let any_linear = coeffs.is_some();
+    let consts = consts.into_iter().map(f64_lit);
     let ncn = nt + 1;
     let dz = format!(" Constant part of each term of `{name}`.");
     prelude.extend(quote!(#[doc = #dz] static #zc: [f64; #ncn] = [#(#consts),*];));
-    if any_linear {
-        let rows = out.var.terms.iter().map(|t| {
-            let cs = (0..n_in).map(|i| match &t.shape {
-                Shape::Linear { coeffs } => f64_lit(coeffs.get(i).copied().unwrap_or(0.0)),
-                _ => f64_lit(0.0),
-            });
+    if let Some(rows) = coeffs {
+        let rows = rows.into_iter().map(|r| {
+            let cs = r.into_iter().map(f64_lit);
             quote!([#(#cs),*])
         });
-        let zero = (0..n_in).map(|_| f64_lit(0.0));
         let dk = format!(" Input coefficients of each term of `{name}`.");
-        prelude.extend(quote!(#[doc = #dk] static #zk: [[f64; #n_in]; #ncn] = [#(#rows,)* [#(#zero),*]];));
+        prelude.extend(quote!(#[doc = #dk] static #zk: [[f64; #n_in]; #ncn] = [#(#rows),*];));
     }
     let mut steps = TokenStream::new();
     for j in 0..nc {
@@ -354,16 +340,12 @@ fn sugeno_output(
     (prelude, f, false)
 }
 
-/// `c_0 e_0 + c_1 e_1 - ...` with the signs folded into the operators; coefficients below
-/// `eps` in magnitude (rounding residue of the constant folding, e.g. `1e-17` where two
-/// widths differ in their last bit) are dropped.
-fn linear_sum(terms: &[(f64, TokenStream)], eps: f64) -> TokenStream {
+/// `c_0 e_0 + c_1 e_1 - ...` with the signs folded into the operators (the plan has
+/// dropped negligible coefficients already).
+fn linear_sum(terms: &[(f64, TokenStream)]) -> TokenStream {
     let mut out = TokenStream::new();
     let mut first = true;
     for (c, e) in terms {
-        if c.abs() <= eps {
-            continue;
-        }
         let mag = f64_lit(c.abs());
         let term = if c.abs() == 1.0 { quote!(#e) } else { quote!(#mag * #e) };
         out.extend(match (first, *c < 0.0) {
@@ -382,8 +364,8 @@ fn linear_sum(terms: &[(f64, TokenStream)], eps: f64) -> TokenStream {
 }
 
 /// Exact centroid with max aggregation over a triangular-partition output, in closed form
-/// (see `docs/codegen.md`): per term the area and moment of its implied set, minus, per
-/// pair of neighbours, the part where both overlap.
+/// (see `docs/codegen.md`): the sums of [`crate::plan::max_centroid_sums`] over the levels'
+/// per-term and per-pair quantities.
 fn max_centroid(
     out: &Output,
     fname: &Ident,
@@ -397,43 +379,25 @@ fn max_centroid(
     let default = f64_lit(out.default);
     let q = peaks(&out.var);
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
-    let scale = out.var.universe.width()
-        * out
-            .var
-            .universe
-            .width()
-            .max(out.var.universe.lo.abs().max(out.var.universe.hi.abs()));
-    let eps = 1e-14 * scale;
+    let (area, moment) = crate::plan::max_centroid_sums(out, imp);
     let ls: Vec<Ident> = (0..nt).map(|j| format_ident!("l{}", j)).collect();
-    let mut area: Vec<(f64, TokenStream)> = Vec::new();
-    let mut moment: Vec<(f64, TokenStream)> = Vec::new();
+    let ident = |x: &Q| match *x {
+        Q::A(j) => format_ident!("a{}", j),
+        Q::Sm(j) => format_ident!("sm{}", j),
+        Q::L(j) => format_ident!("l{}", j),
+        Q::C(k) => format_ident!("c{}", k),
+        Q::Cm(k) => format_ident!("cm{}", k),
+    };
     let mut per_term = TokenStream::new();
     let mut per_pair = TokenStream::new();
-    for j in 0..nt {
-        let hl = if j > 0 { h[j - 1] } else { 0.0 };
-        let hr = if j + 1 < nt { h[j] } else { 0.0 };
-        let ql = if j > 0 { q[j - 1] } else { 0.0 };
-        let l = &ls[j];
-        match imp {
-            Implication::Min => {
-                // Clipped triangle at level l: area (hl + hr) A and moment
-                // (cQ + cG) A + (cS - cG) SM, with A = l - l²/2, SM = l/2 - l³/6,
-                // cQ = hl Q_j-1 + hr Q_j, cS = hl², cG = hr².
-                let a = format_ident!("a{}", j);
-                let (cs, cg) = (hl * hl, hr * hr);
-                per_term.extend(quote!(let #a = #l * (1.0 - 0.5 * #l);));
-                area.push((hl + hr, quote!(#a)));
-                moment.push((hl * ql + hr * q[j] + cg, quote!(#a)));
-                if (cs - cg).abs() > eps {
-                    let sm = format_ident!("sm{}", j);
-                    per_term.extend(quote!(let #sm = #l * (0.5 - #l * #l * (1.0 / 6.0));));
-                    moment.push((cs - cg, quote!(#sm)));
-                }
-            }
-            Implication::Product => {
-                // Scaled triangle: l times the triangle's area and moment.
-                area.push((0.5 * (hl + hr), quote!(#l)));
-                moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), quote!(#l)));
+    for (j, l) in ls.iter().enumerate() {
+        if imp == Implication::Min {
+            // Clipped triangle at level l: A = l - l²/2, SM = l/2 - l³/6 (where used).
+            let a = format_ident!("a{}", j);
+            per_term.extend(quote!(let #a = #l * (1.0 - 0.5 * #l);));
+            if moment.iter().any(|(_, x)| matches!(x, Q::Sm(i) if *i == j)) {
+                let sm = format_ident!("sm{}", j);
+                per_term.extend(quote!(let #sm = #l * (0.5 - #l * #l * (1.0 / 6.0));));
             }
         }
     }
@@ -449,8 +413,6 @@ fn max_centroid(
                     let #c = __min(__min(#a, #b), 0.5);
                     let #c = #c - #c * #c;
                 });
-                area.push((-h[k], quote!(#c)));
-                moment.push((-h[k] * (q[k] + 0.5 * h[k]), quote!(#c)));
             }
             Implication::Product => {
                 // The minimum of two scaled neighbours is a triangle over the segment
@@ -468,16 +430,28 @@ fn max_centroid(
                         }
                     };
                 });
-                area.push((-1.0, quote!(#c)));
-                moment.push((-1.0, quote!(#m)));
             }
         }
     }
     let doc = format!(
         " `{name}`: the level of each of its {nt} terms from the {nc} firing cells, then the exact centroid in closed form."
     );
-    let area_sum = linear_sum(&area, 0.0);
-    let moment_sum = linear_sum(&moment, eps);
+    let area: Vec<(f64, TokenStream)> = area
+        .iter()
+        .map(|(c, x)| {
+            let i = ident(x);
+            (*c, quote!(#i))
+        })
+        .collect();
+    let moment: Vec<(f64, TokenStream)> = moment
+        .iter()
+        .map(|(c, x)| {
+            let i = ident(x);
+            (*c, quote!(#i))
+        })
+        .collect();
+    let area_sum = linear_sum(&area);
+    let moment_sum = linear_sum(&moment);
     quote! {
         #[doc = #doc]
         #[inline(always)]
@@ -511,29 +485,7 @@ fn sum_centroid(
     let nl = nt + 1;
     let name = &out.var.name;
     let default = f64_lit(out.default);
-    let q = peaks(&out.var);
-    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
-    let (mut c1, mut c2, mut c3) = (vec![], vec![], vec![]);
-    for j in 0..nt {
-        let hl = if j > 0 { h[j - 1] } else { 0.0 };
-        let hr = if j + 1 < nt { h[j] } else { 0.0 };
-        let ql = if j > 0 { q[j - 1] } else { 0.0 };
-        match imp {
-            Implication::Min => {
-                c1.push(hl + hr);
-                c2.push(hl * ql + hr * q[j] + hr * hr);
-                c3.push(hl * hl - hr * hr);
-            }
-            Implication::Product => {
-                c1.push(0.5 * (hl + hr));
-                c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
-                c3.push(0.0);
-            }
-        }
-    }
-    for c in [&mut c1, &mut c2, &mut c3] {
-        c.push(0.0);
-    }
+    let [c1, c2, c3] = crate::plan::sum_centroid_tables(out, imp);
     let tabs: Vec<Ident> = ["AREA", "MOMENT", "SKEW"]
         .iter()
         .map(|s| format_ident!("OUT_{}_{}", name, s))

@@ -7,8 +7,8 @@
 //! (`docs/codegen.md`); any other output feeds the firing cells to the kernel. Agrees with
 //! the general path and the generated code to rounding (the tests check `1e-12`).
 
-use crate::model::{Aggregation, AndOp, Defuzzifier, Implication, Output, Shape, System};
-use crate::plan::{peaks, Grid};
+use crate::model::{Aggregation, AndOp, Defuzzifier, Implication, Output, System};
+use crate::plan::{max_centroid_sums, peaks, sugeno_tables, sum_centroid_tables, Grid, Q};
 use fuzzy_kernel::defuzzify::{self, PwlScratch, SmoothScratch};
 use fuzzy_kernel::{ImpliedSet, Mf, Piece};
 
@@ -20,21 +20,6 @@ struct Input {
     peaks: Vec<f64>,
     inv_widths: Vec<f64>,
     stride: usize,
-}
-
-/// A quantity of the max-aggregation closed form, per term `j` or neighbour pair `k`.
-#[derive(Debug, Clone, Copy)]
-enum Q {
-    /// Min implication: `l - l²/2` of term `j`.
-    A(usize),
-    /// Min implication: `l/2 - l³/6` of term `j`.
-    Sm(usize),
-    /// Product implication: the level of term `j`.
-    L(usize),
-    /// The overlap of pair `k` (area part).
-    C(usize),
-    /// Product implication: the overlap of pair `k` (moment part).
-    Cm(usize),
 }
 
 /// How one output is computed from the firing cells.
@@ -455,12 +440,6 @@ fn linear_sum(terms: &[(f64, Q)], at: &impl Fn(&Q) -> f64) -> f64 {
     acc
 }
 
-/// Keep the terms whose coefficient exceeds `eps` in magnitude (the generator drops the
-/// rounding residue of its constant folding the same way).
-fn kept(terms: Vec<(f64, Q)>, eps: f64) -> Vec<(f64, Q)> {
-    terms.into_iter().filter(|(c, _)| c.abs() > eps).collect()
-}
-
 /// The plan of output `o`.
 fn output<'s>(sys: &System, g: &Grid, o: usize, out: &'s Output) -> Out<'s> {
     let cells = &g.by_output[o];
@@ -507,31 +486,7 @@ fn output<'s>(sys: &System, g: &Grid, o: usize, out: &'s Output) -> Out<'s> {
 }
 
 fn sugeno_plan(sys: &System, out: &Output) -> How<'static> {
-    let n_in = sys.inputs.len();
-    let consts = out
-        .var
-        .terms
-        .iter()
-        .map(|t| match &t.shape {
-            Shape::Singleton { x } => *x,
-            Shape::Constant { c } => *c,
-            Shape::Linear { coeffs } => coeffs.get(n_in).copied().unwrap_or(0.0),
-            _ => 0.0,
-        })
-        .chain([0.0])
-        .collect();
-    let any_linear = out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }));
-    let coeffs = any_linear.then(|| {
-        out.var
-            .terms
-            .iter()
-            .map(|t| match &t.shape {
-                Shape::Linear { coeffs } => (0..n_in).map(|i| coeffs.get(i).copied().unwrap_or(0.0)).collect(),
-                _ => vec![0.0; n_in],
-            })
-            .chain([vec![0.0; n_in]])
-            .collect()
-    });
+    let (consts, coeffs) = sugeno_tables(sys.inputs.len(), out);
     How::Sugeno {
         avg: sys.ops.defuzzifier == Defuzzifier::WeightedAverage,
         consts,
@@ -539,85 +494,25 @@ fn sugeno_plan(sys: &System, out: &Output) -> How<'static> {
     }
 }
 
-/// The closed-form centroid of a max aggregate over a triangular-partition output (see
-/// `codegen::grid::max_centroid`, which emits the same sums).
+/// The closed-form centroid of a max aggregate over a triangular-partition output (the
+/// sums the generator emits).
 fn max_plan(out: &Output, imp: Implication) -> How<'static> {
-    let nt = out.var.terms.len();
-    let q = peaks(&out.var);
-    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
-    let u = out.var.universe;
-    let eps = 1e-14 * u.width() * u.width().max(u.lo.abs().max(u.hi.abs()));
-    let (mut area, mut moment) = (Vec::new(), Vec::new());
-    for j in 0..nt {
-        let hl = if j > 0 { h[j - 1] } else { 0.0 };
-        let hr = if j + 1 < nt { h[j] } else { 0.0 };
-        let ql = if j > 0 { q[j - 1] } else { 0.0 };
-        match imp {
-            Implication::Min => {
-                let (cs, cg) = (hl * hl, hr * hr);
-                area.push((hl + hr, Q::A(j)));
-                moment.push((hl * ql + hr * q[j] + cg, Q::A(j)));
-                if (cs - cg).abs() > eps {
-                    moment.push((cs - cg, Q::Sm(j)));
-                }
-            }
-            Implication::Product => {
-                area.push((0.5 * (hl + hr), Q::L(j)));
-                moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), Q::L(j)));
-            }
-        }
-    }
-    for k in 0..nt.saturating_sub(1) {
-        match imp {
-            Implication::Min => {
-                area.push((-h[k], Q::C(k)));
-                moment.push((-h[k] * (q[k] + 0.5 * h[k]), Q::C(k)));
-            }
-            Implication::Product => {
-                area.push((-1.0, Q::C(k)));
-                moment.push((-1.0, Q::Cm(k)));
-            }
-        }
-    }
+    let (area, moment) = max_centroid_sums(out, imp);
     How::MaxCentroid {
         imp,
-        peaks: q,
-        area: kept(area, 0.0),
-        moment: kept(moment, eps),
+        peaks: peaks(&out.var),
+        area,
+        moment,
     }
 }
 
-/// The per-term area, moment and skew tables of a sum aggregate over a
-/// triangular-partition output (see `codegen::grid::sum_centroid`).
+/// The per-term tables of a sum aggregate over a triangular-partition output.
 fn sum_plan(out: &Output, imp: Implication) -> How<'static> {
-    let nt = out.var.terms.len();
-    let q = peaks(&out.var);
-    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
-    let (mut c1, mut c2, mut c3) = (vec![], vec![], vec![]);
-    for j in 0..nt {
-        let hl = if j > 0 { h[j - 1] } else { 0.0 };
-        let hr = if j + 1 < nt { h[j] } else { 0.0 };
-        let ql = if j > 0 { q[j - 1] } else { 0.0 };
-        match imp {
-            Implication::Min => {
-                c1.push(hl + hr);
-                c2.push(hl * ql + hr * q[j] + hr * hr);
-                c3.push(hl * hl - hr * hr);
-            }
-            Implication::Product => {
-                c1.push(0.5 * (hl + hr));
-                c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
-                c3.push(0.0);
-            }
-        }
-    }
-    for c in [&mut c1, &mut c2, &mut c3] {
-        c.push(0.0);
-    }
+    let [area, moment, skew] = sum_centroid_tables(out, imp);
     How::SumCentroid {
         imp,
-        area: c1,
-        moment: c2,
-        skew: c3,
+        area,
+        moment,
+        skew,
     }
 }
