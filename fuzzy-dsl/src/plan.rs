@@ -119,6 +119,9 @@ impl Grid {
     }
 }
 
+/// A sum `Σ c q` of quantities with constant coefficients, in order.
+pub(crate) type LinearSum = Vec<(f64, Q)>;
+
 /// A quantity of the max-aggregation closed form, per term `j` or neighbour pair `k`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Q {
@@ -146,7 +149,7 @@ fn kept(terms: Vec<(f64, Q)>, eps: f64) -> Vec<(f64, Q)> {
 /// neighbours, the part where both overlap. Moment coefficients below `1e-14` of the
 /// universe's scale (rounding residue of the constant folding, e.g. where two widths differ
 /// in their last bit) are dropped, zero coefficients everywhere.
-pub(crate) fn max_centroid_sums(out: &Output, imp: Implication) -> (Vec<(f64, Q)>, Vec<(f64, Q)>) {
+pub(crate) fn max_centroid_sums(out: &Output, imp: Implication) -> (LinearSum, LinearSum) {
     let nt = out.var.terms.len();
     let q = peaks(&out.var);
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
