@@ -44,14 +44,7 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
     }
 }
 
-/// Words a Rust identifier may not be (the generated code names modules, arguments and
-/// fields after systems and variables).
-const RUST_KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern", "false", "fn",
-    "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self",
-    "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "abstract", "become",
-    "box", "do", "final", "gen", "macro", "override", "priv", "try", "typeof", "unsized", "virtual", "yield", "_",
-];
+use crate::keywords::RUST as RUST_KEYWORDS;
 
 struct Checker<'a> {
     file: &'a SourceFile,
@@ -1184,19 +1177,7 @@ fn canonical(a: &Antecedent) -> String {
     }
 }
 
-/// `n` evenly spaced triangles with 50 % overlap over `u`; the end terms have their peak on
-/// the universe bound (left and right shoulders). `n >= 2`.
-pub fn triangle_partition(u: Universe, n: usize) -> Vec<Shape> {
-    let step = (u.hi - u.lo) / (n - 1) as f64;
-    let peak = |k: usize| if k + 1 == n { u.hi } else { u.lo + k as f64 * step };
-    (0..n)
-        .map(|k| Shape::Triangle {
-            a: peak(k.saturating_sub(1)),
-            b: peak(k),
-            c: peak((k + 1).min(n - 1)),
-        })
-        .collect()
-}
+pub use crate::model::triangle_partition;
 
 fn shape_arity(name: &str) -> Option<(&'static str, Option<usize>)> {
     Some(match name {

@@ -417,10 +417,7 @@ pub fn recover_names(bytes: &[u8]) -> Vec<SkeletonSystem> {
         }
     }
     // Only usable, distinct names.
-    let keywords = [
-        "in", "is", "default", "system", "input", "output", "table", "if", "then", "and", "or", "not", "with",
-    ];
-    let ok = |n: &String| is_ident(n) && !keywords.contains(&n.as_str()) && syn_ident_ok(n);
+    let ok = |n: &String| is_ident(n) && !crate::keywords::is_fz(n) && !crate::keywords::is_rust(n);
     let mut seen = Vec::new();
     systems.retain(|s| {
         ok(&s.name) && !seen.contains(&s.name) && {
@@ -445,18 +442,6 @@ pub fn recover_names(bytes: &[u8]) -> Vec<SkeletonSystem> {
         });
     }
     systems
-}
-
-/// Whether `name` can be an identifier (not a Rust keyword).
-fn syn_ident_ok(name: &str) -> bool {
-    const RUST_KEYWORDS: &[&str] = &[
-        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl",
-        "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct",
-        "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
-        "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
-        "gen", "_",
-    ];
-    !RUST_KEYWORDS.contains(&name)
 }
 
 /// Modules with the public items of the real expansion, whose functions return zeros

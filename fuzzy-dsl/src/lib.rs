@@ -15,6 +15,7 @@ pub mod codegen;
 pub mod diagnostic;
 pub mod interop;
 pub mod interpret;
+pub mod keywords;
 pub mod model;
 pub mod parse;
 mod plan;

@@ -425,6 +425,20 @@ impl Shape {
     }
 }
 
+/// `n` evenly spaced triangles with 50 % overlap over `u` (what `triangles(...)` declares);
+/// the end terms have their peak on the universe bound (left and right shoulders). `n >= 2`.
+pub fn triangle_partition(u: Universe, n: usize) -> Vec<Shape> {
+    let step = (u.hi - u.lo) / (n - 1) as f64;
+    let peak = |k: usize| if k + 1 == n { u.hi } else { u.lo + k as f64 * step };
+    (0..n)
+        .map(|k| Shape::Triangle {
+            a: peak(k.saturating_sub(1)),
+            b: peak(k),
+            c: peak((k + 1).min(n - 1)),
+        })
+        .collect()
+}
+
 /// An output variable: a variable plus what it yields when no rule fires.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Output {

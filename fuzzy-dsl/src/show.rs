@@ -4,7 +4,7 @@
 //! result parses and checks to the same model (a property the tests check). The smaller
 //! functions print single rules and conditions for messages, snapshots and generated docs.
 
-use crate::check::triangle_partition;
+use crate::model::triangle_partition;
 use crate::model::*;
 use std::fmt::Write;
 

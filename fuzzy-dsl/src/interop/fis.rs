@@ -122,19 +122,11 @@ pub fn sanitize_name(name: &str) -> String {
     if out.starts_with(|c: char| c.is_ascii_digit()) {
         out.insert(0, '_');
     }
-    if RUST_KEYWORDS.contains(&out.as_str()) {
+    if crate::keywords::is_rust(&out) {
         out.push('_');
     }
     out
 }
-
-/// Words a `.fz` name may not be (the checker's list).
-const RUST_KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern", "false", "fn",
-    "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self",
-    "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "abstract", "become",
-    "box", "do", "final", "gen", "macro", "override", "priv", "try", "typeof", "unsized", "virtual", "yield", "_",
-];
 
 /// MATLAB's sampling grid in the model and the parse tree.
 mod sampling {
