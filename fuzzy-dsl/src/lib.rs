@@ -12,10 +12,16 @@
 pub mod ast;
 pub mod check;
 pub mod codegen;
+pub mod coverage;
 pub mod diagnostic;
+pub mod expr;
+pub mod fmt;
 pub mod interop;
 pub mod interpret;
 pub mod keywords;
+pub mod limits;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod parse;
 mod plan;
