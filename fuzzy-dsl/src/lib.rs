@@ -18,11 +18,13 @@ pub mod expr;
 pub mod fmt;
 pub mod interop;
 pub mod interpret;
+pub mod keywords;
 pub mod limits;
 #[cfg(feature = "lsp")]
 pub mod lsp;
 pub mod model;
 pub mod parse;
+mod plan;
 #[cfg(feature = "cli")]
 pub mod plot;
 pub mod show;
