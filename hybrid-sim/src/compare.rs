@@ -5,59 +5,12 @@
 
 use std::time::{Duration, Instant};
 
-use crate::control::Controller;
 use crate::metrics::Metrics;
 use crate::scenario::Setup;
 use crate::sim::{RunOutcome, SimError, Trace};
 use crate::trajectory::ForceShape;
 
-/// Which controller to run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum ControllerKind {
-    /// Conventional PD hybrid controller (eqs. 14–21).
-    Pd,
-    /// Self-tuning fuzzy hybrid controller (eqs. 22–25), eq. (24) reading taken from the
-    /// scenario (`controller.fuzzy_force_inv_ke`, default: as printed).
-    Fuzzy,
-    /// The fuzzy controller with `fuzzy_force_inv_ke = false` forced, whatever the
-    /// scenario says: `a_NZ = f̈_Nd/k̂_e + u_NZ`.
-    FuzzyNoInvKe,
-}
-
-impl ControllerKind {
-    /// The default comparison: PD and fuzzy.
-    pub const DEFAULT: [Self; 2] = [Self::Pd, Self::Fuzzy];
-
-    /// Label used in file names and tables.
-    pub fn label(self) -> &'static str {
-        match self {
-            Self::Pd => "pd",
-            Self::Fuzzy => "fuzzy",
-            Self::FuzzyNoInvKe => "fuzzy_no_inv_ke",
-        }
-    }
-
-    /// The controller for a setup.
-    pub fn build(self, setup: &Setup) -> Box<dyn Controller> {
-        match self {
-            Self::Pd => Box::new(setup.pd_controller()),
-            Self::Fuzzy => Box::new(setup.fuzzy_controller()),
-            Self::FuzzyNoInvKe => {
-                let mut c = setup.fuzzy_controller();
-                c.inv_ke_on_fuzzy_term = false;
-                Box::new(c)
-            }
-        }
-    }
-}
-
-/// Label of a force profile in file names and tables (`exp` / `step`).
-pub fn force_label(shape: ForceShape) -> &'static str {
-    match shape {
-        ForceShape::Exponential => "exp",
-        ForceShape::Step => "step",
-    }
-}
+pub use crate::scenario::ControllerKind;
 
 /// One finished run.
 #[derive(Debug, Clone)]
@@ -83,12 +36,7 @@ pub struct RunResult {
 impl RunResult {
     /// `<scenario>_<controller>_<force>` (as `hybrid-sim run` names its files).
     pub fn stem(&self) -> String {
-        format!(
-            "{}_{}_{}",
-            self.scenario,
-            self.controller.label(),
-            force_label(self.force)
-        )
+        format!("{}_{}_{}", self.scenario, self.controller.label(), self.force.label())
     }
 }
 
@@ -118,6 +66,54 @@ pub fn run_one(setup: &Setup, scenario: &str, controller: ControllerKind) -> Res
         metrics,
         wall_time,
     })
+}
+
+/// Why a comparison could not be carried out (a run that diverges is a result, not an
+/// error).
+#[derive(Debug, thiserror::Error)]
+pub enum CompareError {
+    /// A scenario could not be turned into a runnable set-up.
+    #[error("building scenario {scenario}: {source}")]
+    Setup {
+        /// Scenario name.
+        scenario: String,
+        /// The error.
+        source: crate::scenario::ScenarioError,
+    },
+    /// The simulation settings were refused.
+    #[error("scenario {scenario}: {source}")]
+    Sim {
+        /// Scenario name.
+        scenario: String,
+        /// The error.
+        source: SimError,
+    },
+}
+
+/// The comparison: every scenario (named by its file stem) × force profile × controller,
+/// in that order. Pure computation; [`crate::report::write_compare`] writes the files.
+pub fn run_compare(
+    scenarios: &[(String, crate::scenario::Scenario)],
+    forces: &[ForceShape],
+    controllers: &[ControllerKind],
+) -> Result<Vec<RunResult>, CompareError> {
+    let mut results = Vec::new();
+    for (name, sc) in scenarios {
+        for &force in forces {
+            let setup = sc.build(force).map_err(|source| CompareError::Setup {
+                scenario: name.clone(),
+                source,
+            })?;
+            for &kind in controllers {
+                let r = run_one(&setup, name, kind).map_err(|source| CompareError::Sim {
+                    scenario: name.clone(),
+                    source,
+                })?;
+                results.push(r);
+            }
+        }
+    }
+    Ok(results)
 }
 
 /// Columns of `metrics.csv` / `metrics.md`.
@@ -161,10 +157,11 @@ pub fn sig_digits(v: f64, sig: usize) -> String {
 /// One metrics-table row, numbers rounded to `sig` significant digits.
 pub fn metrics_row(r: &RunResult, sig: usize) -> Vec<String> {
     let m = &r.metrics;
-    let opt = |v: Option<f64>| v.map_or_else(|| "none".to_string(), |x| sig_digits(x, sig));
+    // An absent value (never settled, no contact) is an empty field, as CSV readers expect.
+    let opt = |v: Option<f64>| v.map_or_else(String::new, |x| sig_digits(x, sig));
     vec![
         r.scenario.clone(),
-        force_label(r.force).to_string(),
+        r.force.label().to_string(),
         r.controller.label().to_string(),
         sig_digits(m.rms_tangent_error_m, sig),
         sig_digits(m.max_tangent_error_m, sig),

@@ -475,7 +475,7 @@ impl ArmParams {
 mod tests {
     use super::*;
 
-    const CSV: &str = include_str!("../../tests/data/arm2_dynamics.csv");
+    const CSV: &str = include_str!("../tests/data/arm2_dynamics.csv");
 
     fn rows() -> Vec<Vec<f64>> {
         CSV.lines()

@@ -21,8 +21,11 @@
 //! * [`sweep_plot`]: the sweep's figures (ECDFs, error against wall stiffness);
 //! * [`rules`]: the paper's Tables 1–2, compiled from `rules/self_tuning.fz` by `fuzzy!`.
 
+#[cfg(feature = "cli")]
+pub mod cli;
 pub mod compare;
 pub mod control;
+pub mod draws;
 pub mod dynamics;
 pub mod environment;
 pub mod integrator;
@@ -30,6 +33,7 @@ pub mod metrics;
 pub mod output;
 pub mod plant;
 pub mod plot;
+pub mod report;
 pub mod rules;
 pub mod scenario;
 pub mod sim;

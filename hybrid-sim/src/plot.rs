@@ -23,7 +23,7 @@ use thiserror::Error;
 use crate::sim::{Trace, TraceRow};
 
 /// The bundled font (DejaVu Sans, see `assets/fonts/`).
-static FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
 
 /// Plotting errors.
 #[derive(Debug, Error)]

@@ -9,7 +9,7 @@ use crate::control::fuzzy::SelfTuningRules;
 /// `self_tuning::infer(e, de) -> Output { u, alpha }`.
 #[allow(missing_docs, clippy::all)]
 mod generated {
-    fuzzy_macros::fuzzy!("../rules/self_tuning.fz");
+    fuzzy_macros::fuzzy!("rules/self_tuning.fz");
 }
 
 pub use generated::self_tuning;

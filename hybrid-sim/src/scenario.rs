@@ -10,7 +10,7 @@ use std::ops::Range;
 use std::path::Path;
 
 use nalgebra::Vector2;
-use serde::{Deserialize, Deserializer};
+use serde::Deserialize;
 use thiserror::Error;
 
 use crate::control::fuzzy::{FuzzyGains, FuzzyHybrid, FuzzyLoop, SelfTuningRules};
@@ -169,9 +169,7 @@ pub fn field_span(text: &str, field: &str) -> Range<usize> {
 /// Largest scenario file read (bytes); a scenario is a few kilobytes.
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 
-/// Most RK4 steps (`sim.t_end / sim.dt`) one run may take: 10⁸, about 15 s of
-/// computation (10⁴ s simulated at the default 0.1 ms).
-pub const MAX_STEPS: f64 = 1e8;
+pub use crate::sim::MAX_STEPS;
 
 /// Longest scenario name kept in file names (characters).
 pub const MAX_NAME_CHARS: usize = 100;
@@ -458,7 +456,7 @@ pub struct Scenario {
     /// The task.
     pub task: TaskSection,
     /// Ranges of `hybrid-sim sweep` (ignored by `run` and `compare`).
-    pub sweep: crate::sweep::SweepSection,
+    pub sweep: crate::draws::SweepSection,
 }
 
 /// Everything needed to run a scenario, built by [`Scenario::build`].
@@ -533,6 +531,57 @@ impl Setup {
     }
 }
 
+/// Which controller to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum ControllerKind {
+    /// Conventional PD hybrid controller (eqs. 14–21).
+    Pd,
+    /// Self-tuning fuzzy hybrid controller (eqs. 22–25), eq. (24) reading taken from the
+    /// scenario (`controller.fuzzy_force_inv_ke`, default: as printed).
+    Fuzzy,
+    /// The fuzzy controller with `fuzzy_force_inv_ke = false` forced, whatever the
+    /// scenario says: `a_NZ = f̈_Nd/k̂_e + u_NZ`.
+    #[cfg_attr(feature = "cli", value(name = "fuzzy_no_inv_ke", alias = "fuzzy-no-inv-ke"))]
+    FuzzyNoInvKe,
+}
+
+impl ControllerKind {
+    /// The default comparison: PD and fuzzy.
+    pub const DEFAULT: [Self; 2] = [Self::Pd, Self::Fuzzy];
+
+    /// Title in figures and summaries.
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Pd => "PD",
+            Self::Fuzzy => "fuzzy (eq. 24 as printed)",
+            Self::FuzzyNoInvKe => "fuzzy (no 1/k_e)",
+        }
+    }
+
+    /// Label in file names, tables and on the command line.
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Pd => "pd",
+            Self::Fuzzy => "fuzzy",
+            Self::FuzzyNoInvKe => "fuzzy_no_inv_ke",
+        }
+    }
+
+    /// The controller for a setup.
+    pub fn build(self, setup: &Setup) -> Box<dyn crate::control::Controller> {
+        match self {
+            Self::Pd => Box::new(setup.pd_controller()),
+            Self::Fuzzy => Box::new(setup.fuzzy_controller()),
+            Self::FuzzyNoInvKe => {
+                let mut c = setup.fuzzy_controller();
+                c.inv_ke_on_fuzzy_term = false;
+                Box::new(c)
+            }
+        }
+    }
+}
+
 fn check(ok: bool, field: &'static str, reason: &str) -> Result<(), ScenarioError> {
     if ok {
         Ok(())
@@ -564,18 +613,7 @@ fn finite(v: &[f64], field: &'static str) -> Result<(), ScenarioError> {
     check(v.iter().all(|x| x.is_finite()), field, "must be finite")
 }
 
-/// Deserialises a `[f64; 2]` field from an array of exactly two numbers (serde's
-/// fixed-size arrays would ignore extra elements).
-pub fn exact_pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
-    let v: Vec<f64> = Vec::deserialize(d)?;
-    match v[..] {
-        [a, b] => Ok([a, b]),
-        _ => Err(serde::de::Error::invalid_length(
-            v.len(),
-            &"an array of exactly 2 numbers",
-        )),
-    }
-}
+pub use crate::draws::exact_pair;
 
 /// Largest `|λ| dt` of the stiffest contact mode accepted by [`Scenario::check`]; RK4's
 /// stability region reaches 2.78 on the negative real axis and 2.83 on the imaginary one.
@@ -722,7 +760,10 @@ impl Scenario {
         positive(self.fuzzy.g_ef, "fuzzy.g_ef")?;
         positive(self.fuzzy.g_def, "fuzzy.g_def")?;
         positive(self.fuzzy.g_uf, "fuzzy.g_uf")?;
-        self.sweep.validate()?;
+        self.sweep.validate().map_err(|e| ScenarioError::Invalid {
+            field: e.field,
+            reason: e.reason,
+        })?;
         self.check_physics()
     }
 

@@ -50,8 +50,9 @@ pub enum SimError {
     TooManySteps(f64),
 }
 
-/// Most RK4 steps one run may take (see [`crate::scenario::MAX_STEPS`]).
-pub const MAX_STEPS: f64 = crate::scenario::MAX_STEPS;
+/// Most RK4 steps (`t_end / dt`) one run may take: 10⁸, about 15 s of computation
+/// (10⁴ s simulated at the default 0.1 ms).
+pub const MAX_STEPS: f64 = 1e8;
 
 /// The energy guard trips when the plant's mechanical energy (arm + wall spring) exceeds
 /// its initial value plus the work of the joint torques by more than

@@ -14,9 +14,9 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::compare::{force_label, ControllerKind};
+use crate::compare::ControllerKind;
 use crate::plot::{register_bundled_font, PlotError, COLORS, FIGURE_SIZE};
-use crate::sweep::{controller_title, SweepRun};
+use crate::sweep::SweepRun;
 use crate::trajectory::ForceShape;
 
 /// One error quantity of the sweep figures.
@@ -170,13 +170,6 @@ fn header<DB: DrawingBackend>(
     Ok(body)
 }
 
-fn force_title(f: ForceShape) -> &'static str {
-    match f {
-        ForceShape::Exponential => "exponential force",
-        ForceShape::Step => "step force",
-    }
-}
-
 fn color_of(cs: &[ControllerKind], c: ControllerKind) -> RGBColor {
     COLORS[cs.iter().position(|&x| x == c).unwrap_or(0) % COLORS.len()]
 }
@@ -190,9 +183,9 @@ fn draw_ecdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, runs: &[SweepRun
             let n = runs.iter().filter(|r| r.controller == c).count();
             let bad = runs.iter().filter(|r| r.controller == c && !r.completed()).count();
             let label = if bad > 0 {
-                format!("{}: {bad} of {n} runs diverged", controller_title(c))
+                format!("{}: {bad} of {n} runs diverged", c.title())
             } else {
-                controller_title(c).to_string()
+                c.title().to_string()
             };
             (label, color_of(&cs, c), Mark::Line)
         })
@@ -205,7 +198,7 @@ fn draw_ecdf<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, runs: &[SweepRun
             let area = &areas[qi * fs.len() + fi];
             let mut chart = ChartBuilder::on(area)
                 .caption(
-                    format!("{}, {}: ECDF over draws", q.caption, force_title(force)),
+                    format!("{}, {}: ECDF over draws", q.caption, force.title()),
                     ("sans-serif", 20),
                 )
                 .margin(12)
@@ -253,7 +246,7 @@ fn draw_scatter<DB: DrawingBackend>(
     let (cs, fs) = present(runs);
     let mut legend: Vec<(String, RGBColor, Mark)> = cs
         .iter()
-        .map(|&c| (controller_title(c).to_string(), color_of(&cs, c), Mark::Dot))
+        .map(|&c| (c.title().to_string(), color_of(&cs, c), Mark::Dot))
         .collect();
     if runs.iter().any(|r| !r.completed()) {
         legend.push((
@@ -272,7 +265,7 @@ fn draw_scatter<DB: DrawingBackend>(
             let area = &areas[qi * fs.len() + fi];
             let mut chart = ChartBuilder::on(area)
                 .caption(
-                    format!("{} against true wall stiffness, {}", q.caption, force_title(force)),
+                    format!("{} against true wall stiffness, {}", q.caption, force.title()),
                     ("sans-serif", 20),
                 )
                 .margin(12)
@@ -328,7 +321,7 @@ pub fn write_sweep_figures(runs: &[SweepRun], dir: &Path) -> Result<Vec<std::pat
     }
     let draws = runs.iter().map(|r| r.draw.index).max().map_or(0, |m| m + 1);
     let (_, fs) = present(runs);
-    let profiles: Vec<&str> = fs.iter().map(|&f| force_label(f)).collect();
+    let profiles: Vec<&str> = fs.iter().map(|&f| f.label()).collect();
     let mut written = Vec::new();
     let t1 = format!(
         "Sweep, {draws} draws ({} profiles): distribution of the RMS errors",

@@ -89,13 +89,36 @@ impl Quintic {
 
 /// Shape of the desired normal force `f_Nd`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "lowercase")]
 pub enum ForceShape {
     /// `F (1 − e^{−(t − t_sw)/T})` (Figs. 6–7).
     #[serde(alias = "exp")]
+    #[cfg_attr(feature = "cli", value(name = "exp", alias = "exponential"))]
     Exponential,
     /// `F` for `t ≥ t_sw` (Figs. 8–9).
     Step,
+}
+
+impl ForceShape {
+    /// Both shapes, in the order of the paper's figures.
+    pub const ALL: [Self; 2] = [Self::Exponential, Self::Step];
+
+    /// Label in file names, tables and on the command line (`exp` / `step`).
+    pub fn label(self) -> &'static str {
+        match self {
+            Self::Exponential => "exp",
+            Self::Step => "step",
+        }
+    }
+
+    /// Title in figures (`exponential force` / `step force`).
+    pub fn title(self) -> &'static str {
+        match self {
+            Self::Exponential => "exponential force",
+            Self::Step => "step force",
+        }
+    }
 }
 
 /// Desired normal force profile `f_Nd(t)`, started at the contact-detection time `t_sw`.

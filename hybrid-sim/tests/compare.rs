@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-use hybrid_sim::compare::{metrics_markdown, run_one, ControllerKind};
+use hybrid_sim::compare::{metrics_markdown, run_compare, ControllerKind};
 use hybrid_sim::scenario::Scenario;
 use hybrid_sim::trajectory::ForceShape;
 
@@ -16,7 +16,8 @@ fn compare_writes_every_file() {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // Every run completes in 0.3 s: exit status 0 (2 when one diverges, see below).
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
         stdout.starts_with("| scenario | force | controller | rms_tangent_error_m |"),
@@ -69,22 +70,38 @@ fn compare_writes_every_file() {
     let md = std::fs::read_to_string(out.join("metrics.md")).unwrap();
     assert_eq!(md, stdout);
     std::fs::remove_dir_all(&out).ok();
+    // The printed eq. (24) diverges on the uncertain scenario: the runs are carried out,
+    // their status written, and the exit status is 2.
+    let o = Command::new(env!("CARGO_BIN_EXE_hybrid-sim"))
+        .args(["compare", "--controller", "fuzzy", "--force", "step", "--scenario"])
+        .arg(format!("{}/scenarios/uncertain.toml", env!("CARGO_MANIFEST_DIR")))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
+    assert!(
+        metrics.contains("uncertain,step,fuzzy,") && metrics.contains(",false,3.684"),
+        "{metrics}"
+    );
+    std::fs::remove_dir_all(&out).ok();
+}
+
+/// The shipped scenarios as `compare` loads them by default.
+fn shipped() -> Vec<(String, Scenario)> {
+    hybrid_sim::cli::SHIPPED
+        .iter()
+        .map(|(path, text)| {
+            let sc = Scenario::from_toml_str(text).unwrap();
+            (sc.file_stem(path), sc)
+        })
+        .collect()
 }
 
 #[test]
 fn metrics_table_snapshot() {
-    let mut results = Vec::new();
-    for (name, text) in [
-        ("nominal", include_str!("../scenarios/nominal.toml")),
-        ("uncertain", include_str!("../scenarios/uncertain.toml")),
-    ] {
-        let sc = Scenario::from_toml_str(text).unwrap();
-        for shape in [ForceShape::Exponential, ForceShape::Step] {
-            let setup = sc.build(shape).unwrap();
-            for kind in ControllerKind::DEFAULT {
-                results.push(run_one(&setup, name, kind).unwrap());
-            }
-        }
-    }
+    // The same function `hybrid-sim compare` calls, on its defaults.
+    let results = run_compare(&shipped(), &ForceShape::ALL, &ControllerKind::DEFAULT).unwrap();
     insta::assert_snapshot!("metrics_table", metrics_markdown(&results, 4));
 }

@@ -11,7 +11,7 @@ use hybrid_sim::trajectory::ForceShape;
 use nalgebra::Vector2;
 
 fn interpreter_system() -> fuzzy_dsl::System {
-    let path = format!("{}/../rules/self_tuning.fz", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/rules/self_tuning.fz", env!("CARGO_MANIFEST_DIR"));
     let src = std::fs::read_to_string(&path).unwrap();
     let (model, _) = fuzzy_dsl::load(&path, &src).expect("rule file checks");
     model.system("self_tuning").expect("system self_tuning").clone()
