@@ -7,6 +7,7 @@ use nalgebra::{Vector2, Vector4};
 
 use crate::dynamics::{ArmCoeffs, ArmParams, Trig};
 use crate::environment::Wall;
+use crate::integrator::rk4_step;
 
 /// Plant state `(q, q̇)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,72 +66,105 @@ impl Plant {
         Vector2::new(self.wall.normal_force(x[0], xd[0]), 0.0)
     }
 
-    /// Joint accelerations from eq. (2):
+    /// Joint accelerations from eq. (2), written as printed (the readable reference the
+    /// integrator's [`Stepper`] is tested against):
     /// `q̈ = M⁻¹ (τ − Vm q̇ − G − F(q̇) − Jᵀ f)`.
     /// `M` is symmetric positive definite; if it cannot be inverted (only for non-finite
     /// states) the result is NaN and the simulation loop flags divergence.
-    ///
-    /// This is the integrator's hot path: the trigonometric terms are computed once
-    /// ([`Trig`]) and shared by `h`, `J`, `M`, `Vm`, `G`; the 2×2 system is solved in
-    /// closed form; nothing is allocated.
-    #[inline]
     pub fn acceleration(&self, s: &State, tau: &Vector2<f64>) -> Vector2<f64> {
-        self.acceleration_trig(s, &Trig::new(&s.q), tau)
-    }
-
-    /// [`Plant::acceleration`] with the trigonometric terms of `s.q` supplied.
-    #[inline]
-    pub fn acceleration_trig(&self, s: &State, t: &Trig, tau: &Vector2<f64>) -> Vector2<f64> {
         let arm = &self.arm;
-        let t = *t;
-        let j = arm.J_t(&t);
-        let x_n = arm.l1 * t.c1 + arm.l2 * t.c12;
-        let xd_n = j[(0, 0)] * s.qd[0] + j[(0, 1)] * s.qd[1];
-        let f_n = self.wall.normal_force(x_n, xd_n);
-        // Jᵀ f with f = (f_N, 0) is f_N times the first row of J.
-        let jt_f = Vector2::new(j[(0, 0)] * f_n, j[(0, 1)] * f_n);
-        let rhs = tau - arm.Vm_t(&t, &s.qd) * s.qd - arm.G_t(&t) - arm.F(&s.qd) - jt_f;
-        let m = arm.M_t(&t);
-        let det = m[(0, 0)] * m[(1, 1)] - m[(0, 1)] * m[(1, 0)];
-        if !(det > 0.0 && det.is_finite()) {
-            return Vector2::repeat(f64::NAN);
+        let f = self.contact_force(s);
+        let rhs = tau - arm.Vm(&s.q, &s.qd) * s.qd - arm.G(&s.q) - arm.F(&s.qd) - arm.J(&s.q).transpose() * f;
+        match arm.M(&s.q).try_inverse() {
+            Some(m_inv) => m_inv * rhs,
+            None => Vector2::repeat(f64::NAN),
         }
-        let inv = 1.0 / det;
-        Vector2::new(
-            (m[(1, 1)] * rhs[0] - m[(0, 1)] * rhs[1]) * inv,
-            (m[(0, 0)] * rhs[1] - m[(1, 0)] * rhs[0]) * inv,
-        )
     }
 
-    /// State derivative `d/dt [q, q̇] = [q̇, q̈]` for a given (held) joint torque.
-    #[inline]
+    /// State derivative `d/dt [q, q̇] = [q̇, q̈]` for a given (held) joint torque
+    /// ([`Plant::acceleration`]).
     pub fn derivative(&self, x: &Vector4<f64>, tau: &Vector2<f64>) -> Vector4<f64> {
         let s = State::from_vector(x);
         let qdd = self.acceleration(&s, tau);
         Vector4::new(s.qd[0], s.qd[1], qdd[0], qdd[1])
     }
 
-    /// [`Plant::derivative`] for a state near `base` (the start of the current RK4 step),
-    /// the integrator's hot path: the trigonometric terms come from [`Trig::near`] instead
-    /// of fresh `sin_cos` calls, the parameter products from `c = ArmCoeffs::new(&arm)`
-    /// (computed once per run), and the 2×2 system of eq. (2) is solved in closed form,
-    /// in scalars. Same equations as [`Plant::acceleration`] (agreement is tested).
+    /// Mechanical energy of the arm and the wall's spring (J): `½ q̇ᵀ M q̇ + U(q)` plus
+    /// `½ k_e (x_N − x_e)²` in contact.
+    pub fn energy(&self, s: &State) -> f64 {
+        self.arm.total_energy(&s.q, &s.qd) + self.wall.potential_energy(self.position(s)[0])
+    }
+
+    /// The integrator's view of the plant: RK4 steps of eq. (2) with caches it owns.
+    pub fn stepper(&self) -> Stepper<'_> {
+        Stepper {
+            plant: self,
+            c: ArmCoeffs::new(&self.arm),
+            base: Trig::new(&Vector2::zeros()),
+            base_q: Vector2::zeros(),
+        }
+    }
+}
+
+/// Fixed-step RK4 of eq. (2) for one plant, the simulation's hot path. It owns the
+/// parameter products ([`ArmCoeffs`], once per run) and the trigonometric terms of the
+/// last step's start ([`Trig`]): [`Stepper::sync`] evaluates them exactly (`sin_cos`, at
+/// every controller sample); between syncs each step carries them forward by the
+/// addition formulas ([`Trig::near`]), and the RK4 stages derive theirs from the step's
+/// start the same way, so rounding cannot accumulate. The 2×2 system of eq. (2) is solved
+/// in closed form, in scalars; nothing is allocated. Agreement with the readable
+/// [`Plant::acceleration`] is tested.
+#[derive(Debug, Clone)]
+pub struct Stepper<'a> {
+    plant: &'a Plant,
+    c: ArmCoeffs,
+    base: Trig,
+    base_q: Vector2<f64>,
+}
+
+impl Stepper<'_> {
+    /// Evaluates the trigonometric terms of `q` exactly; the next step starts from them.
     #[inline]
-    pub fn derivative_near(
-        &self,
-        c: &ArmCoeffs,
-        x: &Vector4<f64>,
-        tau: &Vector2<f64>,
-        base: &Trig,
-        base_q: &Vector2<f64>,
-    ) -> Vector4<f64> {
+    pub fn sync(&mut self, q: &Vector2<f64>) {
+        self.base = Trig::new(q);
+        self.base_q = *q;
+    }
+
+    /// One RK4 step of length `dt` from `s` with the held torque `tau`.
+    #[inline]
+    pub fn step(&mut self, s: &State, tau: &Vector2<f64>, dt: f64) -> State {
+        if s.q != self.base_q {
+            self.base = Trig::near(&self.base, &self.base_q, &s.q);
+            self.base_q = s.q;
+        }
+        let next = rk4_step(|_t, x| self.derivative(x, tau), 0.0, &s.to_vector(), dt);
+        State::from_vector(&next)
+    }
+
+    /// [`Plant::energy`] of `s`, from the cached terms (valid right after
+    /// [`Stepper::sync`] at `s.q`).
+    #[inline]
+    pub fn energy(&self, s: &State) -> f64 {
+        let (c, t) = (&self.c, &self.base);
+        let (qd1, qd2) = (s.qd[0], s.qd[1]);
+        let hc = c.h * t.c2;
+        let (m11, m12, m22) = (c.m11 + 2.0 * hc, c.m22 + hc, c.m22);
+        let kinetic = 0.5 * (m11 * qd1 * qd1 + 2.0 * m12 * qd1 * qd2 + m22 * qd2 * qd2);
+        let gravity = c.g1 * t.s1 + c.g2 * t.s12;
+        kinetic + gravity + self.plant.wall.potential_energy(c.l1 * t.c1 + c.l2 * t.c12)
+    }
+
+    /// `d/dt [q, q̇]` at `x` (near the step's start), eq. (2).
+    #[inline]
+    fn derivative(&self, x: &Vector4<f64>, tau: &Vector2<f64>) -> Vector4<f64> {
+        let c = &self.c;
         let (qd1, qd2) = (x[2], x[3]);
-        let t = Trig::near(base, base_q, &Vector2::new(x[0], x[1]));
+        let t = Trig::near(&self.base, &self.base_q, &Vector2::new(x[0], x[1]));
         // J first row (normal direction) and the contact force (eq. 17)
         let j00 = -c.l1 * t.s1 - c.l2 * t.s12;
         let j01 = -c.l2 * t.s12;
         let x_n = c.l1 * t.c1 + c.l2 * t.c12;
-        let f_n = self.wall.normal_force(x_n, j00 * qd1 + j01 * qd2);
+        let f_n = self.plant.wall.normal_force(x_n, j00 * qd1 + j01 * qd2);
         // Vm q̇ = h S2 (−q̇2 (2 q̇1 + q̇2), q̇1²)
         let hs = c.h * t.s2;
         let fr = c.friction.torque(&Vector2::new(qd1, qd2));
@@ -165,22 +199,34 @@ mod tests {
                 }),
             wall: Wall::default(),
         };
-        let c = ArmCoeffs::new(&plant.arm);
         let tau = Vector2::new(3.0, -1.0);
         let base_q = plant
             .arm
             .inverse_kinematics(&Vector2::new(1.203, 0.4), crate::dynamics::Elbow::Down)
             .unwrap();
-        let base = Trig::new(&base_q);
+        let mut stepper = plant.stepper();
+        stepper.sync(&base_q);
         for (dq, qd) in [
             (Vector2::zeros(), Vector2::new(0.1, -0.2)),
             (Vector2::new(1e-4, -2e-4), Vector2::new(-0.5, 0.7)),
             (Vector2::new(0.2, 0.1), Vector2::new(1.0, 2.0)),
         ] {
             let s = State { q: base_q + dq, qd };
-            let fast = plant.derivative_near(&c, &s.to_vector(), &tau, &base, &base_q);
+            let fast = stepper.derivative(&s.to_vector(), &tau);
             let slow = plant.derivative(&s.to_vector(), &tau);
             assert!((fast - slow).abs().max() < 1e-12, "{fast} vs {slow}");
+        }
+        // A whole step, and the cached energy, against the readable versions.
+        for qd in [Vector2::new(0.1, -0.2), Vector2::new(-1.5, 2.0)] {
+            let s = State { q: base_q, qd };
+            stepper.sync(&s.q);
+            assert!((stepper.energy(&s) - plant.energy(&s)).abs() < 1e-12);
+            let fast = stepper.step(&s, &tau, 1e-4);
+            let slow = State::from_vector(&rk4_step(|_t, x| plant.derivative(x, &tau), 0.0, &s.to_vector(), 1e-4));
+            assert!(
+                (fast.to_vector() - slow.to_vector()).abs().max() < 1e-14,
+                "{fast:?} vs {slow:?}"
+            );
         }
     }
 

@@ -12,9 +12,8 @@ use nalgebra::Vector2;
 use thiserror::Error;
 
 use crate::control::{ControlError, Controller, Measurement, Mode};
-use crate::dynamics::{ArmCoeffs, Trig};
 use crate::environment::ForceSensor;
-use crate::integrator::{rk4_step, DEFAULT_DT};
+use crate::integrator::DEFAULT_DT;
 use crate::plant::{Plant, State};
 
 /// Invalid simulation settings.
@@ -322,17 +321,14 @@ pub fn run(
     }
     let n_sub = n_sub as u64;
     let n_total = steps as u64;
-    let energy = |s: &State| plant.arm.total_energy(&s.q, &s.qd) + plant.wall.potential_energy(plant.position(s)[0]);
-    let e0 = energy(&initial);
+    let mut stepper = plant.stepper();
+    let e0 = plant.energy(&initial);
     let (mut work, mut work_abs, mut e_max) = (0.0, 0.0, e0.abs());
     let mut sample_q = initial.q;
 
     controller.reset();
     sensor.reset();
 
-    let coeffs = ArmCoeffs::new(&plant.arm);
-    let mut base = Trig::new(&initial.q);
-    let mut base_q = initial.q;
     let mut state = initial;
     let mut tau = Vector2::zeros();
     let mut samples = 0usize;
@@ -349,7 +345,8 @@ pub fn run(
             sample_q = state.q;
             work += dw;
             work_abs += dw.abs();
-            let e = energy(&state);
+            stepper.sync(&state.q);
+            let e = stepper.energy(&state);
             e_max = e_max.max(e.abs());
             let budget = e0 + work;
             if e - budget > ENERGY_GUARD_ABS + ENERGY_GUARD_REL * (e0.abs() + work_abs + e_max) {
@@ -403,23 +400,7 @@ pub fn run(
         if k == n_total {
             break;
         }
-        // The trigonometric terms of the step's start are shared by the RK4 stages. They
-        // are evaluated exactly (sin_cos) at every controller sample and carried from the
-        // previous step's start by the addition formulas in between (at most n_sub − 1
-        // steps, so rounding cannot accumulate).
-        base = if k % n_sub == 0 {
-            Trig::new(&state.q)
-        } else {
-            Trig::near(&base, &base_q, &state.q)
-        };
-        base_q = state.q;
-        let next = rk4_step(
-            |_t, x| plant.derivative_near(&coeffs, x, &tau, &base, &base_q),
-            t,
-            &state.to_vector(),
-            cfg.dt,
-        );
-        let next = State::from_vector(&next);
+        let next = stepper.step(&state, &tau, cfg.dt);
         if !next.is_finite() {
             status = RunStatus::Diverged {
                 t: t + cfg.dt,

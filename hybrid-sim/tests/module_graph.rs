@@ -15,7 +15,8 @@ const LAYERS: [(&str, u8); 20] = [
     ("control", 1),
     ("control/fuzzy", 1),
     ("rules", 1),
-    ("integrator", 2),
+    // RK4 is a numerical primitive with no imports; the plant's stepper uses it.
+    ("integrator", 0),
     ("sim", 2),
     ("metrics", 2),
     ("scenario", 3),
