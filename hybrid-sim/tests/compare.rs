@@ -105,3 +105,40 @@ fn metrics_table_snapshot() {
     let results = run_compare(&shipped(), &ForceShape::ALL, &ControllerKind::DEFAULT).unwrap();
     insta::assert_snapshot!("metrics_table", metrics_markdown(&results, 4));
 }
+
+/// `hybrid-sim compare --controller fuzzy_no_inv_ke`: eq. (24) without `1/K_e` on the
+/// fuzzy term, on both shipped scenarios and profiles.
+#[test]
+fn metrics_table_no_inv_ke_snapshot() {
+    let results = run_compare(&shipped(), &ForceShape::ALL, &[ControllerKind::FuzzyNoInvKe]).unwrap();
+    insta::assert_snapshot!("metrics_table_no_inv_ke", metrics_markdown(&results, 4));
+}
+
+/// The READMEs quote the two snapshots verbatim (the crate's README always; the
+/// workspace's, when the crate is built inside the workspace).
+#[test]
+fn readme_tables_are_the_snapshots() {
+    let table = |name: &str| {
+        let path = format!("{}/tests/snapshots/compare__{name}.snap", env!("CARGO_MANIFEST_DIR"));
+        let snap = std::fs::read_to_string(path).unwrap();
+        let body = snap.splitn(3, "---\n").nth(2).unwrap().to_string();
+        assert!(body.starts_with("| scenario |"), "{body}");
+        body
+    };
+    let crate_readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
+    for name in ["metrics_table", "metrics_table_no_inv_ke"] {
+        assert!(
+            crate_readme.contains(&table(name)),
+            "hybrid-sim/README.md does not quote {name}"
+        );
+    }
+    match std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../README.md")) {
+        Ok(root) if root.contains("# fuzzy-hybrid") => {
+            assert!(
+                root.contains(&table("metrics_table")),
+                "README.md does not quote metrics_table"
+            );
+        }
+        _ => eprintln!("workspace README.md not found (packaged crate): checked the crate's README only"),
+    }
+}
