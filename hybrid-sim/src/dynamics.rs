@@ -151,6 +151,10 @@ impl Trig {
     /// `O(q̇ dt)`; for `q == base_q` it returns `base` exactly.
     #[inline]
     pub fn near(base: &Trig, base_q: &Vector2<f64>, q: &Vector2<f64>) -> Self {
+        if q == base_q {
+            // The first RK4 stage: the same numbers the formulas below would give.
+            return *base;
+        }
         let d1 = q[0] - base_q[0];
         let d12 = (q[0] + q[1]) - (base_q[0] + base_q[1]);
         if !(d1.abs() <= Self::NEAR_LIMIT && d12.abs() <= Self::NEAR_LIMIT) {
