@@ -212,8 +212,18 @@ impl Checker<'_> {
     // ---- variables and terms ----------------------------------------------------------
 
     fn finite(&mut self, n: &Number, what: &str) -> bool {
-        if n.value.is_finite() {
+        if n.value.abs() <= crate::limits::MAX_MAGNITUDE {
             return true;
+        }
+        if n.value.is_finite() {
+            let (lim, m) = (crate::limits::MAX_MAGNITUDE, n.value);
+            self.error(
+                format!("{what} ({m:e}) is beyond the limit of ±{lim:e}"),
+                n.span,
+                "too large",
+                "every number must lie within ±1e100, so that widths, slopes and centroid moments stay finite; rescale the variable",
+            );
+            return false;
         }
         self.error(
             format!("{what} is not a finite number"),

@@ -97,6 +97,8 @@ struct SourceInner {
     path: String,
     text: String,
     line_starts: Vec<usize>,
+    /// Whether the text is ASCII (then a column is a byte offset: O(1), not O(line)).
+    ascii: bool,
 }
 
 impl SourceFile {
@@ -109,6 +111,7 @@ impl SourceFile {
                 path: path.to_string(),
                 text: text.to_string(),
                 line_starts,
+                ascii: text.is_ascii(),
             }),
         }
     }
@@ -136,7 +139,11 @@ impl SourceFile {
             Err(i) => i - 1,
         };
         let start = self.inner.line_starts[line];
-        let col = self.text()[start..at].chars().count() + 1;
+        let col = if self.inner.ascii {
+            at - start + 1
+        } else {
+            self.text()[start..at].chars().count() + 1
+        };
         (line + 1, col)
     }
 
@@ -377,7 +384,7 @@ pub fn cap_by_kind(items: &[Diagnostic], cap: usize) -> (Vec<&Diagnostic>, Vec<(
         let key = kind_of(d);
         let n = counts.entry(key.clone()).or_insert(0);
         *n += 1;
-        if *n == cap + 1 {
+        if Some(*n) == cap.checked_add(1) {
             order.push(key);
         }
         if *n <= cap {

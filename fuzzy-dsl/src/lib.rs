@@ -10,6 +10,8 @@
 //! [`load`] runs stages 1–2 on a source string.
 
 pub mod ast;
+#[cfg(feature = "cli")]
+pub mod batch;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
@@ -20,6 +22,8 @@ pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]
 pub mod plot;
+#[cfg(feature = "cli")]
+pub mod report;
 pub mod show;
 
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};

@@ -4,6 +4,7 @@
 //! | limit | value | checked |
 //! |---|---|---|
 //! | [`MAX_SOURCE_BYTES`] | 8 MiB | before reading (`fz`, `fuzzy!`) |
+//! | [`MAX_MAGNITUDE`] | every number within ±1e100 | by the checker |
 //! | [`MAX_NESTING`] | 64 levels of `(` and `not` in one condition | before parsing (`.fz`, `.fcl`) |
 //! | [`MAX_RULES`] | 200,000 rules per system (table cells included) | before the rules are built |
 //! | [`MAX_TERMS`] | 20,000 terms per variable | before the terms are built |
@@ -15,6 +16,11 @@ use crate::diagnostic::Diagnostic;
 use crate::model::Span;
 use std::io::{self, Read};
 use std::path::Path;
+
+/// The largest magnitude of any number in a file (bounds, parameters, defaults, weights):
+/// `1e100`, so that derived numbers (widths, slopes, the centroid's moments up to `x³`) stay
+/// finite.
+pub const MAX_MAGNITUDE: f64 = 1e100;
 
 /// The largest source file read, in bytes (8 MiB).
 pub const MAX_SOURCE_BYTES: u64 = 8 * 1024 * 1024;

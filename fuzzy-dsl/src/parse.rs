@@ -21,6 +21,9 @@ type P<'i> = Pair<'i, Rule>;
 pub fn parse(file: &SourceFile) -> Result<ast::File, Diagnostic> {
     crate::limits::check_nesting(file.text(), crate::limits::Syntax::Fz)?;
     let mut pairs = FzParser::parse(Rule::file, file.text()).map_err(|e| syntax_error(file, e))?;
+    if let Some(d) = pairs.clone().next().and_then(|f| unclosed_table(file, f)) {
+        return Err(d);
+    }
     let systems = pairs
         .next()
         .map(|file_pair| {
@@ -401,6 +404,52 @@ fn is_test(p: P) -> Condition {
 }
 
 // ---- syntax errors in words -----------------------------------------------------------
+
+/// A table whose `}` is missing swallows the items after it as rows (up to the next `}`),
+/// which would give one "unknown term" per cell. A row cannot start with a keyword, so the
+/// first such row is reported as one error at the table's opening brace.
+fn unclosed_table(file: &SourceFile, file_pair: P) -> Option<Diagnostic> {
+    let starts_item = |words: &[&str]| {
+        matches!(
+            words,
+            ["table" | "input" | "output" | "if" | "system", ..]
+                | ["and" | "or" | "implication" | "aggregation" | "defuzzifier", "=", ..]
+        )
+    };
+    let tables = file_pair
+        .into_inner()
+        .filter(|p| p.as_rule() == Rule::system)
+        .flat_map(|s| s.into_inner().filter(|p| p.as_rule() == Rule::table));
+    for t in tables {
+        let mut parts = children(t);
+        let (name, body) = (parts.next()?, parts.next()?);
+        let brace = file.text()[name.as_span().end()..body.as_span().start()]
+            .find('{')
+            .map_or(name.as_span().end(), |k| name.as_span().end() + k);
+        let mut last_row = brace;
+        for line in body.into_inner() {
+            let words: Vec<&str> = line.clone().into_inner().map(|w| w.as_str()).collect();
+            if !starts_item(&words) {
+                last_row = line.as_span().end();
+                continue;
+            }
+            let (row_line, _) = file.line_col(last_row);
+            let (item_line, _) = file.line_col(line.as_span().start());
+            return Some(
+                Diagnostic::error(
+                    format!("table `{}` is not closed", name.as_str()),
+                    Span::new(brace, brace + 1),
+                )
+                .with_label("this `{` has no matching `}`")
+                .with_hint(format!(
+                    "add `}}` after the table's last row (line {row_line}): `{}` on line {item_line} starts a new item",
+                    words[0]
+                )),
+            );
+        }
+    }
+    None
+}
 
 /// What a person would call the thing a grammar rule matches, or `None` for rules that
 /// should not be mentioned (their alternatives are listed instead).

@@ -106,14 +106,14 @@ fn eval_rejects_bad_csv() {
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,x\n1,2\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("column `x` is not an input"),
+        text(&out.stderr).contains("line 1, column `x`: not an input"),
         "{}",
         text(&out.stderr)
     );
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,de\n1,abc\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("`abc` in column `de` is not a number"),
+        text(&out.stderr).contains("line 2, column `de`: `abc` is not a number"),
         "{}",
         text(&out.stderr)
     );

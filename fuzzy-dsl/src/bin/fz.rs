@@ -2,11 +2,10 @@
 //! IEC 61131-7 `.fcl`; the format is chosen by the file's extension).
 
 use clap::{Parser, Subcommand};
-use fuzzy_dsl::diagnostic::{shorten, Diagnostic, Diagnostics, Severity};
+use fuzzy_dsl::diagnostic::Diagnostics;
 use fuzzy_dsl::interop::{self, Format, ImportOptions};
 use fuzzy_dsl::{interpret, show, Model, System};
-use miette::LabeledSpan;
-use std::io::{self, Read, Write};
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -36,16 +35,19 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
-    /// Evaluate a system: CSV on stdin (header = input names) → CSV on stdout, or one point.
+    /// Evaluate a system: a CSV table (a file or stdin; header = input names) → CSV on
+    /// stdout, or one point.
     Eval {
         /// The file holding the system.
         file: PathBuf,
         /// The system to evaluate (needed when the file has more than one).
         #[arg(long)]
         system: Option<String>,
-        /// Evaluate at one point instead of reading stdin, e.g. `--at e=0.3,de=-0.5`.
+        /// Evaluate at one point instead of reading a table, e.g. `--at e=0.3,de=-0.5`.
         #[arg(long)]
         at: Option<String>,
+        /// The CSV table of inputs (header = input names); standard input when absent or `-`.
+        input: Option<PathBuf>,
     },
     /// Convert between .fz, .fis and .fcl (by extension); refuses what the target cannot express.
     Convert {
@@ -93,8 +95,8 @@ enum CliError {
     Invalid { path: String },
     #[error("{0}")]
     Usage(String),
-    #[error("line {line} of the input: {message}")]
-    Csv { line: u64, message: String },
+    #[error("the input table, {0}")]
+    Csv(fuzzy_dsl::batch::CsvError),
     #[error("writing the output failed: {0}")]
     Write(#[from] io::Error),
     #[error(transparent)]
@@ -102,7 +104,7 @@ enum CliError {
 }
 
 /// At most this many diagnostics of one kind are printed unless `--all-diagnostics`.
-const SHOWN_PER_KIND: usize = 10;
+const SHOWN_PER_KIND: usize = fuzzy_dsl::report::SHOWN_PER_KIND;
 
 /// Set once from `--all-diagnostics`.
 static ALL_DIAGNOSTICS: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
@@ -115,7 +117,12 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Check { files } => return check(&files, opts),
-        Command::Eval { file, system, at } => eval(&file, system.as_deref(), at.as_deref(), opts),
+        Command::Eval {
+            file,
+            system,
+            at,
+            input,
+        } => eval(&file, system.as_deref(), at.as_deref(), input.as_deref(), opts),
         Command::Convert { input, output } => convert(&input, &output, opts),
         Command::Show { file } => show_file(&file, opts),
         Command::Plot {
@@ -134,159 +141,15 @@ fn main() -> ExitCode {
     }
 }
 
-/// A diagnostic of ours, in miette's terms, so the CLI renders it with colour and arrows.
-#[derive(Debug, thiserror::Error)]
-#[error("{message}")]
-struct Report {
-    message: String,
-    severity: Severity,
-    src: Excerpt,
-    label: LabeledSpan,
-    hint: Option<String>,
-}
-
-impl miette::Diagnostic for Report {
-    fn severity(&self) -> Option<miette::Severity> {
-        Some(match self.severity {
-            Severity::Error => miette::Severity::Error,
-            Severity::Warning => miette::Severity::Warning,
-        })
-    }
-    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        Some(&self.src)
-    }
-    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
-        Some(Box::new(std::iter::once(self.label.clone())))
-    }
-    fn help<'a>(&'a self) -> Option<Box<dyn std::fmt::Display + 'a>> {
-        self.hint.as_ref().map(|h| Box::new(h) as Box<dyn std::fmt::Display>)
-    }
-}
-
-/// The lines around a diagnostic, each cut to a short window (see
-/// `SourceFile::excerpt`), reporting the file's own line and column numbers to miette. The
-/// renderer sees a few short lines however long the file and its lines are.
-#[derive(Debug)]
-struct Excerpt {
-    name: String,
-    /// The line before (if any), the span's line and the line after (if any).
-    text: String,
-    /// 0-based line number of the first line of `text` in the file.
-    first_line: usize,
-    /// 0-based index in `text` of the span's line.
-    span_line: usize,
-    /// Add to a (byte) column on the span's line to get the file's column.
-    column_shift: isize,
-}
-
-impl miette::SourceCode for Excerpt {
-    fn read_span<'a>(
-        &'a self,
-        span: &miette::SourceSpan,
-        before: usize,
-        after: usize,
-    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
-        let inner = self.text.read_span(span, before, after)?;
-        let column = if inner.line() == self.span_line {
-            inner.column().saturating_add_signed(self.column_shift)
-        } else {
-            inner.column()
-        };
-        Ok(Box::new(miette::MietteSpanContents::new_named(
-            self.name.clone(),
-            inner.data(),
-            *inner.span(),
-            inner.line() + self.first_line,
-            column,
-            inner.line_count(),
-        )))
-    }
-}
-
-fn report(ds: &Diagnostics, d: &Diagnostic) -> Report {
-    let file = &ds.file;
-    let (line, col) = file.line_col(d.span.start);
-    let shown = file.excerpt(d.span);
-    // Neighbouring lines give context; they are cut short too.
-    let clip = |l: usize| {
-        let t = file.line_text(l);
-        match t.char_indices().nth(fuzzy_dsl::diagnostic::MAX_SHOWN_LINE) {
-            Some((i, _)) => format!("{}…", &t[..i]),
-            None => t.to_string(),
-        }
-    };
-    let mut text = String::new();
-    let mut first_line = line - 1;
-    if line > 1 {
-        text.push_str(&clip(line - 1));
-        text.push('\n');
-        first_line -= 1;
-    }
-    let offset = text.len();
-    text.push_str(&shown.text);
-    let last_line = file.line_col(file.text().len()).0;
-    if line < last_line {
-        text.push('\n');
-        text.push_str(&clip(line + 1));
-    }
-    let column_shift = (col - 1) as isize - shown.start as isize;
-    let len = shown.end - shown.start;
-    Report {
-        // The location is in the message too, so it survives any rendering (and grep).
-        message: format!("{} ({}:{line}:{col})", shorten(&d.message), file.path()),
-        severity: d.severity,
-        src: Excerpt {
-            name: file.path().to_string(),
-            text,
-            first_line,
-            span_line: line - 1 - first_line,
-            column_shift,
-        },
-        label: LabeledSpan::new(d.label.as_deref().map(shorten), offset + shown.start, len),
-        hint: d.hint.as_deref().map(shorten),
-    }
-}
-
-/// Print `ds` to stderr through one buffer: at most [`SHOWN_PER_KIND`] diagnostics of each
-/// kind (unless `--all-diagnostics`), then one line per kind saying how many were left out.
+/// Print `ds` to stderr: buffered, at most a few diagnostics of each kind unless
+/// `--all-diagnostics` (see `fuzzy_dsl::report`).
 fn print_diagnostics(ds: &Diagnostics) {
     let all = ALL_DIAGNOSTICS.load(std::sync::atomic::Ordering::Relaxed);
     let cap = if all { usize::MAX } else { SHOWN_PER_KIND };
-    let (shown, hidden) = fuzzy_dsl::diagnostic::cap_by_kind(&ds.items, cap);
     let stderr = io::stderr();
     let mut w = io::BufWriter::new(stderr.lock());
     // A failed write to stderr leaves nothing better to report it to.
-    for d in shown {
-        let _ = writeln!(w, "{:?}", miette::Report::new(report(ds, d)));
-    }
-    for (severity, pattern, left) in hidden {
-        let what = match (severity, left) {
-            (Severity::Error, 1) => "error",
-            (Severity::Error, _) => "errors",
-            (Severity::Warning, 1) => "warning",
-            (Severity::Warning, _) => "warnings",
-        };
-        let _ = writeln!(
-            w,
-            "… and {} more {what} of this kind in {}: {pattern} (--all-diagnostics prints them all)",
-            thousands(left),
-            ds.file.path()
-        );
-    }
-    let _ = w.flush();
-}
-
-/// `9000` as `9,000`.
-fn thousands(n: usize) -> String {
-    let digits = n.to_string();
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
+    let _ = fuzzy_dsl::report::write_diagnostics(&mut w, ds, cap).and_then(|()| w.flush());
 }
 
 /// Read and check one file (any format, by extension), printing its diagnostics.
@@ -361,96 +224,53 @@ fn pick_system<'m>(model: &'m Model, name: Option<&str>) -> Result<&'m System, C
     }
 }
 
-fn eval(path: &Path, system: Option<&str>, at: Option<&str>, opts: ImportOptions) -> Result<(), CliError> {
+fn eval(
+    path: &Path,
+    system: Option<&str>,
+    at: Option<&str>,
+    input: Option<&Path>,
+    opts: ImportOptions,
+) -> Result<(), CliError> {
     let model = load(path, opts)?;
     let sys = pick_system(&model, system)?;
-    let stdout = io::stdout();
-    let mut out = csv::Writer::from_writer(stdout.lock());
-    let header: Vec<&str> = sys
-        .inputs
-        .iter()
-        .map(|v| v.name.as_str())
-        .chain(sys.outputs.iter().map(|o| o.var.name.as_str()))
-        .collect();
-    let csv_err = |e: csv::Error| CliError::Write(io::Error::other(e));
-    out.write_record(&header).map_err(csv_err)?;
-    let mut write_point = |inputs: &[f64]| -> Result<(), CliError> {
-        let outputs = interpret::evaluate(sys, inputs).map_err(|e| CliError::Usage(e.to_string()))?;
-        let row: Vec<String> = inputs.iter().chain(&outputs).map(|x| show::number(*x)).collect();
-        out.write_record(&row).map_err(csv_err)
-    };
-    match at {
-        Some(spec) => write_point(&parse_point(sys, spec)?)?,
-        None => {
-            let mut text = String::new();
-            io::stdin().read_to_string(&mut text).map_err(CliError::Write)?;
-            let mut reader = csv::ReaderBuilder::new()
-                .trim(csv::Trim::All)
-                .from_reader(text.as_bytes());
-            let headers = reader
-                .headers()
-                .map_err(|e| CliError::Csv {
-                    line: 1,
-                    message: e.to_string(),
-                })?
-                .clone();
-            let columns = input_columns(sys, &headers)?;
-            for rec in reader.records() {
-                let rec = rec.map_err(|e| CliError::Csv {
-                    line: e.position().map_or(0, |p| p.line()),
-                    message: e.to_string(),
-                })?;
-                let line = rec.position().map_or(0, |p| p.line());
-                let inputs = columns
-                    .iter()
-                    .map(|&c| {
-                        let field = rec.get(c).unwrap_or("");
-                        field.parse::<f64>().map_err(|_| CliError::Csv {
-                            line,
-                            message: format!("`{field}` in column `{}` is not a number", &headers[c]),
-                        })
-                    })
-                    .collect::<Result<Vec<f64>, _>>()?;
-                write_point(&inputs)?;
-            }
+    // The output is kept until the whole input has been evaluated, so a command that fails
+    // writes nothing on stdout.
+    let mut buf = Vec::new();
+    match (at, input) {
+        (Some(_), Some(_)) => {
+            return Err(CliError::Usage(
+                "give either --at or an input table, not both".to_string(),
+            ))
+        }
+        (Some(spec), None) => {
+            let point = parse_point(sys, spec)?;
+            let outputs = interpret::evaluate(sys, &point).map_err(|e| CliError::Usage(e.to_string()))?;
+            let header = sys
+                .inputs
+                .iter()
+                .map(|v| v.name.as_str())
+                .chain(sys.outputs.iter().map(|o| o.var.name.as_str()));
+            let row: Vec<String> = point.iter().chain(&outputs).map(|x| show::number(*x)).collect();
+            let mut out = csv::Writer::from_writer(&mut buf);
+            let csv_err = |e: csv::Error| CliError::Write(io::Error::other(e));
+            out.write_record(header).map_err(csv_err)?;
+            out.write_record(&row).map_err(csv_err)?;
+            out.flush()?;
+        }
+        (None, Some(file)) if file.as_os_str() != "-" => {
+            let f = std::fs::File::open(file).map_err(|source| CliError::Read {
+                path: file.display().to_string(),
+                source,
+            })?;
+            fuzzy_dsl::batch::eval_csv(sys, io::BufReader::new(f), &mut buf).map_err(CliError::Csv)?;
+        }
+        (None, _) => {
+            fuzzy_dsl::batch::eval_csv(sys, io::stdin().lock(), &mut buf).map_err(CliError::Csv)?;
         }
     }
-    out.flush()?;
+    io::stdout().write_all(&buf)?;
+    io::stdout().flush()?;
     Ok(())
-}
-
-/// For each input of `sys`, the CSV column that holds it.
-fn input_columns(sys: &System, headers: &csv::StringRecord) -> Result<Vec<usize>, CliError> {
-    let input_names = || {
-        sys.inputs
-            .iter()
-            .map(|v| v.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    if let Some(extra) = headers.iter().find(|h| sys.input_index(h).is_none()) {
-        return Err(CliError::Csv {
-            line: 1,
-            message: format!(
-                "column `{extra}` is not an input of `{}` (its inputs are {})",
-                sys.name,
-                input_names()
-            ),
-        });
-    }
-    sys.inputs
-        .iter()
-        .map(|v| {
-            headers.iter().position(|h| h == v.name).ok_or_else(|| CliError::Csv {
-                line: 1,
-                message: format!(
-                    "the header has no column `{}` (the inputs are {})",
-                    v.name,
-                    input_names()
-                ),
-            })
-        })
-        .collect()
 }
 
 /// Parse `e=0.3,de=-0.5` into the system's input order.
@@ -467,7 +287,9 @@ fn parse_point(sys: &System, spec: &str) -> Result<Vec<f64>, CliError> {
             .trim()
             .parse::<f64>()
             .map_err(|_| CliError::Usage(format!("`{value}` is not a number")))?;
-        values[i] = Some(x);
+        if values[i].replace(x).is_some() {
+            return Err(CliError::Usage(format!("--at gives input `{}` twice", name.trim())));
+        }
     }
     values
         .into_iter()
