@@ -4,6 +4,8 @@
 
 #[path = "../fuzz/src/lib.rs"]
 mod pipeline;
+#[path = "../fuzz/src/scenario.rs"]
+mod scenario;
 
 use fuzzy_dsl::interop::Format;
 use std::path::PathBuf;
@@ -55,5 +57,5 @@ fn eval_csv_corpus() {
 
 #[test]
 fn scenario_corpus() {
-    replay("scenario", pipeline::scenario_pipeline);
+    replay("scenario", scenario::scenario_pipeline);
 }

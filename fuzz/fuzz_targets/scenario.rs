@@ -1,6 +1,9 @@
 //! Bytes as a hybrid-sim scenario TOML → parse and validate.
 #![no_main]
 
+#[path = "../src/scenario.rs"]
+mod scenario;
+
 libfuzzer_sys::fuzz_target!(|data: &[u8]| {
-    fuzzy_fuzz::scenario_pipeline(data);
+    scenario::scenario_pipeline(data);
 });

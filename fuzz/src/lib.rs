@@ -8,6 +8,9 @@
 //! prints it); a loaded model prints as `.fz` text that loads again and prints the same; the
 //! interpreter's outputs are finite or the output's default; an export that succeeds
 //! imports again.
+//!
+//! The scenario pipeline is in `scenario.rs`, apart, so that the other targets build without
+//! hybrid-sim (`--features scenario` brings it in).
 
 use fuzzy_dsl::interop::{self, Format, ImportOptions};
 use fuzzy_dsl::{codegen, interpret, show, Diagnostics, Model};
@@ -112,15 +115,5 @@ pub fn csv_pipeline(data: &[u8]) {
             let message = e.to_string();
             assert!(message.starts_with("line "), "located: {message}");
         }
-    }
-}
-
-/// `data` as a hybrid-sim scenario: parsed and validated, or an error that says why.
-pub fn scenario_pipeline(data: &[u8]) {
-    let Ok(text) = std::str::from_utf8(data) else {
-        return;
-    };
-    if let Err(e) = hybrid_sim::scenario::Scenario::from_toml_str(text) {
-        assert!(!e.to_string().is_empty());
     }
 }

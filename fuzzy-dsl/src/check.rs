@@ -112,6 +112,9 @@ impl Checker<'_> {
 
     fn system(&mut self, decl: &ast::SystemDecl) -> Option<System> {
         let errors_before = self.error_count();
+        if !self.within_rule_limit(decl) {
+            return None;
+        }
         self.broken.clear();
         self.rust_name("system", &decl.name);
         let mut names: HashMap<String, Span> = HashMap::new();
@@ -205,6 +208,37 @@ impl Checker<'_> {
         })
     }
 
+    /// Refuse a system with more than [`crate::limits::MAX_RULES`] rules (filled table cells
+    /// included) before any is built.
+    fn within_rule_limit(&mut self, decl: &ast::SystemDecl) -> bool {
+        let rules: usize = decl
+            .items
+            .iter()
+            .map(|i| match i {
+                Item::Rule(_) => 1,
+                Item::Table(t) => t
+                    .rows
+                    .iter()
+                    .map(|r| r.cells.iter().filter(|c| c.term.is_some()).count())
+                    .sum(),
+                _ => 0,
+            })
+            .sum();
+        let limit = crate::limits::MAX_RULES;
+        if rules > limit {
+            self.error(
+                format!(
+                    "system `{}` has {rules} rules, more than the limit of {limit}",
+                    decl.name.name
+                ),
+                decl.name.span,
+                "too many rules",
+                "split the system into smaller systems (fuzzy-dsl/README.md lists the limits)",
+            );
+        }
+        rules <= limit
+    }
+
     fn error_count(&self) -> usize {
         self.diags.iter().filter(|d| d.is_error()).count()
     }
@@ -269,6 +303,23 @@ impl Checker<'_> {
             lo: d.lo.value,
             hi: d.hi.value,
         };
+        let count = match &d.terms {
+            TermSet::Triangles { names, .. } => names.len(),
+            TermSet::Explicit(defs) => defs.len(),
+        };
+        if count > crate::limits::MAX_TERMS {
+            self.error(
+                format!(
+                    "`{}` has {count} terms, more than the limit of {}",
+                    d.name.name,
+                    crate::limits::MAX_TERMS
+                ),
+                d.name.span,
+                "too many terms",
+                "use fewer terms (fuzzy-dsl/README.md lists the limits)",
+            );
+            return None;
+        }
         let terms = match &d.terms {
             TermSet::Triangles { names, span } => self.triangles(names, *span, universe),
             TermSet::Explicit(defs) => self.explicit_terms(&d.name, defs, universe),

@@ -6,7 +6,7 @@
 //! | [`MAX_SOURCE_BYTES`] | 8 MiB | before reading (`fz`, `fuzzy!`) |
 //! | [`MAX_MAGNITUDE`] | every number within ±1e100 | by the checker |
 //! | [`MAX_NESTING`] | 64 levels of `(` and `not` in one condition | before parsing (`.fz`, `.fcl`) |
-//! | [`MAX_RULES`] | 200,000 rules per system (table cells included) | before the rules are built |
+//! | [`MAX_RULES`] | 100,000 rules per system (table cells included) | before the rules are built |
 //! | [`MAX_TERMS`] | 20,000 terms per variable | before the terms are built |
 //!
 //! Only regular files are read: a FIFO, a device or a directory (also behind a symlink) is
@@ -29,7 +29,7 @@ pub const MAX_SOURCE_BYTES: u64 = 8 * 1024 * 1024;
 pub const MAX_NESTING: usize = 64;
 
 /// The most rules one system may hold, counting every filled table cell.
-pub const MAX_RULES: usize = 200_000;
+pub const MAX_RULES: usize = 100_000;
 
 /// The most terms one variable may hold.
 pub const MAX_TERMS: usize = 20_000;
@@ -175,13 +175,6 @@ pub fn check_nesting(text: &str, syntax: Syntax) -> Result<(), Diagnostic> {
 
 fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {
     hay.windows(needle.len()).position(|w| w == needle)
-}
-
-/// An error at `span` saying that `what` exceeds `limit`, for the checker.
-pub fn too_many(what: &str, count: usize, limit: usize, span: Span) -> Diagnostic {
-    Diagnostic::error(format!("{what}: {count} exceed the limit of {limit}"), span)
-        .with_label("too many")
-        .with_hint("split the system into smaller systems; the limits are listed in fuzzy-dsl/README.md")
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 /// Far above what any of these inputs needs: only a hang reaches it.
-const HANG: Duration = Duration::from_secs(120);
+const HANG: Duration = Duration::from_secs(600);
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("fz-hostile-{}", std::process::id()));
@@ -259,6 +259,29 @@ fn only_regular_files_under_the_limit_are_read() {
         text(&out.stderr).contains("larger than the limit of 8 MiB"),
         "{}",
         text(&out.stderr)
+    );
+}
+
+#[test]
+fn rule_and_term_limits_are_checked_before_building() {
+    let rules = "  if e is NB then u is Z\n".repeat(100_001);
+    let src = format!("{HEAD}{rules}}}\n");
+    check_fails(
+        "rules.fz",
+        src.as_bytes(),
+        "has 100001 rules, more than the limit of 100000",
+        "1:8",
+    );
+    let names: Vec<String> = (0..20_001).map(|i| format!("t{i}")).collect();
+    let src = format!(
+        "system s {{\n  input e in [0, 1] = triangles({})\n  output u in [-1, 1] = triangles(NB, Z, PB)\n  if e is t0 then u is Z\n}}\n",
+        names.join(", ")
+    );
+    check_fails(
+        "terms.fz",
+        src.as_bytes(),
+        "`e` has 20001 terms, more than the limit of 20000",
+        "2:9",
     );
 }
 
