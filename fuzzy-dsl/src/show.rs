@@ -115,8 +115,8 @@ fn variable_text(kind: &str, v: &Variable, default: Option<f64>) -> String {
         let ps: Vec<String> = t.shape.params().into_iter().map(number).collect();
         let _ = writeln!(
             out,
-            "        {:width$} = {}({})",
-            t.name,
+            "        {} = {}({})",
+            pad(&t.name, width),
             t.shape.keyword(),
             ps.join(", ")
         );
@@ -209,12 +209,13 @@ pub fn table_text(s: &System, _index: usize, t: &Table) -> String {
         .max()
         .unwrap_or(1);
     let mut out = format!("    table {} {{\n", ov.name);
-    let header: Vec<String> = t
-        .col_terms
-        .iter()
-        .map(|&c| format!("{:col_w$}", cv.terms[c].name))
-        .collect();
-    let _ = writeln!(out, "        {corner:first_w$} | {}", header.join(" ").trim_end());
+    let header: Vec<String> = t.col_terms.iter().map(|&c| pad(&cv.terms[c].name, col_w)).collect();
+    let _ = writeln!(
+        out,
+        "        {} | {}",
+        pad(&corner, first_w),
+        header.join(" ").trim_end()
+    );
     let rule_w = t.col_terms.len() * (col_w + 1);
     let _ = writeln!(
         out,
@@ -223,15 +224,25 @@ pub fn table_text(s: &System, _index: usize, t: &Table) -> String {
         "-".repeat(rule_w.saturating_sub(1))
     );
     for (r, row) in t.cells.iter().enumerate() {
-        let cells: Vec<String> = row.iter().map(|c| format!("{:col_w$}", cell(c))).collect();
+        let cells: Vec<String> = row.iter().map(|c| pad(&cell(c), col_w)).collect();
         let _ = writeln!(
             out,
-            "        {:first_w$} | {}",
-            rv.terms[t.row_terms[r]].name,
+            "        {} | {}",
+            pad(&rv.terms[t.row_terms[r]].name, first_w),
             cells.join(" ").trim_end()
         );
     }
     out.push_str("    }\n");
+    out
+}
+
+/// `s` padded with spaces to `width` characters (`format!("{:width$}")` panics for widths
+/// of 65,536 and more, and names can be that long).
+fn pad(s: &str, width: usize) -> String {
+    let n = s.chars().count();
+    let mut out = String::with_capacity(s.len() + width.saturating_sub(n));
+    out.push_str(s);
+    out.extend(std::iter::repeat_n(' ', width.saturating_sub(n)));
     out
 }
 

@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// Far above what any of these inputs needs: only a hang reaches it.
 const HANG: Duration = Duration::from_secs(600);
@@ -39,15 +39,19 @@ fn fz(args: &[&str], stdin: &[u8]) -> Output {
         // fz may stop reading early (an error in the header): a broken pipe is fine.
         let _ = input.write_all(&stdin);
     });
-    let start = Instant::now();
-    while child.try_wait().expect("wait").is_none() {
-        if start.elapsed() > HANG {
-            let _ = child.kill();
+    // Read the pipes while waiting (a full pipe would block fz), up to HANG.
+    let pid = child.id();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(child.wait_with_output());
+    });
+    let out = match rx.recv_timeout(HANG) {
+        Ok(out) => out.expect("fz finishes"),
+        Err(_) => {
+            let _ = Command::new("kill").args(["-9", &pid.to_string()]).status();
             panic!("fz {args:?} hung");
         }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let out = child.wait_with_output().expect("fz finishes");
+    };
     let _ = feeder.join();
     let code = out.status.code();
     assert!(
@@ -106,6 +110,23 @@ fn diagnostics_at_huge_columns() {
     check_fails("number.fz", src.as_bytes(), "not a finite number", "4:18");
     let nots = rule_file(&format!("{}e is NB", "not ".repeat(100_000)));
     check_fails("nots.fz", &nots, "nests deeper than the limit of 64 levels", "4:262");
+}
+
+/// Found by `cli_mutations`: `fz show` padded names with `{:width$}`, which panics for
+/// widths of 65,536 and more.
+#[test]
+fn show_prints_names_longer_than_any_format_width() {
+    let name = "t".repeat(70_000);
+    let src = format!(
+        "system s {{\n  input e in [0, 1] {{ {name} = triangle(0, 0, 1)\n a = triangle(0, 1, 1) }}\n  input d in [0, 1] = triangles(N, P)\n  output u in [-1, 1] = triangles(NB, Z, PB)\n  table u {{\n d \\ e | {name} a\n N | Z NB\n P | PB Z\n }}\n}}\n"
+    );
+    let path = write("names.fz", src.as_bytes());
+    let out = fz(&["show", path_str(&path)], b"");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains(&format!("d \\ e | {name} a")),
+        "the table's header"
+    );
 }
 
 #[test]

@@ -32,30 +32,5 @@ pub fn fuzzy(input: TokenStream) -> TokenStream {
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let full = Path::new(&dir).join(&written);
     let contents = fuzzy_dsl::limits::read_source(&full);
-    let shown = shown_path(&full).unwrap_or(written);
-    fuzzy_dsl::codegen::expand(&shown, &full.to_string_lossy(), contents, lit.span()).into()
-}
-
-/// The path as messages show it: relative to the workspace root (the directory cargo runs
-/// `rustc` in, to which cargo's own messages are relative) when the file lies below it, else
-/// absolute; `None` when the file does not exist (the message shows the path as written).
-fn shown_path(full: &Path) -> Option<String> {
-    let file = std::fs::canonicalize(full).ok()?;
-    let dir = std::env::var_os("CARGO_MANIFEST_DIR").map(std::path::PathBuf::from)?;
-    let root = workspace_root(&std::fs::canonicalize(dir).ok()?);
-    let shown = file.strip_prefix(&root).map(Path::to_path_buf).unwrap_or(file);
-    Some(shown.to_string_lossy().into_owned())
-}
-
-/// The outermost directory at or above `crate_dir` whose `Cargo.toml` declares a
-/// `[workspace]`, else `crate_dir`.
-fn workspace_root(crate_dir: &Path) -> std::path::PathBuf {
-    crate_dir
-        .ancestors()
-        .filter(|d| {
-            std::fs::read_to_string(d.join("Cargo.toml")).is_ok_and(|t| t.lines().any(|l| l.trim() == "[workspace]"))
-        })
-        .last()
-        .unwrap_or(crate_dir)
-        .to_path_buf()
+    fuzzy_dsl::codegen::expand(&written, &full.to_string_lossy(), contents, lit.span()).into()
 }
