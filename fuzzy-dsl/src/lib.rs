@@ -14,10 +14,15 @@ pub mod ast;
 pub mod batch;
 pub mod check;
 pub mod codegen;
+pub mod coverage;
 pub mod diagnostic;
+pub mod expr;
+pub mod fmt;
 pub mod interop;
 pub mod interpret;
 pub mod limits;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]

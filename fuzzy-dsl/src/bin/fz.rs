@@ -1,5 +1,5 @@
 //! `fz`: check, evaluate, print, plot and convert fuzzy systems (`.fz`, MATLAB `.fis`,
-//! IEC 61131-7 `.fcl`; the format is chosen by the file's extension).
+//! IEC 61131-7 `.fcl`, fuzzylite `.fll`; the format is chosen by the file's extension).
 
 use clap::{Parser, Subcommand};
 use fuzzy_dsl::diagnostic::Diagnostics;
@@ -13,7 +13,7 @@ use std::process::ExitCode;
 #[command(
     name = "fz",
     version,
-    about = "Check, evaluate, print, plot and convert fuzzy-logic systems (.fz, .fis, .fcl)"
+    about = "Check, evaluate, print, plot and convert fuzzy-logic systems (.fz, .fis, .fcl, .fll)"
 )]
 struct Cli {
     /// Read .fis files with the source tool's own sampled defuzzification (MATLAB: 101
@@ -49,7 +49,7 @@ enum Command {
         /// The CSV table of inputs (header = input names); standard input when absent or `-`.
         input: Option<PathBuf>,
     },
-    /// Convert between .fz, .fis and .fcl (by extension); refuses what the target cannot express.
+    /// Convert between .fz, .fis, .fcl and .fll (by extension); refuses what the target cannot express.
     Convert {
         /// The file to read.
         input: PathBuf,
@@ -75,6 +75,18 @@ enum Command {
         #[arg(long, value_enum)]
         format: Vec<PlotFormat>,
     },
+    /// Lay out .fz files canonically (aligned tables, comments kept); in place, or stdin to
+    /// stdout when no file (or `-`) is given.
+    Fmt {
+        /// Change nothing: print a diff for each file that is not formatted, exit 1 if any.
+        #[arg(long)]
+        check: bool,
+        /// The files to format.
+        files: Vec<PathBuf>,
+    },
+    /// Run the language server on stdin/stdout (for editors).
+    #[cfg(feature = "lsp")]
+    Lsp,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -131,6 +143,9 @@ fn main() -> ExitCode {
             out,
             format,
         } => plot(&file, system.as_deref(), &out, &format, opts),
+        Command::Fmt { check, files } => return fmt_files(&files, check),
+        #[cfg(feature = "lsp")]
+        Command::Lsp => fuzzy_dsl::lsp::run_stdio().map_err(|e| CliError::Usage(e.to_string())),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -338,10 +353,74 @@ fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliEr
         io::stdout().write_all(show::model_text(&model).as_bytes())?;
         return Ok(());
     }
-    let format = Format::from_path(output)
-        .ok_or_else(|| CliError::Usage(format!("`{}` is not a .fz, .fis or .fcl file name", output.display())))?;
+    let format = Format::from_path(output).ok_or_else(|| {
+        CliError::Usage(format!(
+            "`{}` is not a .fz, .fis, .fcl or .fll file name",
+            output.display()
+        ))
+    })?;
     let text = interop::export(&model, format)?;
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());
     Ok(())
+}
+
+/// `fz fmt`: format `files` in place (or stdin to stdout), or with `check` report the ones
+/// that are not formatted. Exit 1 on a syntax error or, with `check`, an unformatted file.
+fn fmt_files(files: &[PathBuf], check: bool) -> ExitCode {
+    let stdin = [PathBuf::from("-")];
+    let files = if files.is_empty() { &stdin[..] } else { files };
+    let mut failed = false;
+    for f in files {
+        let name = if f.as_os_str() == "-" {
+            "<stdin>".to_string()
+        } else {
+            f.display().to_string()
+        };
+        let text = if f.as_os_str() == "-" {
+            let mut s = String::new();
+            io::stdin().read_to_string(&mut s).map(|_| s)
+        } else {
+            std::fs::read_to_string(f)
+        };
+        let text = match text {
+            Ok(t) => t,
+            Err(source) => {
+                eprintln!("{:?}", miette::Report::new(CliError::Read { path: name, source }));
+                failed = true;
+                continue;
+            }
+        };
+        let formatted = match fuzzy_dsl::fmt::format_source(&name, &text) {
+            Ok(t) => t,
+            Err(d) => {
+                let file = fuzzy_dsl::diagnostic::SourceFile::new(&name, &text);
+                print_diagnostics(&Diagnostics::new(file, vec![d]));
+                failed = true;
+                continue;
+            }
+        };
+        let written = if check {
+            if formatted != text {
+                print!("{}", fuzzy_dsl::fmt::diff(&name, &text, &formatted));
+                failed = true;
+            }
+            Ok(())
+        } else if f.as_os_str() == "-" {
+            io::stdout().write_all(formatted.as_bytes())
+        } else if formatted != text {
+            std::fs::write(f, &formatted)
+        } else {
+            Ok(())
+        };
+        if let Err(e) = written {
+            eprintln!("{:?}", miette::Report::new(CliError::Write(e)));
+            failed = true;
+        }
+    }
+    if failed {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
 }
