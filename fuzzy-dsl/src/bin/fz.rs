@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand};
 use fuzzy_dsl::diagnostic::Diagnostics;
 use fuzzy_dsl::interop::{self, Format, ImportOptions};
 use fuzzy_dsl::{interpret, show, Model, System};
-use std::io::{self, Write};
+use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -381,7 +381,8 @@ fn fmt_files(files: &[PathBuf], check: bool) -> ExitCode {
             let mut s = String::new();
             io::stdin().read_to_string(&mut s).map(|_| s)
         } else {
-            std::fs::read_to_string(f)
+            fuzzy_dsl::limits::read_source(f)
+                .and_then(|b| String::from_utf8(b).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e)))
         };
         let text = match text {
             Ok(t) => t,
