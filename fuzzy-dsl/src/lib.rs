@@ -10,6 +10,8 @@
 //! [`load`] runs stages 1–2 on a source string.
 
 pub mod ast;
+#[cfg(feature = "cli")]
+pub mod batch;
 pub mod check;
 pub mod codegen;
 pub mod coverage;
@@ -27,6 +29,8 @@ pub mod parse;
 mod plan;
 #[cfg(feature = "cli")]
 pub mod plot;
+#[cfg(feature = "cli")]
+pub mod report;
 pub mod show;
 
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};

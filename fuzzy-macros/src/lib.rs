@@ -31,6 +31,6 @@ pub fn fuzzy(input: TokenStream) -> TokenStream {
     // Read at expansion time (not `env!`), so the path is the invoking crate's.
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let full = Path::new(&dir).join(&written);
-    let contents = std::fs::read(&full);
+    let contents = fuzzy_dsl::limits::read_source(&full);
     fuzzy_dsl::codegen::expand(&written, &full.to_string_lossy(), contents, lit.span()).into()
 }
