@@ -4,6 +4,8 @@
 //! result parses and checks to the same model (a property the tests check). The smaller
 //! functions print single rules and conditions for messages, snapshots and generated docs.
 
+mod grid;
+
 use crate::check::triangle_partition;
 use crate::model::*;
 use std::fmt::Write;
@@ -88,6 +90,11 @@ pub fn system_text(s: &System) -> String {
         out.push_str(&table_text(s, i, t));
     }
     let singles: Vec<&Rule> = s.rules.iter().filter(|r| r.origin == RuleOrigin::Single).collect();
+    let (grids, singles) = grid::tables(s, singles);
+    for (i, t) in grids.iter().enumerate() {
+        out.push('\n');
+        out.push_str(&table_text(s, s.tables.len() + i, t));
+    }
     if !singles.is_empty() {
         out.push('\n');
     }

@@ -411,12 +411,15 @@ fn plot(
 fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliError> {
     let model = load(input, opts)?;
     if output.as_os_str() == "-" {
-        io::stdout().write_all(show::model_text(&model).as_bytes())?;
+        io::stdout().write_all(formatted_fz(&model).as_bytes())?;
         return Ok(());
     }
     let format = Format::from_path(output)
         .ok_or_else(|| CliError::Usage(format!("`{}` is not a .fz, .fis or .fcl file name", output.display())))?;
-    let text = interop::export(&model, format)?;
+    let text = match format {
+        Format::Fz => formatted_fz(&model),
+        _ => interop::export(&model, format)?,
+    };
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());
     Ok(())
@@ -480,4 +483,10 @@ fn fmt_files(files: &[PathBuf], check: bool) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// The model as `.fz` text in `fz fmt`'s layout (what `fz convert` writes).
+fn formatted_fz(model: &Model) -> String {
+    let text = show::model_text(model);
+    fuzzy_dsl::fmt::format_source("converted.fz", &text).unwrap_or(text)
 }
