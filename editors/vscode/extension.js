@@ -1,4 +1,4 @@
-// Starts `fz lsp` for .fz, .fis and .fcl files (the executable is the `fz.server.path` setting).
+// Starts `fz lsp` for .fz, .fis, .fcl and .fll files (the executable is the `fz.server.path` setting).
 const vscode = require("vscode");
 const { LanguageClient } = require("vscode-languageclient/node");
 
@@ -16,6 +16,7 @@ function activate(context) {
         { scheme: "file", language: "fz" },
         { scheme: "file", language: "fis" },
         { scheme: "file", language: "fcl" },
+        { scheme: "file", language: "fll" },
       ],
     }
   );
