@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Validate fz's .fis/.fcl importers and interpreter against fuzzylite, on fuzzylite's own examples.
+"""Validate fz's .fll/.fis/.fcl importers and interpreter against fuzzylite, on fuzzylite's own examples.
 
 Reference implementations (both third-party, neither written by us):
 
@@ -7,12 +7,14 @@ Reference implementations (both third-party, neither written by us):
   it ships (`fuzzylite/examples/**/*.fll`) and computes the reference outputs;
 * fuzzylite 6.0, the C++ library of the same author (Debian: `apt-get install fuzzylite`) —
   its `fuzzylite` binary holds the FisExporter and FclExporter (pyfuzzylite 8 has no FIS
-  or FCL exporter), and evaluates the exported engine once more as a cross-check.
+  or FCL exporter), and evaluates the exported engine once more as a cross-check. Without
+  it only the `.fll` rows can be compared (the others say "fuzzylite export failed").
 
 For every example engine the script
 
 1. loads it with pyfuzzylite's FllImporter and writes it back (FllExporter, 12 decimals) as
-   OUT/NAME.fll — the engine exactly as pyfuzzylite understood it;
+   OUT/NAME.fll — the engine exactly as pyfuzzylite understood it, and the file fz reads for
+   the `fll` row (fuzzylite's native format: nothing is lost in an exporter);
 2. exports that file with the C++ FisExporter and FclExporter to OUT/NAME.fis, OUT/NAME.fcl;
 3. builds a reproducible set of input points (a grid of k^n points, at most --grid-cap, with
    both bounds of every range, plus --random seeded points of which a fifth lie up to 10 % of
@@ -23,9 +25,11 @@ For every example engine the script
    README quotes), computes MATLAB's 101-point centroid from pyfuzzylite's aggregated fuzzy
    set, and lets the C++ binary evaluate the exported engine (at its default, 100) —
    all into OUT/NAME.fuzzylite.csv;
-5. runs `fz eval` on the .fis and on the .fcl with the inputs on stdin (and, where `fz eval`
-   has a native-sampling flag, once more with it on the .fis) and compares each output over
-   the points where fuzzylite's value is finite, as max |Δ| / (output range).
+5. runs `fz eval` on the .fll, the .fis and the .fcl with the inputs on stdin (and, where
+   `fz eval` has a native-sampling flag, once more with it on the .fis — against MATLAB's
+   101-point centroid — and on the .fll — against pyfuzzylite at the resolution the file
+   states) and compares each output over the points where fuzzylite's value is finite, as
+   max |Δ| / (output range).
 
 Semantic differences, and how they are handled:
 
@@ -100,7 +104,9 @@ TNORMS_IN_MODEL = {"Minimum", "AlgebraicProduct"}
 SNORMS_IN_MODEL = {"Maximum", "AlgebraicSum", "BoundedSum", "UnboundedSum"}
 HEDGES = {"any", "extremely", "seldom", "somewhat", "very"}
 
-EXPORTER_FORMATS = ("fis", "fcl", "fcl*")
+# `fll` is pyfuzzylite's own file; `fis`/`fcl` come from the C++ exporters, `fcl*` is the
+# latter made IEC-like (normalize_fcl).
+EXPORTER_FORMATS = ("fll", "fis", "fcl", "fcl*")
 
 
 def normalize_fcl(text: str) -> str:
@@ -528,7 +534,9 @@ def main() -> int:
                    "dropped": "; ".join(info["dropped"]), "defuzzifier": "/".join(sorted(set(defz))),
                    "points": len(pts), "not_fired": no_fire, "cpp_vs_py100": cpp_vs_py, "cpp_note": cpp_note,
                    "hi": None, "default": None, "r100": None, "matlab": None, "native": None, "status": ""}
-            if fmt_name == "fcl*":
+            if fmt_name == "fll":
+                err = None  # written above by pyfuzzylite's FllExporter
+            elif fmt_name == "fcl*":
                 plain = out / f"{name}.fcl"
                 err = None if plain.exists() else "see the fcl row"
                 if err is None:
@@ -578,10 +586,12 @@ def main() -> int:
                 if not d_hi <= tol:
                     bad.append(f"{out_names[j]} {d_hi:.2e} > {tol:.0e}")
             row.update(worst)
-            if nflag and fmt_name == "fis":
+            if nflag and fmt_name in ("fis", "fll"):
                 nat = fz_eval(fz, target, names, pts, [nflag])
                 if isinstance(nat, np.ndarray):
-                    vals = [rel_max(nat[:, j], mat[:, j], widths[j])[0] for j in range(n_out) if defz[j] == "Centroid"]
+                    # .fis: MATLAB's 101-point centroid; .fll: pyfuzzylite at the file's resolution
+                    ref = mat if fmt_name == "fis" else dflt
+                    vals = [rel_max(nat[:, j], ref[:, j], widths[j])[0] for j in range(n_out) if defz[j] == "Centroid"]
                     row["native"] = max(vals) if vals else float("nan")
             if info["dropped"]:
                 row["status"] = "excluded: " + row["dropped"] + (f" (Δ {fmt(worst['hi'])})" if bad else "")
@@ -604,7 +614,8 @@ def main() -> int:
         "Δ columns: max |fz − fuzzylite| / output range, over the points where fuzzylite's output is finite. "
         f"`hi` = pyfuzzylite at resolution {args.resolution}; `fl 1000` = pyfuzzylite's default resolution; "
         "`fl 100` = resolution 100 (C++ fuzzylite's default); `matlab 101` = MATLAB's 101-point centroid of "
-        "fuzzylite's aggregated set (exact fz vs sampled MATLAB); `native` = fz with its native-sampling flag vs that.",
+        "fuzzylite's aggregated set (exact fz vs sampled MATLAB); `native` = fz with its native-sampling flag vs that "
+        "(`fis` rows) or vs pyfuzzylite at the resolution the .fll states (`fll` rows).",
         "",
         "| engine | format | in | out | rules | status | Δ hi | Δ fl 1000 | Δ fl 100 | Δ matlab 101 | Δ native | fuzzylite features fz may lack |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
@@ -622,6 +633,25 @@ def main() -> int:
     lines.append(f"{len(files)} engines, {len(rows)} (engine, format) pairs: {n_ok} ok, {len(failures)} failed, "
                  f"{n_ref} refused by fz, {n_exp} not exportable by fuzzylite, {n_exc} excluded; "
                  f"{time.time() - t_start:.0f} s")
+    for f in EXPORTER_FORMATS:
+        fr = [r for r in rows if r["format"] == f]
+        lines.append(f"- `{f}`: {sum(r['status'] == 'ok' for r in fr)} ok, "
+                     f"{sum(r['status'].startswith(('MISMATCH', 'FAIL')) for r in fr)} failed, "
+                     f"{sum(r['status'].startswith('import refused') for r in fr)} refused, "
+                     f"{sum(r['status'].startswith('fuzzylite export failed') for r in fr)} not exportable, "
+                     f"{sum(r['status'].startswith('excluded') for r in fr)} excluded (of {len(fr)})")
+    # The refusal reasons, located part removed, most frequent first: the checklist of what
+    # the language still lacks.
+    reasons: dict[str, list[str]] = {}
+    for r in rows:
+        if r["status"].startswith("import refused: "):
+            why = re.sub(r"\s*\([^()]*:\d+:\d+\)\s*$", "", r["status"][len("import refused: "):])
+            reasons.setdefault(why, []).append(f"{r['engine']}.{r['format']}")
+    lines.append("")
+    lines.append("Refusal reasons (count, reason, where):")
+    lines.append("")
+    for why, where in sorted(reasons.items(), key=lambda kv: (-len(kv[1]), kv[0])):
+        lines.append(f"- {len(where)} × {why}: {', '.join(where)}")
     cross = [(r["engine"], r["cpp_vs_py100"], r["cpp_note"]) for r in rows if r["format"] == "fis"]
     lines.append("")
     lines.append("C++ fuzzylite vs pyfuzzylite, both at resolution 100 (sanity check that both read the same engine): "
