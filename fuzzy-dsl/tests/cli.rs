@@ -170,7 +170,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     let points = "e,de\n0.3,-0.5\n-1.2,0.7\n0.05,0.95\n1,1\n";
     let original = fz(&["eval", "rules/self_tuning.fz"], points);
     assert!(original.status.success(), "{}", text(&original.stderr));
-    for ext in ["fis", "fcl", "fz"] {
+    for ext in ["fis", "fcl", "fll", "fz"] {
         let target = dir.join(format!("self_tuning.{ext}"));
         let target = target.to_str().expect("utf-8 path");
         let conv = fz(&["convert", "rules/self_tuning.fz", target], "");
@@ -189,7 +189,13 @@ fn convert_round_trips_through_fis_and_fcl() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(
-        text(&bad.stderr).contains("is not a .fz, .fis or .fcl file name"),
+        // miette may wrap the line: compare with the wrapping undone
+        text(&bad.stderr)
+            .replace('│', " ")
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ")
+            .contains("is not a .fz, .fis, .fcl or .fll file name"),
         "{}",
         text(&bad.stderr)
     );
