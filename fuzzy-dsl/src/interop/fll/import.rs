@@ -915,7 +915,7 @@ impl<'t> RuleParser<'_, 't, '_> {
             format!("expected {what}, found {found}"),
             at,
             "unexpected here",
-            "a rule reads `if VAR is TERM and (VAR is not TERM or ...) then OUT is TERM and OUT2 is TERM with 0.5`",
+            "a rule reads `if VAR is [not] TERM and|or ...` then `OUT is TERM [and OUT2 is TERM] [with W]`",
         );
         None
     }
