@@ -160,6 +160,14 @@ fn heater_native_sampling_is_fuzzylites_midpoint_rule() {
         m.systems[0].ops.defuzzifier,
         Defuzzifier::Centroid(Some(Sampling::midpoint(200)))
     );
+    // without a resolution: pyfuzzylite 8's default, 1000 (its FllExporter leaves it out)
+    let text = data("heater.fll").replace("Centroid 200", "Centroid");
+    let (m, _) = fll_with(&text, ImportOptions { native_sampling: true }).unwrap();
+    assert_eq!(
+        m.systems[0].ops.defuzzifier,
+        Defuzzifier::Centroid(Some(Sampling::midpoint(1000)))
+    );
+    assert_eq!(fll(&text).systems[0].ops.defuzzifier, Defuzzifier::Centroid(None));
 }
 
 #[test]

@@ -678,6 +678,19 @@ impl<'t> Importer<'t> {
                     return None;
                 }
             },
+            (true, None, None) if self.options.native_sampling => {
+                // No resolution written: fuzzylite's default. pyfuzzylite 8 (whose
+                // FllExporter leaves the default out) uses 1000; C++ fuzzylite 6/7 uses 100.
+                let n = Number {
+                    value: f64::from(PYFUZZYLITE_RESOLUTION),
+                    span: name.span(),
+                };
+                s.arg = Some(n);
+                s.grid = Some(Ident {
+                    name: "midpoint".to_string(),
+                    span: n.span,
+                });
+            }
             (_, None, None) => {}
         }
         if let Some(p) = l.pragma.filter(|p| p.text != "sampled") {
@@ -881,6 +894,9 @@ fn rule_tokens(p: Piece<'_>) -> Vec<Piece<'_>> {
     }
     out
 }
+
+/// pyfuzzylite 8's default resolution of integral defuzzifiers (`IntegralDefuzzifier.default_resolution`).
+pub const PYFUZZYLITE_RESOLUTION: u32 = 1000;
 
 /// At most this many parentheses inside one another in a rule.
 const MAX_RULE_NESTING: usize = 64;

@@ -22,7 +22,7 @@
 //! | `conjunction:` / `implication: Minimum`, `AlgebraicProduct` | `and` / `implication = min`, `product` |
 //! | `disjunction: Maximum`, `AlgebraicSum` | `or = max`, `probor` |
 //! | `aggregation: Maximum`, `AlgebraicSum`, `BoundedSum`, `UnboundedSum`, `NormalizedSum` | `aggregation = max`, `probor`, `bounded_sum`, `sum`, `bounded_sum` — fuzzylite folds the S-norm pairwise over the implied sets, and its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum |
-//! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples |
+//! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples (no `N` written: 1000, pyfuzzylite 8's default, whose exporter leaves it out; C++ fuzzylite's is 100) |
 //! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
 //! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their operators agree |
