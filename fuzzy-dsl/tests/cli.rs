@@ -189,13 +189,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(
-        // miette may wrap the line: compare with the wrapping undone
-        text(&bad.stderr)
-            .replace('│', " ")
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ")
-            .contains("is not a .fz, .fis, .fcl or .fll file name"),
+        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file"),
         "{}",
         text(&bad.stderr)
     );
