@@ -53,6 +53,8 @@ pub enum Item {
     Table(TableDecl),
     /// `if ... then ...`.
     Rule(RuleDecl),
+    /// `properties { ... }`.
+    Properties(Vec<PropertyDecl>),
 }
 
 /// An input or output declaration.
@@ -191,4 +193,67 @@ pub enum Condition {
     And(Vec<Condition>),
     /// `A or B or ...`.
     Or(Vec<Condition>),
+}
+
+/// One line of a `properties { ... }` block, as written (see [`crate::properties`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PropertyDecl {
+    /// The output it is about.
+    pub output: Ident,
+    /// What it says.
+    pub kind: PropertyKind,
+    /// `slow`: checked by `fz test` only, not at build time.
+    pub slow: bool,
+    /// `where VAR in [lo, hi], ...` (empty: the whole input box).
+    pub region: Vec<RangeDecl>,
+    /// The whole property.
+    pub span: Span,
+}
+
+/// What a property says.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PropertyKind {
+    /// `u(e = 0.5, de = 0) ≈ -0.33 ± 0.01`.
+    Example {
+        /// The inputs' values.
+        at: Vec<(Ident, Number)>,
+        /// The expected value.
+        value: Number,
+        /// The tolerance (absent: 1e-9).
+        tolerance: Option<Number>,
+    },
+    /// `u is odd` (`true`) or `u is even` (`false`).
+    Symmetry {
+        /// Odd rather than even.
+        odd: bool,
+    },
+    /// `u is increasing in e` / `decreasing` (not strictly).
+    Monotone {
+        /// Increasing rather than decreasing.
+        increasing: bool,
+        /// The input.
+        input: Ident,
+        /// `± t`: how far the output may move the wrong way (absent: 1e-9).
+        tolerance: Option<Number>,
+    },
+    /// `u in [lo, hi]`.
+    Bounds {
+        /// Lower bound.
+        lo: Number,
+        /// Upper bound.
+        hi: Number,
+    },
+}
+
+/// `VAR in [lo, hi]` in a `where` clause.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeDecl {
+    /// The input.
+    pub var: Ident,
+    /// Lower end.
+    pub lo: Number,
+    /// Upper end.
+    pub hi: Number,
+    /// The whole range.
+    pub span: Span,
 }

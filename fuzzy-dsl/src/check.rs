@@ -26,6 +26,8 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
             ck.duplicate("system", &decl.name, first);
         }
         if let Some(sys) = ck.system(decl) {
+            let (_, property_errors) = crate::properties::resolve(decl, &sys, systems.len(), file);
+            ck.diags.extend(property_errors);
             systems.push(sys);
         }
     }

@@ -281,6 +281,18 @@ pub fn expand(written: &str, full: &str, contents: std::io::Result<Vec<u8>>, spa
     };
     match loaded {
         Ok((model, _warnings)) => {
+            // The file's properties (those not marked `slow`): a failure is a located error.
+            let file = crate::diagnostic::SourceFile::new(written, &String::from_utf8_lossy(&bytes));
+            if let Err(diags) = crate::properties::build_time_check(&file, &model) {
+                let msg = error_message(&diags);
+                let err = with_span(quote!(::core::compile_error!(#msg);), span);
+                let code = generate(&model);
+                return quote! {
+                    #include
+                    #err
+                    #code
+                };
+            }
             let code = generate(&model);
             quote! {
                 #include

@@ -14,13 +14,16 @@ pub mod check;
 pub mod codegen;
 pub mod coverage;
 pub mod diagnostic;
+pub mod diff;
 pub mod interop;
 pub mod interpret;
 pub mod model;
 pub mod parse;
 #[cfg(feature = "cli")]
 pub mod plot;
+pub mod properties;
 pub mod show;
+pub mod trace;
 
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use model::{Model, System};

@@ -86,6 +86,12 @@ fn item(p: P) -> Option<Item> {
         Rule::op_setting => Item::Setting(setting(p)),
         Rule::table => Item::Table(table(p)),
         Rule::rule => Item::Rule(rule(p)),
+        Rule::properties => Item::Properties(
+            p.into_inner()
+                .filter(|c| c.as_rule() == Rule::property)
+                .map(property)
+                .collect(),
+        ),
         _ => return None,
     })
 }
@@ -399,6 +405,86 @@ fn is_test(p: P) -> Condition {
     }
 }
 
+// ---- properties -----------------------------------------------------------------------
+
+fn property(p: P) -> ast::PropertyDecl {
+    let sp = span(&p);
+    let mut slow = false;
+    let mut body = None;
+    for c in p.into_inner() {
+        match c.as_rule() {
+            Rule::kw_slow => slow = true,
+            _ => body = Some(c),
+        }
+    }
+    let body = body.expect("the grammar gives a property body");
+    let kind_rule = body.as_rule();
+    let mut output = None;
+    let mut numbers = Vec::new();
+    let mut at = Vec::new();
+    let mut region = Vec::new();
+    let mut words = Vec::new();
+    for c in body.into_inner() {
+        match c.as_rule() {
+            Rule::ident if output.is_none() => output = Some(ident(c)),
+            Rule::ident => words.push(ident(c)),
+            Rule::number => numbers.push(number(c)),
+            Rule::assignment => {
+                let mut it = c.into_inner();
+                let (Some(n), Some(v)) = (it.next(), it.next()) else {
+                    continue;
+                };
+                at.push((ident(n), number(v)));
+            }
+            Rule::parity | Rule::direction => words.push(ident(c)),
+            Rule::region => {
+                region = c
+                    .into_inner()
+                    .filter(|r| r.as_rule() == Rule::range)
+                    .map(range)
+                    .collect()
+            }
+            _ => {}
+        }
+    }
+    let output = output.expect("the grammar gives the output");
+    let kind = match kind_rule {
+        Rule::example => ast::PropertyKind::Example {
+            at,
+            value: numbers[0],
+            tolerance: numbers.get(1).copied(),
+        },
+        Rule::symmetry => ast::PropertyKind::Symmetry {
+            odd: words[0].name == "odd",
+        },
+        Rule::monotone => ast::PropertyKind::Monotone {
+            increasing: words[0].name == "increasing",
+            input: words[1].clone(),
+            tolerance: numbers.first().copied(),
+        },
+        _ => ast::PropertyKind::Bounds {
+            lo: numbers[0],
+            hi: numbers[1],
+        },
+    };
+    ast::PropertyDecl {
+        output,
+        kind,
+        slow,
+        region,
+        span: sp,
+    }
+}
+
+fn range(p: P) -> ast::RangeDecl {
+    let sp = span(&p);
+    let mut it = p.into_inner().filter(|c| c.as_rule() != Rule::kw_in);
+    let var = it.next().map(ident).expect("the grammar gives the variable");
+    let lo = it.next().map(number).expect("the grammar gives lo");
+    let hi = it.next().map(number).expect("the grammar gives hi");
+    ast::RangeDecl { var, lo, hi, span: sp }
+}
+
 // ---- syntax errors in words -----------------------------------------------------------
 
 /// What a person would call the thing a grammar rule matches, or `None` for rules that
@@ -431,6 +517,15 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::kw_and => "`and`",
         Rule::kw_or => "`or`",
         Rule::number | Rule::signed | Rule::unsigned => "a number",
+        Rule::properties | Rule::kw_properties => "`properties`",
+        Rule::property | Rule::example | Rule::symmetry | Rule::monotone | Rule::bound => {
+            "a property (`u(e = 0) ≈ 0 ± 0.01`, `u is odd`, `u is decreasing in e`, `u in [lo, hi]`)"
+        }
+        Rule::approx => "`≈` (or `~=`)",
+        Rule::plus_minus => "`±` (or `+-`)",
+        Rule::parity => "`odd` or `even`",
+        Rule::direction => "`increasing` or `decreasing`",
+        Rule::region | Rule::kw_where => "`where`",
         Rule::file | Rule::item => return None,
         _ => return None,
     })

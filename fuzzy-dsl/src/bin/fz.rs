@@ -56,6 +56,37 @@ enum Command {
         /// The file to print.
         file: PathBuf,
     },
+    /// What changed between two versions of a rule file: structure in words, and per output
+    /// the largest |Δ| over the input space and where. Exit 1 when the behaviour differs.
+    /// Usable as a git difftool (`fz diff $LOCAL $REMOTE`) and as a git diff driver (the 7
+    /// arguments git passes); `REV:PATH` reads a revision with `git show`.
+    Diff {
+        /// OLD NEW, or git's 7 diff-driver arguments (path old-file old-hex old-mode new-file new-hex new-mode).
+        #[arg(required = true, num_args = 2..=7)]
+        files: Vec<String>,
+    },
+    /// What happens at one point, as MATLAB's rule viewer shows it: memberships, the rules
+    /// that fire and their strengths, implied and aggregated sets, the crisp outputs.
+    Trace {
+        /// The file holding the system.
+        file: PathBuf,
+        /// The system to trace (needed when the file has more than one).
+        #[arg(long)]
+        system: Option<String>,
+        /// The point, e.g. `--at e=0.3,de=-0.1`.
+        #[arg(long)]
+        at: String,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Check the properties and examples written in the files' `properties { ... }` blocks;
+    /// exit 1 if any fails (each failure located at its property).
+    Test {
+        /// The files to test.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
     /// Draw membership functions, control surfaces and rule tables as PNG and SVG.
     Plot {
         /// The file holding the system.
@@ -105,9 +136,12 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Check { files } => return check(&files, opts),
+        Command::Test { files } => return test(&files, opts),
+        Command::Diff { files } => return diff(&files, opts),
         Command::Eval { file, system, at } => eval(&file, system.as_deref(), at.as_deref(), opts),
         Command::Convert { input, output } => convert(&input, &output, opts),
         Command::Show { file } => show_file(&file, opts),
+        Command::Trace { file, system, at, json } => trace(&file, system.as_deref(), &at, json, opts),
         Command::Plot {
             file,
             system,
@@ -215,6 +249,115 @@ fn check(files: &[PathBuf], opts: ImportOptions) -> ExitCode {
         };
         failed += usize::from(errors > 0);
         eprintln!("{name}: {errors} error(s), {warnings} warning(s)");
+    }
+    if failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// Read a file, or `REV:PATH` through `git show` when no such file exists.
+fn read_version(spec: &str) -> Result<(String, Vec<u8>), CliError> {
+    if let Ok(bytes) = std::fs::read(spec) {
+        return Ok((spec.to_string(), bytes));
+    }
+    if let Some((_, path)) = spec.split_once(':') {
+        let out = std::process::Command::new("git").args(["show", spec]).output();
+        if let Ok(out) = out {
+            if out.status.success() {
+                return Ok((path.to_string(), out.stdout));
+            }
+        }
+    }
+    Err(CliError::Read {
+        path: spec.to_string(),
+        source: io::Error::new(io::ErrorKind::NotFound, "no such file (nor a git revision REV:PATH)"),
+    })
+}
+
+/// `fz diff`: exit 0 without a behaviour change, 1 with one, 2 when a file cannot be read.
+fn diff(files: &[String], opts: ImportOptions) -> ExitCode {
+    let (old, new, shown) = match files.len() {
+        2 => (files[0].as_str(), files[1].as_str(), None),
+        7 => (files[1].as_str(), files[4].as_str(), Some(files[0].as_str())),
+        _ => {
+            eprintln!("fz diff takes OLD NEW (or the 7 arguments of a git diff driver)");
+            return ExitCode::from(2);
+        }
+    };
+    let load_one = |spec: &str, display: &str| -> Result<Model, CliError> {
+        let (path, bytes) = read_version(spec)?;
+        // A git driver's temporary file has no extension: name it after the real path.
+        let name = if Format::from_path(Path::new(&path)).is_none() && !path.ends_with(".fz") {
+            display.to_string()
+        } else {
+            path
+        };
+        match interop::load_path(&name, &bytes, opts) {
+            Ok((m, _)) => Ok(m),
+            Err(errors) => {
+                print_diagnostics(&errors);
+                Err(CliError::Invalid { path: name })
+            }
+        }
+    };
+    let shown_old = shown.unwrap_or(old);
+    let shown_new = shown.unwrap_or(new);
+    let (mo, mn) = match (load_one(old, shown_old), load_one(new, shown_new)) {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("{:?}", miette::Report::new(e));
+            return ExitCode::from(2);
+        }
+    };
+    let report = fuzzy_dsl::diff::diff(&mo, &mn);
+    let inputs_of = |name: &str| -> Vec<String> {
+        mn.system(name)
+            .map(|s| s.inputs.iter().map(|v| v.name.clone()).collect())
+            .unwrap_or_default()
+    };
+    print!("{}", report.text(shown_old, shown_new, inputs_of));
+    if report.behaviour_differs() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
+/// `fz test`: every property of every file, with how it was checked.
+fn test(files: &[PathBuf], opts: ImportOptions) -> ExitCode {
+    use fuzzy_dsl::properties::{check_all, collect, TEST_BUDGET};
+    let mut failed = 0usize;
+    for f in files {
+        let name = f.display().to_string();
+        let model = match load(f, opts) {
+            Ok(m) => m,
+            Err(e) => {
+                eprintln!("{:?}", miette::Report::new(e));
+                failed += 1;
+                continue;
+            }
+        };
+        let text = std::fs::read_to_string(f).unwrap_or_default();
+        let file = fuzzy_dsl::diagnostic::SourceFile::new(&name, &text);
+        let props = collect(&file, &model);
+        let (outcomes, errors) = check_all(&file, &model, &props, TEST_BUDGET);
+        let mut out = io::stdout().lock();
+        for (p, o) in props.iter().zip(&outcomes) {
+            let (line, _) = file.line_col(p.span.start);
+            let verdict = if o.passed { "ok  " } else { "FAIL" };
+            let _ = writeln!(out, "{verdict} {name}:{line}  {}  ({})", p.text, o.method.text());
+        }
+        print_diagnostics(&errors);
+        let bad = outcomes.iter().filter(|o| !o.passed).count();
+        failed += usize::from(bad > 0);
+        let _ = writeln!(
+            out,
+            "{name}: {} properties, {} passed, {bad} failed",
+            props.len(),
+            props.len() - bad
+        );
     }
     if failed > 0 {
         ExitCode::from(1)
@@ -357,6 +500,25 @@ fn parse_point(sys: &System, spec: &str) -> Result<Vec<f64>, CliError> {
         .zip(&sys.inputs)
         .map(|(v, var)| v.ok_or_else(|| CliError::Usage(format!("--at gives no value for input `{}`", var.name))))
         .collect()
+}
+
+fn trace(path: &Path, system: Option<&str>, at: &str, json: bool, opts: ImportOptions) -> Result<(), CliError> {
+    let model = load(path, opts)?;
+    let sys = pick_system(&model, system)?;
+    let point = parse_point(sys, at)?;
+    let name = path.display().to_string();
+    let text = std::fs::read(path)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .unwrap_or_default();
+    let file = fuzzy_dsl::diagnostic::SourceFile::new(&name, &text);
+    let t = fuzzy_dsl::trace::trace(sys, &file, &point).map_err(|e| CliError::Usage(e.to_string()))?;
+    let mut out = io::stdout().lock();
+    if json {
+        writeln!(out, "{}", t.json())?;
+    } else {
+        out.write_all(t.text().as_bytes())?;
+    }
+    Ok(())
 }
 
 fn show_file(path: &Path, opts: ImportOptions) -> Result<(), CliError> {

@@ -238,37 +238,8 @@ fn exact_bisector_and_maxima_match_sampling() {
     }
 }
 
-// ---------------------------------------------------------------------------------------
-// (3) Symmetry of the paper's tables
-
-#[test]
-fn paper_system_symmetry() {
-    let sys = paper_system();
-    let mut ev = Evaluator::new(&sys);
-    let mut rng = Rng::new(3);
-    for i in 0..500 {
-        let (e, de) = if i < 100 {
-            // Include the grid of breakpoints.
-            ((i % 10) as f64 / 4.5 - 1.0, (i / 10) as f64 / 4.5 - 1.0)
-        } else {
-            (rng.uniform(-1.3, 1.3), rng.uniform(-1.3, 1.3))
-        };
-        let a = ev.evaluate(&[e, de]).unwrap().to_vec();
-        let b = ev.evaluate(&[-e, -de]).unwrap().to_vec();
-        assert!(
-            close(a[0], -b[0], 1e-12),
-            "u({e}, {de}) = {} but u(-e, -de) = {}",
-            a[0],
-            b[0]
-        );
-        assert!(
-            close(a[1], b[1], 1e-12),
-            "alpha({e}, {de}) = {} but alpha(-e, -de) = {}",
-            a[1],
-            b[1]
-        );
-    }
-}
+// (3) The symmetry of the paper's tables is a property written in rules/self_tuning.fz
+// (`u is odd`, `alpha is even`), checked by `fz test` and by `fuzzy!` (issue 13).
 
 // ---------------------------------------------------------------------------------------
 // (4) NaN, infinities, zero strength, degenerate shapes
