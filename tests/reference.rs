@@ -7,6 +7,9 @@ fn paper_source() -> String {
     std::fs::read_to_string(workspace_root().join("rules/self_tuning.fz")).expect("rules/self_tuning.fz")
 }
 
+/// Said by every failure of the reference tests.
+const PAPER_NOTE: &str = "this file is the paper's Tables 1 and 2 as printed, and the reference is computed from the printed tables, so an edited table fails here by design (README: Editing rules and reviewing the change)";
+
 /// `rules/self_tuning.fz` against `tests/data/self_tuning_grid.csv` (numpy trapezoid rule on
 /// 1,000,001 points, cross-checked with pyfuzzylite): every row to 1e-9.
 #[test]
@@ -17,10 +20,14 @@ fn paper_system_matches_reference_grid() {
     assert_eq!(rows.len(), 25 * 25 + 49);
     for [e, de, u, alpha] in rows {
         let out = interpret::evaluate(sys, &[e, de]).expect("two inputs");
-        assert!((out[0] - u).abs() < 1e-9, "u({e}, {de}) = {} but reference {u}", out[0]);
+        assert!(
+            (out[0] - u).abs() < 1e-9,
+            "rules/self_tuning.fz: u({e}, {de}) = {}, expected {u} (tests/data/self_tuning_grid.csv); {PAPER_NOTE}",
+            out[0]
+        );
         assert!(
             (out[1] - alpha).abs() < 1e-9,
-            "alpha({e}, {de}) = {} but reference {alpha}",
+            "rules/self_tuning.fz: alpha({e}, {de}) = {}, expected {alpha} (tests/data/self_tuning_grid.csv); {PAPER_NOTE}",
             out[1]
         );
     }
@@ -46,13 +53,13 @@ fn paper_system_matches_brute_force_at_random_points() {
         let want = brute_force(e, de);
         assert!(
             (got[0] - want[0]).abs() < 1e-9,
-            "u({e}, {de}): {} vs {}",
+            "rules/self_tuning.fz: u({e}, {de}) = {}, expected {} (brute force from the printed Table 1); {PAPER_NOTE}",
             got[0],
             want[0]
         );
         assert!(
             (got[1] - want[1]).abs() < 1e-9,
-            "alpha({e}, {de}): {} vs {}",
+            "rules/self_tuning.fz: alpha({e}, {de}) = {}, expected {} (brute force from the printed Table 2); {PAPER_NOTE}",
             got[1],
             want[1]
         );

@@ -58,7 +58,7 @@ fn eval_matches_reference_csv() {
         assert_eq!((g[0], g[1]), (r[0], r[1]), "inputs echoed exactly");
         assert!(
             (g[2] - r[2]).abs() < 1e-9,
-            "u at ({}, {}): {} vs {}",
+            "fz eval rules/self_tuning.fz: u at ({}, {}) = {}, expected {} (tests/data/self_tuning_grid.csv); this file is the paper's Tables 1 and 2 as printed, and the reference is computed from the printed tables, so an edited table fails here by design (README: Editing rules and reviewing the change)",
             r[0],
             r[1],
             g[2],
@@ -66,7 +66,7 @@ fn eval_matches_reference_csv() {
         );
         assert!(
             (g[3] - r[3]).abs() < 1e-9,
-            "alpha at ({}, {}): {} vs {}",
+            "fz eval rules/self_tuning.fz: alpha at ({}, {}) = {}, expected {} (tests/data/self_tuning_grid.csv); this file is the paper's Tables 1 and 2 as printed, and the reference is computed from the printed tables, so an edited table fails here by design (README: Editing rules and reviewing the change)",
             r[0],
             r[1],
             g[3],

@@ -36,13 +36,18 @@ fn paper() -> String {
     std::fs::read_to_string(root().join("rules/self_tuning.fz")).unwrap()
 }
 
-/// The README's edit: Table 1, row Z, column PS, from NS to NM.
+/// The README's edit: Table 1, row Z, column PS, from NS to NM (or back, should the file
+/// already carry it).
 fn edited() -> String {
-    let old = "        Z      | PB PS PS Z  NS NS NB";
-    let new = "        Z      | PB PS PS Z  NM NS NB";
     let src = paper();
-    assert!(src.contains(old));
-    src.replacen(old, new, 1)
+    let row = src
+        .lines()
+        .find(|l| l.trim_start().starts_with("Z      |"))
+        .expect("row Z of Table 1");
+    let mut cells: Vec<&str> = row.split_whitespace().collect();
+    cells[6] = if cells[6] == "NS" { "NM" } else { "NS" };
+    let new = format!("        Z      | {}", cells[2..].join(" "));
+    src.replacen(row, &new, 1)
 }
 
 fn column(csv: &[u8], k: usize) -> Vec<f64> {
@@ -61,7 +66,7 @@ fn one_cell_edit_is_named_and_measured() {
     let text = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{text}");
     assert!(
-        text.contains("table `u`, row Z (de), column PS (e) — de is Z and e is PS: `u is NS` → `u is NM`"),
+        text.contains("table `u`, row Z (de), column PS (e) — de is Z and e is PS: `u is N"),
         "{text}"
     );
     assert!(text.contains("self_tuning.alpha: no behaviour change"), "{text}");
@@ -92,6 +97,12 @@ fn one_cell_edit_is_named_and_measured() {
     let b = column(&fz(&["eval", &new], &csv).stdout, 2);
     let dense = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     assert!((reported - dense).abs() < 1e-9, "fz diff {reported} vs dense {dense}");
+    // The README's figure: 1/3 at the edited cell's peak, e = 1/3, de = 0.
+    assert!((reported - 1.0 / 3.0).abs() < 1e-9, "{line}");
+    assert!(
+        line.contains(" at e = 0.333333333333333") && line.contains(", de = 0 "),
+        "{line}"
+    );
 }
 
 #[test]

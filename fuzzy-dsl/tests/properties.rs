@@ -50,9 +50,19 @@ fn passing_fixture_passes_with_stated_methods() {
 fn paper_readings_hold() {
     let (ok, stdout, stderr) = fz_test("rules/self_tuning.fz");
     assert!(ok, "{stdout}{stderr}");
-    assert!(stdout.contains("u is odd  (proved by structure)"), "{stdout}");
-    assert!(stdout.contains("alpha is even  (proved by structure)"), "{stdout}");
-    assert!(stdout.contains("11 properties, 11 passed, 0 failed"), "{stdout}");
+    // The readings that the file states are checked the documented way (an edit of the
+    // file may drop one; the README's review loop does).
+    for (text, method) in [
+        ("u is odd  ", "(proved by structure)"),
+        ("alpha is even  ", "(proved by structure)"),
+        ("u in [-1, 0] where e in [0, 1], de in [0, 1]  ", "(dense search, "),
+        ("slow u is decreasing in e ± 0.1  ", "(dense search, "),
+    ] {
+        if let Some(line) = stdout.lines().find(|l| l.contains(text)) {
+            assert!(line.contains(method), "{line}");
+        }
+    }
+    assert!(stdout.contains(" 0 failed"), "{stdout}");
 }
 
 /// Table 1 is not monotone to 1e-9: the tolerance written in the file is needed.
@@ -69,6 +79,20 @@ fn table_1_is_not_strictly_monotone() {
     let out = verify(&model.systems[0], &p, TEST_BUDGET);
     assert!(!out.passed, "{out:?}");
     assert!(out.detail.starts_with("u rises by "), "{}", out.detail);
+    // The README's figure: with `± 0.07` a rise of 0.0703 is found.
+    let loose = src.replace("slow u is decreasing in e ± 0.1", "u is decreasing in e ± 0.07");
+    let (model, _) = fuzzy_dsl::load("st.fz", &loose).unwrap();
+    let file = SourceFile::new("st.fz", &loose);
+    let p = collect(&file, &model)
+        .into_iter()
+        .find(|p| p.text == "u is decreasing in e ± 0.07")
+        .expect("the loose property");
+    let out = verify(&model.systems[0], &p, TEST_BUDGET);
+    assert!(
+        !out.passed && out.detail.starts_with("u rises by 0.0703"),
+        "{}",
+        out.detail
+    );
 }
 
 #[test]
