@@ -53,8 +53,8 @@ pub enum Item {
     Table(TableDecl),
     /// `if ... then ...`.
     Rule(RuleDecl),
-    /// `properties { ... }`.
-    Properties(Vec<PropertyDecl>),
+    /// `properties { ... }`: the properties, and the whole block.
+    Properties(Vec<PropertyDecl>, Span),
 }
 
 /// An input or output declaration.

@@ -146,7 +146,7 @@ pub fn resolve(
     let mut props = Vec::new();
     let mut diags = Vec::new();
     for item in &decl.items {
-        let ast::Item::Properties(ps) = item else { continue };
+        let ast::Item::Properties(ps, _) = item else { continue };
         for p in ps {
             match resolve_one(p, sys, system, file) {
                 Ok(prop) => props.push(prop),

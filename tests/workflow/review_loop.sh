@@ -48,7 +48,7 @@ echo "$out" | grep -q "FAIL rules/self_tuning.fz:[0-9]*  slow u is decreasing in
 echo "$out" | grep -q "FAIL rules/self_tuning.fz:[0-9]*  slow u is decreasing in de ± 0.1 " || fail "monotonicity in de should fail"
 [ "$(echo "$out" | grep -c '^FAIL ')" = 4 ] || fail "exactly four properties should fail"
 
-step "3b. the change is intended: drop \`u is odd\`, update the example, loosen monotonicity to ± 0.2; fz test passes"
+step "3b. the change is intended: drop \`u is odd\`, update the example, drop the monotonicity readings; fz test passes"
 new_u=$(fz eval rules/self_tuning.fz --at e=0.5,de=0 | tail -1 | cut -d, -f3)
 python3 - "$new_u" <<'PY'
 import sys
@@ -56,7 +56,7 @@ p = "rules/self_tuning.fz"
 s = open(p).read()
 s = s.replace("        u is odd          # Table 1 is odd-symmetric: u(-e, -de) = -u(e, de)\n", "")
 s = s.replace("u(e = 0.5, de = 0) ≈ -0.33 ± 0.01", "u(e = 0.5, de = 0) ≈ %.4f ± 0.01" % float(sys.argv[1]))
-s = s.replace("decreasing in e ± 0.1", "decreasing in e ± 0.2").replace("decreasing in de ± 0.1", "decreasing in de ± 0.2")
+s = "".join(l for l in s.splitlines(True) if "slow u is decreasing in" not in l)
 open(p, "w").write(s)
 PY
 fz test rules/self_tuning.fz || fail "fz test after updating the properties"
