@@ -269,9 +269,10 @@ impl<'s> Printer<'s> {
             Item::Setting(_) => 2,
             Item::Table(_) => 3,
             Item::Rule(_) => 4,
+            Item::Properties(..) => 5,
         };
         let first = kind(&items[0]);
-        if first == 3 {
+        if first == 3 || first == 5 {
             return 1;
         }
         let mut n = 1;
@@ -302,6 +303,7 @@ impl<'s> Printer<'s> {
                 }
             }
             Item::Table(t) => self.table(t),
+            Item::Properties(ps, span) => self.properties(ps, *span),
             Item::Rule(_) => {
                 let conds: Vec<String> = run
                     .iter()
@@ -388,6 +390,18 @@ impl<'s> Printer<'s> {
             text.push_str(&format!(" with {}", self.num(w)));
         }
         self.line(1, &text, r.span);
+    }
+
+    /// `properties { ... }`: one property per line, its words as written, single-spaced.
+    fn properties(&mut self, ps: &[ast::PropertyDecl], span: Span) {
+        let open = self.find(span.start, '{');
+        self.line(1, "properties {", Span::new(span.start, open + 1));
+        for p in ps {
+            let end = self.tight_end(p.span);
+            let text = self.src[p.span.start..end].split_whitespace().collect::<Vec<_>>().join(" ");
+            self.line(2, &text, p.span);
+        }
+        self.close(1, span.end.saturating_sub(1));
     }
 
     fn table(&mut self, t: &ast::TableDecl) {
@@ -489,6 +503,7 @@ fn item_span(it: &Item) -> Span {
         Item::Setting(s) => s.span,
         Item::Table(t) => t.span,
         Item::Rule(r) => r.span,
+        Item::Properties(_, span) => *span,
     }
 }
 

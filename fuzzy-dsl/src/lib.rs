@@ -16,6 +16,7 @@ pub mod check;
 pub mod codegen;
 pub mod coverage;
 pub mod diagnostic;
+pub mod diff;
 pub mod expr;
 pub mod fmt;
 pub mod interop;
@@ -29,9 +30,11 @@ pub mod parse;
 mod plan;
 #[cfg(feature = "cli")]
 pub mod plot;
+pub mod properties;
 #[cfg(feature = "cli")]
 pub mod report;
 pub mod show;
+pub mod trace;
 
 pub use diagnostic::{Diagnostic, Diagnostics, Severity};
 pub use model::{Model, System};

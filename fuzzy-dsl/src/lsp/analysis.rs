@@ -777,6 +777,19 @@ fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
                     }
                 }
                 Item::Setting(_) => {}
+                Item::Properties(ps, _) => {
+                    for p in ps {
+                        out.push(var(&p.output, false));
+                        match &p.kind {
+                            ast::PropertyKind::Example { at, .. } => {
+                                at.iter().for_each(|(id, _)| out.push(var(id, false)));
+                            }
+                            ast::PropertyKind::Monotone { input, .. } => out.push(var(input, false)),
+                            _ => {}
+                        }
+                        p.region.iter().for_each(|r| out.push(var(&r.var, false)));
+                    }
+                }
             }
         }
     }
