@@ -23,9 +23,11 @@
 
 pub mod rt;
 
+pub mod fixed;
+
 mod doc;
 mod general;
-mod grid;
+pub(crate) mod grid;
 
 /// The span type of [`expand`] (re-exported so callers need no `proc-macro2` dependency).
 pub use proc_macro2::Span as TokenSpan;

@@ -13,6 +13,7 @@ pub mod ast;
 pub mod check;
 pub mod codegen;
 pub mod diagnostic;
+pub mod emit_c;
 pub mod interop;
 pub mod interpret;
 pub mod model;

@@ -34,3 +34,33 @@ pub fn fuzzy(input: TokenStream) -> TokenStream {
     let contents = std::fs::read(&full);
     fuzzy_dsl::codegen::expand(&written, &full.to_string_lossy(), contents, lit.span()).into()
 }
+
+/// Compile the grid systems of a `.fz` file into integer-only fixed-point Rust:
+/// `fuzzy_fixed!("rules/controller.fz", q15)` (or `q31`). One module per system with
+/// `Output` (`i16` / `i32` fields), `infer`, `DEFAULT`, the scaling and the error bounds
+/// (see `fuzzy_dsl::codegen::fixed` and `fuzzy_dsl::emit_c::fixed`).
+#[proc_macro]
+pub fn fuzzy_fixed(input: TokenStream) -> TokenStream {
+    use syn::parse::Parser;
+    let usage = "`fuzzy_fixed!` takes a path and a number type: fuzzy_fixed!(\"rules/controller.fz\", q15) (or q31)";
+    let parser = |s: syn::parse::ParseStream| {
+        let lit: syn::LitStr = s.parse()?;
+        let _: syn::Token![,] = s.parse()?;
+        let ty: syn::Ident = s.parse()?;
+        Ok((lit, ty))
+    };
+    let (lit, ty) = match parser.parse(input) {
+        Ok(v) => v,
+        Err(e) => return syn::Error::new(e.span(), usage).to_compile_error().into(),
+    };
+    let number = match ty.to_string().as_str() {
+        "q15" => fuzzy_dsl::emit_c::Number::Q15,
+        "q31" => fuzzy_dsl::emit_c::Number::Q31,
+        _ => return syn::Error::new(ty.span(), usage).to_compile_error().into(),
+    };
+    let written = lit.value();
+    let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
+    let full = Path::new(&dir).join(&written);
+    let contents = std::fs::read(&full);
+    fuzzy_dsl::codegen::fixed::expand(&written, &full.to_string_lossy(), contents, lit.span(), number).into()
+}

@@ -70,6 +70,35 @@ enum Command {
         #[arg(long, value_enum)]
         format: Vec<PlotFormat>,
     },
+    /// Generate code for another language (`fz emit c FILE --out DIR`).
+    #[command(subcommand)]
+    Emit(EmitTarget),
+}
+
+#[derive(Subcommand)]
+enum EmitTarget {
+    /// Dependency-free C99: `S.h` and `S.c` per system (suffixed for f32 and fixed point).
+    C {
+        /// The file holding the systems.
+        file: PathBuf,
+        /// Where to write the files (created if missing).
+        #[arg(long)]
+        out: PathBuf,
+        /// Only this system (all of the file's by default).
+        #[arg(long)]
+        system: Option<String>,
+        /// Number type (repeatable): f64 (default), f32, q15, q31.
+        #[arg(long, value_enum)]
+        number: Vec<NumberArg>,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, clap::ValueEnum)]
+enum NumberArg {
+    F64,
+    F32,
+    Q15,
+    Q31,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -96,6 +125,8 @@ enum CliError {
     Write(#[from] io::Error),
     #[error(transparent)]
     Plot(#[from] fuzzy_dsl::plot::PlotError),
+    #[error(transparent)]
+    EmitC(#[from] fuzzy_dsl::emit_c::EmitCError),
 }
 
 fn main() -> ExitCode {
@@ -114,6 +145,12 @@ fn main() -> ExitCode {
             out,
             format,
         } => plot(&file, system.as_deref(), &out, &format, opts),
+        Command::Emit(EmitTarget::C {
+            file,
+            out,
+            system,
+            number,
+        }) => emit_c(&file, &out, system.as_deref(), &number, opts),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -404,5 +441,50 @@ fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliEr
     let text = interop::export(&model, format)?;
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());
+    Ok(())
+}
+
+/// Write the C files of every system (or one) in every number type asked for.
+fn emit_c(
+    path: &Path,
+    out: &Path,
+    system: Option<&str>,
+    numbers: &[NumberArg],
+    opts: ImportOptions,
+) -> Result<(), CliError> {
+    use fuzzy_dsl::emit_c::{emit_system, Number};
+    let model = load(path, opts)?;
+    let systems: Vec<&System> = match system {
+        Some(_) => vec![pick_system(&model, system)?],
+        None => model.systems.iter().collect(),
+    };
+    let mut chosen: Vec<Number> = numbers
+        .iter()
+        .map(|n| match n {
+            NumberArg::F64 => Number::F64,
+            NumberArg::F32 => Number::F32,
+            NumberArg::Q15 => Number::Q15,
+            NumberArg::Q31 => Number::Q31,
+        })
+        .collect();
+    if chosen.is_empty() {
+        chosen.push(Number::F64);
+    }
+    chosen.dedup();
+    // Everything is generated before anything is written: an error leaves no partial output.
+    let mut files = Vec::new();
+    for sys in systems {
+        for &n in &chosen {
+            files.push(emit_system(sys, n)?);
+        }
+    }
+    std::fs::create_dir_all(out)?;
+    for f in files {
+        for (name, text) in [(&f.header_name, &f.header), (&f.source_name, &f.source)] {
+            let p = out.join(name);
+            std::fs::write(&p, text)?;
+            eprintln!("wrote {}", p.display());
+        }
+    }
     Ok(())
 }

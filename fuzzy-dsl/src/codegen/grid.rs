@@ -14,13 +14,13 @@ const MAX_CELLS: usize = 1 << 20;
 /// A system whose rules are a grid over triangular-partition inputs.
 pub(crate) struct Grid {
     /// Terms per input.
-    m: Vec<usize>,
+    pub(crate) m: Vec<usize>,
     /// Cell index stride of each input (the last input varies fastest).
-    strides: Vec<usize>,
+    pub(crate) strides: Vec<usize>,
     /// Per output, per cell: `(term, weight)` of the rule concluding it, if any.
-    by_output: Vec<Vec<Option<(usize, f64)>>>,
+    pub(crate) by_output: Vec<Vec<Option<(usize, f64)>>>,
     /// For product AND: the order in which the rules multiply the inputs.
-    and_order: Vec<usize>,
+    pub(crate) and_order: Vec<usize>,
 }
 
 /// The peaks of a triangular partition.
@@ -101,17 +101,17 @@ impl Grid {
     }
 
     /// Number of firing cells (`2^n`).
-    fn corners(&self) -> usize {
+    pub(crate) fn corners(&self) -> usize {
         1 << self.m.len()
     }
 
     /// Upper (1) or lower (0) active term of input `i` in corner `j`.
-    fn bit(&self, j: usize, i: usize) -> usize {
+    pub(crate) fn bit(&self, j: usize, i: usize) -> usize {
         (j >> (self.m.len() - 1 - i)) & 1
     }
 
     /// Cell offset of corner `j` from the lower corner.
-    fn offset(&self, j: usize) -> usize {
+    pub(crate) fn offset(&self, j: usize) -> usize {
         (0..self.m.len()).map(|i| self.bit(j, i) * self.strides[i]).sum()
     }
 

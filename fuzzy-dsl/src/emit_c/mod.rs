@@ -1,0 +1,537 @@
+//! `fz emit c`: checked model → dependency-free C99 (a header and a source file per system).
+//!
+//! The C code mirrors the Rust code generator's grid strategy (see
+//! [`crate::codegen`]): the active terms of each input are located by comparisons against
+//! constant peaks, only the `2^n` firing cells are evaluated, and each output's centroid is
+//! computed in closed form by straight-line code. No allocation, no library calls (no
+//! `libm`: the grid path needs none), `const` tables only.
+//!
+//! # The API
+//!
+//! For a system `S` with inputs `a, b` and outputs `u, v`, number type `f64` (the default)
+//! gives `S.h` and `S.c` with
+//!
+//! ```c
+//! typedef struct { double u; double v; } S_output;
+//! void S_infer(double a, double b, S_output *out);
+//! ```
+//!
+//! The other number types add a suffix to the file names and to every C name, and change
+//! the element type ([`Number`]):
+//!
+//! | `--number` | files | names | element type |
+//! | --- | --- | --- | --- |
+//! | `f64` | `S.h`, `S.c` | `S_output`, `S_infer` | `double` |
+//! | `f32` | `S_f32.h`, `S_f32.c` | `S_output_f32`, `S_infer_f32` | `float` |
+//! | `q15` | `S_q15.h`, `S_q15.c` | `S_output_q15`, `S_infer_q15` | `int16_t` |
+//! | `q31` | `S_q31.h`, `S_q31.c` | `S_output_q31`, `S_infer_q31` | `int32_t` |
+//!
+//! The fixed-point types are documented in [`fixed`] (scaling, saturation and the error
+//! bound).
+//!
+//! Names: the `.fz` names become C identifiers as they are; a name that is a C keyword
+//! (`int`, `float`, ...) or starts with `fz_` (the generated code's prefix) is refused.
+//!
+//! # NaN and out-of-range inputs
+//!
+//! - `f64`, `f32`: as the interpreter: inputs outside their universe are clipped to it
+//!   (`±inf` become the bounds); if any input is NaN every output is its default. The code
+//!   relies on IEEE comparisons, so it must not be compiled with `-ffast-math`.
+//! - `q15`, `q31`: every integer is a value inside the universe (the scaling maps the
+//!   universe onto the whole integer range), so there is nothing to clip and no NaN; the
+//!   caller's conversion from physical units saturates (see [`fixed`]).
+
+pub mod fixed;
+mod float;
+
+use crate::codegen::grid::Grid;
+use crate::model::*;
+use std::fmt::Write as _;
+
+/// The element type of the generated C code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Number {
+    /// `double`, agreeing with the interpreter to rounding (1e-12).
+    F64,
+    /// `float`: the same code in single precision.
+    F32,
+    /// `int16_t` with 15 fractional bits of the normalised universe (see [`fixed`]).
+    Q15,
+    /// `int32_t` with 31 fractional bits of the normalised universe (see [`fixed`]).
+    Q31,
+}
+
+impl Number {
+    /// Every number type, in the order of the table above.
+    pub const ALL: [Number; 4] = [Number::F64, Number::F32, Number::Q15, Number::Q31];
+
+    /// The suffix of the file names and the C names (`""` for f64).
+    pub fn suffix(self) -> &'static str {
+        match self {
+            Number::F64 => "",
+            Number::F32 => "_f32",
+            Number::Q15 => "_q15",
+            Number::Q31 => "_q31",
+        }
+    }
+
+    /// The option value (`f64`, `f32`, `q15`, `q31`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Number::F64 => "f64",
+            Number::F32 => "f32",
+            Number::Q15 => "q15",
+            Number::Q31 => "q31",
+        }
+    }
+
+    /// The C type of inputs and outputs.
+    pub fn c_type(self) -> &'static str {
+        match self {
+            Number::F64 => "double",
+            Number::F32 => "float",
+            Number::Q15 => "int16_t",
+            Number::Q31 => "int32_t",
+        }
+    }
+}
+
+/// The two files of one system.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CFiles {
+    /// File name of the header, e.g. `self_tuning.h`.
+    pub header_name: String,
+    /// Its text.
+    pub header: String,
+    /// File name of the source, e.g. `self_tuning.c`.
+    pub source_name: String,
+    /// Its text.
+    pub source: String,
+}
+
+/// Why a system cannot be emitted as C.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum EmitCError {
+    /// The system is not a grid of AND rules over triangular partitions.
+    #[error(
+        "system `{system}` is not a grid of AND rules over triangular-partition inputs; the C emitter supports only the grid strategy so far"
+    )]
+    NotGrid {
+        /// The system.
+        system: String,
+    },
+    /// One output needs a defuzzifier the C emitter does not have in closed form.
+    #[error("output `{output}` of system `{system}` cannot be emitted as {number}: {why}")]
+    Output {
+        /// The system.
+        system: String,
+        /// The output.
+        output: String,
+        /// The number type asked for.
+        number: &'static str,
+        /// What is missing.
+        why: String,
+    },
+    /// A name is a C keyword or uses the generated code's prefix.
+    #[error(
+        "`{name}` in system `{system}` is a C keyword or starts with the reserved prefix `fz_`; rename it to emit C"
+    )]
+    Name {
+        /// The system.
+        system: String,
+        /// The name.
+        name: String,
+    },
+    /// The fixed-point scheme does not cover the system.
+    #[error("system `{system}` cannot be emitted as {number}: {why}")]
+    Fixed {
+        /// The system.
+        system: String,
+        /// The number type asked for.
+        number: &'static str,
+        /// What is missing.
+        why: String,
+    },
+}
+
+/// The C files of `sys` in the number type `number`.
+pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
+    let (grid, plans) = prepare(sys, number)?;
+    let base = format!("{}{}", sys.name, number.suffix());
+    let source = match number {
+        Number::F64 | Number::F32 => float::source(sys, &grid, &plans, number),
+        Number::Q15 | Number::Q31 => {
+            fixed::source(sys, &grid, &plans, number).map_err(|why| refusal(sys, number, why))?
+        }
+    };
+    let header = header(sys, number, &plans);
+    Ok(CFiles {
+        header_name: format!("{base}.h"),
+        header,
+        source_name: format!("{base}.c"),
+        source,
+    })
+}
+
+/// The grid of `sys` and the plan of each output.
+pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan>), EmitCError> {
+    let names = std::iter::once(sys.name.as_str())
+        .chain(sys.inputs.iter().map(|v| v.name.as_str()))
+        .chain(sys.outputs.iter().map(|o| o.var.name.as_str()));
+    for n in names {
+        if C_KEYWORDS.contains(&n) || n.starts_with("fz_") {
+            return Err(EmitCError::Name {
+                system: sys.name.clone(),
+                name: n.to_string(),
+            });
+        }
+    }
+    let grid = Grid::detect(sys).ok_or_else(|| EmitCError::NotGrid {
+        system: sys.name.clone(),
+    })?;
+    let plans = sys
+        .outputs
+        .iter()
+        .map(|out| plan_output(sys, out, number))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((grid, plans))
+}
+
+/// C99 keywords (and standard macro names the generated code uses) that `.fz` allows as names.
+const C_KEYWORDS: &[&str] = &[
+    "auto",
+    "break",
+    "case",
+    "char",
+    "const",
+    "continue",
+    "default",
+    "do",
+    "double",
+    "else",
+    "enum",
+    "extern",
+    "float",
+    "for",
+    "goto",
+    "if",
+    "inline",
+    "int",
+    "long",
+    "register",
+    "restrict",
+    "return",
+    "short",
+    "signed",
+    "sizeof",
+    "static",
+    "struct",
+    "switch",
+    "typedef",
+    "union",
+    "unsigned",
+    "void",
+    "volatile",
+    "while",
+    "_Bool",
+    "_Complex",
+    "_Imaginary",
+    "int16_t",
+    "int32_t",
+    "int64_t",
+    "uint32_t",
+    "uint64_t",
+    "INT64_MIN",
+];
+
+/// A system the fixed-point scheme cannot handle (the reason names the output or input).
+pub(crate) fn refusal(sys: &System, number: Number, why: String) -> EmitCError {
+    EmitCError::Fixed {
+        system: sys.name.clone(),
+        number: number.name(),
+        why,
+    }
+}
+
+/// How one output is computed from the firing cells.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum OutPlan {
+    /// Max aggregation over a triangular-partition output, exact centroid in closed form.
+    MaxCentroid {
+        /// Implication.
+        imp: Implication,
+        /// `Σ coeff · term` for the area.
+        area: Vec<(f64, Piece)>,
+        /// `Σ coeff · term` for the moment.
+        moment: Vec<(f64, Piece)>,
+        /// Which per-term `sm_j` pieces are needed.
+        sm: Vec<bool>,
+    },
+    /// Sum aggregation over a triangular-partition output, exact centroid.
+    SumCentroid {
+        /// Implication.
+        imp: Implication,
+        /// Per term (plus one empty slot): area, moment and skew coefficients.
+        area: Vec<f64>,
+        /// Moment coefficients.
+        moment: Vec<f64>,
+        /// Skew coefficients (min implication only).
+        skew: Vec<f64>,
+    },
+    /// Sugeno weighted average or sum.
+    Sugeno {
+        /// Constant part of each term (plus one empty slot).
+        consts: Vec<f64>,
+        /// Input coefficients of each term (plus one empty slot), if any term is linear.
+        coeffs: Option<Vec<Vec<f64>>>,
+        /// Weighted average (else sum).
+        average: bool,
+    },
+    /// Always the default (a Sugeno output of a Mamdani system or the reverse).
+    Constant,
+}
+
+/// One piece of the max-aggregation closed form (see `codegen/grid.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Piece {
+    /// `a_j = l_j (1 - l_j / 2)` (min) or `l_j` (product).
+    A(usize),
+    /// `sm_j = l_j (1/2 - l_j² / 6)`.
+    Sm(usize),
+    /// The overlap of neighbours `k`, `k + 1` (min: `c - c²`, `c = min(l_k, l_k+1, 1/2)`).
+    C(usize),
+    /// The overlap moment of neighbours `k`, `k + 1` (product implication).
+    Cm(usize),
+}
+
+/// The plan of one output: the same closed forms as the Rust grid generator.
+fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
+    let err = |why: &str| EmitCError::Output {
+        system: sys.name.clone(),
+        output: out.var.name.clone(),
+        number: number.name(),
+        why: why.to_string(),
+    };
+    let ops = sys.ops;
+    let n_in = sys.inputs.len();
+    if ops.defuzzifier.is_sugeno() {
+        if !out.var.terms.iter().all(|t| t.shape.is_sugeno()) {
+            return Ok(OutPlan::Constant);
+        }
+        let consts = out
+            .var
+            .terms
+            .iter()
+            .map(|t| match &t.shape {
+                Shape::Singleton { x } => *x,
+                Shape::Constant { c } => *c,
+                Shape::Linear { coeffs } => coeffs.get(n_in).copied().unwrap_or(0.0),
+                _ => 0.0,
+            })
+            .chain([0.0])
+            .collect();
+        let any_linear = out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }));
+        let coeffs = any_linear.then(|| {
+            out.var
+                .terms
+                .iter()
+                .map(|t| {
+                    (0..n_in)
+                        .map(|i| match &t.shape {
+                            Shape::Linear { coeffs } => coeffs.get(i).copied().unwrap_or(0.0),
+                            _ => 0.0,
+                        })
+                        .collect()
+                })
+                .chain([vec![0.0; n_in]])
+                .collect()
+        });
+        return Ok(OutPlan::Sugeno {
+            consts,
+            coeffs,
+            average: ops.defuzzifier == Defuzzifier::WeightedAverage,
+        });
+    }
+    if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
+        return Ok(OutPlan::Constant);
+    }
+    let partition = out.var.is_triangular_partition();
+    let exact = ops.defuzzifier == Defuzzifier::Centroid(None);
+    if !(partition && exact) {
+        return Err(err(
+            "only the exact centroid over a triangular-partition output has a closed form in C so far",
+        ));
+    }
+    let q = crate::codegen::grid::peaks(&out.var);
+    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
+    let nt = q.len();
+    match ops.aggregation {
+        Aggregation::Max => Ok(max_plan(out, ops.implication, &q, &h)),
+        Aggregation::Sum => {
+            let (mut c1, mut c2, mut c3) = (vec![], vec![], vec![]);
+            for j in 0..nt {
+                let hl = if j > 0 { h[j - 1] } else { 0.0 };
+                let hr = if j + 1 < nt { h[j] } else { 0.0 };
+                let ql = if j > 0 { q[j - 1] } else { 0.0 };
+                match ops.implication {
+                    Implication::Min => {
+                        c1.push(hl + hr);
+                        c2.push(hl * ql + hr * q[j] + hr * hr);
+                        c3.push(hl * hl - hr * hr);
+                    }
+                    Implication::Product => {
+                        c1.push(0.5 * (hl + hr));
+                        c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
+                        c3.push(0.0);
+                    }
+                }
+            }
+            for c in [&mut c1, &mut c2, &mut c3] {
+                c.push(0.0);
+            }
+            Ok(OutPlan::SumCentroid {
+                imp: ops.implication,
+                area: c1,
+                moment: c2,
+                skew: c3,
+            })
+        }
+        _ => Err(err(
+            "only max and sum aggregation have a closed-form centroid in C so far",
+        )),
+    }
+}
+
+/// The max-aggregation closed form (the coefficients of `codegen/grid.rs`'s `max_centroid`).
+fn max_plan(out: &Output, imp: Implication, q: &[f64], h: &[f64]) -> OutPlan {
+    let nt = q.len();
+    let u = out.var.universe;
+    let scale = u.width() * u.width().max(u.lo.abs().max(u.hi.abs()));
+    let eps = 1e-14 * scale;
+    let (mut area, mut moment, mut sm) = (vec![], vec![], vec![false; nt]);
+    for j in 0..nt {
+        let hl = if j > 0 { h[j - 1] } else { 0.0 };
+        let hr = if j + 1 < nt { h[j] } else { 0.0 };
+        let ql = if j > 0 { q[j - 1] } else { 0.0 };
+        match imp {
+            Implication::Min => {
+                let (cs, cg) = (hl * hl, hr * hr);
+                area.push((hl + hr, Piece::A(j)));
+                moment.push((hl * ql + hr * q[j] + cg, Piece::A(j)));
+                if (cs - cg).abs() > eps {
+                    sm[j] = true;
+                    moment.push((cs - cg, Piece::Sm(j)));
+                }
+            }
+            Implication::Product => {
+                area.push((0.5 * (hl + hr), Piece::A(j)));
+                moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), Piece::A(j)));
+            }
+        }
+    }
+    for k in 0..nt - 1 {
+        match imp {
+            Implication::Min => {
+                area.push((-h[k], Piece::C(k)));
+                moment.push((-h[k] * (q[k] + 0.5 * h[k]), Piece::C(k)));
+            }
+            Implication::Product => {
+                area.push((-1.0, Piece::C(k)));
+                moment.push((-1.0, Piece::Cm(k)));
+            }
+        }
+    }
+    // As the Rust generator: rounding residue in the moment is dropped.
+    let area = area.into_iter().filter(|(c, _)| *c != 0.0).collect();
+    let moment = moment.into_iter().filter(|(c, _)| c.abs() > eps).collect();
+    OutPlan::MaxCentroid { imp, area, moment, sm }
+}
+
+/// The header: the output struct, the function, and the documentation of the scaling.
+fn header(sys: &System, number: Number, plans: &[OutPlan]) -> String {
+    let sfx = number.suffix();
+    let ty = number.c_type();
+    let name = &sys.name;
+    let guard = format!("FZ_{}{}_H", name.to_uppercase(), sfx.to_uppercase());
+    let mut h = String::new();
+    let _ = writeln!(
+        h,
+        "/* {name}{sfx}.h: fuzzy system `{name}` as C99 ({}), generated by `fz emit c`. Do not edit.",
+        number.name()
+    );
+    h.push_str(" *\n");
+    for v in &sys.inputs {
+        let _ = writeln!(
+            h,
+            " * input  {:<10} in [{}, {}]",
+            v.name,
+            crate::show::number(v.universe.lo),
+            crate::show::number(v.universe.hi)
+        );
+    }
+    for o in &sys.outputs {
+        let _ = writeln!(
+            h,
+            " * output {:<10} in [{}, {}], default {}",
+            o.var.name,
+            crate::show::number(o.var.universe.lo),
+            crate::show::number(o.var.universe.hi),
+            crate::show::number(o.default)
+        );
+    }
+    h.push_str(" *\n");
+    match number {
+        Number::F64 | Number::F32 => h.push_str(
+            " * Inputs outside their universe are clipped to it (+-inf become the bounds); if any\n * input is NaN every output is its default. Needs IEEE comparisons: do not compile with\n * -ffast-math. No allocation, no library calls.\n",
+        ),
+        Number::Q15 | Number::Q31 => h.push_str(&fixed::header_doc(sys, number, plans)),
+    }
+    h.push_str(" */\n");
+    let _ = writeln!(h, "#ifndef {guard}\n#define {guard}\n");
+    if matches!(number, Number::Q15 | Number::Q31) {
+        h.push_str("#include <stdint.h>\n\n");
+    }
+    h.push_str("#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n");
+    let _ = writeln!(h, "#define {name}_NUM_INPUTS{sfx} {}", sys.inputs.len());
+    let _ = writeln!(h, "#define {name}_NUM_OUTPUTS{sfx} {}\n", sys.outputs.len());
+    h.push_str("/* The crisp outputs of one inference. */\ntypedef struct {\n");
+    for o in &sys.outputs {
+        let _ = writeln!(h, "    {ty} {};", o.var.name);
+    }
+    let _ = writeln!(h, "}} {name}_output{sfx};\n");
+    let params: Vec<String> = sys.inputs.iter().map(|v| format!("{ty} {}", v.name)).collect();
+    let _ = writeln!(
+        h,
+        "/* Every output at the given inputs, written to *out. */\nvoid {name}_infer{sfx}({}, {name}_output{sfx} *out);\n",
+        params.join(", ")
+    );
+    h.push_str("#ifdef __cplusplus\n}\n#endif\n\n");
+    let _ = writeln!(h, "#endif /* {guard} */");
+    h
+}
+
+/// The corners' cell offsets and the `__min`/product chains, shared by both emitters.
+pub(crate) fn corner_terms(grid: &Grid, j: usize) -> Vec<(usize, usize)> {
+    grid.and_order.iter().map(|&i| (i, grid.bit(j, i))).collect()
+}
+
+/// Whether the output's cells carry weights (any weight other than 1, or Sugeno).
+pub(crate) fn weighted(sys: &System, grid: &Grid, o: usize) -> bool {
+    sys.ops.defuzzifier.is_sugeno() || grid.by_output[o].iter().any(|c| matches!(c, Some((_, w)) if *w != 1.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_general_system_is_refused_with_its_name() {
+        let (model, _) = crate::load(
+            "t.fz",
+            "system s { input a in [0, 1] { p = gaussian(0.5, 0.1) }\n output y in [0, 1] = triangles(l, h)\n if a is p then y is h }",
+        )
+        .unwrap();
+        let e = emit_system(&model.systems[0], Number::F64).unwrap_err();
+        assert!(e.to_string().contains("system `s` is not a grid"), "{e}");
+    }
+}

@@ -1,0 +1,425 @@
+//! `fz emit c`: the generated C compiles with the system compiler, warnings as errors
+//! (`-std=c99 -Wall -Wextra -pedantic -Werror`), and agrees with the interpreter on 100,000
+//! seeded points per system of every codegen fixture, for every number type it supports:
+//!
+//! - `f64` to 1e-12, at points inside and outside the universes, the terms' parameters,
+//!   the bounds, ±inf and NaN (as `codegen_agree`);
+//! - `f32` (inputs rounded to `float`, compared with the interpreter at those inputs) within
+//!   [`F32_TOL`] of each output's universe width;
+//! - `q15` and `q31` within the bound the generator states for each output (see
+//!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
+//!
+//! The worst error measured per system, number type and output is snapshotted
+//! (`fuzzy-dsl/tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
+//! refuses are listed there with the reason.
+
+use fuzzy_dsl::emit_c::{emit_system, fixed, Number};
+use fuzzy_dsl::interpret::Evaluator;
+use fuzzy_dsl::model::{Shape, System};
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+
+/// The `f32` tolerance, relative to the output's universe width (measured worst: see the
+/// snapshot; single precision has 24 bits, the closed form loses a few to cancellation).
+const F32_TOL: f64 = 1e-5;
+
+/// The codegen fixtures (those of `codegen_agree`).
+const FIXTURES: &[&str] = &[
+    "rules/self_tuning.fz",
+    "tests/fixtures/grid_variants.fz",
+    "tests/fixtures/general.fz",
+    "tests/fixtures/shapes.fz",
+    "tests/fixtures/grid3.fz",
+    "tests/fixtures/grid4.fz",
+];
+
+/// The workspace root.
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+const POINTS: usize = 100_000;
+
+/// The C compiler (`CC`, else `cc`), if one runs here.
+fn compiler() -> Option<String> {
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let ok = Command::new(&cc)
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    ok.then_some(cc)
+}
+
+fn compile(cc: &str, dir: &Path, sources: &[&str], exe: &str) {
+    let out = Command::new(cc)
+        .current_dir(dir)
+        .args(["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2"])
+        .args(sources)
+        .args(["-o", exe])
+        .output()
+        .expect("the C compiler runs");
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        sources.join(" "),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// xorshift64*: a small seeded generator, so failures reproduce.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// One floating-point input for input `i`: mostly uniform, often special.
+fn sample(rng: &mut Rng, sys: &System, i: usize) -> f64 {
+    let v = &sys.inputs[i];
+    let (lo, hi) = (v.universe.lo, v.universe.hi);
+    let w = hi - lo;
+    match rng.below(100) {
+        0..=39 => lo + rng.unit() * w,
+        40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
+        60..=79 => {
+            let specials: Vec<f64> = v
+                .terms
+                .iter()
+                .flat_map(|t| match &t.shape {
+                    Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
+                    s => s.params(),
+                })
+                .collect();
+            specials[rng.below(specials.len())]
+        }
+        80..=89 => {
+            if rng.below(2) == 0 {
+                lo
+            } else {
+                hi
+            }
+        }
+        90..=92 => f64::NAN,
+        93..=94 => f64::INFINITY,
+        95..=96 => f64::NEG_INFINITY,
+        _ => lo + (rng.below(9) as f64) * w / 8.0,
+    }
+}
+
+/// One fixed-point input (`2^b` the scale): uniform over the integers, the peaks' integer
+/// neighbourhoods, and the two ends.
+fn sample_fixed(rng: &mut Rng, sys: &System, i: usize, b: u32) -> i64 {
+    let top = 1i64 << b;
+    let v = &sys.inputs[i];
+    match rng.below(10) {
+        0..=5 => (rng.next() % (2 * top as u64)) as i64 - top,
+        6..=8 => {
+            let u = v.universe;
+            let (mid, hw) = (0.5 * (u.lo + u.hi), 0.5 * (u.hi - u.lo));
+            let p = v.terms[rng.below(v.terms.len())].shape.params()[1];
+            let q = ((p - mid) / hw * top as f64).round() as i64 + rng.below(5) as i64 - 2;
+            q.clamp(-top, top - 1)
+        }
+        _ => {
+            if rng.below(2) == 0 {
+                -top
+            } else {
+                top - 1
+            }
+        }
+    }
+}
+
+/// The physical value of integer `q` of a variable with universe `(lo, hi)`.
+fn phys(lo: f64, hi: f64, q: f64, b: u32) -> f64 {
+    0.5 * (lo + hi) + 0.5 * (hi - lo) * q / 2f64.powi(b as i32)
+}
+
+/// A harness reading inputs as doubles from stdin and writing outputs as doubles.
+fn harness(sys: &System, number: Number) -> String {
+    let s = &sys.name;
+    let sfx = number.suffix();
+    let ty = number.c_type();
+    let ni = sys.inputs.len();
+    let args: Vec<String> = (0..ni).map(|i| format!("({ty})in[{i}]")).collect();
+    let outs: Vec<String> = sys
+        .outputs
+        .iter()
+        .map(|o| format!("(double)o.{}", o.var.name))
+        .collect();
+    format!(
+        "#include <stdio.h>\n#include \"{s}{sfx}.h\"\nint main(void)\n{{\n    double in[{ni}];\n    {s}_output{sfx} o;\n    while (fread(in, sizeof(double), {ni}, stdin) == {ni}) {{\n        double r[{no}];\n        {s}_infer{sfx}({args}, &o);\n        {{ const double t[{no}] = {{{outs}}}; int i; for (i = 0; i < {no}; i++) r[i] = t[i]; }}\n        fwrite(r, sizeof(double), {no}, stdout);\n    }}\n    return 0;\n}}\n",
+        no = sys.outputs.len(),
+        args = args.join(", "),
+        outs = outs.join(", "),
+    )
+}
+
+fn run(exe: &Path, input: &[f64], n_out: usize) -> Vec<f64> {
+    let mut child = Command::new(exe)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("the harness runs");
+    let bytes: Vec<u8> = input.iter().flat_map(|x| x.to_le_bytes()).collect();
+    let mut stdin = child.stdin.take().unwrap();
+    let writer = std::thread::spawn(move || stdin.write_all(&bytes));
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap().unwrap();
+    assert!(out.status.success());
+    let v: Vec<f64> = out
+        .stdout
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    assert_eq!(v.len() % n_out.max(1), 0);
+    v
+}
+
+/// Compare one system in one number type; returns the worst error per output and the
+/// stated bound per output.
+fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>, Vec<Option<f64>>), String> {
+    let files = emit_system(sys, number).map_err(|e| e.to_string())?;
+    std::fs::write(dir.join(&files.header_name), &files.header).unwrap();
+    std::fs::write(dir.join(&files.source_name), &files.source).unwrap();
+    let main = format!("main_{}{}.c", sys.name, number.suffix());
+    std::fs::write(dir.join(&main), harness(sys, number)).unwrap();
+    let exe = format!("agree_{}{}", sys.name, number.suffix());
+    compile(cc, dir, &[&main, &files.source_name], &exe);
+
+    let ni = sys.inputs.len();
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ sys.name.len() as u64);
+    let mut c_in = Vec::with_capacity(POINTS * ni);
+    let mut phys_in = Vec::with_capacity(POINTS * ni);
+    for _ in 0..POINTS {
+        for i in 0..ni {
+            let u = sys.inputs[i].universe;
+            match number {
+                Number::F64 => {
+                    let x = sample(&mut rng, sys, i);
+                    c_in.push(x);
+                    phys_in.push(x);
+                }
+                Number::F32 => {
+                    let x = sample(&mut rng, sys, i) as f32 as f64;
+                    c_in.push(x);
+                    phys_in.push(x);
+                }
+                Number::Q15 | Number::Q31 => {
+                    let b = if number == Number::Q15 { 15 } else { 31 };
+                    let q = sample_fixed(&mut rng, sys, i, b) as f64;
+                    c_in.push(q);
+                    phys_in.push(phys(u.lo, u.hi, q, b));
+                }
+            }
+        }
+    }
+    let no = sys.outputs.len();
+    let got = run(&dir.join(&exe), &c_in, no);
+    assert_eq!(got.len(), POINTS * no, "{}: one result per point", sys.name);
+    let bounds: Vec<Option<f64>> = match number {
+        Number::F64 => vec![Some(1e-12); no],
+        Number::F32 => sys
+            .outputs
+            .iter()
+            .map(|o| Some(F32_TOL * o.var.universe.width()))
+            .collect(),
+        Number::Q15 | Number::Q31 => fixed::error_bounds(sys, number).map_err(|e| e.to_string())?,
+    };
+    let mut ev = Evaluator::new(sys);
+    let mut worst = vec![0.0f64; no];
+    for k in 0..POINTS {
+        let x = &phys_in[k * ni..(k + 1) * ni];
+        let want = ev.evaluate(x).unwrap().to_vec();
+        for o in 0..no {
+            let u = sys.outputs[o].var.universe;
+            let g = got[k * no + o];
+            let g = match number {
+                Number::Q15 => phys(u.lo, u.hi, g, 15),
+                Number::Q31 => phys(u.lo, u.hi, g, 31),
+                _ => g,
+            };
+            let d = (g - want[o]).abs();
+            let d = if d.is_nan() && g.is_nan() == want[o].is_nan() {
+                0.0
+            } else {
+                d
+            };
+            if let Some(b) = bounds[o] {
+                assert!(
+                    d <= b + 1e-12,
+                    "{} ({}) output {} at {x:?} (C inputs {:?}): C {g:e}, interpreter {:e}, error {d:e} > bound {b:e}",
+                    sys.name,
+                    number.name(),
+                    sys.outputs[o].var.name,
+                    &c_in[k * ni..(k + 1) * ni],
+                    want[o]
+                );
+            }
+            worst[o] = worst[o].max(d);
+        }
+    }
+    Ok((worst, bounds))
+}
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn c_agrees_with_the_interpreter_on_every_fixture() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc); the C emitter is not tested here");
+        return;
+    };
+    let dir = out_dir("emit_c_agree");
+    let mut table = String::new();
+    for file in FIXTURES {
+        let path = root().join(file);
+        let src = std::fs::read_to_string(&path).unwrap();
+        let (model, _) = fuzzy_dsl::load(file, &src).unwrap_or_else(|d| panic!("{}", d.render()));
+        for sys in &model.systems {
+            let mut refused: Vec<(&str, String)> = Vec::new();
+            for number in Number::ALL {
+                match agree(&cc, &dir, sys, number) {
+                    Ok((worst, bounds)) => {
+                        let line = sys
+                            .outputs
+                            .iter()
+                            .zip(worst.iter().zip(&bounds))
+                            .map(|(o, (w, b))| {
+                                let b = match (number, b) {
+                                    (Number::F64 | Number::F32, _) => String::new(),
+                                    (_, Some(b)) => format!(" (bound {b:.1e})"),
+                                    (_, None) => " (no bound: empty cells)".into(),
+                                };
+                                format!("{} {w:.1e}{b}", o.var.name)
+                            })
+                            .collect::<Vec<_>>()
+                            .join(", ");
+                        let _ = writeln!(table, "{:<20} {:<4} {line}", sys.name, number.name());
+                    }
+                    Err(why) => {
+                        // Without the number type, so the reasons of the types can be merged.
+                        let why = why.replace(&format!(" as {}:", number.name()), ":");
+                        refused.push((number.name(), why));
+                    }
+                }
+            }
+            // One line per reason: the refusals of a system are usually the same for all types.
+            let mut reasons: Vec<&String> = refused.iter().map(|(_, w)| w).collect();
+            reasons.dedup();
+            for why in reasons {
+                let types: Vec<&str> = refused.iter().filter(|(_, w)| w == why).map(|(n, _)| *n).collect();
+                let _ = writeln!(table, "{:<20} {} refused: {why}", sys.name, types.join("/"));
+            }
+        }
+    }
+    eprintln!("{table}");
+    insta::assert_snapshot!("worst_errors", table);
+}
+
+/// The hand-written program of `tests/c/` against the documented API, on the paper's
+/// controller as the CLI writes it.
+#[test]
+fn api_program_builds_and_passes() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc)");
+        return;
+    };
+    let dir = out_dir("emit_c_api");
+    let root = root();
+    let fz = env!("CARGO_BIN_EXE_fz");
+    let out = Command::new(fz)
+        .args(["emit", "c"])
+        .arg(root.join("rules/self_tuning.fz"))
+        .arg("--out")
+        .arg(&dir)
+        .args(["--number", "f64", "--number", "f32", "--number", "q15"])
+        .output()
+        .expect("fz runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::copy(root.join("tests/c/self_tuning_api.c"), dir.join("self_tuning_api.c")).unwrap();
+    compile(
+        &cc,
+        &dir,
+        &[
+            "self_tuning_api.c",
+            "self_tuning.c",
+            "self_tuning_f32.c",
+            "self_tuning_q15.c",
+        ],
+        "self_tuning_api",
+    );
+    let run = Command::new(dir.join("self_tuning_api")).output().unwrap();
+    let text = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{text}");
+    assert!(text.contains("all checks passed"), "{text}");
+}
+
+/// A system outside the grid strategy is refused with a clear message and nothing written.
+#[test]
+fn cli_refuses_a_general_system_cleanly() {
+    let dir = out_dir("emit_c_refused").join("out");
+    let _ = std::fs::remove_dir_all(&dir);
+    let root = root();
+    let out = Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["emit", "c"])
+        .arg(root.join("tests/fixtures/general.fz"))
+        .arg("--out")
+        .arg(&dir)
+        .output()
+        .expect("fz runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("system `tipper` is not a grid"), "{err}");
+    assert!(!dir.exists(), "nothing is written when a system is refused");
+}
+
+/// The README quotes the snapshot's rows and the firmware's pinned figures.
+#[test]
+fn readme_figures_are_the_measured_ones() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let snap = std::fs::read_to_string(root().join("fuzzy-dsl/tests/snapshots/emit_c__worst_errors.snap")).unwrap();
+    let start = readme.find("Worst error against the interpreter").expect("the section");
+    let rest = &readme[start..];
+    let open = rest.find("```text\n").unwrap() + "```text\n".len();
+    let close = rest[open..].find("```").unwrap();
+    let rows: Vec<&str> = rest[open..open + close].lines().collect();
+    assert!(rows.len() >= 4);
+    for row in rows {
+        assert!(snap.lines().any(|l| l == row), "README row not in the snapshot: {row}");
+    }
+    let figures = std::fs::read_to_string(root().join("examples/firmware/figures.txt")).unwrap();
+    for line in figures.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let row = readme
+            .lines()
+            .find(|l| l.starts_with(&format!("| {} ", f[0])))
+            .unwrap_or_else(|| panic!("no README row for {}", f[0]));
+        for (what, v) in [("instructions", f[3]), ("function", f[2]), (".text", f[1])] {
+            assert!(
+                row.contains(&format!(" {v} ")),
+                "README row for {} lacks {what} {v}: {row}",
+                f[0]
+            );
+        }
+    }
+}
