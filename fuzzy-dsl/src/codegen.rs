@@ -23,9 +23,11 @@
 //! The general path agrees with [`crate::interpret`] bit for bit, the grid path to
 //! rounding (the tests check `1e-12`).
 
+pub mod fixed;
+
 mod doc;
 mod general;
-mod grid;
+pub(crate) mod grid;
 
 /// The span type of [`expand`] (re-exported so callers need no `proc-macro2` dependency).
 pub use proc_macro2::Span as TokenSpan;

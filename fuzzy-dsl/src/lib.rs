@@ -17,6 +17,7 @@ pub mod codegen;
 pub mod coverage;
 pub mod diagnostic;
 pub mod diff;
+pub mod emit_c;
 pub mod expr;
 pub mod fmt;
 pub mod interop;
