@@ -106,14 +106,14 @@ fn eval_rejects_bad_csv() {
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,x\n1,2\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("column `x` is not an input"),
+        text(&out.stderr).contains("line 1, column `x`: not an input"),
         "{}",
         text(&out.stderr)
     );
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,de\n1,abc\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("`abc` in column `de` is not a number"),
+        text(&out.stderr).contains("line 2, column `de`: `abc` is not a number"),
         "{}",
         text(&out.stderr)
     );
@@ -189,7 +189,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(
-        text(&bad.stderr).contains("is not a .fz, .fis or .fcl file name"),
+        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file"),
         "{}",
         text(&bad.stderr)
     );

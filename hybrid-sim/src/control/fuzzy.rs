@@ -33,7 +33,7 @@
 //!
 //! The inference itself is abstracted by [`SelfTuningRules`] so that the production
 //! controller uses the code generated at compile time from `rules/self_tuning.fz` by
-//! `fuzzy_macros::fuzzy!` ([`crate::rules::PaperRules`]) while tests can plug in the
+//! `fuzzy::fuzzy!` ([`crate::rules::PaperRules`]) while tests can plug in the
 //! interpreter or a hand-written law.
 
 use nalgebra::Vector2;
