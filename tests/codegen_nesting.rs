@@ -1,7 +1,7 @@
 //! `fuzzy!` on conditions nested at the limit (`fuzzy_dsl::limits::MAX_NESTING`): the
 //! generated code compiles (this file is the proof) and agrees with the interpreter.
 
-fuzzy_macros::fuzzy!("fixtures/nesting_at_limit.fz");
+fuzzy::fuzzy!("fixtures/nesting_at_limit.fz");
 
 #[test]
 fn nesting_at_the_limit_compiles_and_agrees() {
