@@ -398,7 +398,10 @@ impl<'s> Printer<'s> {
         self.line(1, "properties {", Span::new(span.start, open + 1));
         for p in ps {
             let end = self.tight_end(p.span);
-            let text = self.src[p.span.start..end].split_whitespace().collect::<Vec<_>>().join(" ");
+            let text = self.src[p.span.start..end]
+                .split_whitespace()
+                .collect::<Vec<_>>()
+                .join(" ");
             self.line(2, &text, p.span);
         }
         self.close(1, span.end.saturating_sub(1));

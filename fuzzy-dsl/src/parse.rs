@@ -89,7 +89,11 @@ fn item(p: P) -> Option<Item> {
         Rule::rule => Item::Rule(rule(p)),
         Rule::properties => {
             let sp = span(&p);
-            let props = p.into_inner().filter(|c| c.as_rule() == Rule::property).map(property).collect();
+            let props = p
+                .into_inner()
+                .filter(|c| c.as_rule() == Rule::property)
+                .map(property)
+                .collect();
             Item::Properties(props, sp)
         }
         _ => return None,

@@ -189,7 +189,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(
-        text(&bad.stderr).contains("is not a .fz, .fis or .fcl file name"),
+        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file name"),
         "{}",
         text(&bad.stderr)
     );

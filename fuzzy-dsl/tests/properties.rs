@@ -65,11 +65,18 @@ fn paper_readings_hold() {
     assert!(stdout.contains(" 0 failed"), "{stdout}");
 }
 
-/// Table 1 is not monotone to 1e-9: the tolerance written in the file is needed.
+/// Table 1 as printed is not monotone to 1e-9: the tolerance written in the file is
+/// needed. (This pins a reading of the paper's printed table, so an edit of the table may
+/// fail it by design, like the reference-grid tests.)
 #[test]
 fn table_1_is_not_strictly_monotone() {
     let src = std::fs::read_to_string(root().join("rules/self_tuning.fz")).unwrap();
-    let strict = src.replace("slow u is decreasing in e ± 0.1", "u is decreasing in e");
+    let src = src.replacen(
+        "    properties {\n",
+        "    properties {\n        slow u is decreasing in e ± 0.1\n",
+        1,
+    );
+    let strict = src.replacen("slow u is decreasing in e ± 0.1", "u is decreasing in e", 1);
     let (model, _) = fuzzy_dsl::load("st.fz", &strict).unwrap();
     let file = SourceFile::new("st.fz", &strict);
     let p = collect(&file, &model)
@@ -80,7 +87,7 @@ fn table_1_is_not_strictly_monotone() {
     assert!(!out.passed, "{out:?}");
     assert!(out.detail.starts_with("u rises by "), "{}", out.detail);
     // The README's figure: with `± 0.07` a rise of 0.0703 is found.
-    let loose = src.replace("slow u is decreasing in e ± 0.1", "u is decreasing in e ± 0.07");
+    let loose = src.replacen("slow u is decreasing in e ± 0.1", "u is decreasing in e ± 0.07", 1);
     let (model, _) = fuzzy_dsl::load("st.fz", &loose).unwrap();
     let file = SourceFile::new("st.fz", &loose);
     let p = collect(&file, &model)

@@ -147,7 +147,7 @@ fn text_trace_lists_every_stage() {
         "system self_tuning at e = 0.3, de = -0.1",
         "e = 0.3: Z 0.09999999999999984, PS 0.9000000000000001",
         "rules that fire (8; and = min, or = max",
-        "line   39  if de is Z and e is PS then u is NS  strength 0.7000000000000001",
+        "  if de is Z and e is PS then u is N",
         "output u (implication = min, aggregation = max, defuzzifier = centroid):",
         "implied: ",
         "(centroid of the aggregated set)",

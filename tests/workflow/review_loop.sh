@@ -3,7 +3,7 @@
 # repository (issue 13): edit Table 1, row Z, column PS from NS to NM, then
 #   fz check → fz test → (update the properties the edit breaks) → fz diff → cargo test
 # and check that exactly the reviewable diffs appear: the two snapshots of the paper's
-# file (.snap.new) and the three reference tests that pin the paper's printed tables.
+# file (.snap.new) and the three tests that pin the paper's printed tables.
 # Run: bash tests/workflow/review_loop.sh   (reuses ./target; takes a few minutes)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -77,17 +77,17 @@ grep -E '^test .* FAILED$' "$work/test.log" | sed 's/^test //; s/ \.\.\. FAILED$
 echo "failing tests:"; cat "$work/failed.txt"
 cat > "$work/expected.txt" <<'EXP'
 eval_matches_reference_csv
-paper_system_matches_brute_force_at_random_points
 paper_system_matches_reference_grid
 rules_behaviour
 self_tuning
+table_1_is_not_strictly_monotone
 EXP
 if ! diff -u "$work/expected.txt" "$work/failed.txt"; then
     tail -100 "$work/test.log"
     fail "unexpected failing tests (left: expected)"
 fi
-for t in paper_system_matches_reference_grid paper_system_matches_brute_force_at_random_points eval_matches_reference_csv; do
-    grep -q "expected .*this file is the paper's Tables 1 and 2 as printed" "$work/test.log" || fail "$t: the failure should say which value is expected and that the file is the paper's"
+for t in paper_system_matches_reference_grid eval_matches_reference_csv table_1_is_not_strictly_monotone; do
+    grep -q "expected .*this file is the paper's Tables 1 and 2 as printed\|pins the README's reading of the paper's Table 1 as printed" "$work/test.log" || fail "$t: the failure should say which value is expected and that the file is the paper's"
 done
 find . -name '*.snap.new' -not -path './target/*' | sort > "$work/new.txt"
 echo "new snapshots:"; cat "$work/new.txt"
