@@ -46,14 +46,7 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
     }
 }
 
-/// Words a Rust identifier may not be (the generated code names modules, arguments and
-/// fields after systems and variables).
-const RUST_KEYWORDS: &[&str] = &[
-    "as", "async", "await", "break", "const", "continue", "crate", "dyn", "else", "enum", "extern", "false", "fn",
-    "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self",
-    "static", "struct", "super", "trait", "true", "type", "unsafe", "use", "where", "while", "abstract", "become",
-    "box", "do", "final", "gen", "macro", "override", "priv", "try", "typeof", "unsized", "virtual", "yield", "_",
-];
+use crate::keywords::RUST as RUST_KEYWORDS;
 
 struct Checker<'a> {
     file: &'a SourceFile,
@@ -114,6 +107,9 @@ impl Checker<'_> {
 
     fn system(&mut self, decl: &ast::SystemDecl) -> Option<System> {
         let errors_before = self.error_count();
+        if !self.within_rule_limit(decl) {
+            return None;
+        }
         self.broken.clear();
         self.rust_name("system", &decl.name);
         let mut names: HashMap<String, Span> = HashMap::new();
@@ -207,6 +203,37 @@ impl Checker<'_> {
         })
     }
 
+    /// Refuse a system with more than [`crate::limits::MAX_RULES`] rules (filled table cells
+    /// included) before any is built.
+    fn within_rule_limit(&mut self, decl: &ast::SystemDecl) -> bool {
+        let rules: usize = decl
+            .items
+            .iter()
+            .map(|i| match i {
+                Item::Rule(_) => 1,
+                Item::Table(t) => t
+                    .rows
+                    .iter()
+                    .map(|r| r.cells.iter().filter(|c| c.term.is_some()).count())
+                    .sum(),
+                _ => 0,
+            })
+            .sum();
+        let limit = crate::limits::MAX_RULES;
+        if rules > limit {
+            self.error(
+                format!(
+                    "system `{}` has {rules} rules, more than the limit of {limit}",
+                    decl.name.name
+                ),
+                decl.name.span,
+                "too many rules",
+                "split the system into smaller systems (fuzzy-dsl/README.md lists the limits)",
+            );
+        }
+        rules <= limit
+    }
+
     fn error_count(&self) -> usize {
         self.diags.iter().filter(|d| d.is_error()).count()
     }
@@ -214,8 +241,18 @@ impl Checker<'_> {
     // ---- variables and terms ----------------------------------------------------------
 
     fn finite(&mut self, n: &Number, what: &str) -> bool {
-        if n.value.is_finite() {
+        if n.value.abs() <= crate::limits::MAX_MAGNITUDE {
             return true;
+        }
+        if n.value.is_finite() {
+            let (lim, m) = (crate::limits::MAX_MAGNITUDE, n.value);
+            self.error(
+                format!("{what} ({m:e}) is beyond the limit of ±{lim:e}"),
+                n.span,
+                "too large",
+                "every number must lie within ±1e100, so that widths, slopes and centroid moments stay finite; rescale the variable",
+            );
+            return false;
         }
         self.error(
             format!("{what} is not a finite number"),
@@ -261,6 +298,23 @@ impl Checker<'_> {
             lo: d.lo.value,
             hi: d.hi.value,
         };
+        let count = match &d.terms {
+            TermSet::Triangles { names, .. } => names.len(),
+            TermSet::Explicit(defs) => defs.len(),
+        };
+        if count > crate::limits::MAX_TERMS {
+            self.error(
+                format!(
+                    "`{}` has {count} terms, more than the limit of {}",
+                    d.name.name,
+                    crate::limits::MAX_TERMS
+                ),
+                d.name.span,
+                "too many terms",
+                "use fewer terms (fuzzy-dsl/README.md lists the limits)",
+            );
+            return None;
+        }
         let terms = match &d.terms {
             TermSet::Triangles { names, span } => self.triangles(names, *span, universe),
             TermSet::Explicit(defs) => self.explicit_terms(&d.name, defs, universe),
@@ -1207,19 +1261,7 @@ fn canonical(a: &Antecedent) -> String {
     }
 }
 
-/// `n` evenly spaced triangles with 50 % overlap over `u`; the end terms have their peak on
-/// the universe bound (left and right shoulders). `n >= 2`.
-pub fn triangle_partition(u: Universe, n: usize) -> Vec<Shape> {
-    let step = (u.hi - u.lo) / (n - 1) as f64;
-    let peak = |k: usize| if k + 1 == n { u.hi } else { u.lo + k as f64 * step };
-    (0..n)
-        .map(|k| Shape::Triangle {
-            a: peak(k.saturating_sub(1)),
-            b: peak(k),
-            c: peak((k + 1).min(n - 1)),
-        })
-        .collect()
-}
+pub use crate::model::triangle_partition;
 
 fn shape_arity(name: &str) -> Option<(&'static str, Option<usize>)> {
     Some(match name {

@@ -10,6 +10,8 @@
 //! [`load`] runs stages 1–2 on a source string.
 
 pub mod ast;
+#[cfg(feature = "cli")]
+pub mod batch;
 pub mod check;
 pub mod codegen;
 pub mod coverage;
@@ -19,14 +21,18 @@ pub mod expr;
 pub mod fmt;
 pub mod interop;
 pub mod interpret;
+pub mod keywords;
 pub mod limits;
 #[cfg(feature = "lsp")]
 pub mod lsp;
 pub mod model;
 pub mod parse;
+mod plan;
 #[cfg(feature = "cli")]
 pub mod plot;
 pub mod properties;
+#[cfg(feature = "cli")]
+pub mod report;
 pub mod show;
 pub mod trace;
 

@@ -106,14 +106,14 @@ fn eval_rejects_bad_csv() {
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,x\n1,2\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("column `x` is not an input"),
+        text(&out.stderr).contains("line 1, column `x`: not an input"),
         "{}",
         text(&out.stderr)
     );
     let out = fz(&["eval", "rules/self_tuning.fz"], "e,de\n1,abc\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("`abc` in column `de` is not a number"),
+        text(&out.stderr).contains("line 2, column `de`: `abc` is not a number"),
         "{}",
         text(&out.stderr)
     );
@@ -170,7 +170,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     let points = "e,de\n0.3,-0.5\n-1.2,0.7\n0.05,0.95\n1,1\n";
     let original = fz(&["eval", "rules/self_tuning.fz"], points);
     assert!(original.status.success(), "{}", text(&original.stderr));
-    for ext in ["fis", "fcl", "fz"] {
+    for ext in ["fis", "fcl", "fll", "fz"] {
         let target = dir.join(format!("self_tuning.{ext}"));
         let target = target.to_str().expect("utf-8 path");
         let conv = fz(&["convert", "rules/self_tuning.fz", target], "");
@@ -189,7 +189,7 @@ fn convert_round_trips_through_fis_and_fcl() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(
-        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file name"),
+        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file"),
         "{}",
         text(&bad.stderr)
     );
