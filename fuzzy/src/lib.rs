@@ -18,7 +18,10 @@
 //!
 //! The generated code calls [`kernel`] (the `no_std` inference kernel, re-exported here)
 //! by absolute path, `::fuzzy::kernel::...`, so it needs nothing but this crate and `core`.
+//!
+//! [`fuzzy_fixed!`] generates integer-only (Q15/Q31) code for grid systems, for
+//! microcontrollers without an FPU (`docs/codegen.md`, `fuzzy-dsl/src/emit_c/fixed.rs`).
 #![no_std]
 
 pub use fuzzy_kernel as kernel;
-pub use fuzzy_macros::fuzzy;
+pub use fuzzy_macros::{fuzzy, fuzzy_fixed};
