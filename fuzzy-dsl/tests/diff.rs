@@ -99,10 +99,15 @@ fn one_cell_edit_is_named_and_measured() {
     assert!((reported - dense).abs() < 1e-9, "fz diff {reported} vs dense {dense}");
     // The README's figure: 1/3 at the edited cell's peak, e = 1/3, de = 0.
     assert!((reported - 1.0 / 3.0).abs() < 1e-9, "{line}");
-    assert!(
-        line.contains(" at e = 0.333333333333333") && line.contains(", de = 0 "),
-        "{line}"
-    );
+    assert!(line.contains(" at e = 0.333333333333333"), "{line}");
+    // The local refinement may stop a rounding error away from de = 0.
+    let de: f64 = line
+        .split(", de = ")
+        .nth(1)
+        .and_then(|rest| rest.split(' ').next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN);
+    assert!(de.abs() < 1e-9, "{line}");
 }
 
 #[test]
