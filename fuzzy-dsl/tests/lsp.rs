@@ -411,6 +411,8 @@ fn malformed_documents_never_stop_the_server() {
         }
     };
     for cut in (0..text.len()).step_by(7) {
+        // Cut at a character boundary at or before `cut` (the file holds `≈` and `±`).
+        let cut = (0..=cut).rev().find(|&i| text.is_char_boundary(i)).unwrap_or(0);
         send(&mut c, text[..cut].to_string());
     }
     let bytes = text.as_bytes();
