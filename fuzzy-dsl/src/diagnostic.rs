@@ -303,7 +303,7 @@ impl SourceFile {
 }
 
 /// Quoted parts (`` `…` ``) longer than this many characters are elided in messages.
-pub const MAX_QUOTED: usize = 120;
+pub const MAX_QUOTED: usize = 48;
 /// Messages and hints are cut after this many characters.
 pub const MAX_MESSAGE: usize = 400;
 
