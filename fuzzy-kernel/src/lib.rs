@@ -11,7 +11,7 @@
 //!
 //! ```
 //! use fuzzy_kernel::{defuzzify, Agg, Imp, ImpliedSet, Kind, Method, Mf, Sizes};
-//! let terms = [Mf::Tri(0.0, 0.0, 15.0), Mf::Tri(0.0, 15.0, 30.0), Mf::Tri(15.0, 30.0, 30.0)];
+//! let terms: [Mf<f64>; 3] = [Mf::Tri(0.0, 0.0, 15.0), Mf::Tri(0.0, 15.0, 30.0), Mf::Tri(15.0, 30.0, 30.0)];
 //! let sets = [ImpliedSet::new(0, 0.5), ImpliedSet::new(1, 0.5)];
 //! const S: Sizes = Sizes::of(6, 3, false, Method::Exact);
 //! let mut scratch = ([0.0; S.points], [(0.0, 0.0); S.lines], [0.0; S.splits]);
