@@ -74,7 +74,11 @@ fn assert_formats_faithfully(name: &str, text: &str) {
 
 #[test]
 fn every_repo_file_formats_faithfully() {
-    let files = repo_fz_files();
+    // The fuzzing corpus holds deliberately malformed seeds; it is replayed by its own test.
+    let files: Vec<_> = repo_fz_files()
+        .into_iter()
+        .filter(|p| !p.to_string_lossy().replace('\\', "/").contains("/fuzz/corpus/"))
+        .collect();
     assert!(files.len() >= 60, "found only {} .fz files", files.len());
     let mut formatted = 0;
     for f in &files {
@@ -113,7 +117,7 @@ fn formatted_files() -> Vec<PathBuf> {
         .into_iter()
         .filter(|p| {
             let s = p.to_string_lossy().replace('\\', "/");
-            !["/tests/broken/", "/tests/ui/", "/editors/tests/"]
+            !["/tests/broken/", "/tests/ui/", "/editors/tests/", "/fuzz/corpus/"]
                 .iter()
                 .any(|d| s.contains(d))
         })
