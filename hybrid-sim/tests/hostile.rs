@@ -48,11 +48,25 @@ fn files_under(dir: &Path) -> Vec<PathBuf> {
 }
 
 /// The process failed cleanly: exit status 1 (miette's error), no panic (101) or abort.
+/// Returns stderr with whitespace and miette's frame characters removed, so that a
+/// message wrapped at a different column (a longer checkout path) still matches `has`.
 fn assert_clean_failure(o: &Output) -> String {
     let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    err
+    squash(&err)
+}
+
+/// `text` without whitespace and without miette's `│`/`×` frame characters.
+fn squash(text: &str) -> String {
+    text.chars()
+        .filter(|c| !c.is_whitespace() && !matches!(c, '│' | '×'))
+        .collect()
+}
+
+/// Whether the squashed report `err` holds `needle`, wherever the renderer wrapped it.
+fn has(err: &str, needle: &str) -> bool {
+    err.contains(&squash(needle))
 }
 
 #[test]
@@ -111,7 +125,7 @@ fn names_are_sanitised_into_out() {
     ]);
     let err = assert_clean_failure(&o);
     assert!(
-        err.contains("name_only_dots.toml:2:8") && err.contains("cannot be made a file name"),
+        has(&err, "name_only_dots.toml:2:8") && has(&err, "cannot be made a file name"),
         "{err}"
     );
     assert!(files_under(&root).is_empty());
@@ -173,7 +187,7 @@ fn degenerate_setups_are_refused_with_located_errors() {
             out.to_str().unwrap(),
         ]);
         let err = assert_clean_failure(&o);
-        assert!(err.contains(&format!("{file}{at}")), "{file}: {err}");
+        assert!(has(&err, &format!("{file}{at}")), "{file}: {err}");
         assert!(!out.exists(), "{file}: nothing is written for a refused scenario");
     }
 }
@@ -183,11 +197,11 @@ fn counts_from_the_command_line_are_checked() {
     let out = std::env::temp_dir().join(format!("hybrid-sim-hostile-counts-{}", std::process::id()));
     let o = bin(&["compare", "--duration", "1e15", "--out", out.to_str().unwrap()]);
     let err = assert_clean_failure(&o);
-    assert!(err.contains("RK4 steps"), "{err}");
+    assert!(has(&err, "RK4 steps"), "{err}");
     for runs in ["3074457345618258603", "18446744073709551615", "0"] {
         let o = bin(&["sweep", "--runs", runs, "--out", out.to_str().unwrap()]);
         let err = assert_clean_failure(&o);
-        assert!(err.contains("number of draws must be 1 to 1000000"), "{runs}: {err}");
+        assert!(has(&err, "number of draws must be 1 to 1000000"), "{runs}: {err}");
     }
     let o = bin(&[
         "sweep",
@@ -199,7 +213,7 @@ fn counts_from_the_command_line_are_checked() {
         out.to_str().unwrap(),
     ]);
     let err = assert_clean_failure(&o);
-    assert!(err.contains("sim.control_rate_hz"), "{err}");
+    assert!(has(&err, "sim.control_rate_hz"), "{err}");
     std::fs::remove_dir_all(&out).ok();
     // compare keeps traces in memory for its figures: a documented cap, a clear error.
     let sc = Scenario::from_toml_str("[sim]\nt_end = 2000.0\n").unwrap();
