@@ -8,6 +8,7 @@
 use crate::ast::{self, Condition, Ident, Item, Number, TermSet};
 use crate::diagnostic::{Diagnostic, Diagnostics, SourceFile};
 use crate::model::*;
+use crate::shapes::{self, Broken, Params, ShapeInfo};
 use std::collections::HashMap;
 
 /// Check a parse tree. On success returns the model and the warnings; on failure every
@@ -389,217 +390,71 @@ impl Checker<'_> {
     }
 
     fn term(&mut self, var: &Ident, d: &ast::TermDecl, u: Universe) -> Option<Term> {
-        let Some((shape, arity)) = shape_arity(&d.shape.name) else {
+        let Some(info) = shapes::lookup(&d.shape.name) else {
             self.error(
                 format!("unknown shape `{}`", d.shape.name),
                 d.shape.span,
                 "not a shape",
-                "shapes are triangle, trapezoid, gaussian, bell, sigmoid, gauss2, dsigmoid, psigmoid, s_shape, z_shape, pi_shape, points, singleton, constant and linear",
+                format!("shapes are {}", shapes::keyword_list()),
             );
             return None;
         };
         let ps: Vec<f64> = d.params.iter().map(|n| n.value).collect();
-        if let Some(n) = arity {
-            if ps.len() != n {
-                self.error(
-                    format!("`{}` takes {n} parameters, got {}", d.shape.name, ps.len()),
-                    d.params_span,
-                    "wrong number of parameters",
-                    shape_signature(shape),
-                );
-                return None;
-            }
-        } else if shape == "points" {
-            if ps.len() % 2 != 0 {
-                self.error(
-                    format!("`points` takes (x, membership) pairs, got {} numbers", ps.len()),
-                    d.params_span,
-                    "odd number of parameters",
-                    shape_signature(shape),
-                );
-                return None;
-            }
-            if ps.len() < 4 {
-                self.error(
-                    format!("`points` needs at least two points, got {}", ps.len() / 2),
-                    d.params_span,
-                    "too few points",
-                    shape_signature(shape),
-                );
-                return None;
-            }
-        } else if ps.is_empty() {
-            self.error(
-                "`linear` needs coefficients",
-                d.params_span,
-                "no coefficients",
-                shape_signature(shape),
-            );
-            return None;
-        }
+        self.param_count(d, info, ps.len())?;
         for n in &d.params {
             if !self.finite(n, "a parameter") {
                 return None;
             }
         }
-        let shape = match shape {
-            "triangle" => Shape::Triangle {
-                a: ps[0],
-                b: ps[1],
-                c: ps[2],
-            },
-            "trapezoid" => Shape::Trapezoid {
-                a: ps[0],
-                b: ps[1],
-                c: ps[2],
-                d: ps[3],
-            },
-            "gaussian" => Shape::Gaussian {
-                mean: ps[0],
-                sigma: ps[1],
-            },
-            "bell" => Shape::Bell {
-                a: ps[0],
-                b: ps[1],
-                c: ps[2],
-            },
-            "sigmoid" => Shape::Sigmoid {
-                slope: ps[0],
-                center: ps[1],
-            },
-            "gauss2" => Shape::Gauss2 {
-                mean1: ps[0],
-                sigma1: ps[1],
-                mean2: ps[2],
-                sigma2: ps[3],
-            },
-            "dsigmoid" => Shape::DiffSigmoid {
-                slope1: ps[0],
-                center1: ps[1],
-                slope2: ps[2],
-                center2: ps[3],
-            },
-            "psigmoid" => Shape::ProdSigmoid {
-                slope1: ps[0],
-                center1: ps[1],
-                slope2: ps[2],
-                center2: ps[3],
-            },
-            "s_shape" => Shape::SShape { a: ps[0], b: ps[1] },
-            "z_shape" => Shape::ZShape { a: ps[0], b: ps[1] },
-            "pi_shape" => Shape::PiShape {
-                a: ps[0],
-                b: ps[1],
-                c: ps[2],
-                d: ps[3],
-            },
-            "points" => Shape::Points {
-                points: ps.chunks_exact(2).map(|p| (p[0], p[1])).collect(),
-            },
-            "singleton" => Shape::Singleton { x: ps[0] },
-            "constant" => Shape::Constant { c: ps[0] },
-            _ => Shape::Linear { coeffs: ps },
-        };
-        self.shape_rules(var, d, &shape, u)?;
+        self.shape_rules(var, d, info, &ps, u)?;
         Some(Term {
             name: d.name.name.clone(),
-            shape,
+            shape: (info.build)(&ps),
             span: d.span,
         })
     }
 
-    /// Order, positivity and universe checks on a shape's parameters.
-    fn shape_rules(&mut self, var: &Ident, d: &ast::TermDecl, shape: &Shape, u: Universe) -> Option<()> {
-        let ordered = |xs: &[f64]| xs.windows(2).all(|w| w[0] <= w[1]);
-        let (bad_order, order_hint) = match shape {
-            Shape::Triangle { a, b, c } => (!ordered(&[*a, *b, *c]), "a triangle's points must satisfy a <= b <= c"),
-            Shape::Trapezoid { a, b, c, d } => (
-                !ordered(&[*a, *b, *c, *d]),
-                "a trapezoid's points must satisfy a <= b <= c <= d",
+    /// Whether a term has as many parameters as its shape takes.
+    fn param_count(&mut self, d: &ast::TermDecl, info: &ShapeInfo, n: usize) -> Option<()> {
+        let kw = info.keyword;
+        let (msg, label) = match info.params {
+            Params::Named(names) if n != names.len() => (
+                format!("`{kw}` takes {} parameters, got {n}", names.len()),
+                "wrong number of parameters",
             ),
-            Shape::SShape { a, b } => (a >= b, "an s_shape's points must satisfy a < b"),
-            Shape::ZShape { a, b } => (a >= b, "a z_shape's points must satisfy a < b"),
-            Shape::PiShape { a, b, c, d } => (
-                !ordered(&[*a, *b, *c, *d]) || a >= b || c >= d,
-                "a pi_shape's points must satisfy a < b <= c < d",
+            Params::Pairs if n % 2 != 0 => (
+                format!("`{kw}` takes (x, membership) pairs, got {n} numbers"),
+                "odd number of parameters",
             ),
-            Shape::Points { points } => (
-                !points.windows(2).all(|w| w[0].0 <= w[1].0),
-                "the x of each point must be >= the x of the point before it (equal x make a vertical edge)",
+            Params::Pairs if n < 4 => (
+                format!("`{kw}` needs at least two points, got {}", n / 2),
+                "too few points",
             ),
-            _ => (false, ""),
+            Params::Coefficients if n == 0 => (format!("`{kw}` needs coefficients"), "no coefficients"),
+            _ => return Some(()),
         };
-        if bad_order {
-            self.error(
-                format!("the points of `{}` are out of order", d.name.name),
-                d.params_span,
-                "out of order",
-                order_hint,
-            );
-            return None;
-        }
-        let positive = match shape {
-            Shape::Gaussian { sigma, .. } if *sigma <= 0.0 => Some("a gaussian's sigma must be > 0"),
-            Shape::Bell { a, b, .. } if *a <= 0.0 || *b <= 0.0 => Some("a bell's width a and slope b must be > 0"),
-            Shape::Sigmoid { slope, .. } if *slope == 0.0 => Some("a sigmoid's slope must not be 0"),
-            Shape::Gauss2 { sigma1, sigma2, .. } if *sigma1 <= 0.0 || *sigma2 <= 0.0 => {
-                Some("a gauss2's sigma1 and sigma2 must be > 0")
-            }
-            Shape::DiffSigmoid { slope1, slope2, .. } | Shape::ProdSigmoid { slope1, slope2, .. }
-                if *slope1 == 0.0 || *slope2 == 0.0 =>
-            {
-                Some("both slopes must be non-zero")
-            }
-            Shape::DiffSigmoid {
-                slope1,
-                center1,
-                slope2,
-                center2,
-            } if slope1 == slope2 && center1 == center2 => {
-                Some("the two sigmoids are the same, so their difference is 0 everywhere")
-            }
-            _ => None,
-        };
-        if let Shape::Points { points } = shape {
-            if points.iter().any(|&(_, m)| !(0.0..=1.0).contains(&m)) {
-                self.error(
-                    format!("a membership of `{}` is outside [0, 1]", d.name.name),
-                    d.params_span,
+        self.error(msg, d.params_span, label, info.signature);
+        None
+    }
+
+    /// The shape's rules on its parameters (order, memberships, positivity) and whether
+    /// its peak meets the universe.
+    fn shape_rules(&mut self, var: &Ident, d: &ast::TermDecl, info: &ShapeInfo, ps: &[f64], u: Universe) -> Option<()> {
+        if let Some(broken) = info.rules.iter().find_map(|r| r.broken(ps)) {
+            let name = &d.name.name;
+            let (msg, label, hint) = match broken {
+                Broken::Order(hint) => (format!("the points of `{name}` are out of order"), "out of order", hint),
+                Broken::Membership(hint) => (
+                    format!("a membership of `{name}` is outside [0, 1]"),
                     "membership out of range",
-                    "`points(x1, m1, x2, m2, ...)`: every second number is a membership, between 0 and 1",
-                );
-                return None;
-            }
-        }
-        if let Some(hint) = positive {
-            self.error(
-                format!("degenerate shape for `{}`", d.name.name),
-                d.params_span,
-                "degenerate",
-                hint,
-            );
+                    hint,
+                ),
+                Broken::Degenerate(hint) => (format!("degenerate shape for `{name}`"), "degenerate", hint),
+            };
+            self.error(msg, d.params_span, label, hint);
             return None;
         }
-        // Where the shape reaches (or, for a sigmoid, crosses) its top; for the two-sigmoid
-        // shapes the interval between the centres.
-        let core = match *shape {
-            Shape::Triangle { b, .. } => Some((b, b)),
-            Shape::Trapezoid { b, c, .. } => Some((b, c)),
-            Shape::Gaussian { mean, .. } => Some((mean, mean)),
-            Shape::Bell { c, .. } => Some((c, c)),
-            Shape::Sigmoid { center, .. } => Some((center, center)),
-            Shape::Gauss2 { mean1, mean2, .. } => Some((mean1.min(mean2), mean1.max(mean2))),
-            Shape::DiffSigmoid { center1, center2, .. } | Shape::ProdSigmoid { center1, center2, .. } => {
-                Some((center1.min(center2), center1.max(center2)))
-            }
-            Shape::SShape { b, .. } => Some((b, f64::INFINITY)),
-            Shape::ZShape { a, .. } => Some((f64::NEG_INFINITY, a)),
-            Shape::PiShape { b, c, .. } => Some((b, c)),
-            Shape::Points { ref points } => Some(points_top(points)),
-            Shape::Singleton { x } => Some((x, x)),
-            Shape::Constant { .. } | Shape::Linear { .. } => None,
-        };
-        if let Some((lo, hi)) = core {
+        if let Some((lo, hi)) = info.peak.interval(ps) {
             if hi < u.lo || lo > u.hi {
                 self.error(
                     format!("`{}` lies outside the universe of `{}`", d.name.name, var.name),
@@ -620,7 +475,7 @@ impl Checker<'_> {
     fn sugeno_kind(&mut self, inputs: &[VarInfo], outputs: &[VarInfo], decl: &ast::SystemDecl) -> bool {
         for v in inputs {
             for t in &v.var.terms {
-                if matches!(t.shape, Shape::Constant { .. } | Shape::Linear { .. }) {
+                if !t.shape.info().membership {
                     self.error(
                         format!("input term `{}` is a Sugeno output shape", t.name),
                         t.span,
@@ -1259,62 +1114,4 @@ fn canonical(a: &Antecedent) -> String {
             format!("{}({})", if and { "&" } else { "|" }, keys.join(","))
         }
     }
-}
-
-pub use crate::model::triangle_partition;
-
-fn shape_arity(name: &str) -> Option<(&'static str, Option<usize>)> {
-    Some(match name {
-        "triangle" => ("triangle", Some(3)),
-        "trapezoid" => ("trapezoid", Some(4)),
-        "gaussian" => ("gaussian", Some(2)),
-        "bell" => ("bell", Some(3)),
-        "sigmoid" => ("sigmoid", Some(2)),
-        "gauss2" => ("gauss2", Some(4)),
-        "dsigmoid" => ("dsigmoid", Some(4)),
-        "psigmoid" => ("psigmoid", Some(4)),
-        "s_shape" => ("s_shape", Some(2)),
-        "z_shape" => ("z_shape", Some(2)),
-        "pi_shape" => ("pi_shape", Some(4)),
-        "points" => ("points", None),
-        "singleton" => ("singleton", Some(1)),
-        "constant" => ("constant", Some(1)),
-        "linear" => ("linear", None),
-        _ => return None,
-    })
-}
-
-fn shape_signature(shape: &str) -> &'static str {
-    match shape {
-        "triangle" => "triangle(a, b, c): feet a and c, peak b",
-        "trapezoid" => "trapezoid(a, b, c, d): feet a and d, plateau from b to c",
-        "gaussian" => "gaussian(mean, sigma)",
-        "bell" => "bell(a, b, c): width a, slope b, centre c",
-        "sigmoid" => "sigmoid(slope, center)",
-        "gauss2" => "gauss2(mean1, sigma1, mean2, sigma2): left flank gaussian(mean1, sigma1), right flank gaussian(mean2, sigma2)",
-        "dsigmoid" => "dsigmoid(slope1, center1, slope2, center2): |sigmoid(slope1, center1) - sigmoid(slope2, center2)|",
-        "psigmoid" => "psigmoid(slope1, center1, slope2, center2): sigmoid(slope1, center1) * sigmoid(slope2, center2)",
-        "s_shape" => "s_shape(a, b): 0 up to a, 1 from b",
-        "z_shape" => "z_shape(a, b): 1 up to a, 0 from b",
-        "pi_shape" => "pi_shape(a, b, c, d): feet a and d, plateau from b to c",
-        "points" => "points(x1, m1, x2, m2, ...): at least two (x, membership) pairs, x non-decreasing",
-        "singleton" => "singleton(x)",
-        "constant" => "constant(c)",
-        _ => "linear(c1, ..., cn, c0): one coefficient per input, then the constant",
-    }
-}
-
-/// Where a [`Shape::Points`] reaches its largest membership: from the first to the last
-/// point with that membership, extended to infinity when that is the first (last) point.
-fn points_top(points: &[(f64, f64)]) -> (f64, f64) {
-    let top = points.iter().fold(0.0f64, |m, p| m.max(p.1));
-    let first = points.iter().position(|p| p.1 == top).unwrap_or(0);
-    let last = points.iter().rposition(|p| p.1 == top).unwrap_or(0);
-    let lo = if first == 0 { f64::NEG_INFINITY } else { points[first].0 };
-    let hi = if last + 1 == points.len() {
-        f64::INFINITY
-    } else {
-        points[last].0
-    };
-    (lo, hi)
 }

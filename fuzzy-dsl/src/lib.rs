@@ -34,6 +34,7 @@ pub mod plot;
 pub mod properties;
 #[cfg(feature = "cli")]
 pub mod report;
+pub mod shapes;
 pub mod show;
 pub mod trace;
 

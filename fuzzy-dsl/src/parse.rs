@@ -7,9 +7,12 @@
 use crate::ast::{self, Cell, Condition, Ident, Item, Number, TermSet};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::model::Span;
+use condition::{disjunction, ConditionGrammar, Node};
 use pest::error::{ErrorVariant, InputLocation};
 use pest::iterators::Pair;
 use pest::Parser;
+
+pub(crate) mod condition;
 
 #[derive(pest_derive::Parser)]
 #[grammar = "fz.pest"]
@@ -342,73 +345,17 @@ fn rule(p: P) -> ast::RuleDecl {
     }
 }
 
-/// `a or b or c`; a single operand is returned as it is.
-fn disjunction(p: P) -> Condition {
-    let mut parts: Vec<Condition> = children(p).map(conjunction).collect();
-    if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Condition::Or(parts)
-    }
-}
-
-fn conjunction(p: P) -> Condition {
-    let mut parts: Vec<Condition> = children(p).map(negation).collect();
-    if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Condition::And(parts)
-    }
-}
-
-fn negation(p: P) -> Condition {
-    let sp = span(&p);
-    let mut inner = p.into_inner().peekable();
-    match inner.next() {
-        Some(first) if first.as_rule() == Rule::kw_not => {
-            let rest = inner.next().map_or(Condition::And(Vec::new()), negation);
-            Condition::Not(Box::new(rest))
+impl ConditionGrammar for Rule {
+    fn node(self) -> Node {
+        match self {
+            Rule::disjunction => Node::Disjunction,
+            Rule::conjunction => Node::Conjunction,
+            Rule::negation => Node::Negation,
+            Rule::is_test => Node::IsTest,
+            Rule::kw_not => Node::Not,
+            Rule::ident => Node::Ident,
+            _ => Node::Other,
         }
-        Some(first) if first.as_rule() == Rule::disjunction => disjunction(first),
-        Some(first) if first.as_rule() == Rule::is_test => is_test(first),
-        _ => Condition::Is {
-            var: Ident {
-                name: String::new(),
-                span: sp,
-            },
-            negated: false,
-            term: Ident {
-                name: String::new(),
-                span: sp,
-            },
-            span: sp,
-        },
-    }
-}
-
-fn is_test(p: P) -> Condition {
-    let sp = span(&p);
-    let mut negated = false;
-    let mut ids = Vec::new();
-    for c in p.into_inner() {
-        match c.as_rule() {
-            Rule::kw_not => negated = true,
-            Rule::ident => ids.push(ident(c)),
-            _ => {}
-        }
-    }
-    let empty = Ident {
-        name: String::new(),
-        span: sp,
-    };
-    let mut ids = ids.into_iter();
-    let var = ids.next().unwrap_or_else(|| empty.clone());
-    let term = ids.next().unwrap_or(empty);
-    Condition::Is {
-        var,
-        negated,
-        term,
-        span: sp,
     }
 }
 

@@ -328,20 +328,20 @@ fn peak(shape: &Shape, lo: f64, hi: f64) -> Option<(f64, f64)> {
     }
 }
 
-/// Sample points of `term` over `[lo, hi]`: an even grid plus the breakpoints of
-/// piecewise-linear shapes (for `points`, every point; the splines' ends and middles), so
-/// peaks and corners are exact.
+/// Sample points of `term` over `[lo, hi]`: an even grid plus the shape's special points
+/// ([`fuzzy_kernel::Mf::special_points`]: every corner, the splines' ends and middles, the
+/// centres of smooth shapes), so peaks and corners are exact.
 fn curve(term: &Term, lo: f64, hi: f64) -> Vec<(f64, f64)> {
     let n = CURVE_SAMPLES;
     let mut xs: Vec<f64> = (0..n).map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64).collect();
-    let breaks = match &term.shape {
-        Shape::Points { points } => points.iter().map(|p| p.0).collect(),
-        Shape::SShape { a, b } | Shape::ZShape { a, b } => vec![*a, 0.5 * (a + b), *b],
-        Shape::PiShape { a, b, c, d } => vec![*a, 0.5 * (a + b), *b, *c, 0.5 * (c + d), *d],
-        Shape::Gauss2 { mean1, mean2, .. } => vec![*mean1, *mean2],
-        s => s.params(),
-    };
-    xs.extend(breaks.into_iter().filter(|p| (lo..=hi).contains(p)));
+    // The kernel's special points of the unclipped shape: corners, spline joints, centres.
+    term.shape
+        .to_mf()
+        .special_points(fuzzy_kernel::Imp::Min, 1.0, &mut |p| {
+            if (lo..=hi).contains(&p) {
+                xs.push(p);
+            }
+        });
     xs.sort_by(f64::total_cmp);
     xs.dedup();
     let mut pts = Vec::with_capacity(xs.len() + 4);

@@ -100,25 +100,6 @@ pub struct Outline {
     pub children: Vec<Outline>,
 }
 
-/// Membership-function names the checker accepts (tested against the checker).
-pub const SHAPES: &[&str] = &[
-    "triangle",
-    "trapezoid",
-    "gaussian",
-    "bell",
-    "sigmoid",
-    "gauss2",
-    "dsigmoid",
-    "psigmoid",
-    "s_shape",
-    "z_shape",
-    "pi_shape",
-    "points",
-    "singleton",
-    "constant",
-    "linear",
-];
-
 /// The values each operator setting accepts (tested against the checker).
 pub const OPERATORS: &[(&str, &[&str])] = &[
     ("and", &["min", "product"]),
@@ -443,7 +424,7 @@ impl Analysis {
         }
         let trimmed = before.trim_start();
         if done.len() == 1 && trimmed.contains('=') && !trimmed.starts_with("input") && !trimmed.starts_with("output") {
-            return SHAPES.iter().map(|s| item(s, "shape")).collect();
+            return crate::shapes::SHAPES.iter().map(|s| item(s.keyword, "shape")).collect();
         }
         if let Some(k) = done.iter().rposition(|w| *w == "if") {
             let rule = &done[k..];
@@ -888,7 +869,7 @@ mod tests {
     /// The completion vocabulary is what the checker accepts.
     #[test]
     fn shapes_and_operators_are_the_checkers() {
-        for shape in SHAPES {
+        for shape in crate::shapes::SHAPES.iter().map(|s| s.keyword) {
             let src = format!("system s {{ input e in [0, 1] {{ a = {shape}(0.5) }} output u in [0, 1] = triangles(x, y) if e is a then u is x }}");
             let a = Analysis::new("t.fz", &src);
             assert!(

@@ -137,43 +137,19 @@ fn describe(shape: &Shape) -> String {
 
 /// A shape as a MATLAB MF type and its parameters in MATLAB's order.
 fn mf(shape: &Shape, sugeno_output: bool) -> Option<(&'static str, Vec<f64>)> {
-    Some(match shape {
-        Shape::Triangle { a, b, c } => ("trimf", vec![*a, *b, *c]),
-        Shape::Trapezoid { a, b, c, d } => ("trapmf", vec![*a, *b, *c, *d]),
-        Shape::Gaussian { mean, sigma } => ("gaussmf", vec![*sigma, *mean]),
-        Shape::Gauss2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => ("gauss2mf", vec![*sigma1, *mean1, *sigma2, *mean2]),
-        Shape::Bell { a, b, c } => ("gbellmf", vec![*a, *b, *c]),
-        Shape::Sigmoid { slope, center } => ("sigmf", vec![*slope, *center]),
-        Shape::DiffSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => ("dsigmf", vec![*slope1, *center1, *slope2, *center2]),
-        Shape::ProdSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => ("psigmf", vec![*slope1, *center1, *slope2, *center2]),
-        Shape::SShape { a, b } => ("smf", vec![*a, *b]),
-        Shape::ZShape { a, b } => ("zmf", vec![*a, *b]),
-        Shape::PiShape { a, b, c, d } => ("pimf", vec![*a, *b, *c, *d]),
+    match shape {
         Shape::Points { points } => match points.as_slice() {
-            [(a, y0), (b, y1)] if *y0 == 0.0 && *y1 == 1.0 && a < b => ("linsmf", vec![*a, *b]),
-            [(a, y0), (b, y1)] if *y0 == 1.0 && *y1 == 0.0 && a < b => ("linzmf", vec![*a, *b]),
-            _ => return None,
+            [(a, y0), (b, y1)] if *y0 == 0.0 && *y1 == 1.0 && a < b => Some(("linsmf", vec![*a, *b])),
+            [(a, y0), (b, y1)] if *y0 == 1.0 && *y1 == 0.0 && a < b => Some(("linzmf", vec![*a, *b])),
+            _ => None,
         },
-        Shape::Singleton { x } if sugeno_output => ("constant", vec![*x]),
-        Shape::Singleton { .. } => return None,
-        Shape::Constant { c } => ("constant", vec![*c]),
-        Shape::Linear { coeffs } => ("linear", coeffs.clone()),
-    })
+        // A Sugeno singleton is MATLAB's constant output.
+        Shape::Singleton { x } if sugeno_output => mf(&Shape::Constant { c: *x }, true),
+        _ => {
+            let fis = shape.info().fis?;
+            Some((fis.name, fis.from_fz(&shape.params())))
+        }
+    }
 }
 
 /// The rule in index notation, if it can be written so.

@@ -5,6 +5,7 @@ use crate::ast::{self, Condition, Ident, Item, Number};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::interop::ImportOptions;
 use crate::model::Span;
+use crate::shapes::{Foreign, SHAPES};
 use std::collections::HashMap;
 
 /// The sample count MATLAB uses for its discretised defuzzifiers (`NumSamplePoints`).
@@ -814,25 +815,25 @@ impl<'t> Importer<'t> {
         let params = cur.remaining();
         let (ps, params_span) = self.vector(params, "the parameters")?;
         let lower = ty.to_ascii_lowercase();
-        let Some(&(_, arity, fz, sig)) = MF_TYPES.iter().find(|(m, ..)| *m == lower) else {
+        let Some(ty_info) = mf_type(&lower) else {
             self.error(
                 format!("the membership function type `{ty}` is not supported"),
                 ty_span,
                 "not supported",
                 format!(
                     "supported: {} (custom MF functions cannot be imported)",
-                    MF_TYPES.iter().map(|m| m.0).collect::<Vec<_>>().join(", ")
+                    mf_types().map(|m| m.name).collect::<Vec<_>>().join(", ")
                 ),
             );
             return None;
         };
-        if let Some(n) = arity {
+        if let Some(n) = ty_info.arity {
             if ps.len() != n {
                 self.error(
                     format!("`{ty}` takes {n} parameters, got {}", ps.len()),
                     params_span,
                     "wrong number of parameters",
-                    format!("{ty} {sig}"),
+                    format!("{ty} {}", ty_info.foreign.written),
                 );
                 return None;
             }
@@ -842,13 +843,9 @@ impl<'t> Importer<'t> {
             span: params_span,
         };
         let params = match lower.as_str() {
-            // [sigma c] → gaussian(mean = c, sigma)
-            "gaussmf" => vec![ps[1], ps[0]],
-            // [sig1 c1 sig2 c2] → gauss2(mean1, sigma1, mean2, sigma2)
-            "gauss2mf" => vec![ps[1], ps[0], ps[3], ps[2]],
             "linsmf" => vec![ps[0], synth(0.0), ps[1], synth(1.0)],
             "linzmf" => vec![ps[0], synth(1.0), ps[1], synth(0.0)],
-            _ => ps,
+            _ => ty_info.foreign.to_fz(&ps),
         };
         Some(ast::TermDecl {
             name: Ident {
@@ -856,7 +853,7 @@ impl<'t> Importer<'t> {
                 span: name_span,
             },
             shape: Ident {
-                name: fz.to_string(),
+                name: ty_info.fz.to_string(),
                 span: ty_span,
             },
             params,
@@ -1189,24 +1186,54 @@ fn known_list(known: &[&str], what: &str) -> String {
     names.join(", ")
 }
 
-/// MATLAB MF types: name, parameter count, `.fz` shape, MATLAB's parameter list.
-const MF_TYPES: &[(&str, Option<usize>, &str, &str)] = &[
-    ("trimf", Some(3), "triangle", "[a b c]"),
-    ("trapmf", Some(4), "trapezoid", "[a b c d]"),
-    ("gaussmf", Some(2), "gaussian", "[sigma c]"),
-    ("gauss2mf", Some(4), "gauss2", "[sig1 c1 sig2 c2]"),
-    ("gbellmf", Some(3), "bell", "[a b c]"),
-    ("sigmf", Some(2), "sigmoid", "[a c]"),
-    ("dsigmf", Some(4), "dsigmoid", "[a1 c1 a2 c2]"),
-    ("psigmf", Some(4), "psigmoid", "[a1 c1 a2 c2]"),
-    ("pimf", Some(4), "pi_shape", "[a b c d]"),
-    ("smf", Some(2), "s_shape", "[a b]"),
-    ("zmf", Some(2), "z_shape", "[a b]"),
-    ("linsmf", Some(2), "points", "[a b]"),
-    ("linzmf", Some(2), "points", "[a b]"),
-    ("constant", Some(1), "constant", "[c]"),
-    ("linear", None, "linear", "[c1 ... cn c0]"),
+/// A MATLAB MF type the importer reads.
+struct MfType {
+    /// MATLAB's name.
+    name: &'static str,
+    /// Its parameter count, if fixed.
+    arity: Option<usize>,
+    /// The `.fz` shape it becomes.
+    fz: &'static str,
+    /// Its parameter order and MATLAB's parameter list.
+    foreign: Foreign,
+}
+
+/// MATLAB's two-point `linsmf`/`linzmf`, read as `points` (the table has no single MATLAB
+/// name for a point list).
+const LIN_MFS: [Foreign; 2] = [
+    Foreign {
+        name: "linsmf",
+        order: &[],
+        written: "[a b]",
+    },
+    Foreign {
+        name: "linzmf",
+        order: &[],
+        written: "[a b]",
+    },
 ];
+
+/// Every MATLAB MF type the importer reads: the table's, then `linsmf` and `linzmf`.
+fn mf_types() -> impl Iterator<Item = MfType> {
+    let table = SHAPES.iter().filter_map(|s| {
+        s.fis.map(|foreign| MfType {
+            name: foreign.name,
+            arity: s.params.count(),
+            fz: s.keyword,
+            foreign,
+        })
+    });
+    table.chain(LIN_MFS.into_iter().map(|foreign| MfType {
+        name: foreign.name,
+        arity: Some(2),
+        fz: "points",
+        foreign,
+    }))
+}
+
+fn mf_type(name: &str) -> Option<MfType> {
+    mf_types().find(|m| m.name == name)
+}
 
 fn plural(n: usize, word: &str) -> String {
     if n == 1 {

@@ -1,6 +1,6 @@
 //! Model → FLL text. See the parent module for the mapping.
 
-use super::{FLL_WORDS, TERM_MAP};
+use super::FLL_WORDS;
 use crate::interop::ExportError;
 use crate::model::*;
 use crate::show::number;
@@ -135,20 +135,8 @@ fn term(shape: &Shape, sugeno_output: bool) -> Option<(&'static str, Vec<f64>)> 
     if let Shape::Singleton { x } = shape {
         return sugeno_output.then(|| ("Constant", vec![*x]));
     }
-    let keyword = shape.keyword();
-    let (class, _, order) = TERM_MAP.iter().find(|t| t.1 == keyword)?;
-    let fz = shape.params();
-    let params = match order {
-        Some(order) if order.len() == fz.len() => {
-            let mut fl = vec![0.0; fz.len()];
-            for (i, &j) in order.iter().enumerate() {
-                fl[j] = fz[i];
-            }
-            fl
-        }
-        _ => fz,
-    };
-    Some((class, params))
+    let fll = shape.info().fll?;
+    Some((fll.name, fll.from_fz(&shape.params())))
 }
 
 /// The rule in FLL, if it can be written so.

@@ -65,6 +65,7 @@ use super::{ExportError, ImportOptions};
 use crate::ast;
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::model::{Model, System};
+use crate::shapes::SHAPES;
 
 /// Parse an FLL file into the parse tree of the equivalent `.fz` file and the importer's
 /// warnings, or every error.
@@ -119,32 +120,22 @@ const TERMS: &[&str] = &[
     "ZShape",
 ];
 
-/// The fuzzylite terms the model has: class, `.fz` shape, and for each `.fz` parameter the
-/// index of the fuzzylite parameter it is (`None`: the list is taken as it is, no height).
-const TERM_MAP: &[(&str, &str, Option<&[usize]>)] = &[
-    ("Triangle", "triangle", Some(&[0, 1, 2])),
-    ("Trapezoid", "trapezoid", Some(&[0, 1, 2, 3])),
-    ("Gaussian", "gaussian", Some(&[0, 1])),
-    ("GaussianProduct", "gauss2", Some(&[0, 1, 2, 3])),
-    ("Bell", "bell", Some(&[1, 2, 0])),
-    ("Sigmoid", "sigmoid", Some(&[1, 0])),
-    ("SigmoidDifference", "dsigmoid", Some(&[1, 0, 2, 3])),
-    ("SigmoidProduct", "psigmoid", Some(&[1, 0, 2, 3])),
-    ("SShape", "s_shape", Some(&[0, 1])),
-    ("ZShape", "z_shape", Some(&[0, 1])),
-    ("PiShape", "pi_shape", Some(&[0, 1, 2, 3])),
-    ("Discrete", "points", None),
-    ("Constant", "constant", None),
-    ("Linear", "linear", None),
-];
-
-/// The `.fz` shape and parameter order of a fuzzylite term class, if the model has it.
+/// The `.fz` shape and parameter order of a fuzzylite term class, if the model has it
+/// (`None`: the list is taken as it is, no height).
 fn term_spec(class: &str) -> Option<(&'static str, Option<&'static [usize]>)> {
-    TERM_MAP.iter().find(|t| t.0 == class).map(|t| (t.1, t.2))
+    SHAPES.iter().find_map(|s| {
+        let fll = s.fll.filter(|f| f.name == class)?;
+        Some((s.keyword, (!fll.order.is_empty()).then_some(fll.order)))
+    })
 }
 
+/// The fuzzylite term classes the model has, in the order of the table of shapes.
 fn supported_terms() -> String {
-    TERM_MAP.iter().map(|t| t.0).collect::<Vec<_>>().join(", ")
+    SHAPES
+        .iter()
+        .filter_map(|s| s.fll.map(|f| f.name))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// fuzzylite's T-norms.

@@ -1,80 +1,17 @@
-//! IEC 61131-7 Fuzzy Control Language (`.fcl`) import and export.
-//!
-//! # Import
-//!
-//! The grammar is `fcl.pest`. [`parse`] turns a file into the parse tree of the equivalent
-//! `.fz` file, every span pointing at the FCL text, and the ordinary checker does the rest;
-//! so an unknown term in a rule is reported on the `.fcl` line with a caret, exactly as in a
-//! `.fz` file.
-//!
-//! | FCL | `.fz` |
-//! | --- | --- |
-//! | `FUNCTION_BLOCK name ... END_FUNCTION_BLOCK` (several allowed) | one `system` each |
-//! | `VAR_INPUT x : REAL; END_VAR`, `VAR_OUTPUT` | inputs and outputs, in declaration order; other types are refused |
-//! | `FUZZIFY x ... END_FUZZIFY`, `DEFUZZIFY y ... END_DEFUZZIFY` | the variable's terms |
-//! | `RANGE := (lo .. hi);` (jFuzzyLogic, fuzzylite) | the universe `in [lo, hi]` |
-//! | no `RANGE` | the universe from the smallest to the largest x the terms mention: point-list x's, singleton values, `trian`/`trape` corners, and centre ± 3 widths (`sigma`, `a`, `1/|slope|`) of smooth shapes |
-//! | `TERM t := (x1, y1) (x2, y2) ...;` | `triangle`/`trapezoid` when the points are exactly `(a,0)(b,1)(c,0)` / `(a,0)(b,1)(c,1)(d,0)` or a shoulder (`(b,1)(c,0)`, `(a,0)(b,1)`, `(a,1)(b,1)(c,0)`, ...) that is equal on the universe; anything else `points(x1, y1, x2, y2, ...)` (IEC semantics: linear between points, constant beyond the end points) |
-//! | `TERM t := trian a b c;` `trape a b c d;` `gauss mean sigma;` `gbell a b mean;` `sigm slope center;` (jFuzzyLogic shorthands) | `triangle`, `trapezoid`, `gaussian`, `bell`, `sigmoid` |
-//! | `gauss2 mean1 sigma1 mean2 sigma2;` `dsigm slope1 center1 slope2 center2;` (jFuzzyLogic), `psigm ...` (same order), `sshape a b;` `zshape a b;` `pishape a b c d;` | `gauss2`, `dsigmoid`, `psigmoid`, `s_shape`, `z_shape`, `pi_shape` (parameters in the `.fz` = MATLAB order) |
-//! | fuzzylite's class names in fuzzylite's parameter order: `Triangle`, `Trapezoid`, `Gaussian`, `GaussianProduct`, `SShape`, `ZShape`, `PiShape` (same order), `Bell center width slope`, `Sigmoid inflection slope`, `SigmoidDifference`/`SigmoidProduct left rising falling right` | reordered into the `.fz` shapes |
-//! | `TERM t := value;` | `singleton(value)` (for outputs: Sugeno singletons) |
-//! | `METHOD : COG / COGS / COA / LM / RM / MM;` | `centroid` / `weighted_average` / `bisector` / `som` / `lom` / `mom` |
-//! | `DEFAULT := x;` | `default x`; without it, the `.fz` default (middle of the universe) |
-//! | `AND : MIN / PROD;` `OR : MAX / ASUM;` | `and = min / product`, `or = max / probor`; one given alone implies its De Morgan dual (MIN–MAX, PROD–ASUM), as in jFuzzyLogic |
-//! | `ACT : MIN / PROD;` | `implication = min / product` |
-//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY`) | `aggregation = max / bounded_sum / sum`; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`) |
-//! | `WITH w` after the last conclusion | the rule's weight (jFuzzyLogic's and fuzzylite's reading; the same `WITH` on every conclusion is accepted too) |
-//! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; several rule blocks are merged when their operators agree; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
-//!
-//! Why `NSUM` is exact: the normalised sum divides the summed sets by `max(1, height)`, a
-//! constant for given inputs, and every defuzzifier here (COG, COA, LM, RM, MM, COGS) gives
-//! the same value for a set and a positive multiple of it. For the same reason `COGS` equals
-//! the model's weighted average when accumulation is `NSUM`/`SUM`, or when no singleton is
-//! concluded by two rules; with `MAX`/`BSUM` and a singleton concluded twice the result
-//! would differ, so such a file is refused (located at the second conclusion).
-//!
-//! Refused with a located error saying what is not supported: other variable types, plain
-//! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `DEFAULT := NaN` (fuzzylite's "none"), `AND : BDIF`, `OR : BSUM`, unknown
-//! operators and methods, `COG` on singleton outputs (write `COGS`), different methods or
-//! accumulations for the outputs of one block (the model has one per system), different
-//! weights for the conclusions of one rule, rule blocks whose operators differ,
-//! `ENABLED : FALSE`, `LOCK` other than `NONE`, unknown shapes. Everything else the model
-//! cannot express is reported by the checker.
-//!
-//! Not meaningful for FCL: [`ImportOptions::native_sampling`] — the standard fixes no sample
-//! count for its defuzzifiers, so the exact defuzzifiers are always used (tools such as
-//! jFuzzyLogic discretise, so their results differ from the exact ones in the last digits).
-//! Names are case-sensitive (IEC 61131-3 identifiers are not; FCL tools differ), and inputs
-//! are clipped to their universe as in `.fz`.
-//!
-//! # Export
-//!
-//! [`export`] writes one `FUNCTION_BLOCK` per system: every variable with its `RANGE`,
-//! triangles, trapezoids and point lists as point lists (shoulders on a universe bound as
-//! two- or three-point lists), singletons and Sugeno constants as singletons with
-//! `METHOD : COGS`, the output defaults as `DEFAULT`, the operators, and every rule (tables
-//! expanded, one `RULE` per cell) with its weight as `WITH`, `or = probor` as `OR : ASUM`,
-//! `aggregation = sum` as `ACCU : NSUM` (exact, see above) and `probor` as jFuzzyLogic's
-//! `ACCU : PROBOR`. Smooth terms are written with the shorthands the importer reads
-//! (`gauss`, `gbell`, `sigm`, `gauss2`, `dsigm`, `psigm`, `sshape`, `zshape`, `pishape`) —
-//! common extensions (jFuzzyLogic, fuzzylite), not IEC. A Sugeno system with a singleton
-//! concluded by two rules gets `ACCU : NSUM`, which keeps COGS equal to its weighted
-//! average. Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
-//! defuzzifiers such as `centroid(101, linspace)` (FCL has no sample count), and names that
-//! are FCL keywords.
+//! FCL text → `.fz` parse tree. See the parent module for the mapping.
 
-use super::{ExportError, ImportOptions};
+use super::ImportOptions;
 use crate::ast::{self, Condition, Ident, Item, Number, TermSet};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::model::*;
+use crate::parse::condition::{disjunction, ConditionGrammar, Node};
+use crate::shapes::{self, Foreign, ShapeInfo, SHAPES};
 use pest::iterators::Pair;
 use pest::Parser;
 use std::collections::HashMap;
-use std::fmt::Write;
 
 #[derive(pest_derive::Parser)]
-#[grammar = "interop/fcl.pest"]
+#[grammar = "interop/fcl/fcl.pest"]
 struct FclParser;
 
 type P<'i> = Pair<'i, Rule>;
@@ -643,11 +580,11 @@ impl Block {
                         format!("the shape `{}` is not supported", name.name),
                         name.span,
                         "not supported",
-                        "supported: point lists `(x, y) ...`, singletons `TERM t := value;`, trian, trape, gauss, gbell, sigm, gauss2, dsigm, psigm, sshape, zshape, pishape, and fuzzylite's Triangle, Trapezoid, Gaussian, Bell, Sigmoid, GaussianProduct, SigmoidDifference, SigmoidProduct, SShape, ZShape, PiShape",
+                        supported_shapes(),
                     );
                     return None;
                 };
-                (k, reorder(ps, order), *sp, name.span)
+                (k, order.to_fz(ps), *sp, name.span)
             }
         };
         Some(ast::TermDecl {
@@ -983,45 +920,41 @@ fn raw_term(p: P) -> RawTerm {
     RawTerm { name, body, span: sp }
 }
 
-/// The `.fz` keyword for an FCL shape shorthand, and where each `.fz` parameter is among
-/// the written ones. jFuzzyLogic's lower-case shorthands take the `.fz` (MATLAB) order;
-/// fuzzylite's class names take fuzzylite's: `Bell center width slope`, `Sigmoid inflection
-/// slope`, `SigmoidDifference`/`SigmoidProduct left rising falling right`.
-fn shape_spec(name: &str) -> Option<(&'static str, &'static [usize])> {
-    const SAME2: &[usize] = &[0, 1];
-    const SAME3: &[usize] = &[0, 1, 2];
-    const SAME4: &[usize] = &[0, 1, 2, 3];
-    Some(match name {
-        "Bell" => ("bell", &[1, 2, 0]),
-        "Sigmoid" => ("sigmoid", &[1, 0]),
-        "SigmoidDifference" => ("dsigmoid", &[1, 0, 2, 3]),
-        "SigmoidProduct" => ("psigmoid", &[1, 0, 2, 3]),
-        _ => match name.to_ascii_lowercase().as_str() {
-            "trian" | "triangle" => ("triangle", SAME3),
-            "trape" | "trapezoid" => ("trapezoid", SAME4),
-            "gauss" | "gaussian" => ("gaussian", SAME2),
-            "gbell" => ("bell", SAME3),
-            "sigm" => ("sigmoid", SAME2),
-            "gauss2" | "gaussianproduct" => ("gauss2", SAME4),
-            "dsigm" => ("dsigmoid", SAME4),
-            "psigm" => ("psigmoid", SAME4),
-            "sshape" => ("s_shape", SAME2),
-            "zshape" => ("z_shape", SAME2),
-            "pishape" => ("pi_shape", SAME4),
-            "singleton" => ("singleton", &[0]),
-            _ => return None,
-        },
+/// The `.fz` keyword for an FCL shape shorthand, and its parameter order: the table's FCL
+/// names (jFuzzyLogic's lower-case shorthands, in the `.fz` = MATLAB order) in any case,
+/// and fuzzylite's class names of membership functions in fuzzylite's order (`Bell center
+/// width slope`, `Sigmoid inflection slope`, `SigmoidDifference`/`SigmoidProduct left
+/// rising falling right`): exact where that order differs from the `.fz` one, in any case
+/// where it does not.
+fn shape_spec(name: &str) -> Option<(&'static str, Foreign)> {
+    SHAPES.iter().find_map(|s| {
+        let fcl = s.fcl.filter(|f| f.name.eq_ignore_ascii_case(name));
+        let fll = fll_class(s).filter(|f| {
+            if f.same_order() {
+                f.name.eq_ignore_ascii_case(name)
+            } else {
+                f.name == name
+            }
+        });
+        fcl.or(fll).map(|f| (s.keyword, f))
     })
 }
 
-/// The written parameters in the `.fz` order (as written when the count is wrong, for the
-/// checker to report).
-fn reorder<T: Copy>(ps: &[T], order: &[usize]) -> Vec<T> {
-    if ps.len() == order.len() {
-        order.iter().map(|&i| ps[i]).collect()
-    } else {
-        ps.to_vec()
-    }
+/// The fuzzylite class the importer reads for a shape: membership functions with a fixed
+/// parameter count.
+fn fll_class(s: &ShapeInfo) -> Option<Foreign> {
+    s.fll.filter(|_| s.membership && s.params.count().is_some())
+}
+
+/// The hint for an unknown shape.
+fn supported_shapes() -> String {
+    let fcl: Vec<&str> = SHAPES.iter().filter_map(|s| s.fcl.map(|f| f.name)).collect();
+    let fll: Vec<&str> = SHAPES.iter().filter_map(|s| fll_class(s).map(|f| f.name)).collect();
+    format!(
+        "supported: point lists `(x, y) ...`, singletons `TERM t := value;`, {}, and fuzzylite's {}",
+        fcl.join(", "),
+        fll.join(", ")
+    )
 }
 
 /// The universe of a variable without `RANGE` (see the module docs).
@@ -1034,17 +967,11 @@ fn derived_universe(terms: &[RawTerm]) -> (f64, f64) {
             Body::Shape(name, ps, _) => {
                 let spec = shape_spec(&name.name);
                 let ps: Vec<f64> = ps.iter().map(|n| n.value).collect();
-                let ps = spec.map_or(ps.clone(), |(_, order)| reorder(&ps, order));
-                let around = |c: f64, w: f64| [c - 3.0 * w.abs(), c + 3.0 * w.abs()];
-                match (spec.map(|s| s.0), &ps[..]) {
-                    (Some("gaussian"), [m, s]) => xs.extend(around(*m, *s)),
-                    (Some("bell"), [a, _, c]) => xs.extend(around(*c, *a)),
-                    (Some("sigmoid"), [s, c]) => xs.extend(around(*c, 1.0 / s)),
-                    (Some("gauss2"), [m1, s1, m2, s2]) => {
-                        xs.extend(around(*m1, *s1).into_iter().chain(around(*m2, *s2)))
-                    }
-                    (Some("dsigmoid" | "psigmoid"), [s1, c1, s2, c2]) => {
-                        xs.extend(around(*c1, 1.0 / s1).into_iter().chain(around(*c2, 1.0 / s2)))
+                let ps = spec.map_or(ps.clone(), |(_, order)| order.to_fz(&ps));
+                // Centre ± 3 widths for smooth shapes, else the parameters themselves.
+                match spec.and_then(|(kw, _)| shapes::lookup(kw)) {
+                    Some(info) if !info.spread.is_empty() && info.params.count() == Some(ps.len()) => {
+                        xs.extend(info.spread.iter().flat_map(|sp| sp.around(&ps, 3.0)))
                     }
                     _ => xs.extend(ps),
                 }
@@ -1114,74 +1041,17 @@ fn point_shape(pts: &[(Number, Number)], lo: f64, hi: f64, list: Span) -> (&'sta
         .unwrap_or_else(fallback)
 }
 
-fn disjunction(p: P) -> Condition {
-    let mut parts: Vec<Condition> = children(p).map(conjunction).collect();
-    if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Condition::Or(parts)
-    }
-}
-
-fn conjunction(p: P) -> Condition {
-    let mut parts: Vec<Condition> = children(p).map(negation).collect();
-    if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Condition::And(parts)
-    }
-}
-
-fn negation(p: P) -> Condition {
-    let sp = span(&p);
-    let mut inner = p
-        .into_inner()
-        .filter(|c| !matches!(c.as_rule(), Rule::lpar | Rule::rpar));
-    match inner.next() {
-        Some(first) if first.as_rule() == Rule::kw_not => {
-            let rest = inner.next().map_or(Condition::And(Vec::new()), negation);
-            Condition::Not(Box::new(rest))
+impl ConditionGrammar for Rule {
+    fn node(self) -> Node {
+        match self {
+            Rule::disjunction => Node::Disjunction,
+            Rule::conjunction => Node::Conjunction,
+            Rule::negation => Node::Negation,
+            Rule::is_test => Node::IsTest,
+            Rule::kw_not => Node::Not,
+            Rule::ident => Node::Ident,
+            _ => Node::Other,
         }
-        Some(first) if first.as_rule() == Rule::disjunction => disjunction(first),
-        Some(first) if first.as_rule() == Rule::is_test => is_test(first),
-        _ => {
-            let empty = Ident {
-                name: String::new(),
-                span: sp,
-            };
-            Condition::Is {
-                var: empty.clone(),
-                negated: false,
-                term: empty,
-                span: sp,
-            }
-        }
-    }
-}
-
-fn is_test(p: P) -> Condition {
-    let sp = span(&p);
-    let mut negated = false;
-    let mut ids = Vec::new();
-    for c in p.into_inner() {
-        match c.as_rule() {
-            Rule::kw_not => negated = true,
-            Rule::ident => ids.push(ident(&c)),
-            _ => {}
-        }
-    }
-    let empty = Ident {
-        name: String::new(),
-        span: sp,
-    };
-    let mut ids = ids.into_iter();
-    let var = ids.next().unwrap_or_else(|| empty.clone());
-    let term = ids.next().unwrap_or(empty);
-    Condition::Is {
-        var,
-        negated,
-        term,
-        span: sp,
     }
 }
 
@@ -1272,284 +1142,6 @@ fn hint_for(expected: &[&str]) -> &'static str {
     } else if expected.iter().any(|e| e.starts_with("`END_")) {
         "every block ends with its `END_...` keyword, and each statement with `;`"
     } else {
-        "see the FCL section of fuzzy-dsl/src/interop/fcl.rs for what is read"
-    }
-}
-
-// ---- export ---------------------------------------------------------------------------
-
-/// Words that structure an FCL file and so cannot name anything in it.
-const FCL_KEYWORDS: &[&str] = &[
-    "FUNCTION_BLOCK",
-    "END_FUNCTION_BLOCK",
-    "VAR",
-    "VAR_INPUT",
-    "VAR_OUTPUT",
-    "END_VAR",
-    "FUZZIFY",
-    "END_FUZZIFY",
-    "DEFUZZIFY",
-    "END_DEFUZZIFY",
-    "RULEBLOCK",
-    "END_RULEBLOCK",
-    "OPTION",
-    "END_OPTION",
-    "TERM",
-    "RANGE",
-    "METHOD",
-    "DEFAULT",
-    "ACCU",
-    "LOCK",
-    "ENABLED",
-    "RULE",
-    "IF",
-    "THEN",
-    "IS",
-    "NOT",
-    "AND",
-    "OR",
-    "WITH",
-    "NC",
-];
-
-/// `model` as FCL text (see the [module docs](self) for what is refused).
-pub fn export(model: &Model) -> Result<String, ExportError> {
-    let mut out = String::new();
-    for (i, s) in model.systems.iter().enumerate() {
-        if i > 0 {
-            out.push('\n');
-        }
-        out.push_str(&system_fcl(s)?);
-    }
-    Ok(out)
-}
-
-fn num(x: f64) -> String {
-    crate::show::number(x)
-}
-
-fn system_fcl(s: &System) -> Result<String, ExportError> {
-    let refuse = |what: String| ExportError::Unsupported {
-        format: "FCL",
-        system: s.name.clone(),
-        what,
-    };
-    let names = std::iter::once(&s.name)
-        .chain(s.inputs.iter().map(|v| &v.name))
-        .chain(s.outputs.iter().map(|o| &o.var.name))
-        .chain(s.inputs.iter().flat_map(|v| v.terms.iter().map(|t| &t.name)))
-        .chain(s.outputs.iter().flat_map(|o| o.var.terms.iter().map(|t| &t.name)));
-    for n in names {
-        if FCL_KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(n)) {
-            return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
-        }
-    }
-    let sugeno = s.is_sugeno();
-    let ops = s.ops;
-    let method = match ops.defuzzifier {
-        Defuzzifier::Centroid(None) => "COG",
-        Defuzzifier::Bisector(None) => "COA",
-        Defuzzifier::SmallestOfMaximum(None) => "LM",
-        Defuzzifier::LargestOfMaximum(None) => "RM",
-        Defuzzifier::MeanOfMaximum(None) => "MM",
-        Defuzzifier::WeightedAverage => "COGS",
-        Defuzzifier::WeightedSum => return Err(refuse("the weighted-sum defuzzifier".into())),
-        d => {
-            return Err(refuse(format!(
-                "the sampled defuzzifier `{}` (FCL fixes no sample count)",
-                crate::show::defuzzifier_text(d)
-            )))
-        }
-    };
-    let mut out = format!("FUNCTION_BLOCK {}\n\n", s.name);
-    out.push_str("VAR_INPUT\n");
-    for v in &s.inputs {
-        let _ = writeln!(out, "    {} : REAL;", v.name);
-    }
-    out.push_str("END_VAR\n\nVAR_OUTPUT\n");
-    for o in &s.outputs {
-        let _ = writeln!(out, "    {} : REAL;", o.var.name);
-    }
-    out.push_str("END_VAR\n");
-    for v in &s.inputs {
-        let _ = write!(out, "\nFUZZIFY {}\n", v.name);
-        variable_fcl(&mut out, v, &refuse)?;
-        out.push_str("END_FUZZIFY\n");
-    }
-    let accu = match ops.aggregation {
-        // COGS with MAX/BSUM equals the weighted average only when no singleton is
-        // concluded twice; NSUM always does (see the module docs).
-        _ if sugeno && (ops.aggregation == Aggregation::Sum || concludes_twice(s)) => "NSUM",
-        Aggregation::Max => "MAX",
-        Aggregation::BoundedSum => "BSUM",
-        Aggregation::Sum => "NSUM",
-        Aggregation::ProbSum => "PROBOR",
-    };
-    for o in &s.outputs {
-        let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
-        variable_fcl(&mut out, &o.var, &refuse)?;
-        let _ = writeln!(out, "    METHOD : {method};");
-        let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
-        out.push_str("END_DEFUZZIFY\n");
-    }
-    let and = match ops.and {
-        AndOp::Min => "MIN",
-        AndOp::Product => "PROD",
-    };
-    let or = match ops.or {
-        OrOp::Max => "MAX",
-        OrOp::ProbSum => "ASUM",
-    };
-    let act = match ops.implication {
-        Implication::Min => "MIN",
-        Implication::Product => "PROD",
-    };
-    let _ = write!(
-        out,
-        "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};\n\n"
-    );
-    for (i, r) in s.rules.iter().enumerate() {
-        let cond = condition_fcl(&r.antecedent, &s.inputs, true);
-        let cons: Vec<String> = r
-            .consequents
-            .iter()
-            .map(|c| {
-                let o = &s.outputs[c.output].var;
-                format!("{} IS {}", o.name, o.terms[c.term].name)
-            })
-            .collect();
-        let weight = if r.weight != 1.0 {
-            format!(" WITH {}", num(r.weight))
-        } else {
-            String::new()
-        };
-        let _ = writeln!(out, "    RULE {} : IF {cond} THEN {}{weight};", i + 1, cons.join(", "));
-    }
-    out.push_str("END_RULEBLOCK\n\nEND_FUNCTION_BLOCK\n");
-    Ok(out)
-}
-
-/// Whether some rule concludes the same (output, term) as an earlier one.
-fn concludes_twice(s: &System) -> bool {
-    let mut seen = std::collections::HashSet::new();
-    s.rules
-        .iter()
-        .flat_map(|r| &r.consequents)
-        .any(|c| !seen.insert((c.output, c.term)))
-}
-
-fn variable_fcl(out: &mut String, v: &Variable, refuse: &dyn Fn(String) -> ExportError) -> Result<(), ExportError> {
-    let u = v.universe;
-    let _ = writeln!(out, "    RANGE := ({} .. {});", num(u.lo), num(u.hi));
-    for t in &v.terms {
-        let body = term_fcl(&t.shape, u)
-            .ok_or_else(|| refuse(format!("the {} term `{}` of `{}`", t.shape.keyword(), t.name, v.name)))?;
-        let _ = writeln!(out, "    TERM {} := {body};", t.name);
-    }
-    Ok(())
-}
-
-/// A term's FCL text, or `None` if FCL cannot express it.
-fn term_fcl(shape: &Shape, u: Universe) -> Option<String> {
-    let pts = |ps: &[(f64, f64)]| {
-        ps.iter()
-            .map(|(x, y)| format!("({}, {})", num(*x), num(*y)))
-            .collect::<Vec<_>>()
-            .join(" ")
-    };
-    Some(match *shape {
-        Shape::Triangle { a, b, c } if a == b && a <= u.lo => pts(&[(b, 1.0), (c, 0.0)]),
-        Shape::Triangle { a, b, c } if b == c && c >= u.hi => pts(&[(a, 0.0), (b, 1.0)]),
-        Shape::Triangle { a, b, c } => pts(&[(a, 0.0), (b, 1.0), (c, 0.0)]),
-        Shape::Trapezoid { a, b, c, d } => {
-            let left = a == b && a <= u.lo;
-            let right = c == d && d >= u.hi;
-            match (left, right) {
-                (true, true) => pts(&[(b, 1.0), (c, 1.0)]),
-                (true, false) => pts(&[(b, 1.0), (c, 1.0), (d, 0.0)]),
-                (false, true) => pts(&[(a, 0.0), (b, 1.0), (c, 1.0)]),
-                (false, false) => pts(&[(a, 0.0), (b, 1.0), (c, 1.0), (d, 0.0)]),
-            }
-        }
-        Shape::Gaussian { mean, sigma } => format!("gauss {} {}", num(mean), num(sigma)),
-        Shape::Bell { a, b, c } => format!("gbell {} {} {}", num(a), num(b), num(c)),
-        Shape::Sigmoid { slope, center } => format!("sigm {} {}", num(slope), num(center)),
-        Shape::Singleton { x } => num(x),
-        Shape::Constant { c } => num(c),
-        Shape::Points { ref points } => pts(points),
-        Shape::Gauss2 {
-            mean1,
-            sigma1,
-            mean2,
-            sigma2,
-        } => format!("gauss2 {} {} {} {}", num(mean1), num(sigma1), num(mean2), num(sigma2)),
-        Shape::DiffSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => format!(
-            "dsigm {} {} {} {}",
-            num(slope1),
-            num(center1),
-            num(slope2),
-            num(center2)
-        ),
-        Shape::ProdSigmoid {
-            slope1,
-            center1,
-            slope2,
-            center2,
-        } => format!(
-            "psigm {} {} {} {}",
-            num(slope1),
-            num(center1),
-            num(slope2),
-            num(center2)
-        ),
-        Shape::SShape { a, b } => format!("sshape {} {}", num(a), num(b)),
-        Shape::ZShape { a, b } => format!("zshape {} {}", num(a), num(b)),
-        Shape::PiShape { a, b, c, d } => format!("pishape {} {} {} {}", num(a), num(b), num(c), num(d)),
-        Shape::Linear { .. } => return None,
-    })
-}
-
-fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
-    match a {
-        Antecedent::Is { input, term } => {
-            let v = &inputs[*input];
-            format!("{} IS {}", v.name, v.terms[*term].name)
-        }
-        Antecedent::Not(inner) => match &**inner {
-            Antecedent::Is { input, term } => {
-                let v = &inputs[*input];
-                format!("{} IS NOT {}", v.name, v.terms[*term].name)
-            }
-            other => format!("NOT ({})", condition_fcl(other, inputs, true)),
-        },
-        Antecedent::And(ps) => {
-            let s = ps
-                .iter()
-                .map(|p| condition_fcl(p, inputs, false))
-                .collect::<Vec<_>>()
-                .join(" AND ");
-            if top || ps.len() < 2 {
-                s
-            } else {
-                format!("({s})")
-            }
-        }
-        Antecedent::Or(ps) => {
-            let s = ps
-                .iter()
-                .map(|p| condition_fcl(p, inputs, false))
-                .collect::<Vec<_>>()
-                .join(" OR ");
-            if top || ps.len() < 2 {
-                s
-            } else {
-                format!("({s})")
-            }
-        }
+        "see the FCL section of fuzzy-dsl/src/interop/fcl/mod.rs for what is read"
     }
 }

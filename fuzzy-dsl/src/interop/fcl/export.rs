@@ -1,0 +1,251 @@
+//! Model → FCL text. See the parent module for what is written and what is refused.
+
+use super::ExportError;
+use crate::model::*;
+use std::fmt::Write;
+
+/// Words that structure an FCL file and so cannot name anything in it.
+const FCL_KEYWORDS: &[&str] = &[
+    "FUNCTION_BLOCK",
+    "END_FUNCTION_BLOCK",
+    "VAR",
+    "VAR_INPUT",
+    "VAR_OUTPUT",
+    "END_VAR",
+    "FUZZIFY",
+    "END_FUZZIFY",
+    "DEFUZZIFY",
+    "END_DEFUZZIFY",
+    "RULEBLOCK",
+    "END_RULEBLOCK",
+    "OPTION",
+    "END_OPTION",
+    "TERM",
+    "RANGE",
+    "METHOD",
+    "DEFAULT",
+    "ACCU",
+    "LOCK",
+    "ENABLED",
+    "RULE",
+    "IF",
+    "THEN",
+    "IS",
+    "NOT",
+    "AND",
+    "OR",
+    "WITH",
+    "NC",
+];
+
+/// `model` as FCL text (see the [module docs](self) for what is refused).
+pub fn export(model: &Model) -> Result<String, ExportError> {
+    let mut out = String::new();
+    for (i, s) in model.systems.iter().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        out.push_str(&system_fcl(s)?);
+    }
+    Ok(out)
+}
+
+fn num(x: f64) -> String {
+    crate::show::number(x)
+}
+
+fn system_fcl(s: &System) -> Result<String, ExportError> {
+    let refuse = |what: String| ExportError::Unsupported {
+        format: "FCL",
+        system: s.name.clone(),
+        what,
+    };
+    let names = std::iter::once(&s.name)
+        .chain(s.inputs.iter().map(|v| &v.name))
+        .chain(s.outputs.iter().map(|o| &o.var.name))
+        .chain(s.inputs.iter().flat_map(|v| v.terms.iter().map(|t| &t.name)))
+        .chain(s.outputs.iter().flat_map(|o| o.var.terms.iter().map(|t| &t.name)));
+    for n in names {
+        if FCL_KEYWORDS.iter().any(|k| k.eq_ignore_ascii_case(n)) {
+            return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
+        }
+    }
+    let sugeno = s.is_sugeno();
+    let ops = s.ops;
+    let method = match ops.defuzzifier {
+        Defuzzifier::Centroid(None) => "COG",
+        Defuzzifier::Bisector(None) => "COA",
+        Defuzzifier::SmallestOfMaximum(None) => "LM",
+        Defuzzifier::LargestOfMaximum(None) => "RM",
+        Defuzzifier::MeanOfMaximum(None) => "MM",
+        Defuzzifier::WeightedAverage => "COGS",
+        Defuzzifier::WeightedSum => return Err(refuse("the weighted-sum defuzzifier".into())),
+        d => {
+            return Err(refuse(format!(
+                "the sampled defuzzifier `{}` (FCL fixes no sample count)",
+                crate::show::defuzzifier_text(d)
+            )))
+        }
+    };
+    let mut out = format!("FUNCTION_BLOCK {}\n\n", s.name);
+    out.push_str("VAR_INPUT\n");
+    for v in &s.inputs {
+        let _ = writeln!(out, "    {} : REAL;", v.name);
+    }
+    out.push_str("END_VAR\n\nVAR_OUTPUT\n");
+    for o in &s.outputs {
+        let _ = writeln!(out, "    {} : REAL;", o.var.name);
+    }
+    out.push_str("END_VAR\n");
+    for v in &s.inputs {
+        let _ = write!(out, "\nFUZZIFY {}\n", v.name);
+        variable_fcl(&mut out, v, &refuse)?;
+        out.push_str("END_FUZZIFY\n");
+    }
+    let accu = match ops.aggregation {
+        // COGS with MAX/BSUM equals the weighted average only when no singleton is
+        // concluded twice; NSUM always does (see the module docs).
+        _ if sugeno && (ops.aggregation == Aggregation::Sum || concludes_twice(s)) => "NSUM",
+        Aggregation::Max => "MAX",
+        Aggregation::BoundedSum => "BSUM",
+        Aggregation::Sum => "NSUM",
+        Aggregation::ProbSum => "PROBOR",
+    };
+    for o in &s.outputs {
+        let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
+        variable_fcl(&mut out, &o.var, &refuse)?;
+        let _ = writeln!(out, "    METHOD : {method};");
+        let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
+        out.push_str("END_DEFUZZIFY\n");
+    }
+    let and = match ops.and {
+        AndOp::Min => "MIN",
+        AndOp::Product => "PROD",
+    };
+    let or = match ops.or {
+        OrOp::Max => "MAX",
+        OrOp::ProbSum => "ASUM",
+    };
+    let act = match ops.implication {
+        Implication::Min => "MIN",
+        Implication::Product => "PROD",
+    };
+    let _ = write!(
+        out,
+        "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};\n\n"
+    );
+    for (i, r) in s.rules.iter().enumerate() {
+        let cond = condition_fcl(&r.antecedent, &s.inputs, true);
+        let cons: Vec<String> = r
+            .consequents
+            .iter()
+            .map(|c| {
+                let o = &s.outputs[c.output].var;
+                format!("{} IS {}", o.name, o.terms[c.term].name)
+            })
+            .collect();
+        let weight = if r.weight != 1.0 {
+            format!(" WITH {}", num(r.weight))
+        } else {
+            String::new()
+        };
+        let _ = writeln!(out, "    RULE {} : IF {cond} THEN {}{weight};", i + 1, cons.join(", "));
+    }
+    out.push_str("END_RULEBLOCK\n\nEND_FUNCTION_BLOCK\n");
+    Ok(out)
+}
+
+/// Whether some rule concludes the same (output, term) as an earlier one.
+fn concludes_twice(s: &System) -> bool {
+    let mut seen = std::collections::HashSet::new();
+    s.rules
+        .iter()
+        .flat_map(|r| &r.consequents)
+        .any(|c| !seen.insert((c.output, c.term)))
+}
+
+fn variable_fcl(out: &mut String, v: &Variable, refuse: &dyn Fn(String) -> ExportError) -> Result<(), ExportError> {
+    let u = v.universe;
+    let _ = writeln!(out, "    RANGE := ({} .. {});", num(u.lo), num(u.hi));
+    for t in &v.terms {
+        let body = term_fcl(&t.shape, u)
+            .ok_or_else(|| refuse(format!("the {} term `{}` of `{}`", t.shape.keyword(), t.name, v.name)))?;
+        let _ = writeln!(out, "    TERM {} := {body};", t.name);
+    }
+    Ok(())
+}
+
+/// A term's FCL text, or `None` if FCL cannot express it: piecewise-linear shapes as point
+/// lists, singletons and constants as bare values, smooth shapes with the table's FCL
+/// shorthands.
+fn term_fcl(shape: &Shape, u: Universe) -> Option<String> {
+    let pts = |ps: &[(f64, f64)]| {
+        ps.iter()
+            .map(|(x, y)| format!("({}, {})", num(*x), num(*y)))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    Some(match *shape {
+        Shape::Triangle { a, b, c } if a == b && a <= u.lo => pts(&[(b, 1.0), (c, 0.0)]),
+        Shape::Triangle { a, b, c } if b == c && c >= u.hi => pts(&[(a, 0.0), (b, 1.0)]),
+        Shape::Triangle { a, b, c } => pts(&[(a, 0.0), (b, 1.0), (c, 0.0)]),
+        Shape::Trapezoid { a, b, c, d } => {
+            let left = a == b && a <= u.lo;
+            let right = c == d && d >= u.hi;
+            match (left, right) {
+                (true, true) => pts(&[(b, 1.0), (c, 1.0)]),
+                (true, false) => pts(&[(b, 1.0), (c, 1.0), (d, 0.0)]),
+                (false, true) => pts(&[(a, 0.0), (b, 1.0), (c, 1.0)]),
+                (false, false) => pts(&[(a, 0.0), (b, 1.0), (c, 1.0), (d, 0.0)]),
+            }
+        }
+        Shape::Points { ref points } => pts(points),
+        Shape::Singleton { x } => num(x),
+        Shape::Constant { c } => num(c),
+        _ => {
+            let fcl = shape.info().fcl?;
+            let ps: Vec<String> = fcl.from_fz(&shape.params()).into_iter().map(num).collect();
+            format!("{} {}", fcl.name, ps.join(" "))
+        }
+    })
+}
+
+fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
+    match a {
+        Antecedent::Is { input, term } => {
+            let v = &inputs[*input];
+            format!("{} IS {}", v.name, v.terms[*term].name)
+        }
+        Antecedent::Not(inner) => match &**inner {
+            Antecedent::Is { input, term } => {
+                let v = &inputs[*input];
+                format!("{} IS NOT {}", v.name, v.terms[*term].name)
+            }
+            other => format!("NOT ({})", condition_fcl(other, inputs, true)),
+        },
+        Antecedent::And(ps) => {
+            let s = ps
+                .iter()
+                .map(|p| condition_fcl(p, inputs, false))
+                .collect::<Vec<_>>()
+                .join(" AND ");
+            if top || ps.len() < 2 {
+                s
+            } else {
+                format!("({s})")
+            }
+        }
+        Antecedent::Or(ps) => {
+            let s = ps
+                .iter()
+                .map(|p| condition_fcl(p, inputs, false))
+                .collect::<Vec<_>>()
+                .join(" OR ");
+            if top || ps.len() < 2 {
+                s
+            } else {
+                format!("({s})")
+            }
+        }
+    }
+}

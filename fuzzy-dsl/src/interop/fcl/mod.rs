@@ -1,0 +1,73 @@
+//! IEC 61131-7 Fuzzy Control Language (`.fcl`) import and export.
+//!
+//! # Import
+//!
+//! The grammar is `fcl/fcl.pest`. [`parse`] turns a file into the parse tree of the equivalent
+//! `.fz` file, every span pointing at the FCL text, and the ordinary checker does the rest;
+//! so an unknown term in a rule is reported on the `.fcl` line with a caret, exactly as in a
+//! `.fz` file.
+//!
+//! | FCL | `.fz` |
+//! | --- | --- |
+//! | `FUNCTION_BLOCK name ... END_FUNCTION_BLOCK` (several allowed) | one `system` each |
+//! | `VAR_INPUT x : REAL; END_VAR`, `VAR_OUTPUT` | inputs and outputs, in declaration order; other types are refused |
+//! | `FUZZIFY x ... END_FUZZIFY`, `DEFUZZIFY y ... END_DEFUZZIFY` | the variable's terms |
+//! | `RANGE := (lo .. hi);` (jFuzzyLogic, fuzzylite) | the universe `in [lo, hi]` |
+//! | no `RANGE` | the universe from the smallest to the largest x the terms mention: point-list x's, singleton values, `trian`/`trape` corners, and centre ± 3 widths (`sigma`, `a`, `1/|slope|`) of smooth shapes |
+//! | `TERM t := (x1, y1) (x2, y2) ...;` | `triangle`/`trapezoid` when the points are exactly `(a,0)(b,1)(c,0)` / `(a,0)(b,1)(c,1)(d,0)` or a shoulder (`(b,1)(c,0)`, `(a,0)(b,1)`, `(a,1)(b,1)(c,0)`, ...) that is equal on the universe; anything else `points(x1, y1, x2, y2, ...)` (IEC semantics: linear between points, constant beyond the end points) |
+//! | `TERM t := trian a b c;` `trape a b c d;` `gauss mean sigma;` `gbell a b mean;` `sigm slope center;` (jFuzzyLogic shorthands) | `triangle`, `trapezoid`, `gaussian`, `bell`, `sigmoid` |
+//! | `gauss2 mean1 sigma1 mean2 sigma2;` `dsigm slope1 center1 slope2 center2;` (jFuzzyLogic), `psigm ...` (same order), `sshape a b;` `zshape a b;` `pishape a b c d;` | `gauss2`, `dsigmoid`, `psigmoid`, `s_shape`, `z_shape`, `pi_shape` (parameters in the `.fz` = MATLAB order) |
+//! | fuzzylite's class names in fuzzylite's parameter order: `Triangle`, `Trapezoid`, `Gaussian`, `GaussianProduct`, `SShape`, `ZShape`, `PiShape` (same order), `Bell center width slope`, `Sigmoid inflection slope`, `SigmoidDifference`/`SigmoidProduct left rising falling right` | reordered into the `.fz` shapes |
+//! | `TERM t := value;` | `singleton(value)` (for outputs: Sugeno singletons) |
+//! | `METHOD : COG / COGS / COA / LM / RM / MM;` | `centroid` / `weighted_average` / `bisector` / `som` / `lom` / `mom` |
+//! | `DEFAULT := x;` | `default x`; without it, the `.fz` default (middle of the universe) |
+//! | `AND : MIN / PROD;` `OR : MAX / ASUM;` | `and = min / product`, `or = max / probor`; one given alone implies its De Morgan dual (MIN–MAX, PROD–ASUM), as in jFuzzyLogic |
+//! | `ACT : MIN / PROD;` | `implication = min / product` |
+//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY`) | `aggregation = max / bounded_sum / sum`; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`) |
+//! | `WITH w` after the last conclusion | the rule's weight (jFuzzyLogic's and fuzzylite's reading; the same `WITH` on every conclusion is accepted too) |
+//! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; several rule blocks are merged when their operators agree; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
+//!
+//! Why `NSUM` is exact: the normalised sum divides the summed sets by `max(1, height)`, a
+//! constant for given inputs, and every defuzzifier here (COG, COA, LM, RM, MM, COGS) gives
+//! the same value for a set and a positive multiple of it. For the same reason `COGS` equals
+//! the model's weighted average when accumulation is `NSUM`/`SUM`, or when no singleton is
+//! concluded by two rules; with `MAX`/`BSUM` and a singleton concluded twice the result
+//! would differ, so such a file is refused (located at the second conclusion).
+//!
+//! Refused with a located error saying what is not supported: other variable types, plain
+//! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `DEFAULT := NaN` (fuzzylite's "none"), `AND : BDIF`, `OR : BSUM`, unknown
+//! operators and methods, `COG` on singleton outputs (write `COGS`), different methods or
+//! accumulations for the outputs of one block (the model has one per system), different
+//! weights for the conclusions of one rule, rule blocks whose operators differ,
+//! `ENABLED : FALSE`, `LOCK` other than `NONE`, unknown shapes. Everything else the model
+//! cannot express is reported by the checker.
+//!
+//! Not meaningful for FCL: [`ImportOptions::native_sampling`] — the standard fixes no sample
+//! count for its defuzzifiers, so the exact defuzzifiers are always used (tools such as
+//! jFuzzyLogic discretise, so their results differ from the exact ones in the last digits).
+//! Names are case-sensitive (IEC 61131-3 identifiers are not; FCL tools differ), and inputs
+//! are clipped to their universe as in `.fz`.
+//!
+//! # Export
+//!
+//! [`export`] writes one `FUNCTION_BLOCK` per system: every variable with its `RANGE`,
+//! triangles, trapezoids and point lists as point lists (shoulders on a universe bound as
+//! two- or three-point lists), singletons and Sugeno constants as singletons with
+//! `METHOD : COGS`, the output defaults as `DEFAULT`, the operators, and every rule (tables
+//! expanded, one `RULE` per cell) with its weight as `WITH`, `or = probor` as `OR : ASUM`,
+//! `aggregation = sum` as `ACCU : NSUM` (exact, see above) and `probor` as jFuzzyLogic's
+//! `ACCU : PROBOR`. Smooth terms are written with the shorthands the importer reads
+//! (`gauss`, `gbell`, `sigm`, `gauss2`, `dsigm`, `psigm`, `sshape`, `zshape`, `pishape`) —
+//! common extensions (jFuzzyLogic, fuzzylite), not IEC. A Sugeno system with a singleton
+//! concluded by two rules gets `ACCU : NSUM`, which keeps COGS equal to its weighted
+//! average. Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
+//! defuzzifiers such as `centroid(101, linspace)` (FCL has no sample count), and names that
+//! are FCL keywords.
+
+mod export;
+mod import;
+
+use super::{ExportError, ImportOptions};
+
+pub use export::export;
+pub use import::parse;

@@ -1,0 +1,129 @@
+//! Rule conditions: parse-tree pairs → [`Condition`], once for every pest grammar that
+//! writes conditions the same way (`.fz`, and FCL in upper case):
+//!
+//! ```text
+//! disjunction = conjunction (OR conjunction)*
+//! conjunction = negation (AND negation)*
+//! negation    = NOT negation | "(" disjunction ")" | is_test
+//! is_test     = ident IS NOT? ident
+//! ```
+//!
+//! A grammar takes part by saying which of its rules are which ([`ConditionGrammar`]).
+
+use crate::ast::{Condition, Ident};
+use crate::model::Span;
+use pest::iterators::Pair;
+
+/// What a grammar rule is, as far as conditions go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Node {
+    /// `a or b or ...`.
+    Disjunction,
+    /// `a and b and ...`.
+    Conjunction,
+    /// `not x`, `(x)` or a test.
+    Negation,
+    /// `var is [not] term`.
+    IsTest,
+    /// The `not` keyword.
+    Not,
+    /// A name.
+    Ident,
+    /// Anything else (other keywords, parentheses): skipped.
+    Other,
+}
+
+/// A pest grammar whose conditions have the shape of the module docs.
+pub(crate) trait ConditionGrammar: pest::RuleType {
+    /// What `self` is.
+    fn node(self) -> Node;
+}
+
+fn node<R: ConditionGrammar>(p: &Pair<R>) -> Node {
+    p.as_rule().node()
+}
+
+fn span<R: ConditionGrammar>(p: &Pair<R>) -> Span {
+    Span::new(p.as_span().start(), p.as_span().end())
+}
+
+/// An empty name at `span`, for a part the grammar left out (only reached on a tree the
+/// grammar cannot produce; the checker reports it as an unknown name).
+fn empty(span: Span) -> Ident {
+    Ident {
+        name: String::new(),
+        span,
+    }
+}
+
+/// `a or b or c`; a single operand is returned as it is.
+pub(crate) fn disjunction<R: ConditionGrammar>(p: Pair<R>) -> Condition {
+    let mut parts: Vec<Condition> = p
+        .into_inner()
+        .filter(|c| node(c) == Node::Conjunction)
+        .map(conjunction)
+        .collect();
+    if parts.len() == 1 {
+        parts.remove(0)
+    } else {
+        Condition::Or(parts)
+    }
+}
+
+/// `a and b and c`; a single operand is returned as it is.
+fn conjunction<R: ConditionGrammar>(p: Pair<R>) -> Condition {
+    let mut parts: Vec<Condition> = p
+        .into_inner()
+        .filter(|c| node(c) == Node::Negation)
+        .map(negation)
+        .collect();
+    if parts.len() == 1 {
+        parts.remove(0)
+    } else {
+        Condition::And(parts)
+    }
+}
+
+fn negation<R: ConditionGrammar>(p: Pair<R>) -> Condition {
+    let sp = span(&p);
+    let mut inner = p.into_inner().filter(|c| node(c) != Node::Other);
+    match inner.next() {
+        Some(first) if node(&first) == Node::Not => {
+            let rest = inner.next().map_or(Condition::And(Vec::new()), negation);
+            Condition::Not(Box::new(rest))
+        }
+        Some(first) if node(&first) == Node::Disjunction => disjunction(first),
+        Some(first) if node(&first) == Node::IsTest => is_test(first),
+        _ => Condition::Is {
+            var: empty(sp),
+            negated: false,
+            term: empty(sp),
+            span: sp,
+        },
+    }
+}
+
+fn is_test<R: ConditionGrammar>(p: Pair<R>) -> Condition {
+    let sp = span(&p);
+    let mut negated = false;
+    let mut ids = Vec::new();
+    for c in p.into_inner() {
+        match node(&c) {
+            Node::Not => negated = true,
+            Node::Ident => ids.push(Ident {
+                name: c.as_str().to_string(),
+                span: span(&c),
+            }),
+            _ => {}
+        }
+    }
+    let mut ids = ids.into_iter();
+    let var = ids.next().unwrap_or_else(|| empty(sp));
+    let term = ids.next().unwrap_or_else(|| empty(sp));
+    Condition::Is {
+        var,
+        negated,
+        term,
+        span: sp,
+    }
+}

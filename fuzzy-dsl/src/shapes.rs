@@ -1,0 +1,1069 @@
+//! The table of membership shapes: everything about a shape except its formula.
+//!
+//! [`SHAPES`] holds one [`ShapeInfo`] per shape of the language: its `.fz` keyword, its
+//! parameters and the checker's rules for them, whether it is piecewise linear, whether it
+//! is a membership function or a Sugeno output term, and its names (with their parameter
+//! orders) in MATLAB `.fis`, IEC 61131-7 FCL and fuzzylite FLL files. The checker, the
+//! printers, the language server, the importers and the exporters read the table instead
+//! of matching on names. The formula, the linear pieces and the special points of every
+//! shape live once, in [`fuzzy_kernel::Mf`]; [`Shape::to_mf`] is the bridge.
+//!
+//! `docs/adding-a-shape.md` lists what a new shape touches.
+
+/// A shape's entry in [`SHAPES`].
+#[derive(Debug)]
+pub struct ShapeInfo {
+    /// The `.fz` keyword.
+    pub keyword: &'static str,
+    /// The parameters the keyword takes, in the `.fz` order.
+    pub params: Params,
+    /// The call with a word on each parameter, shown in hints.
+    pub signature: &'static str,
+    /// Parameters of a valid term over `[-10, 10]` (for the tests and the documentation).
+    pub example: &'static [f64],
+    /// Made of straight pieces, so the exact defuzzifiers work in closed form; otherwise
+    /// smooth (or a singleton).
+    pub piecewise_linear: bool,
+    /// Has a membership function (allowed on inputs and Mamdani outputs).
+    pub membership: bool,
+    /// Allowed as a Sugeno output term.
+    pub sugeno: bool,
+    /// The checker's rules on the parameters, tried in order; the first broken one is
+    /// reported.
+    pub rules: &'static [ParamRule],
+    /// Where the term reaches (or, for a sigmoid, crosses) its top; it must meet the
+    /// universe.
+    pub peak: Peak,
+    /// Where the term's features are, as centre ± width (the FCL importer derives a
+    /// universe from them when a file has no `RANGE`); empty: the parameters themselves.
+    pub spread: &'static [Spread],
+    /// The MATLAB Fuzzy Logic Toolbox MF type.
+    pub fis: Option<Foreign>,
+    /// The FCL shorthand (jFuzzyLogic's; IEC 61131-7 itself has only point lists and
+    /// singletons).
+    pub fcl: Option<Foreign>,
+    /// The fuzzylite term class.
+    pub fll: Option<Foreign>,
+    /// The shape from its parameters in the `.fz` order (their count already checked).
+    pub build: fn(&[f64]) -> Shape,
+}
+
+/// The parameters a shape takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Params {
+    /// Exactly these, in this order.
+    Named(&'static [&'static str]),
+    /// `(x, membership)` pairs written flattened, at least two.
+    Pairs,
+    /// One coefficient per input, then the constant; at least one number.
+    Coefficients,
+}
+
+impl Params {
+    /// The number of parameters, if fixed.
+    pub fn count(self) -> Option<usize> {
+        match self {
+            Params::Named(names) => Some(names.len()),
+            Params::Pairs | Params::Coefficients => None,
+        }
+    }
+}
+
+/// A shape's name in another format and how that format orders its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Foreign {
+    /// The name as the format writes it.
+    pub name: &'static str,
+    /// For each `.fz` parameter, its index among the written ones. Empty: the parameters
+    /// are written as they are (a variable count; for fuzzylite, also no trailing height).
+    pub order: &'static [usize],
+    /// The parameter list in the format's own words.
+    pub written: &'static str,
+}
+
+impl Foreign {
+    /// The written parameters in the `.fz` order (as written when the count does not
+    /// match, for the checker to report).
+    pub fn to_fz<T: Copy>(&self, written: &[T]) -> Vec<T> {
+        if !self.order.is_empty() && written.len() == self.order.len() {
+            self.order.iter().map(|&i| written[i]).collect()
+        } else {
+            written.to_vec()
+        }
+    }
+
+    /// `.fz` parameters in the order the format writes them.
+    pub fn from_fz(&self, fz: &[f64]) -> Vec<f64> {
+        if !self.order.is_empty() && fz.len() == self.order.len() {
+            let mut out = vec![0.0; fz.len()];
+            for (i, &j) in self.order.iter().enumerate() {
+                out[j] = fz[i];
+            }
+            out
+        } else {
+            fz.to_vec()
+        }
+    }
+
+    /// Whether the format writes the parameters in the `.fz` order.
+    pub fn same_order(&self) -> bool {
+        self.order.iter().enumerate().all(|(i, &j)| i == j)
+    }
+}
+
+/// A rule on a shape's parameters (indices into the `.fz` parameter list), with the hint
+/// shown when it is broken.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ParamRule {
+    /// The listed parameters are non-decreasing.
+    Ordered(&'static [usize], &'static str),
+    /// The first parameter is strictly below the second.
+    Less(usize, usize, &'static str),
+    /// The listed parameters are `> 0`.
+    Positive(&'static [usize], &'static str),
+    /// The listed parameters are `!= 0`.
+    NonZero(&'static [usize], &'static str),
+    /// Not every listed pair of parameters is equal.
+    NotAllEqual(&'static [(usize, usize)], &'static str),
+    /// `(x, μ)` pairs: every `x` is `>=` the one before.
+    PointsOrdered(&'static str),
+    /// `(x, μ)` pairs: every `μ` is in `[0, 1]`.
+    PointsInUnit(&'static str),
+}
+
+/// How a broken [`ParamRule`] is reported.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Broken {
+    /// Points out of order.
+    Order(&'static str),
+    /// A membership outside `[0, 1]`.
+    Membership(&'static str),
+    /// A width, slope or combination that makes the shape degenerate.
+    Degenerate(&'static str),
+}
+
+impl ParamRule {
+    /// How the rule is broken by `ps` (the `.fz` parameters, finite), if it is.
+    pub fn broken(&self, ps: &[f64]) -> Option<Broken> {
+        let pairs = || ps.chunks_exact(2).map(|p| (p[0], p[1]));
+        match *self {
+            ParamRule::Ordered(ix, hint) => {
+                (!ix.windows(2).all(|w| ps[w[0]] <= ps[w[1]])).then_some(Broken::Order(hint))
+            }
+            ParamRule::Less(i, j, hint) => (ps[i] >= ps[j]).then_some(Broken::Order(hint)),
+            ParamRule::Positive(ix, hint) => ix.iter().any(|&i| ps[i] <= 0.0).then_some(Broken::Degenerate(hint)),
+            ParamRule::NonZero(ix, hint) => ix.iter().any(|&i| ps[i] == 0.0).then_some(Broken::Degenerate(hint)),
+            ParamRule::NotAllEqual(pairs, hint) => pairs
+                .iter()
+                .all(|&(i, j)| ps[i] == ps[j])
+                .then_some(Broken::Degenerate(hint)),
+            ParamRule::PointsOrdered(hint) => {
+                let xs: Vec<f64> = pairs().map(|p| p.0).collect();
+                (!xs.windows(2).all(|w| w[0] <= w[1])).then_some(Broken::Order(hint))
+            }
+            ParamRule::PointsInUnit(hint) => pairs()
+                .any(|(_, m)| !(0.0..=1.0).contains(&m))
+                .then_some(Broken::Membership(hint)),
+        }
+    }
+}
+
+/// Where a shape reaches its top (indices into the `.fz` parameter list).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Peak {
+    /// From the smaller to the larger of two parameters.
+    Between(usize, usize),
+    /// From a parameter to `+inf`.
+    From(usize),
+    /// From `-inf` to a parameter.
+    UpTo(usize),
+    /// `(x, μ)` pairs: from the first to the last point with the largest membership,
+    /// extended to infinity when that is the first (last) point.
+    Points,
+    /// No membership function.
+    None,
+}
+
+impl Peak {
+    /// The interval for the parameters `ps`.
+    pub fn interval(self, ps: &[f64]) -> Option<(f64, f64)> {
+        match self {
+            Peak::Between(i, j) => Some((ps[i].min(ps[j]), ps[i].max(ps[j]))),
+            Peak::From(i) => Some((ps[i], f64::INFINITY)),
+            Peak::UpTo(i) => Some((f64::NEG_INFINITY, ps[i])),
+            Peak::Points => Some(points_top(ps)),
+            Peak::None => None,
+        }
+    }
+}
+
+/// Where the largest membership of flattened `(x, μ)` pairs is (see [`Peak::Points`]).
+fn points_top(ps: &[f64]) -> (f64, f64) {
+    let points: Vec<(f64, f64)> = ps.chunks_exact(2).map(|p| (p[0], p[1])).collect();
+    let top = points.iter().fold(0.0f64, |m, p| m.max(p.1));
+    let first = points.iter().position(|p| p.1 == top).unwrap_or(0);
+    let last = points.iter().rposition(|p| p.1 == top).unwrap_or(0);
+    let lo = if first == 0 { f64::NEG_INFINITY } else { points[first].0 };
+    let hi = if last + 1 == points.len() {
+        f64::INFINITY
+    } else {
+        points[last].0
+    };
+    (lo, hi)
+}
+
+/// A feature of a smooth shape: a centre and a width (indices into the `.fz` parameters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Spread {
+    /// The centre.
+    pub centre: usize,
+    /// The width.
+    pub width: Width,
+}
+
+/// How a [`Spread`]'s width is read from the parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Width {
+    /// `|p|`.
+    Param(usize),
+    /// `1 / |p|` (a slope).
+    InverseOf(usize),
+}
+
+impl Spread {
+    /// `centre ± k · width` for the parameters `ps`.
+    pub fn around(self, ps: &[f64], k: f64) -> [f64; 2] {
+        let w = match self.width {
+            Width::Param(i) => ps[i].abs(),
+            Width::InverseOf(i) => (1.0 / ps[i]).abs(),
+        };
+        let c = ps[self.centre];
+        [c - k * w, c + k * w]
+    }
+}
+
+/// The table entry for a `.fz` keyword.
+pub fn lookup(keyword: &str) -> Option<&'static ShapeInfo> {
+    SHAPES.iter().find(|s| s.keyword == keyword)
+}
+
+/// Every keyword, as a sentence list: `a, b and c`.
+pub fn keyword_list() -> String {
+    let kws: Vec<&str> = SHAPES.iter().map(|s| s.keyword).collect();
+    match kws.split_last() {
+        Some((last, init)) if !init.is_empty() => format!("{} and {last}", init.join(", ")),
+        _ => kws.join(""),
+    }
+}
+
+const fn named(names: &'static [&'static str]) -> Params {
+    Params::Named(names)
+}
+
+const fn foreign(name: &'static str, order: &'static [usize], written: &'static str) -> Option<Foreign> {
+    Some(Foreign { name, order, written })
+}
+
+const SAME1: &[usize] = &[0];
+const SAME2: &[usize] = &[0, 1];
+const SAME3: &[usize] = &[0, 1, 2];
+const SAME4: &[usize] = &[0, 1, 2, 3];
+/// fuzzylite's two-sigmoid classes: `left rising falling right` = slope1 at 1, center1 at 0.
+const FLL_TWO_SIGMOIDS: &[usize] = &[1, 0, 2, 3];
+
+/// The table: one entry per shape, in the order hints list them.
+pub static SHAPES: &[ShapeInfo] = &[
+    ShapeInfo {
+        keyword: "triangle",
+        params: named(&["a", "b", "c"]),
+        signature: "triangle(a, b, c): feet a and c, peak b",
+        example: &[-5.0, 0.0, 5.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Ordered(SAME3, "a triangle's points must satisfy a <= b <= c")],
+        peak: Peak::Between(1, 1),
+        spread: &[],
+        fis: foreign("trimf", SAME3, "[a b c]"),
+        fcl: foreign("trian", SAME3, "a b c"),
+        fll: foreign("Triangle", SAME3, "vertexA vertexB vertexC"),
+        build: |p| Shape::Triangle {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+        },
+    },
+    ShapeInfo {
+        keyword: "trapezoid",
+        params: named(&["a", "b", "c", "d"]),
+        signature: "trapezoid(a, b, c, d): feet a and d, plateau from b to c",
+        example: &[-6.0, -2.0, 2.0, 6.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Ordered(
+            SAME4,
+            "a trapezoid's points must satisfy a <= b <= c <= d",
+        )],
+        peak: Peak::Between(1, 2),
+        spread: &[],
+        fis: foreign("trapmf", SAME4, "[a b c d]"),
+        fcl: foreign("trape", SAME4, "a b c d"),
+        fll: foreign("Trapezoid", SAME4, "vertexA vertexB vertexC vertexD"),
+        build: |p| Shape::Trapezoid {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
+    },
+    ShapeInfo {
+        keyword: "gaussian",
+        params: named(&["mean", "sigma"]),
+        signature: "gaussian(mean, sigma)",
+        example: &[1.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Positive(&[1], "a gaussian's sigma must be > 0")],
+        peak: Peak::Between(0, 0),
+        spread: &[Spread {
+            centre: 0,
+            width: Width::Param(1),
+        }],
+        fis: foreign("gaussmf", &[1, 0], "[sigma c]"),
+        fcl: foreign("gauss", SAME2, "mean sigma"),
+        fll: foreign("Gaussian", SAME2, "mean standardDeviation"),
+        build: |p| Shape::Gaussian {
+            mean: p[0],
+            sigma: p[1],
+        },
+    },
+    ShapeInfo {
+        keyword: "bell",
+        params: named(&["a", "b", "c"]),
+        signature: "bell(a, b, c): width a, slope b, centre c",
+        example: &[2.0, 3.0, 1.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Positive(&[0, 1], "a bell's width a and slope b must be > 0")],
+        peak: Peak::Between(2, 2),
+        spread: &[Spread {
+            centre: 2,
+            width: Width::Param(0),
+        }],
+        fis: foreign("gbellmf", SAME3, "[a b c]"),
+        fcl: foreign("gbell", SAME3, "a b mean"),
+        fll: foreign("Bell", &[1, 2, 0], "center width slope"),
+        build: |p| Shape::Bell {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+        },
+    },
+    ShapeInfo {
+        keyword: "sigmoid",
+        params: named(&["slope", "center"]),
+        signature: "sigmoid(slope, center)",
+        example: &[2.0, 1.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::NonZero(&[0], "a sigmoid's slope must not be 0")],
+        peak: Peak::Between(1, 1),
+        spread: &[Spread {
+            centre: 1,
+            width: Width::InverseOf(0),
+        }],
+        fis: foreign("sigmf", SAME2, "[a c]"),
+        fcl: foreign("sigm", SAME2, "slope center"),
+        fll: foreign("Sigmoid", &[1, 0], "inflection slope"),
+        build: |p| Shape::Sigmoid {
+            slope: p[0],
+            center: p[1],
+        },
+    },
+    ShapeInfo {
+        keyword: "gauss2",
+        params: named(&["mean1", "sigma1", "mean2", "sigma2"]),
+        signature: "gauss2(mean1, sigma1, mean2, sigma2): left flank gaussian(mean1, sigma1), right flank gaussian(mean2, sigma2)",
+        example: &[-1.0, 2.0, 1.0, 3.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Positive(&[1, 3], "a gauss2's sigma1 and sigma2 must be > 0")],
+        peak: Peak::Between(0, 2),
+        spread: &[
+            Spread {
+                centre: 0,
+                width: Width::Param(1),
+            },
+            Spread {
+                centre: 2,
+                width: Width::Param(3),
+            },
+        ],
+        fis: foreign("gauss2mf", &[1, 0, 3, 2], "[sig1 c1 sig2 c2]"),
+        fcl: foreign("gauss2", SAME4, "mean1 sigma1 mean2 sigma2"),
+        fll: foreign(
+            "GaussianProduct",
+            SAME4,
+            "meanA standardDeviationA meanB standardDeviationB",
+        ),
+        build: |p| Shape::Gauss2 {
+            mean1: p[0],
+            sigma1: p[1],
+            mean2: p[2],
+            sigma2: p[3],
+        },
+    },
+    ShapeInfo {
+        keyword: "dsigmoid",
+        params: named(&["slope1", "center1", "slope2", "center2"]),
+        signature: "dsigmoid(slope1, center1, slope2, center2): |sigmoid(slope1, center1) - sigmoid(slope2, center2)|",
+        example: &[3.0, -2.0, 3.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[
+            ParamRule::NonZero(&[0, 2], "both slopes must be non-zero"),
+            ParamRule::NotAllEqual(
+                &[(0, 2), (1, 3)],
+                "the two sigmoids are the same, so their difference is 0 everywhere",
+            ),
+        ],
+        peak: Peak::Between(1, 3),
+        spread: TWO_SIGMOIDS,
+        fis: foreign("dsigmf", SAME4, "[a1 c1 a2 c2]"),
+        fcl: foreign("dsigm", SAME4, "slope1 center1 slope2 center2"),
+        fll: foreign("SigmoidDifference", FLL_TWO_SIGMOIDS, "left rising falling right"),
+        build: |p| Shape::DiffSigmoid {
+            slope1: p[0],
+            center1: p[1],
+            slope2: p[2],
+            center2: p[3],
+        },
+    },
+    ShapeInfo {
+        keyword: "psigmoid",
+        params: named(&["slope1", "center1", "slope2", "center2"]),
+        signature: "psigmoid(slope1, center1, slope2, center2): sigmoid(slope1, center1) * sigmoid(slope2, center2)",
+        example: &[3.0, -2.0, -3.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::NonZero(&[0, 2], "both slopes must be non-zero")],
+        peak: Peak::Between(1, 3),
+        spread: TWO_SIGMOIDS,
+        fis: foreign("psigmf", SAME4, "[a1 c1 a2 c2]"),
+        fcl: foreign("psigm", SAME4, "slope1 center1 slope2 center2"),
+        fll: foreign("SigmoidProduct", FLL_TWO_SIGMOIDS, "left rising falling right"),
+        build: |p| Shape::ProdSigmoid {
+            slope1: p[0],
+            center1: p[1],
+            slope2: p[2],
+            center2: p[3],
+        },
+    },
+    ShapeInfo {
+        keyword: "s_shape",
+        params: named(&["a", "b"]),
+        signature: "s_shape(a, b): 0 up to a, 1 from b",
+        example: &[-3.0, 3.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Less(0, 1, "an s_shape's points must satisfy a < b")],
+        peak: Peak::From(1),
+        spread: &[],
+        fis: foreign("smf", SAME2, "[a b]"),
+        fcl: foreign("sshape", SAME2, "a b"),
+        fll: foreign("SShape", SAME2, "start end"),
+        build: |p| Shape::SShape { a: p[0], b: p[1] },
+    },
+    ShapeInfo {
+        keyword: "z_shape",
+        params: named(&["a", "b"]),
+        signature: "z_shape(a, b): 1 up to a, 0 from b",
+        example: &[-3.0, 3.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Less(0, 1, "a z_shape's points must satisfy a < b")],
+        peak: Peak::UpTo(0),
+        spread: &[],
+        fis: foreign("zmf", SAME2, "[a b]"),
+        fcl: foreign("zshape", SAME2, "a b"),
+        fll: foreign("ZShape", SAME2, "start end"),
+        build: |p| Shape::ZShape { a: p[0], b: p[1] },
+    },
+    ShapeInfo {
+        keyword: "pi_shape",
+        params: named(&["a", "b", "c", "d"]),
+        signature: "pi_shape(a, b, c, d): feet a and d, plateau from b to c",
+        example: &[-6.0, -2.0, 2.0, 6.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[
+            ParamRule::Ordered(SAME4, PI_ORDER),
+            ParamRule::Less(0, 1, PI_ORDER),
+            ParamRule::Less(2, 3, PI_ORDER),
+        ],
+        peak: Peak::Between(1, 2),
+        spread: &[],
+        fis: foreign("pimf", SAME4, "[a b c d]"),
+        fcl: foreign("pishape", SAME4, "a b c d"),
+        fll: foreign("PiShape", SAME4, "bottomLeft topLeft topRight bottomRight"),
+        build: |p| Shape::PiShape {
+            a: p[0],
+            b: p[1],
+            c: p[2],
+            d: p[3],
+        },
+    },
+    ShapeInfo {
+        keyword: "points",
+        params: Params::Pairs,
+        signature: "points(x1, m1, x2, m2, ...): at least two (x, membership) pairs, x non-decreasing",
+        example: &[-4.0, 0.0, 0.0, 1.0, 2.0, 0.5, 4.0, 0.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[
+            ParamRule::PointsOrdered(
+                "the x of each point must be >= the x of the point before it (equal x make a vertical edge)",
+            ),
+            ParamRule::PointsInUnit(
+                "`points(x1, m1, x2, m2, ...)`: every second number is a membership, between 0 and 1",
+            ),
+        ],
+        peak: Peak::Points,
+        spread: &[],
+        // MATLAB's `linsmf`/`linzmf` are two-point lists: see `interop::fis`.
+        fis: None,
+        // FCL writes point lists as `(x1, m1) (x2, m2) ...`.
+        fcl: None,
+        fll: foreign("Discrete", &[], "x1 y1 x2 y2 ..."),
+        build: |p| Shape::Points {
+            points: p.chunks_exact(2).map(|p| (p[0], p[1])).collect(),
+        },
+    },
+    ShapeInfo {
+        keyword: "singleton",
+        params: named(&["x"]),
+        signature: "singleton(x)",
+        example: &[2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: true,
+        rules: &[],
+        peak: Peak::Between(0, 0),
+        spread: &[],
+        // A Sugeno singleton is MATLAB's and fuzzylite's `constant`: see the exporters.
+        fis: None,
+        // FCL writes a singleton as its bare value; `singleton x` is read too.
+        fcl: foreign("singleton", SAME1, "x"),
+        fll: None,
+        build: |p| Shape::Singleton { x: p[0] },
+    },
+    ShapeInfo {
+        keyword: "constant",
+        params: named(&["c"]),
+        signature: "constant(c)",
+        example: &[2.0],
+        piecewise_linear: false,
+        membership: false,
+        sugeno: true,
+        rules: &[],
+        peak: Peak::None,
+        spread: &[],
+        fis: foreign("constant", SAME1, "[c]"),
+        // FCL writes a constant as its bare value (a singleton).
+        fcl: None,
+        fll: foreign("Constant", &[], "value"),
+        build: |p| Shape::Constant { c: p[0] },
+    },
+    ShapeInfo {
+        keyword: "linear",
+        params: Params::Coefficients,
+        signature: "linear(c1, ..., cn, c0): one coefficient per input, then the constant",
+        example: &[0.5, 1.0],
+        piecewise_linear: false,
+        membership: false,
+        sugeno: true,
+        rules: &[],
+        peak: Peak::None,
+        spread: &[],
+        fis: foreign("linear", &[], "[c1 ... cn c0]"),
+        fcl: None,
+        fll: foreign("Linear", &[], "c1 ... cn c0"),
+        build: |p| Shape::Linear { coeffs: p.to_vec() },
+    },
+];
+
+const PI_ORDER: &str = "a pi_shape's points must satisfy a < b <= c < d";
+
+const TWO_SIGMOIDS: &[Spread] = &[
+    Spread {
+        centre: 1,
+        width: Width::InverseOf(0),
+    },
+    Spread {
+        centre: 3,
+        width: Width::InverseOf(2),
+    },
+];
+
+/// Membership function shapes. Parameters are validated by the checker: ordered where an
+/// order is required, finite, and widths strictly positive.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// Triangle with feet `a`, `c` and peak `b` (`a <= b <= c`). `a == b` or `b == c`
+    /// gives a shoulder (membership 1 at the peak and a vertical edge there).
+    Triangle {
+        /// Left foot.
+        a: f64,
+        /// Peak.
+        b: f64,
+        /// Right foot.
+        c: f64,
+    },
+    /// Trapezoid with feet `a`, `d` and plateau `[b, c]` (`a <= b <= c <= d`).
+    Trapezoid {
+        /// Left foot.
+        a: f64,
+        /// Plateau start.
+        b: f64,
+        /// Plateau end.
+        c: f64,
+        /// Right foot.
+        d: f64,
+    },
+    /// `exp(-(x - mean)^2 / (2 sigma^2))`, `sigma > 0`.
+    Gaussian {
+        /// Centre.
+        mean: f64,
+        /// Standard deviation (> 0).
+        sigma: f64,
+    },
+    /// Generalised bell `1 / (1 + |(x - c) / a|^(2b))`, `a > 0`, `b > 0`.
+    Bell {
+        /// Half width (> 0).
+        a: f64,
+        /// Slope exponent (> 0).
+        b: f64,
+        /// Centre.
+        c: f64,
+    },
+    /// Sigmoid `1 / (1 + exp(-slope (x - center)))`, `slope != 0`.
+    Sigmoid {
+        /// Slope (negative opens to the left).
+        slope: f64,
+        /// Crossover point (membership 0.5).
+        center: f64,
+    },
+    /// Two-sided gaussian (MATLAB `gauss2mf`, fuzzylite `GaussianProduct`): `f1 · f2` with
+    /// `f1 = exp(-(x - mean1)^2 / (2 sigma1^2))` for `x < mean1`, else 1, and
+    /// `f2 = exp(-(x - mean2)^2 / (2 sigma2^2))` for `x > mean2`, else 1. With
+    /// `mean1 <= mean2` it is 1 on `[mean1, mean2]`; with `mean1 > mean2` its top is below 1.
+    /// `sigma1 > 0`, `sigma2 > 0`.
+    Gauss2 {
+        /// Centre of the left flank.
+        mean1: f64,
+        /// Width of the left flank (> 0).
+        sigma1: f64,
+        /// Centre of the right flank.
+        mean2: f64,
+        /// Width of the right flank (> 0).
+        sigma2: f64,
+    },
+    /// Difference of two sigmoids (MATLAB `dsigmf`, fuzzylite `SigmoidDifference`):
+    /// `|sig1(x) - sig2(x)|` with `sigk(x) = 1 / (1 + exp(-slopek (x - centerk)))`. The
+    /// absolute value is MATLAB's and fuzzylite's definition. Slopes `!= 0`.
+    DiffSigmoid {
+        /// Slope of the first sigmoid.
+        slope1: f64,
+        /// Crossover point of the first sigmoid.
+        center1: f64,
+        /// Slope of the second sigmoid.
+        slope2: f64,
+        /// Crossover point of the second sigmoid.
+        center2: f64,
+    },
+    /// Product of two sigmoids (MATLAB `psigmf`, fuzzylite `SigmoidProduct`):
+    /// `sig1(x) · sig2(x)` with `sigk` as for [`Shape::DiffSigmoid`]. Slopes `!= 0`.
+    ProdSigmoid {
+        /// Slope of the first sigmoid.
+        slope1: f64,
+        /// Crossover point of the first sigmoid.
+        center1: f64,
+        /// Slope of the second sigmoid.
+        slope2: f64,
+        /// Crossover point of the second sigmoid.
+        center2: f64,
+    },
+    /// S-shaped spline (MATLAB `smf`, fuzzylite `SShape`), `a < b`: 0 for `x <= a`;
+    /// `2 ((x - a) / (b - a))^2` for `a <= x <= (a + b) / 2`; `1 - 2 ((x - b) / (b - a))^2`
+    /// for `(a + b) / 2 <= x <= b`; 1 for `x >= b`.
+    SShape {
+        /// Foot (last point with membership 0).
+        a: f64,
+        /// Shoulder (first point with membership 1).
+        b: f64,
+    },
+    /// Z-shaped spline (MATLAB `zmf`, fuzzylite `ZShape`), `a < b`: the mirror of
+    /// [`Shape::SShape`], `1 - smf(a, b)`: 1 for `x <= a`; `1 - 2 ((x - a) / (b - a))^2` for
+    /// `a <= x <= (a + b) / 2`; `2 ((x - b) / (b - a))^2` for `(a + b) / 2 <= x <= b`; 0 for
+    /// `x >= b`.
+    ZShape {
+        /// Shoulder (last point with membership 1).
+        a: f64,
+        /// Foot (first point with membership 0).
+        b: f64,
+    },
+    /// Pi-shaped spline (MATLAB `pimf`, fuzzylite `PiShape`): `smf(a, b)(x) · zmf(c, d)(x)`,
+    /// `a <= b <= c <= d`, `a < b`, `c < d`; 1 on `[b, c]`, 0 outside `(a, d)`.
+    PiShape {
+        /// Left foot.
+        a: f64,
+        /// Plateau start.
+        b: f64,
+        /// Plateau end.
+        c: f64,
+        /// Right foot.
+        d: f64,
+    },
+    /// Piecewise linear through `(x, μ)` points (IEC 61131-7 `TERM t := (x1, m1) (x2, m2) ...`,
+    /// fuzzylite `Discrete`; MATLAB `linsmf(a, b)` is `[(a, 0), (b, 1)]`, `linzmf(a, b)` is
+    /// `[(a, 1), (b, 0)]`). At least 2 points, `x` non-decreasing, `μ` in `[0, 1]`. Between
+    /// consecutive points the membership is the straight line through them; two points with
+    /// the same `x` make a vertical edge, where the membership is the largest `μ` written at
+    /// that `x`; left of the first point it is the first `μ`, right of the last point the last
+    /// `μ` (IEC 61131-7). Piecewise linear, so defuzzified exactly. The language writes the
+    /// pairs flattened: `points(x1, m1, x2, m2, ...)`.
+    Points {
+        /// The `(x, μ)` points, `x` non-decreasing.
+        points: Vec<(f64, f64)>,
+    },
+    /// Singleton at `x`: membership 1 at `x`, 0 elsewhere. As a Sugeno output term it is
+    /// the constant `x`.
+    Singleton {
+        /// Location.
+        x: f64,
+    },
+    /// Sugeno constant output `c`.
+    Constant {
+        /// The value.
+        c: f64,
+    },
+    /// Sugeno linear output `coeffs[0]*in0 + ... + coeffs[n-1]*in(n-1) + coeffs[n]`
+    /// (one coefficient per input, then the constant).
+    Linear {
+        /// One coefficient per input, in declaration order, then the constant term.
+        coeffs: Vec<f64>,
+    },
+}
+
+impl Shape {
+    /// The shape's entry in [`SHAPES`] (the tests check that the entry builds this variant).
+    pub fn info(&self) -> &'static ShapeInfo {
+        let index = match self {
+            Shape::Triangle { .. } => 0,
+            Shape::Trapezoid { .. } => 1,
+            Shape::Gaussian { .. } => 2,
+            Shape::Bell { .. } => 3,
+            Shape::Sigmoid { .. } => 4,
+            Shape::Gauss2 { .. } => 5,
+            Shape::DiffSigmoid { .. } => 6,
+            Shape::ProdSigmoid { .. } => 7,
+            Shape::SShape { .. } => 8,
+            Shape::ZShape { .. } => 9,
+            Shape::PiShape { .. } => 10,
+            Shape::Points { .. } => 11,
+            Shape::Singleton { .. } => 12,
+            Shape::Constant { .. } => 13,
+            Shape::Linear { .. } => 14,
+        };
+        &SHAPES[index]
+    }
+
+    /// The shape's keyword in the `.fz` language.
+    pub fn keyword(&self) -> &'static str {
+        self.info().keyword
+    }
+
+    /// Whether this is a Sugeno output term (singleton, constant or linear).
+    pub fn is_sugeno(&self) -> bool {
+        self.info().sugeno
+    }
+
+    /// Whether the shape is piecewise linear (its membership function is made of straight
+    /// segments), so integrals over it can be computed exactly in closed form.
+    pub fn is_piecewise_linear(&self) -> bool {
+        self.info().piecewise_linear
+    }
+
+    /// The shape as the kernel evaluates it (borrowing the points of [`Shape::Points`]);
+    /// Sugeno terms have no membership function and give [`Mf::None`](fuzzy_kernel::Mf::None).
+    pub fn to_mf(&self) -> fuzzy_kernel::Mf<'_, f64> {
+        use fuzzy_kernel::Mf;
+        match *self {
+            Shape::Triangle { a, b, c } => Mf::Tri(a, b, c),
+            Shape::Trapezoid { a, b, c, d } => Mf::Trap(a, b, c, d),
+            Shape::Gaussian { mean, sigma } => Mf::Gauss(mean, sigma),
+            Shape::Bell { a, b, c } => Mf::Bell(a, b, c),
+            Shape::Sigmoid { slope, center } => Mf::Sig(slope, center),
+            Shape::Gauss2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => Mf::Gauss2(mean1, sigma1, mean2, sigma2),
+            Shape::DiffSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => Mf::DSig(slope1, center1, slope2, center2),
+            Shape::ProdSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => Mf::PSig(slope1, center1, slope2, center2),
+            Shape::SShape { a, b } => Mf::S(a, b),
+            Shape::ZShape { a, b } => Mf::Z(a, b),
+            Shape::PiShape { a, b, c, d } => Mf::Pi(a, b, c, d),
+            Shape::Points { ref points } => Mf::Pts(points),
+            Shape::Singleton { x } => Mf::Single(x),
+            Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
+        }
+    }
+
+    /// The shape's parameters in the order the language writes them (for
+    /// [`Shape::Points`] the pairs flattened: `x1, m1, x2, m2, ...`).
+    pub fn params(&self) -> Vec<f64> {
+        match self {
+            Shape::Triangle { a, b, c } => vec![*a, *b, *c],
+            Shape::Trapezoid { a, b, c, d } => vec![*a, *b, *c, *d],
+            Shape::Gaussian { mean, sigma } => vec![*mean, *sigma],
+            Shape::Bell { a, b, c } => vec![*a, *b, *c],
+            Shape::Sigmoid { slope, center } => vec![*slope, *center],
+            Shape::Gauss2 {
+                mean1,
+                sigma1,
+                mean2,
+                sigma2,
+            } => vec![*mean1, *sigma1, *mean2, *sigma2],
+            Shape::DiffSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            }
+            | Shape::ProdSigmoid {
+                slope1,
+                center1,
+                slope2,
+                center2,
+            } => vec![*slope1, *center1, *slope2, *center2],
+            Shape::SShape { a, b } | Shape::ZShape { a, b } => vec![*a, *b],
+            Shape::PiShape { a, b, c, d } => vec![*a, *b, *c, *d],
+            Shape::Points { points } => points.iter().flat_map(|&(x, m)| [x, m]).collect(),
+            Shape::Singleton { x } => vec![*x],
+            Shape::Constant { c } => vec![*c],
+            Shape::Linear { coeffs } => coeffs.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interop::{self, Format, ImportOptions};
+
+    fn numbers(ps: &[f64]) -> String {
+        ps.iter().map(|p| format!("{p:?}")).collect::<Vec<_>>().join(", ")
+    }
+
+    /// A one-term system using `info`'s example: on the input for membership functions,
+    /// on the output of a Sugeno system for Sugeno-only terms.
+    fn source(info: &ShapeInfo) -> String {
+        let term = format!("t = {}({})", info.keyword, numbers(info.example));
+        if info.membership {
+            format!(
+                "system s {{\n input x in [-10, 10] {{ {term} }}\n output y in [0, 1] = triangles(lo, hi)\n if x is t then y is hi\n}}\n"
+            )
+        } else {
+            format!(
+                "system s {{\n input x in [-10, 10] = triangles(n, p)\n output y in [-10, 10] {{ {term} }}\n defuzzifier = weighted_average\n if x is p then y is t\n}}\n"
+            )
+        }
+    }
+
+    /// The shape of the term `t`, wherever it is.
+    fn term_t(model: &crate::model::Model) -> Shape {
+        let s = &model.systems[0];
+        let vars = s.inputs.iter().chain(s.outputs.iter().map(|o| &o.var));
+        let terms = vars.flat_map(|v| &v.terms);
+        terms.clone().find(|t| t.name == "t").expect("a term `t`").shape.clone()
+    }
+
+    fn load(format: Format, text: &str) -> Shape {
+        let (model, _) = interop::load_as(format, "t", text.as_bytes(), ImportOptions::default())
+            .unwrap_or_else(|d| panic!("{}\n{text}", d.render()));
+        term_t(&model)
+    }
+
+    #[test]
+    fn every_entry_builds_its_own_variant_from_its_example() {
+        for (i, info) in SHAPES.iter().enumerate() {
+            let shape = (info.build)(info.example);
+            assert!(
+                std::ptr::eq(shape.info(), info),
+                "{}: info() is another entry",
+                info.keyword
+            );
+            assert_eq!(shape.params(), info.example, "{}", info.keyword);
+            assert!(
+                SHAPES[..i].iter().all(|s| s.keyword != info.keyword),
+                "{} twice",
+                info.keyword
+            );
+            if let Some(n) = info.params.count() {
+                assert_eq!(info.example.len(), n, "{}", info.keyword);
+            }
+            assert!(
+                info.rules.iter().all(|r| r.broken(info.example).is_none()),
+                "{}",
+                info.keyword
+            );
+        }
+    }
+
+    /// The table's parameter counts and piecewise-linear flags are the kernel's.
+    #[test]
+    fn counts_and_linearity_match_the_kernel() {
+        for info in SHAPES.iter().filter(|s| s.membership) {
+            let shape = (info.build)(info.example);
+            let mf = shape.to_mf();
+            assert_eq!(mf.is_piecewise_linear(), info.piecewise_linear, "{}", info.keyword);
+            match (info.params, mf) {
+                (Params::Named(names), mf) => assert_eq!(mf.parts().2, names.len(), "{}", info.keyword),
+                (Params::Pairs, fuzzy_kernel::Mf::Pts(points)) => assert_eq!(2 * points.len(), info.example.len()),
+                (p, mf) => panic!("{}: {p:?} but the kernel takes {mf:?}", info.keyword),
+            }
+        }
+        for info in SHAPES.iter().filter(|s| !s.membership) {
+            assert_eq!(
+                (info.build)(info.example).to_mf(),
+                fuzzy_kernel::Mf::None,
+                "{}",
+                info.keyword
+            );
+        }
+    }
+
+    /// The checker accepts every example, and refuses every broken rule with its hint.
+    #[test]
+    fn the_checker_reads_the_table() {
+        for info in SHAPES {
+            let (model, _) = crate::load("t.fz", &source(info)).unwrap_or_else(|d| panic!("{}", d.render()));
+            assert_eq!(term_t(&model).params(), info.example);
+        }
+        let src = "system s { input x in [-10, 10] { t = pi_shape(1, 1, 2, 3) } output y in [0, 1] = triangles(lo, hi) if x is t then y is hi }";
+        let errors = crate::load("t.fz", src).unwrap_err().render();
+        assert!(errors.contains(PI_ORDER), "{errors}");
+        let src = "system s { input x in [-10, 10] { t = blob(1) } output y in [0, 1] = triangles(lo, hi) if x is t then y is hi }";
+        let errors = crate::load("t.fz", src).unwrap_err().render();
+        assert!(errors.contains(&keyword_list()), "{errors}");
+        assert!(keyword_list().starts_with("triangle, trapezoid, ") && keyword_list().ends_with(" and linear"));
+    }
+
+    /// Every entry with a name in another format survives export and import in that format.
+    #[test]
+    fn every_foreign_name_round_trips() {
+        let mut tried = 0;
+        for info in SHAPES {
+            let (model, _) = crate::load("t.fz", &source(info)).unwrap();
+            let want = term_t(&model);
+            for (format, name) in [
+                (Format::Fis, info.fis),
+                (Format::Fcl, info.fcl),
+                (Format::Fll, info.fll),
+            ] {
+                if name.is_none() && !(format == Format::Fcl && info.membership) {
+                    continue;
+                }
+                let text = interop::export(&model, format).unwrap_or_else(|e| panic!("{}: {e}", info.keyword));
+                assert_eq!(
+                    load(format, &text),
+                    want,
+                    "{} through {format:?}:\n{text}",
+                    info.keyword
+                );
+                tried += 1;
+            }
+        }
+        assert!(tried >= 30, "{tried}");
+    }
+
+    /// Each format's importer reads the table's name in that format's parameter order
+    /// (also the names the exporters never write: FCL's `trian`/`trape`, fuzzylite's
+    /// classes inside FCL files).
+    #[test]
+    fn importers_read_every_name_in_its_order() {
+        for info in SHAPES.iter().filter(|s| s.membership && s.params.count().is_some()) {
+            let want = (info.build)(info.example);
+            let words = |f: &Foreign, sep: &str| {
+                f.from_fz(info.example)
+                    .iter()
+                    .map(|p| format!("{p:?}"))
+                    .collect::<Vec<_>>()
+                    .join(sep)
+            };
+            let fcl = |name: &str, ps: String| {
+                format!("FUNCTION_BLOCK s\nVAR_INPUT x : REAL; END_VAR\nVAR_OUTPUT y : REAL; END_VAR\nFUZZIFY x\n RANGE := (-10 .. 10);\n TERM t := {name} {ps};\nEND_FUZZIFY\nDEFUZZIFY y\n RANGE := (0 .. 1);\n TERM hi := (0, 0) (1, 1);\n METHOD : COG;\nEND_DEFUZZIFY\nRULEBLOCK r\n RULE 1 : IF x IS t THEN y IS hi;\nEND_RULEBLOCK\nEND_FUNCTION_BLOCK\n")
+            };
+            if let Some(f) = info.fcl {
+                assert_eq!(load(Format::Fcl, &fcl(f.name, words(&f, " "))), want, "FCL {}", f.name);
+                let upper = f.name.to_ascii_uppercase();
+                assert_eq!(load(Format::Fcl, &fcl(&upper, words(&f, " "))), want, "FCL {upper}");
+            }
+            if let Some(f) = info.fll {
+                assert_eq!(load(Format::Fcl, &fcl(f.name, words(&f, " "))), want, "FCL {}", f.name);
+                let fll = format!(
+                    "Engine: s\nInputVariable: x\n  range: -10 10\n  term: t {} {}\nOutputVariable: y\n  range: 0 1\n  defuzzifier: Centroid\n  aggregation: Maximum\n  term: hi Triangle 0 1 1\nRuleBlock: r\n  conjunction: Minimum\n  implication: Minimum\n  rule: if x is t then y is hi\n",
+                    f.name,
+                    words(&f, " ")
+                );
+                assert_eq!(load(Format::Fll, &fll), want, "FLL {}", f.name);
+            }
+            if let Some(f) = info.fis {
+                let fis = format!(
+                    "[System]\nName='s'\nType='mamdani'\nNumInputs=1\nNumOutputs=1\nNumRules=1\nAndMethod='min'\nOrMethod='max'\nImpMethod='min'\nAggMethod='max'\nDefuzzMethod='centroid'\n\n[Input1]\nName='x'\nRange=[-10 10]\nNumMFs=1\nMF1='t':'{}',[{}]\n\n[Output1]\nName='y'\nRange=[0 1]\nNumMFs=1\nMF1='hi':'trimf',[0 1 1]\n\n[Rules]\n1, 1 (1) : 1\n",
+                    f.name,
+                    words(&f, " ")
+                );
+                assert_eq!(load(Format::Fis, &fis), want, "FIS {}", f.name);
+            }
+        }
+    }
+
+    /// The editor grammar highlights exactly the table's keywords.
+    #[test]
+    fn the_editor_grammar_lists_the_table() {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../editors/vscode/syntaxes/fz.tmLanguage.json"
+        );
+        let grammar = std::fs::read_to_string(path).unwrap();
+        let start = grammar.find("(triangle|").expect("the shape alternation") + 1;
+        let len = grammar[start..].find(')').unwrap();
+        let listed: Vec<&str> = grammar[start..start + len].split('|').collect();
+        let table: Vec<&str> = SHAPES.iter().map(|s| s.keyword).collect();
+        assert_eq!(listed, table, "editors/vscode/syntaxes/fz.tmLanguage.json");
+    }
+}
