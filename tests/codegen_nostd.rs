@@ -82,9 +82,21 @@ fn generated_code_is_no_std() {
         "tipper::infer(1.0, 2.0).tip + logic::infer(0.5, 0.0).y + sampled::infer(0.1, 0.2).y + smooth_out::infer(0.3).y + smooth_som::infer(0.3).y + sugeno::infer(1.0, 0.5).y",
     );
     build_no_std(
+        "shapes",
+        "tests/fixtures/shapes.fz",
+        include_str!("fixtures/shapes.fz"),
+        "shapes_pwl::infer(1.0, 2.0).y + shapes_pwl::infer(1.0, 2.0).w + shapes_bisector::infer(3.0).y + shapes_probor::infer(3.0).y + shapes_smooth::infer(3.0).y + shapes_linspace::infer(3.0).y + shapes_linspace_mom::infer(3.0).y",
+    );
+    build_no_std(
         "grid3",
         "tests/fixtures/grid3.fz",
         include_str!("fixtures/grid3.fz"),
         "grid3::infer(0.1, 0.2, 0.3).y",
+    );
+    build_no_std(
+        "grid4",
+        "tests/fixtures/grid4.fz",
+        include_str!("fixtures/grid4.fz"),
+        "grid4::infer(0.1, 0.2, 0.3, 0.4).y",
     );
 }

@@ -56,8 +56,8 @@
 //! where nothing fires, and no bound holds near that boundary; the header says so.
 
 use super::{corner_terms, Number, OutPlan, Piece};
-use crate::codegen::grid::{peaks, Grid};
 use crate::model::*;
+use crate::plan::{peaks, Grid};
 use std::fmt::Write as _;
 
 /// The parameters of one fixed-point type.

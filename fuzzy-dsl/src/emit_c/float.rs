@@ -2,8 +2,8 @@
 //! the `double` code agrees with the interpreter to rounding.
 
 use super::{corner_terms, weighted, Number, OutPlan, Piece};
-use crate::codegen::grid::{peaks, Grid};
 use crate::model::*;
+use crate::plan::{peaks, Grid};
 use std::fmt::Write as _;
 
 /// A floating-point literal of the element type (shortest round-trip form).

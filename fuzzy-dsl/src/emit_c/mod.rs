@@ -44,8 +44,8 @@
 pub mod fixed;
 mod float;
 
-use crate::codegen::grid::Grid;
 use crate::model::*;
+use crate::plan::Grid;
 use std::fmt::Write as _;
 
 /// The element type of the generated C code.
@@ -362,7 +362,7 @@ fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, Em
             "only the exact centroid over a triangular-partition output has a closed form in C so far",
         ));
     }
-    let q = crate::codegen::grid::peaks(&out.var);
+    let q = crate::plan::peaks(&out.var);
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
     let nt = q.len();
     match ops.aggregation {
