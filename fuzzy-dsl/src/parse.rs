@@ -7,7 +7,7 @@
 use crate::ast::{self, Cell, Condition, Ident, Item, Number, TermSet};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::model::Span;
-use condition::{disjunction, ConditionGrammar, Node};
+use condition::{condition_grammar, disjunction};
 use pest::error::{ErrorVariant, InputLocation};
 use pest::iterators::Pair;
 use pest::Parser;
@@ -345,19 +345,7 @@ fn rule(p: P) -> ast::RuleDecl {
     }
 }
 
-impl ConditionGrammar for Rule {
-    fn node(self) -> Node {
-        match self {
-            Rule::disjunction => Node::Disjunction,
-            Rule::conjunction => Node::Conjunction,
-            Rule::negation => Node::Negation,
-            Rule::is_test => Node::IsTest,
-            Rule::kw_not => Node::Not,
-            Rule::ident => Node::Ident,
-            _ => Node::Other,
-        }
-    }
-}
+condition_grammar!(Rule);
 
 // ---- properties -----------------------------------------------------------------------
 

@@ -58,29 +58,26 @@ fn empty(span: Span) -> Ident {
 
 /// `a or b or c`; a single operand is returned as it is.
 pub(crate) fn disjunction<R: ConditionGrammar>(p: Pair<R>) -> Condition {
-    let mut parts: Vec<Condition> = p
-        .into_inner()
-        .filter(|c| node(c) == Node::Conjunction)
-        .map(conjunction)
-        .collect();
-    if parts.len() == 1 {
-        parts.remove(0)
-    } else {
-        Condition::Or(parts)
-    }
+    operands(p, Node::Conjunction, conjunction, Condition::Or)
 }
 
 /// `a and b and c`; a single operand is returned as it is.
 fn conjunction<R: ConditionGrammar>(p: Pair<R>) -> Condition {
-    let mut parts: Vec<Condition> = p
-        .into_inner()
-        .filter(|c| node(c) == Node::Negation)
-        .map(negation)
-        .collect();
+    operands(p, Node::Negation, negation, Condition::And)
+}
+
+/// The children of `p` that are `part`s, lowered, and joined when there are several.
+fn operands<R: ConditionGrammar>(
+    p: Pair<R>,
+    part: Node,
+    lower: fn(Pair<R>) -> Condition,
+    join: fn(Vec<Condition>) -> Condition,
+) -> Condition {
+    let mut parts: Vec<Condition> = p.into_inner().filter(|c| node(c) == part).map(lower).collect();
     if parts.len() == 1 {
         parts.remove(0)
     } else {
-        Condition::And(parts)
+        join(parts)
     }
 }
 
@@ -127,3 +124,26 @@ fn is_test<R: ConditionGrammar>(p: Pair<R>) -> Condition {
         span: sp,
     }
 }
+
+/// Implements [`ConditionGrammar`] for the pest `Rule` enum `$rule` of a grammar whose
+/// condition rules are named as in the module docs (`disjunction`, `conjunction`,
+/// `negation`, `is_test`, `kw_not`, `ident`); every other rule is [`Node::Other`].
+macro_rules! condition_grammar {
+    ($rule:ident) => {
+        impl $crate::parse::condition::ConditionGrammar for $rule {
+            fn node(self) -> $crate::parse::condition::Node {
+                use $crate::parse::condition::Node;
+                match self {
+                    $rule::disjunction => Node::Disjunction,
+                    $rule::conjunction => Node::Conjunction,
+                    $rule::negation => Node::Negation,
+                    $rule::is_test => Node::IsTest,
+                    $rule::kw_not => Node::Not,
+                    $rule::ident => Node::Ident,
+                    _ => Node::Other,
+                }
+            }
+        }
+    };
+}
+pub(crate) use condition_grammar;

@@ -4,7 +4,7 @@ use super::ImportOptions;
 use crate::ast::{self, Condition, Ident, Item, Number, TermSet};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::model::*;
-use crate::parse::condition::{disjunction, ConditionGrammar, Node};
+use crate::parse::condition::{condition_grammar, disjunction};
 use crate::shapes::{self, Foreign, ShapeInfo, SHAPES};
 use pest::iterators::Pair;
 use pest::Parser;
@@ -1041,19 +1041,7 @@ fn point_shape(pts: &[(Number, Number)], lo: f64, hi: f64, list: Span) -> (&'sta
         .unwrap_or_else(fallback)
 }
 
-impl ConditionGrammar for Rule {
-    fn node(self) -> Node {
-        match self {
-            Rule::disjunction => Node::Disjunction,
-            Rule::conjunction => Node::Conjunction,
-            Rule::negation => Node::Negation,
-            Rule::is_test => Node::IsTest,
-            Rule::kw_not => Node::Not,
-            Rule::ident => Node::Ident,
-            _ => Node::Other,
-        }
-    }
-}
+condition_grammar!(Rule);
 
 // ---- syntax errors in words -----------------------------------------------------------
 

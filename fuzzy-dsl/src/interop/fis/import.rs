@@ -869,7 +869,7 @@ impl<'t> Importer<'t> {
         };
         let line = SourceFile::new("", self.text).line_col(type_span.start).0;
         for t in terms {
-            let sugeno_term = matches!(t.shape.name.as_str(), "constant" | "linear");
+            let sugeno_term = crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership);
             if sugeno_term && kind == SysType::Mamdani {
                 self.error(
                     format!(

@@ -8,6 +8,7 @@ use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::interop::fis::sanitize_name;
 use crate::interop::ImportOptions;
 use crate::model::Span;
+use crate::shapes::Params;
 
 /// Parse `file` as an FLL file: the parse tree and the importer's warnings, or every error.
 pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
@@ -777,7 +778,7 @@ impl<'t> Importer<'t> {
                 }
                 params.pop();
             }
-        } else if shape == "points" && params.len() % 2 == 1 {
+        } else if crate::shapes::lookup(shape).is_some_and(|s| s.params == Params::Pairs) && params.len() % 2 == 1 {
             let h = params[params.len() - 1];
             if h.value != 1.0 {
                 self.unsupported(
