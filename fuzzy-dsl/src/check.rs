@@ -46,6 +46,24 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
     }
 }
 
+/// The errors the checker finds in each variable declaration on its own (universe, default,
+/// terms), `true` marking an output. For an importer whose file has errors elsewhere: the
+/// whole file cannot be checked, but what the checker says about the variables that did
+/// import is reported with the importer's errors rather than after they are fixed.
+pub fn variable_errors(file: &SourceFile, vars: &[(ast::VarDecl, bool)]) -> Vec<Diagnostic> {
+    let mut ck = Checker {
+        file,
+        diags: Vec::new(),
+        broken: Vec::new(),
+        kind_unknown: false,
+    };
+    for (decl, is_output) in vars {
+        ck.variable(decl, *is_output);
+    }
+    ck.diags.retain(Diagnostic::is_error);
+    ck.diags
+}
+
 use crate::keywords::RUST as RUST_KEYWORDS;
 
 struct Checker<'a> {

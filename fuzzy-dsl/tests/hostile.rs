@@ -346,3 +346,38 @@ fn csv_from_a_file_argument() {
     let (_, from_stdin, _) = eval(&["-"], b"de,e\n0.1,0.2\n");
     assert_eq!(from_stdin, out);
 }
+
+// ---- item 9: a .fis file with several errors -------------------------------------------
+
+/// Every error of a `.fis` file at once: two import errors (an unknown MF type, a rule
+/// naming a term that does not exist), and an import error with a checker error (a bad
+/// MF line and an empty range), each located.
+#[test]
+fn every_error_of_a_fis_file_is_reported() {
+    let corpus = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/load_fis");
+    let cases: [(&str, &[(&str, &str)]); 2] = [
+        (
+            "repro_two_errors.fis",
+            &[("18:13", "`gaussmff` is not supported"), ("40:3", "has no term 7")],
+        ),
+        (
+            "repro_import_and_check_errors.fis",
+            &[
+                ("26:24", "`trapmf` takes 4 parameters, got 3"),
+                ("31:7", "the universe of `tip` is empty"),
+            ],
+        ),
+    ];
+    for (name, errors) in cases {
+        let src = std::fs::read(corpus.join(name)).expect("corpus file");
+        let path = write(name, &src);
+        let out = fz(&["check", path_str(&path)], b"");
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{err}");
+        assert!(err.contains(&format!("{} error(s)", errors.len())), "{name}: {err}");
+        for (at, words) in errors {
+            assert!(err.contains(&format!("{name}:{at}")), "{name}: nothing at {at}: {err}");
+            assert!(err.contains(words), "{name}: `{words}` not in {err}");
+        }
+    }
+}

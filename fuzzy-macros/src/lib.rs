@@ -32,7 +32,7 @@ pub fn fuzzy(input: TokenStream) -> TokenStream {
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let full = Path::new(&dir).join(&written);
     let contents = fuzzy_dsl::limits::read_source(&full);
-    fuzzy_dsl::codegen::expand(&written, &full.to_string_lossy(), contents, lit.span()).into()
+    fuzzy_dsl::codegen::expand(&shown_path(&full), &full.to_string_lossy(), contents, lit.span()).into()
 }
 
 /// Compile the grid systems of a `.fz` file into integer-only fixed-point Rust:
@@ -61,6 +61,26 @@ pub fn fuzzy_fixed(input: TokenStream) -> TokenStream {
     let written = lit.value();
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let full = Path::new(&dir).join(&written);
-    let contents = std::fs::read(&full);
-    fuzzy_dsl::codegen::fixed::expand(&written, &full.to_string_lossy(), contents, lit.span(), number).into()
+    let contents = fuzzy_dsl::limits::read_source(&full);
+    fuzzy_dsl::codegen::fixed::expand(
+        &shown_path(&full),
+        &full.to_string_lossy(),
+        contents,
+        lit.span(),
+        number,
+    )
+    .into()
+}
+
+/// The path as the macro's messages show it: relative to the directory cargo runs `rustc`
+/// in (the workspace root, to which cargo's own messages are relative) when the file lies
+/// below it, else absolute. So `path:line:col` resolves from where `cargo build` was run.
+fn shown_path(full: &Path) -> String {
+    let file = std::fs::canonicalize(full).unwrap_or_else(|_| full.to_path_buf());
+    let cwd = std::env::current_dir().and_then(std::fs::canonicalize);
+    let shown = match &cwd {
+        Ok(cwd) => file.strip_prefix(cwd).unwrap_or(&file),
+        Err(_) => &file,
+    };
+    shown.to_string_lossy().into_owned()
 }

@@ -15,10 +15,15 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
     let mut p = Importer {
         text: file.text(),
         diags: Vec::new(),
+        variables: Vec::new(),
     };
     let sections = p.sections();
     let tree = p.file(&sections, options);
     if p.diags.iter().any(Diagnostic::is_error) {
+        // The checker's findings on the variables that did import come with the
+        // importer's errors (a bad MF line and an empty range: both at once).
+        p.diags.extend(crate::check::variable_errors(file, &p.variables));
+        p.diags.sort_by_key(|d| d.span.start);
         Err(p.diags)
     } else {
         Ok(tree.unwrap_or(ast::File { systems: Vec::new() }))
@@ -91,6 +96,8 @@ struct Section<'t> {
 struct Importer<'t> {
     text: &'t str,
     diags: Vec<Diagnostic>,
+    /// Every variable that imported without error, `true` marking an output.
+    variables: Vec<(ast::VarDecl, bool)>,
 }
 
 /// Where the comment of `line` starts (`%` or `#` outside single quotes), if anywhere.
@@ -763,21 +770,20 @@ impl<'t> Importer<'t> {
         let (name, name_span) = name?;
         let (lo, hi, universe_span) = range?;
         let n_terms = terms.len();
-        Some((
-            ast::VarDecl {
-                name: Ident {
-                    name: sanitize_name(&name),
-                    span: name_span,
-                },
-                lo,
-                hi,
-                universe_span,
-                default,
-                terms: ast::TermSet::Explicit(terms),
-                span: s.span,
+        let decl = ast::VarDecl {
+            name: Ident {
+                name: sanitize_name(&name),
+                span: name_span,
             },
-            n_terms,
-        ))
+            lo,
+            hi,
+            universe_span,
+            default,
+            terms: ast::TermSet::Explicit(terms),
+            span: s.span,
+        };
+        self.variables.push((decl.clone(), !input));
+        Some((decl, n_terms))
     }
 
     fn error_count(&self) -> usize {
