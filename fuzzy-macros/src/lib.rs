@@ -84,3 +84,26 @@ fn shown_path(full: &Path) -> String {
     };
     shown.to_string_lossy().into_owned()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::shown_path;
+
+    /// Below rustc's working directory a path is shown relative to it (as cargo shows the
+    /// crate's own files); elsewhere absolute. The only test here that uses the working
+    /// directory, so reading it is safe.
+    #[test]
+    fn paths_resolve_from_where_cargo_runs_rustc() {
+        let cwd = std::fs::canonicalize(std::env::current_dir().unwrap()).unwrap();
+        let manifest = cwd.join("src/lib.rs");
+        assert_eq!(shown_path(&manifest), "src/lib.rs");
+        let outside = std::env::temp_dir().join("fuzzy-macros-shown-path.fz");
+        std::fs::write(&outside, "").unwrap();
+        let shown = shown_path(&outside);
+        assert!(std::path::Path::new(&shown).is_absolute(), "{shown}");
+        assert!(shown.ends_with("fuzzy-macros-shown-path.fz"), "{shown}");
+        let missing = cwd.join("no/such/file.fz");
+        assert_eq!(shown_path(&missing), "no/such/file.fz");
+        std::fs::remove_file(&outside).ok();
+    }
+}
