@@ -28,6 +28,9 @@ pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
                     let v = &inputs[*input];
                     format!("{} is not {}", v.name, v.terms[*term].name)
                 }
+                // `not not A` needs no parentheses: the print nests no deeper than the
+                // source did (a `(` is a level of the nesting limit, as a `not` is).
+                inner @ Antecedent::Not(_) => format!("not {}", go(inner, inputs, true)),
                 other => format!("not ({})", go(other, inputs, true)),
             },
             Antecedent::And(ps) => ps

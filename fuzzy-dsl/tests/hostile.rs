@@ -63,6 +63,16 @@ fn fz(args: &[&str], stdin: &[u8]) -> Output {
     out
 }
 
+/// A report's words joined by single spaces, without miette's `│` frame: a message reads
+/// the same wherever the renderer wrapped it.
+fn unwrapped(report: &str) -> String {
+    report
+        .split_whitespace()
+        .filter(|w| *w != "│")
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
@@ -78,7 +88,7 @@ fn check_fails(name: &str, src: &[u8], expect: &str, at: &str) {
     let out = fz(&["check", path_str(&path)], b"");
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
-    assert!(err.contains(expect), "{name}: {err}");
+    assert!(unwrapped(&err).contains(expect), "{name}: {err}");
     assert!(err.contains(&format!("{name}:{at}")), "{name}: located at {at}: {err}");
     assert!(err.len() < 4_000, "{name}: {} bytes of diagnostics", err.len());
 }
@@ -177,7 +187,7 @@ fn ten_thousand_triangles_print_a_capped_report() {
     let err = text(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(
-        err.contains("… and 9,989 more warnings of this kind in"),
+        unwrapped(&err).contains("… and 9,989 more warnings of this kind in"),
         "{}",
         &err[err.len().saturating_sub(2000)..]
     );
@@ -251,7 +261,7 @@ fn only_regular_files_under_the_limit_are_read() {
     let out = fz(&["check", "/dev/zero"], b"");
     assert_eq!(out.status.code(), Some(1));
     assert!(
-        text(&out.stderr).contains("not a regular file"),
+        unwrapped(&text(&out.stderr)).contains("not a regular file"),
         "{}",
         text(&out.stderr)
     );
@@ -260,7 +270,7 @@ fn only_regular_files_under_the_limit_are_read() {
     std::os::unix::fs::symlink("/dev/zero", &link).expect("symlink");
     let out = fz(&["show", path_str(&link)], b"");
     assert!(
-        text(&out.stderr).contains("not a regular file"),
+        unwrapped(&text(&out.stderr)).contains("not a regular file"),
         "{}",
         text(&out.stderr)
     );
@@ -270,14 +280,14 @@ fn only_regular_files_under_the_limit_are_read() {
     assert!(made.success());
     let out = fz(&["check", path_str(&fifo)], b"");
     assert!(
-        text(&out.stderr).contains("not a regular file"),
+        unwrapped(&text(&out.stderr)).contains("not a regular file"),
         "{}",
         text(&out.stderr)
     );
     let big = write("big.fz", &vec![b' '; 9 << 20]);
     let out = fz(&["check", path_str(&big)], b"");
     assert!(
-        text(&out.stderr).contains("larger than the limit of 8 MiB"),
+        unwrapped(&text(&out.stderr)).contains("larger than the limit of 8 MiB"),
         "{}",
         text(&out.stderr)
     );
@@ -322,11 +332,14 @@ fn eval(args: &[&str], stdin: &[u8]) -> (Option<i32>, String, String) {
 fn csv_errors_are_located_and_write_nothing() {
     let (code, out, err) = eval(&[], b"e,de\n0.1,0.2\n0.5,\xff\n");
     assert_eq!((code, out.as_str()), (Some(1), ""), "{err}");
-    assert!(err.contains("line 3, column `de`: not valid UTF-8"), "{err}");
+    assert!(
+        unwrapped(&err).contains("line 3, column `de`: not valid UTF-8"),
+        "{err}"
+    );
     let (code, out, err) = eval(&[], b"e,de,e\n1,2,3\n");
     assert_eq!((code, out.as_str()), (Some(1), ""));
     assert!(
-        err.contains("line 1, column `e`: the header names this column twice"),
+        unwrapped(&err).contains("line 1, column `e`: the header names this column twice"),
         "{err}"
     );
     let (code, out, err) = eval(&[], b"e,de\n0.1,0.2\n0.3\n");
@@ -334,7 +347,7 @@ fn csv_errors_are_located_and_write_nothing() {
     assert!(err.contains("line 3"), "{err}");
     let (code, _, err) = eval(&["--at", "e=1,e=2,de=0"], b"");
     assert_eq!(code, Some(1));
-    assert!(err.contains("--at gives input `e` twice"), "{err}");
+    assert!(unwrapped(&err).contains("--at gives input `e` twice"), "{err}");
 }
 
 #[test]
@@ -377,7 +390,50 @@ fn every_error_of_a_fis_file_is_reported() {
         assert!(err.contains(&format!("{} error(s)", errors.len())), "{name}: {err}");
         for (at, words) in errors {
             assert!(err.contains(&format!("{name}:{at}")), "{name}: nothing at {at}: {err}");
-            assert!(err.contains(words), "{name}: `{words}` not in {err}");
+            assert!(unwrapped(&err).contains(words), "{name}: `{words}` not in {err}");
         }
     }
+}
+
+// ---- found by fuzzing: prints that nest deeper than their source -----------------------
+
+/// `not not … A` is printed without parentheses (the print of a file at the nesting limit
+/// reads back); an FCL export whose parenthesised `AND`s would pass the limit is refused
+/// with a clear error instead of writing a file no importer reads.
+#[test]
+fn converted_conditions_stay_within_the_nesting_limit() {
+    let nots = rule_file(&format!("{}e is NB", "not ".repeat(60)));
+    let path = write("nots.fz", &nots);
+    for target in ["nots_out.fz", "nots_out.fcl", "nots_out.fis"] {
+        let out_path = scratch(target);
+        let out = fz(&["convert", path_str(&path), path_str(&out_path)], b"");
+        let err = text(&out.stderr);
+        if target.ends_with(".fis") {
+            // MATLAB's rule lines have no `not` of a condition: refused, never a panic.
+            assert_eq!(out.status.code(), Some(1), "{err}");
+            continue;
+        }
+        assert_eq!(out.status.code(), Some(0), "{target}: {err}");
+        let back = fz(&["check", path_str(&out_path)], b"");
+        assert_eq!(back.status.code(), Some(0), "{target}: {}", text(&back.stderr));
+    }
+    // Each level is one `(` in .fz and two in FCL (`(… AND (…))`).
+    let mut cond = "e is NB".to_string();
+    for _ in 0..40 {
+        cond = format!("(e is Z or e is PB and {cond})");
+    }
+    let path = write("alternating.fz", &rule_file(&cond));
+    let check = fz(&["check", path_str(&path)], b"");
+    assert_eq!(check.status.code(), Some(0), "{}", text(&check.stderr));
+    let out = fz(
+        &["convert", path_str(&path), path_str(&scratch("alternating.fcl"))],
+        b"",
+    );
+    let err = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        unwrapped(&err).contains("nests deeper than the limit of 64 levels"),
+        "{err}"
+    );
+    assert!(!scratch("alternating.fcl").exists());
 }

@@ -1410,6 +1410,15 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
     );
     for (i, r) in s.rules.iter().enumerate() {
         let cond = condition_fcl(&r.antecedent, &s.inputs, true);
+        // FCL parenthesises an AND inside an OR, which `.fz` need not: the print can nest
+        // deeper than its source, and past the limit no importer reads it back.
+        if crate::limits::check_nesting(&format!("IF {cond} THEN"), crate::limits::Syntax::Fcl).is_err() {
+            return Err(refuse(format!(
+                "rule {}: as FCL its condition nests deeper than the limit of {} levels",
+                i + 1,
+                crate::limits::MAX_NESTING
+            )));
+        }
         let cons: Vec<String> = r
             .consequents
             .iter()
@@ -1525,6 +1534,7 @@ fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
                 let v = &inputs[*input];
                 format!("{} IS NOT {}", v.name, v.terms[*term].name)
             }
+            inner @ Antecedent::Not(_) => format!("NOT {}", condition_fcl(inner, inputs, true)),
             other => format!("NOT ({})", condition_fcl(other, inputs, true)),
         },
         Antecedent::And(ps) => {
