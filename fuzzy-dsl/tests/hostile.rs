@@ -316,6 +316,39 @@ fn rule_and_term_limits_are_checked_before_building() {
     );
 }
 
+/// A system at the rule limit (316 × 316 = 99,856 rules, a 4.4 MB file) is checked with a
+/// bounded peak: under 1 GB of resident memory for every `fz` this test
+/// binary has run so far (`getrusage(RUSAGE_CHILDREN)` is the maximum over all of them).
+/// Measured: 296 MB (≈3 KB per rule, two thirds of it pest's token queue).
+#[test]
+fn a_file_at_the_rule_limit_stays_under_a_gigabyte() {
+    let n = 316;
+    let names: Vec<String> = (0..n).map(|i| format!("t{i}")).collect();
+    let terms = names.join(", ");
+    let mut src = format!(
+        "system s {{\n  input e in [-1, 1] = triangles({terms})\n  input de in [-1, 1] = triangles({terms})\n  output u in [-1, 1] = triangles({terms})\n"
+    );
+    for i in 0..n {
+        for j in 0..n {
+            src.push_str(&format!("  if e is t{i} and de is t{j} then u is t{}\n", (i + j) % n));
+        }
+    }
+    src.push_str("}\n");
+    let path = write("rule_limit.fz", src.as_bytes());
+    let out = fz(&["check", path_str(&path)], b"");
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    // SAFETY: `getrusage` fills the struct it is given; a zeroed `rusage` is a valid value.
+    let peak_kb = unsafe {
+        let mut usage: libc::rusage = std::mem::zeroed();
+        assert_eq!(libc::getrusage(libc::RUSAGE_CHILDREN, &mut usage), 0);
+        usage.ru_maxrss
+    };
+    assert!(
+        peak_kb > 0 && peak_kb < 1_000_000,
+        "peak resident set of a child: {peak_kb} kB"
+    );
+}
+
 // ---- item 6: the CSV input of `fz eval` -----------------------------------------------
 
 fn eval(args: &[&str], stdin: &[u8]) -> (Option<i32>, String, String) {
