@@ -76,3 +76,54 @@ fn rules_that_are_not_a_complete_grid_stay_single() {
     assert_eq!(fuzzy_dsl::fmt::format_source("t.fz", &text).expect("parses"), text);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The comment lines of `text` (`#`, `%` or `(* … *)`), without markers and indentation.
+fn comment_lines(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| {
+            let l = l.trim_start();
+            let body = l
+                .strip_prefix('#')
+                .or_else(|| l.strip_prefix('%'))
+                .or_else(|| l.strip_prefix("(*").and_then(|b| b.strip_suffix("*)")))?;
+            Some(body.trim().to_string())
+        })
+        .collect()
+}
+
+#[test]
+fn comments_survive_a_chain_of_conversions() {
+    let dir = std::env::temp_dir().join(format!("fz-convert-comments-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let original_path = root().join("rules/self_tuning.fz");
+    let original = std::fs::read_to_string(&original_path).expect("rules");
+    // .fz -> .fis -> .fcl -> .fll -> .fz
+    let chain = ["st.fis", "st.fcl", "st.fll", "back.fz"].map(|f| dir.join(f));
+    let mut from = original_path.clone();
+    for to in &chain {
+        convert(&from, to);
+        from = to.clone();
+    }
+    let back = std::fs::read_to_string(&chain[3]).expect("converted");
+    let got = comment_lines(&back);
+    // The file's header, in order and with its inner layout, heads the converted file.
+    let header: Vec<&str> = original.lines().take_while(|l| l.starts_with('#')).collect();
+    assert!(header.len() > 10, "{header:?}");
+    for (k, line) in header.iter().enumerate() {
+        assert_eq!(back.lines().nth(k), Some(*line), "header line {k}:\n{back}");
+    }
+    // Every other comment of the original arrives too (inside, beside or after its item).
+    for want in comment_lines(&original) {
+        assert!(got.contains(&want), "lost {want:?}:\n{back}");
+    }
+    // The table comments stay above their tables.
+    let at = |s: &str| back.find(s).expect(s);
+    assert!(at("# Table 1: u") < at("table u {"), "{back}");
+    assert!(at("# Table 2: alpha") < at("table alpha {"), "{back}");
+    assert_eq!(
+        fuzzy_dsl::fmt::format_source("b.fz", &back).expect("parses"),
+        back,
+        "formatted"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -432,9 +432,13 @@ fn fz_commands_read_fll_by_extension() {
         .status()
         .unwrap();
     assert!(st.success());
+    // The file's comment survives both conversions (FLL -> .fz -> FLL) above the engine.
+    let comment = std::fs::read_to_string(&path).unwrap();
+    let comment = comment.lines().next().unwrap();
+    assert!(comment.starts_with("# A room heater"), "{comment}");
     assert_eq!(
         std::fs::read_to_string(&back).unwrap(),
-        export(&m, Format::Fll).unwrap()
+        format!("{comment}\n{}", export(&m, Format::Fll).unwrap())
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -548,23 +548,50 @@ fn plot(
 /// Read `input` in its format and write it as `output`'s format (by extension).
 fn convert(input: &Path, output: &Path, opts: ImportOptions) -> Result<(), CliError> {
     let model = load(input, opts)?;
-    if output.as_os_str() == "-" {
-        io::stdout().write_all(formatted_fz(&model).as_bytes())?;
-        return Ok(());
-    }
-    let format = Format::from_path(output).ok_or_else(|| {
-        CliError::Usage(format!(
-            "`{}` is not a .fz, .fis, .fcl or .fll file name",
-            output.display()
-        ))
-    })?;
-    let text = match format {
-        Format::Fz => formatted_fz(&model),
+    let format = if output.as_os_str() == "-" {
+        Format::Fz
+    } else {
+        Format::from_path(output).ok_or_else(|| {
+            CliError::Usage(format!(
+                "`{}` is not a .fz, .fis, .fcl or .fll file name",
+                output.display()
+            ))
+        })?
+    };
+    let exported = match format {
+        Format::Fz => show::model_text(&model),
         _ => interop::export(&model, format)?,
     };
+    let text = with_comments(input, &model, exported, format);
+    let text = match format {
+        Format::Fz => fuzzy_dsl::fmt::format_source("converted.fz", &text).unwrap_or(text),
+        _ => text,
+    };
+    if output.as_os_str() == "-" {
+        io::stdout().write_all(text.as_bytes())?;
+        return Ok(());
+    }
     std::fs::write(output, text)?;
     eprintln!("wrote {}", output.display());
     Ok(())
+}
+
+/// `exported` with the comments of the file `input` carried over (see
+/// `fuzzy_dsl::interop::comments`); without them, saying so, when they cannot be placed.
+fn with_comments(input: &Path, model: &Model, exported: String, target: Format) -> String {
+    let (Some(from), Ok(source)) = (Format::from_path(input), std::fs::read_to_string(input)) else {
+        return exported;
+    };
+    match interop::comments::carry(model, &source, from, &exported, target) {
+        Ok(text) => text,
+        Err(why) => {
+            eprintln!(
+                "warning: the comments of {} are not carried over: {why}",
+                input.display()
+            );
+            exported
+        }
+    }
 }
 
 /// Write the C files of every system (or one) in every number type asked for.
@@ -671,10 +698,4 @@ fn fmt_files(files: &[PathBuf], check: bool) -> ExitCode {
     } else {
         ExitCode::SUCCESS
     }
-}
-
-/// The model as `.fz` text in `fz fmt`'s layout (what `fz convert` writes).
-fn formatted_fz(model: &Model) -> String {
-    let text = show::model_text(model);
-    fuzzy_dsl::fmt::format_source("converted.fz", &text).unwrap_or(text)
 }

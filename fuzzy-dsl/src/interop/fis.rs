@@ -76,6 +76,8 @@
 mod export;
 mod import;
 
+pub(crate) use import::comment_start;
+
 use super::{ExportError, ImportOptions};
 use crate::ast;
 use crate::diagnostic::{Diagnostic, SourceFile};

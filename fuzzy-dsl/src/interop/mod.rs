@@ -11,6 +11,7 @@
 //! The exporters print a model in the other formats and refuse (with an
 //! [`ExportError`]) what the target cannot express.
 
+pub mod comments;
 pub mod fcl;
 pub mod fis;
 pub mod fll;

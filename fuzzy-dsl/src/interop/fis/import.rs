@@ -101,7 +101,7 @@ struct Importer<'t> {
 }
 
 /// Where the comment of `line` starts (`%` or `#` outside single quotes), if anywhere.
-fn comment_start(line: &str) -> Option<usize> {
+pub(crate) fn comment_start(line: &str) -> Option<usize> {
     let mut quoted = false;
     for (i, c) in line.char_indices() {
         match c {
