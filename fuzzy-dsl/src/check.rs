@@ -1106,7 +1106,7 @@ impl Checker<'_> {
     fn conflicts(&mut self, rules: &[Rule], inputs: &[VarInfo], outputs: &[VarInfo]) {
         let mut seen: HashMap<(String, usize), (usize, &Rule)> = HashMap::new();
         for rule in rules {
-            let key = canonical(&rule.antecedent);
+            let key = rule.antecedent.canonical();
             for c in &rule.consequents {
                 let Some(&(term, first)) = seen.get(&(key.clone(), c.output)) else {
                     seen.insert((key.clone(), c.output), (c.term, rule));
@@ -1248,34 +1248,6 @@ fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
         Antecedent::Is { input, term } => used[*input][*term] = true,
         Antecedent::Not(inner) => mark_used(inner, used),
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
-    }
-}
-
-/// A canonical text for an antecedent: nested connectives of the same kind flattened and
-/// operands sorted, so `a and b` and `b and a` compare equal.
-fn canonical(a: &Antecedent) -> String {
-    fn flat<'a>(a: &'a Antecedent, and: bool, out: &mut Vec<&'a Antecedent>) {
-        match a {
-            Antecedent::And(ps) if and => ps.iter().for_each(|p| flat(p, and, out)),
-            Antecedent::Or(ps) if !and => ps.iter().for_each(|p| flat(p, and, out)),
-            other => out.push(other),
-        }
-    }
-    match a {
-        Antecedent::Is { input, term } => format!("{input}:{term}"),
-        Antecedent::Not(inner) => format!("!({})", canonical(inner)),
-        Antecedent::And(_) | Antecedent::Or(_) => {
-            let and = matches!(a, Antecedent::And(_));
-            let mut parts = Vec::new();
-            flat(a, and, &mut parts);
-            let mut keys: Vec<String> = parts.into_iter().map(canonical).collect();
-            keys.sort();
-            keys.dedup();
-            if keys.len() == 1 {
-                return keys.remove(0);
-            }
-            format!("{}({})", if and { "&" } else { "|" }, keys.join(","))
-        }
     }
 }
 

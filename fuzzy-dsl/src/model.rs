@@ -669,6 +669,37 @@ pub enum Antecedent {
     Or(Vec<Antecedent>),
 }
 
+impl Antecedent {
+    /// A canonical text for the condition: nested connectives of the same kind flattened and
+    /// operands sorted and deduplicated, so `a and b` and `b and a` compare equal (the
+    /// checker's duplicate-rule test; matching rules across formats).
+    pub fn canonical(&self) -> String {
+        fn flat<'a>(a: &'a Antecedent, and: bool, out: &mut Vec<&'a Antecedent>) {
+            match a {
+                Antecedent::And(ps) if and => ps.iter().for_each(|p| flat(p, and, out)),
+                Antecedent::Or(ps) if !and => ps.iter().for_each(|p| flat(p, and, out)),
+                other => out.push(other),
+            }
+        }
+        match self {
+            Antecedent::Is { input, term } => format!("{input}:{term}"),
+            Antecedent::Not(inner) => format!("!({})", inner.canonical()),
+            Antecedent::And(_) | Antecedent::Or(_) => {
+                let and = matches!(self, Antecedent::And(_));
+                let mut parts = Vec::new();
+                flat(self, and, &mut parts);
+                let mut keys: Vec<String> = parts.into_iter().map(Antecedent::canonical).collect();
+                keys.sort();
+                keys.dedup();
+                if keys.len() == 1 {
+                    return keys.remove(0);
+                }
+                format!("{}({})", if and { "&" } else { "|" }, keys.join(","))
+            }
+        }
+    }
+}
+
 /// One consequent `output is term`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Consequent {

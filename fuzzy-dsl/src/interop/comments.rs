@@ -9,7 +9,7 @@
 //! system. Pragmas (`% fz: …`, `(* fz: … *)`) are not comments: the exporters write their own.
 
 use super::{load_as, Format, ImportOptions};
-use crate::model::{Antecedent, Model, RuleOrigin, Span};
+use crate::model::{Model, RuleOrigin, Span};
 
 /// Where a comment goes: before an item of a system, or after the system.
 #[derive(Debug, Clone, PartialEq)]
@@ -183,32 +183,10 @@ fn rule_key(r: &crate::model::Rule) -> String {
     cons.sort();
     format!(
         "{} => {} @{}",
-        condition_key(&r.antecedent),
+        r.antecedent.canonical(),
         cons.join(","),
         r.weight.to_bits()
     )
-}
-
-fn condition_key(a: &Antecedent) -> String {
-    fn flat<'a>(a: &'a Antecedent, and: bool, out: &mut Vec<&'a Antecedent>) {
-        match a {
-            Antecedent::And(ps) if and => ps.iter().for_each(|p| flat(p, and, out)),
-            Antecedent::Or(ps) if !and => ps.iter().for_each(|p| flat(p, and, out)),
-            other => out.push(other),
-        }
-    }
-    match a {
-        Antecedent::Is { input, term } => format!("{input}:{term}"),
-        Antecedent::Not(inner) => format!("!({})", condition_key(inner)),
-        Antecedent::And(_) | Antecedent::Or(_) => {
-            let and = matches!(a, Antecedent::And(_));
-            let mut parts = Vec::new();
-            flat(a, and, &mut parts);
-            let mut keys: Vec<String> = parts.into_iter().map(condition_key).collect();
-            keys.sort();
-            format!("{}({})", if and { "&" } else { "|" }, keys.join(","))
-        }
-    }
 }
 
 /// Where `anchor` is in the read-back export: an offset, and whether the comment goes after
