@@ -12,19 +12,44 @@ use std::fmt::Write;
 
 const GRID: usize = 13;
 
+/// One snapshot per file, `rule_snapshots__rules_behaviour@FILE.snap`, named by the file
+/// alone so that adding a rule file adds one snapshot and renames none (`insta::glob!`
+/// names a lone match without the suffix). Every file is checked even when one fails.
 #[test]
 fn rules_behaviour() {
-    insta::glob!("../rules", "*.fz", |path| {
-        let src = std::fs::read_to_string(path).expect("readable rule file");
-        let (model, warnings) = fuzzy_dsl::load(&relative(path), &src).unwrap_or_else(|e| panic!("{e}"));
-        assert!(warnings.items.is_empty(), "rule files should check clean:\n{warnings}");
-        let mut out = String::new();
-        for sys in &model.systems {
-            for o in 0..sys.outputs.len() {
-                out.push_str(&output_report(sys, o));
-            }
+    let dir = integration_tests::workspace_root().join("rules");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .expect("rules/ is readable")
+        .map(|e| e.expect("rules/ entry").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "fz"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no rule files in {}", dir.display());
+    let failed: Vec<String> = files
+        .iter()
+        .filter(|path| std::panic::catch_unwind(|| snapshot_file(path)).is_err())
+        .map(|path| relative(path))
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "behaviour snapshots changed or missing for: {}",
+        failed.join(", ")
+    );
+}
+
+fn snapshot_file(path: &std::path::Path) {
+    let src = std::fs::read_to_string(path).expect("readable rule file");
+    let (model, warnings) = fuzzy_dsl::load(&relative(path), &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "rule files should check clean:\n{warnings}");
+    let mut out = String::new();
+    for sys in &model.systems {
+        for o in 0..sys.outputs.len() {
+            out.push_str(&output_report(sys, o));
         }
-        insta::assert_snapshot!(out);
+    }
+    let name = path.file_name().expect("a file name").to_string_lossy().into_owned();
+    insta::with_settings!({ snapshot_suffix => name, input_file => path }, {
+        insta::assert_snapshot!("rules_behaviour", out);
     });
 }
 

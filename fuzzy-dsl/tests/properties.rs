@@ -65,6 +65,9 @@ fn paper_readings_hold() {
     assert!(stdout.contains(" 0 failed"), "{stdout}");
 }
 
+/// What the two assertions below pin, for their failure messages.
+const PAPER_NOTE: &str = "this file is the paper's Tables 1 and 2 as printed, and this figure is the README's reading of the printed Table 1, so an edited table fails here by design (README: Editing rules and reviewing the change)";
+
 /// Table 1 as printed is not monotone to 1e-9: the tolerance written in the file is
 /// needed. (This pins a reading of the paper's printed table, so an edit of the table may
 /// fail it by design, like the reference-grid tests.)
@@ -84,8 +87,10 @@ fn table_1_is_not_strictly_monotone() {
         .find(|p| p.text == "u is decreasing in e")
         .expect("the strict property");
     let out = verify(&model.systems[0], &p, TEST_BUDGET);
-    assert!(!out.passed, "{out:?}");
-    assert!(out.detail.starts_with("u rises by "), "{}", out.detail);
+    assert!(
+        !out.passed && out.detail.starts_with("u rises by "),
+        "rules/self_tuning.fz: `u is decreasing in e` gave {out:?}, expected it to fail with a rise; {PAPER_NOTE}"
+    );
     // The README's figure: with `± 0.07` a rise of 0.0703 is found.
     let loose = src.replacen("slow u is decreasing in e ± 0.1", "u is decreasing in e ± 0.07", 1);
     let (model, _) = fuzzy_dsl::load("st.fz", &loose).unwrap();
@@ -97,7 +102,7 @@ fn table_1_is_not_strictly_monotone() {
     let out = verify(&model.systems[0], &p, TEST_BUDGET);
     assert!(
         !out.passed && out.detail.starts_with("u rises by 0.0703"),
-        "{}",
+        "rules/self_tuning.fz: `u is decreasing in e ± 0.07` gave `{}`, expected a rise of 0.0703; {PAPER_NOTE}",
         out.detail
     );
 }
