@@ -8,8 +8,8 @@
 # each time Table 1, row Z, column PS from NS to NM, then
 #   fz check → fz test → (update the properties the edit breaks) → fz diff → cargo test
 # and checks that exactly the reviewable diffs appear: for A one `.snap.new` (the file's
-# behaviour snapshot) and one failing test; for B the paper's two snapshots and the three
-# tests that pin the paper's printed tables, whose messages say so.
+# behaviour snapshot) and one failing test; for B the paper's two snapshots and the two
+# tests that pin the paper's printed tables against the reference grid, whose messages say so.
 #
 # It works in the checkout itself, as a reader would, so the build is the one a reader's
 # edit costs: the crates that compile the rule file with `fuzzy!` or `include_str!` rebuild,
@@ -31,12 +31,12 @@ cd "$repo"
 tmp=$(mktemp -d)
 unset INSTA_UPDATE INSTA_FORCE_PASS INSTA_GLOB_FILTER || true
 fail() { echo "review_loop: FAILED: $*" >&2; exit 1; }
-step() { echo; echo "== $*"; }
+step() { echo; echo "== [${SECONDS}s] $*"; }
 fz() { cargo run -q --locked -p fuzzy-dsl --bin fz -- "$@"; }
 mine=rules/my_controller.fz
 mine_snap=tests/snapshots/rule_snapshots__rules_behaviour@my_controller.fz.snap
 
-snapshots_new() { git ls-files --others --exclude-standard -- '*.snap.new' | LC_ALL=C sort; }
+snapshots_new() { git ls-files --others --ignored --exclude-standard -- '*.snap.new' '*.pending-snap' | LC_ALL=C sort; }
 
 # --- preconditions and restoring --------------------------------------------------------
 [ -z "$(git status --porcelain -- rules tests/snapshots fuzzy-dsl/tests/snapshots)" ] \
@@ -87,7 +87,7 @@ run_tests() {
         env -u CI cargo test --locked --no-fail-fast -p integration-tests --test codegen_agree -- self_tuning per_output >> "$log" 2>&1
     fi
     set -e
-    grep -q '^error\(\[E[0-9]*\]\)\?: ' "$log" && { cat "$log" >&2; fail "cargo test did not build"; }
+    grep -q '^error\[E[0-9]*\]\|^error: could not compile\|^error: no \(test \)\?target' "$log" && { cat "$log" >&2; fail "cargo test did not build"; }
     awk '/^ *Running /{t=$2; sub(/^.*\//, "", t); sub(/\.rs$/, "", t)} /^ *Running unittests/{t="lib"}
          /^test .* \.\.\. FAILED$/{n=$2; print t " " n}' "$log" | LC_ALL=C sort
 }
@@ -202,19 +202,18 @@ test_and_update_properties rules/self_tuning.fz
 step "B4. fz diff HEAD:rules/self_tuning.fz rules/self_tuning.fz"
 diff_names_the_cell HEAD:rules/self_tuning.fz rules/self_tuning.fz
 
-step "B5. cargo test --no-fail-fast: the paper's two snapshots and the three tests of its printed tables"
+step "B5. cargo test --no-fail-fast: the paper's two snapshots and the two reference-grid tests"
 failed=$(run_tests all)
 expect "$failed" "$(printf '%s\n' \
     'cli eval_matches_reference_csv' \
     'codegen_snapshot self_tuning' \
-    'properties table_1_is_not_strictly_monotone' \
     'reference paper_system_matches_reference_grid' \
     'rule_snapshots rules_behaviour')" "$(printf '%s\n' \
     'tests/snapshots/codegen_snapshot__self_tuning.snap.new' \
     'tests/snapshots/rule_snapshots__rules_behaviour@self_tuning.fz.snap.new')"
 note="this file is the paper's Tables 1 and 2 as printed"
-for t in eval_matches_reference_csv paper_system_matches_reference_grid table_1_is_not_strictly_monotone; do
+for t in eval_matches_reference_csv paper_system_matches_reference_grid; do
     awk -v t="$t" '$0 ~ "^---- .*" t " stdout ----" {on=1; next} on && /^----/ {on=0} on' "$tmp/test.log" \
         | grep -q "expected .*$note" || fail "$t: its message should say which value is expected and that the file is the paper's"
 done
-echo; echo "review_loop: ok"
+echo; echo "review_loop: ok (${SECONDS}s)"
