@@ -48,6 +48,7 @@ fn points(system: &str) -> usize {
     match system {
         "smooth_som" if cfg!(debug_assertions) => 5_000,
         "shapes_smooth" if cfg!(debug_assertions) => 20_000,
+        "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
         _ => 100_000,
     }
 }
@@ -317,3 +318,19 @@ fn per_output_functions_and_constants() {
     let b = st::infer(-0.37, 0.61).u;
     assert!((a + b).abs() < 1e-15, "{a} {b}");
 }
+agree!(
+    fuzzylite_pwl,
+    "fixtures/shapes.fz",
+    shapes::fuzzylite_pwl,
+    "fuzzylite_pwl",
+    [0, 1],
+    [y]
+);
+agree!(
+    fuzzylite_smooth,
+    "fixtures/shapes.fz",
+    shapes::fuzzylite_smooth,
+    "fuzzylite_smooth",
+    [0],
+    [y]
+);

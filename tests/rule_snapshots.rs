@@ -70,6 +70,9 @@ fn peak(shape: &Shape) -> f64 {
         Shape::SShape { b, .. } => b,
         Shape::ZShape { a, .. } => a,
         Shape::PiShape { b, c, .. } => 0.5 * (b + c),
+        Shape::Ramp { end, .. } | Shape::Concave { end, .. } => end,
+        Shape::Rectangle { start, end } => 0.5 * (start + end),
+        Shape::Cosine { center, .. } | Shape::Spike { center, .. } => center,
         Shape::Points { ref points } => {
             let top = points.iter().fold(0.0f64, |m, p| m.max(p.1));
             points.iter().find(|p| p.1 == top).map_or(0.0, |p| p.0)

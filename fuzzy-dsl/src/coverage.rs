@@ -189,6 +189,9 @@ fn breakpoints(shape: &Shape) -> Vec<f64> {
         Shape::Gaussian { mean, .. } => vec![mean],
         Shape::Bell { c, .. } => vec![c],
         Shape::Gauss2 { mean1, mean2, .. } => vec![mean1, mean2],
+        Shape::Cosine { center, width } => vec![center - 0.5 * width, center, center + 0.5 * width],
+        Shape::Spike { center, .. } => vec![center],
+        Shape::Concave { end, .. } => vec![end],
         Shape::Sigmoid { .. } | Shape::ProdSigmoid { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {
             vec![]
         }
@@ -205,7 +208,12 @@ fn dsigmoid_zero(slope1: f64, center1: f64, slope2: f64, center2: f64) -> Option
 /// `(μ(x) > 0, μ(x) == 1)`, mathematically (see the module documentation).
 fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
     match *shape {
-        Shape::Triangle { .. } | Shape::Trapezoid { .. } | Shape::Points { .. } | Shape::Singleton { .. } => {
+        Shape::Triangle { .. }
+        | Shape::Trapezoid { .. }
+        | Shape::Ramp { .. }
+        | Shape::Rectangle { .. }
+        | Shape::Points { .. }
+        | Shape::Singleton { .. } => {
             let m = crate::interpret::membership(shape, x);
             (m > 0.0, m >= 1.0)
         }
@@ -222,6 +230,9 @@ fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
         Shape::SShape { a, b } => (x > a, x >= b),
         Shape::ZShape { a, b } => (x < b, x <= a),
         Shape::PiShape { a, b, c, d } => (a < x && x < d, b <= x && x <= c),
+        Shape::Cosine { center, width } => ((x - center).abs() < 0.5 * width, x == center),
+        Shape::Spike { center, .. } => (true, x == center),
+        Shape::Concave { inflection, end } => (true, (inflection < end && x >= end) || (inflection > end && x <= end)),
         Shape::Constant { .. } | Shape::Linear { .. } => (false, false),
     }
 }

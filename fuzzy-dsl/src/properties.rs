@@ -545,6 +545,20 @@ fn mirror(shape: &Shape) -> Option<Shape> {
             c: -b,
             d: -a,
         },
+        Shape::Ramp { start, end } => Shape::Ramp {
+            start: -start,
+            end: -end,
+        },
+        Shape::Rectangle { start, end } => Shape::Rectangle {
+            start: -end,
+            end: -start,
+        },
+        Shape::Cosine { center, width } => Shape::Cosine { center: -center, width },
+        Shape::Spike { center, width } => Shape::Spike { center: -center, width },
+        Shape::Concave { inflection, end } => Shape::Concave {
+            inflection: -inflection,
+            end: -end,
+        },
         Shape::SShape { a, b } => Shape::ZShape { a: -b, b: -a },
         Shape::ZShape { a, b } => Shape::SShape { a: -b, b: -a },
         Shape::Gauss2 {

@@ -177,6 +177,9 @@ pub enum Peak {
     From(usize),
     /// From `-inf` to a parameter.
     UpTo(usize),
+    /// From the first parameter to infinity on the side away from the second (a ramp's
+    /// `end`, away from its `start`).
+    Beyond(usize, usize),
     /// `(x, μ)` pairs: from the first to the last point with the largest membership,
     /// extended to infinity when that is the first (last) point.
     Points,
@@ -191,6 +194,8 @@ impl Peak {
             Peak::Between(i, j) => Some((ps[i].min(ps[j]), ps[i].max(ps[j]))),
             Peak::From(i) => Some((ps[i], f64::INFINITY)),
             Peak::UpTo(i) => Some((f64::NEG_INFINITY, ps[i])),
+            Peak::Beyond(i, away) if ps[away] <= ps[i] => Some((ps[i], f64::INFINITY)),
+            Peak::Beyond(i, _) => Some((f64::NEG_INFINITY, ps[i])),
             Peak::Points => Some(points_top(ps)),
             Peak::None => None,
         }
@@ -524,6 +529,100 @@ pub static SHAPES: &[ShapeInfo] = &[
         },
     },
     ShapeInfo {
+        keyword: "ramp",
+        params: named(&["start", "end"]),
+        signature: "ramp(start, end): 0 on start's side, rising (or falling) to 1 at end and beyond",
+        example: &[-4.0, 4.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::NotAllEqual(&[(0, 1)], "a ramp's start and end must differ")],
+        peak: Peak::Beyond(1, 0),
+        spread: &[],
+        fis: None,
+        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        fcl: foreign("Ramp", SAME2, "start end"),
+        fll: foreign("Ramp", SAME2, "start end"),
+        build: |p| Shape::Ramp { start: p[0], end: p[1] },
+    },
+    ShapeInfo {
+        keyword: "rectangle",
+        params: named(&["start", "end"]),
+        signature: "rectangle(start, end): 1 from start to end, 0 elsewhere",
+        example: &[-3.0, 3.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Less(0, 1, "a rectangle's start must be below its end")],
+        peak: Peak::Between(0, 1),
+        spread: &[],
+        fis: None,
+        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        fcl: foreign("Rectangle", SAME2, "start end"),
+        fll: foreign("Rectangle", SAME2, "start end"),
+        build: |p| Shape::Rectangle { start: p[0], end: p[1] },
+    },
+    ShapeInfo {
+        keyword: "cosine",
+        params: named(&["center", "width"]),
+        signature: "cosine(center, width): a raised cosine, 0 beyond width / 2 from center",
+        example: &[1.0, 6.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Positive(&[1], "a cosine's width must be > 0")],
+        peak: Peak::Between(0, 0),
+        spread: &[Spread {
+            centre: 0,
+            width: Width::Param(1),
+        }],
+        fis: None,
+        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        fcl: foreign("Cosine", SAME2, "center width"),
+        fll: foreign("Cosine", SAME2, "center width"),
+        build: |p| Shape::Cosine { center: p[0], width: p[1] },
+    },
+    ShapeInfo {
+        keyword: "spike",
+        params: named(&["center", "width"]),
+        signature: "spike(center, width): exp(-|10 (x - center) / width|)",
+        example: &[0.0, 4.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Positive(&[1], "a spike's width must be > 0")],
+        peak: Peak::Between(0, 0),
+        spread: &[Spread {
+            centre: 0,
+            width: Width::Param(1),
+        }],
+        fis: None,
+        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        fcl: foreign("Spike", SAME2, "center width"),
+        fll: foreign("Spike", SAME2, "center width"),
+        build: |p| Shape::Spike { center: p[0], width: p[1] },
+    },
+    ShapeInfo {
+        keyword: "concave",
+        params: named(&["inflection", "end"]),
+        signature: "concave(inflection, end): 0.5 at inflection, 1 from end on (away from inflection)",
+        example: &[-2.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::NotAllEqual(&[(0, 1)], "a concave's inflection and end must differ")],
+        peak: Peak::Beyond(1, 0),
+        spread: &[],
+        fis: None,
+        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        fcl: foreign("Concave", SAME2, "inflection end"),
+        fll: foreign("Concave", SAME2, "inflection end"),
+        build: |p| Shape::Concave {
+            inflection: p[0],
+            end: p[1],
+        },
+    },
+    ShapeInfo {
         keyword: "points",
         params: Params::Pairs,
         signature: "points(x1, m1, x2, m2, ...): at least two (x, membership) pairs, x non-decreasing",
@@ -735,6 +834,47 @@ pub enum Shape {
         /// Right foot.
         d: f64,
     },
+    /// fuzzylite's `Ramp`: `(x - start) / (end - start)` between `start` and `end`, 1 from
+    /// `end` on (away from `start`), 0 on `start`'s side; `start != end`. Falls when
+    /// `end < start`.
+    Ramp {
+        /// Where it leaves 0.
+        start: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
+    /// fuzzylite's `Rectangle`: 1 on `[start, end]` (both included), 0 elsewhere;
+    /// `start < end`.
+    Rectangle {
+        /// Left edge.
+        start: f64,
+        /// Right edge.
+        end: f64,
+    },
+    /// fuzzylite's `Cosine`: `(1 + cos(2 pi (x - center) / width)) / 2` for
+    /// `|x - center| <= width / 2`, 0 elsewhere; `width > 0`.
+    Cosine {
+        /// Peak.
+        center: f64,
+        /// Support width (> 0).
+        width: f64,
+    },
+    /// fuzzylite's `Spike`: `exp(-|10 (x - center) / width|)`; `width > 0`.
+    Spike {
+        /// Peak.
+        center: f64,
+        /// Width (> 0): the membership is `e^-10` at `width` from the centre.
+        width: f64,
+    },
+    /// fuzzylite's `Concave`: for `inflection < end`, `(end - inflection) / (2 end -
+    /// inflection - x)` for `x < end` and 1 from `end` on; mirrored for `inflection > end`.
+    /// 0.5 at the inflection, positive everywhere; `inflection != end`.
+    Concave {
+        /// Where the membership is 0.5.
+        inflection: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
     /// Piecewise linear through `(x, μ)` points (IEC 61131-7 `TERM t := (x1, m1) (x2, m2) ...`,
     /// fuzzylite `Discrete`; MATLAB `linsmf(a, b)` is `[(a, 0), (b, 1)]`, `linzmf(a, b)` is
     /// `[(a, 1), (b, 0)]`). At least 2 points, `x` non-decreasing, `μ` in `[0, 1]`. Between
@@ -781,10 +921,15 @@ impl Shape {
             Shape::SShape { .. } => 8,
             Shape::ZShape { .. } => 9,
             Shape::PiShape { .. } => 10,
-            Shape::Points { .. } => 11,
-            Shape::Singleton { .. } => 12,
-            Shape::Constant { .. } => 13,
-            Shape::Linear { .. } => 14,
+            Shape::Ramp { .. } => 11,
+            Shape::Rectangle { .. } => 12,
+            Shape::Cosine { .. } => 13,
+            Shape::Spike { .. } => 14,
+            Shape::Concave { .. } => 15,
+            Shape::Points { .. } => 16,
+            Shape::Singleton { .. } => 17,
+            Shape::Constant { .. } => 18,
+            Shape::Linear { .. } => 19,
         };
         &SHAPES[index]
     }
@@ -836,6 +981,11 @@ impl Shape {
             Shape::SShape { a, b } => Mf::S(a, b),
             Shape::ZShape { a, b } => Mf::Z(a, b),
             Shape::PiShape { a, b, c, d } => Mf::Pi(a, b, c, d),
+            Shape::Ramp { start, end } => Mf::Ramp(start, end),
+            Shape::Rectangle { start, end } => Mf::Rect(start, end),
+            Shape::Cosine { center, width } => Mf::Cos(center, width),
+            Shape::Spike { center, width } => Mf::Spike(center, width),
+            Shape::Concave { inflection, end } => Mf::Concave(inflection, end),
             Shape::Points { ref points } => Mf::Pts(points),
             Shape::Singleton { x } => Mf::Single(x),
             Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
@@ -871,6 +1021,9 @@ impl Shape {
             } => vec![*slope1, *center1, *slope2, *center2],
             Shape::SShape { a, b } | Shape::ZShape { a, b } => vec![*a, *b],
             Shape::PiShape { a, b, c, d } => vec![*a, *b, *c, *d],
+            Shape::Ramp { start, end } | Shape::Rectangle { start, end } => vec![*start, *end],
+            Shape::Cosine { center, width } | Shape::Spike { center, width } => vec![*center, *width],
+            Shape::Concave { inflection, end } => vec![*inflection, *end],
             Shape::Points { points } => points.iter().flat_map(|&(x, m)| [x, m]).collect(),
             Shape::Singleton { x } => vec![*x],
             Shape::Constant { c } => vec![*c],

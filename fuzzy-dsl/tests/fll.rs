@@ -304,8 +304,8 @@ fn constructs_not_in_the_language_are_named_and_located() {
         ),
         (
             "lo Triangle 0 0 1",
-            "lo Ramp 0 1",
-            "the term `Ramp` is not supported yet (t.fll:4:12)",
+            "lo Arc 0 1",
+            "the term `Arc` is not supported yet (t.fll:4:12)",
         ),
         (
             "lo Triangle 0 0 1",
@@ -506,4 +506,31 @@ proptest! {
         let mutated = format!("{}{insert}{}", &text[..at], &text[end..]);
         never_panics(&mutated)?;
     }
+}
+
+/// fuzzylite's Ramp, Rectangle, Cosine, Spike and Concave terms, on inputs and on the output
+/// (`tests/data/fuzzylite/fuzzylite_terms.fll`, our own engine), against pyfuzzylite 8.0.6
+/// at a resolution of 1,000,000 (`python3 tools/fuzzylite_reference.py
+/// fuzzy-dsl/tests/data/fuzzylite/fuzzylite_terms.fll`): 281 points, measured within
+/// 1.0e-12 of the output range.
+#[test]
+fn fuzzylite_terms_match_pyfuzzylite() {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let m = fll(&std::fs::read_to_string(dir.join("fuzzylite_terms.fll")).unwrap());
+    let csv = std::fs::read_to_string(dir.join("fuzzylite_terms.expected.csv")).unwrap();
+    let sys = &m.systems[0];
+    let range = sys.outputs[0].var.universe.hi - sys.outputs[0].var.universe.lo;
+    let mut rows = 0;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+        let got = evaluate(sys, &v[..2]).unwrap()[0];
+        assert!(
+            (got - v[2]).abs() <= 1e-9 * range,
+            "at {:?}: fz {got}, pyfuzzylite {}",
+            &v[..2],
+            v[2]
+        );
+        rows += 1;
+    }
+    assert_eq!(rows, 281);
 }

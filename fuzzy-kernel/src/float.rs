@@ -28,6 +28,8 @@ pub trait Float:
     const HALF: Self;
     /// 2.
     const TWO: Self;
+    /// pi.
+    const PI: Self;
     /// `+inf`.
     const INFINITY: Self;
     /// `-inf`.
@@ -49,6 +51,10 @@ pub trait Float:
     fn powf(self, y: Self) -> Self;
     /// Square root.
     fn sqrt(self) -> Self;
+    /// Cosine (radians).
+    fn cos(self) -> Self;
+    /// Arc cosine, in `[0, pi]`.
+    fn acos(self) -> Self;
     /// `|self|`.
     fn abs(self) -> Self;
     /// The larger, ignoring a NaN operand (IEEE `maxNum`, as `f64::max`).
@@ -64,12 +70,13 @@ pub trait Float:
 }
 
 macro_rules! float_impl {
-    ($t:ty, $exp:path, $ln:path, $pow:path, $sqrt:path, $fabs:path) => {
+    ($t:ty, $exp:path, $ln:path, $pow:path, $sqrt:path, $fabs:path, $cos:path, $acos:path) => {
         impl Float for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
             const HALF: Self = 0.5;
             const TWO: Self = 2.0;
+            const PI: Self = core::f64::consts::PI as $t;
             const INFINITY: Self = <$t>::INFINITY;
             const NEG_INFINITY: Self = <$t>::NEG_INFINITY;
             const NAN: Self = <$t>::NAN;
@@ -103,6 +110,14 @@ macro_rules! float_impl {
                 $sqrt(self)
             }
             #[inline(always)]
+            fn cos(self) -> Self {
+                $cos(self)
+            }
+            #[inline(always)]
+            fn acos(self) -> Self {
+                $acos(self)
+            }
+            #[inline(always)]
             fn abs(self) -> Self {
                 $fabs(self)
             }
@@ -130,5 +145,23 @@ macro_rules! float_impl {
     };
 }
 
-float_impl!(f64, libm::exp, libm::log, libm::pow, libm::sqrt, libm::fabs);
-float_impl!(f32, libm::expf, libm::logf, libm::powf, libm::sqrtf, libm::fabsf);
+float_impl!(
+    f64,
+    libm::exp,
+    libm::log,
+    libm::pow,
+    libm::sqrt,
+    libm::fabs,
+    libm::cos,
+    libm::acos
+);
+float_impl!(
+    f32,
+    libm::expf,
+    libm::logf,
+    libm::powf,
+    libm::sqrtf,
+    libm::fabsf,
+    libm::cosf,
+    libm::acosf
+);

@@ -33,6 +33,18 @@ pub enum Mf<'a, F> {
     Z(F, F),
     /// `pi_shape(a, b, c, d)`.
     Pi(F, F, F, F),
+    /// `ramp(start, end)`: 0 on `start`'s side, 1 from `end` on, linear between.
+    Ramp(F, F),
+    /// `rectangle(start, end)`: 1 on `[start, end]`, 0 elsewhere.
+    Rect(F, F),
+    /// `cosine(center, width)`: `(1 + cos(2 pi (x - center) / width)) / 2` within
+    /// `width / 2` of the centre, 0 elsewhere.
+    Cos(F, F),
+    /// `spike(center, width)`: `exp(-|10 (x - center) / width|)`.
+    Spike(F, F),
+    /// `concave(inflection, end)`: `(end - inflection) / (2 end - inflection - x)` on the
+    /// inflection's side of `end`, 1 beyond.
+    Concave(F, F),
     /// `points(x1, m1, ...)`: the `(x, membership)` points, `x` non-decreasing.
     Pts(&'a [(F, F)]),
     /// `singleton(x)`.
@@ -74,6 +86,31 @@ impl<F: Float> Mf<'_, F> {
             Mf::S(a, b) => s_shape(a, b, x),
             Mf::Z(a, b) => z_shape(a, b, x),
             Mf::Pi(a, b, c, d) => s_shape(a, b, x) * z_shape(c, d, x),
+            Mf::Ramp(start, end) => ramp(start, end, x),
+            Mf::Rect(start, end) => {
+                if start <= x && x <= end {
+                    F::ONE
+                } else {
+                    F::ZERO
+                }
+            }
+            Mf::Cos(center, width) => {
+                if (x - center).abs() <= F::HALF * width {
+                    F::HALF * (F::ONE + (F::TWO * F::PI * (x - center) / width).cos())
+                } else {
+                    F::ZERO
+                }
+            }
+            Mf::Spike(center, width) => (-(F::of(10.0) * (x - center) / width).abs()).exp(),
+            Mf::Concave(inflection, end) => {
+                if inflection <= end && x < end {
+                    (end - inflection) / (F::TWO * end - inflection - x)
+                } else if inflection > end && x > end {
+                    (inflection - end) / (inflection - F::TWO * end + x)
+                } else {
+                    F::ONE
+                }
+            }
             Mf::Pts(points) => points_at(points, x),
             Mf::Single(x0) => {
                 if x == x0 {
@@ -107,6 +144,11 @@ impl<F: Float> Mf<'_, F> {
             Mf::S(a, b) => ("S", [a, b, z, z], 2),
             Mf::Z(a, b) => ("Z", [a, b, z, z], 2),
             Mf::Pi(a, b, c, d) => ("Pi", [a, b, c, d], 4),
+            Mf::Ramp(a, b) => ("Ramp", [a, b, z, z], 2),
+            Mf::Rect(a, b) => ("Rect", [a, b, z, z], 2),
+            Mf::Cos(a, b) => ("Cos", [a, b, z, z], 2),
+            Mf::Spike(a, b) => ("Spike", [a, b, z, z], 2),
+            Mf::Concave(a, b) => ("Concave", [a, b, z, z], 2),
             Mf::Pts(_) => ("Pts", [z; 4], 0),
             Mf::Single(a) => ("Single", [a, z, z, z], 1),
             Mf::None => ("None", [z; 4], 0),
@@ -117,7 +159,10 @@ impl<F: Float> Mf<'_, F> {
     /// closed form on it).
     #[inline]
     pub fn is_piecewise_linear(&self) -> bool {
-        matches!(self, Mf::Tri(..) | Mf::Trap(..) | Mf::Pts(..))
+        matches!(
+            self,
+            Mf::Tri(..) | Mf::Trap(..) | Mf::Ramp(..) | Mf::Rect(..) | Mf::Pts(..)
+        )
     }
 
     /// At most how many points [`Mf::special_points`] pushes for one implied set (at
@@ -162,6 +207,17 @@ impl<F: Float> Mf<'_, F> {
                     ((d - p) / (d - c), (d - q) / (d - c))
                 }
             }
+            Mf::Ramp(start, end) => {
+                let between = (start < m && m < end) || (end < m && m < start);
+                if between {
+                    ((p - start) / (end - start), (q - start) / (end - start))
+                } else if (start < end && m > end) || (start > end && m < end) {
+                    return (F::ONE, F::ONE);
+                } else {
+                    return (F::ZERO, F::ZERO);
+                }
+            }
+            Mf::Rect(start, end) if start < m && m < end => return (F::ONE, F::ONE),
             Mf::Pts(points) => points_piece(points, p, q),
             _ => return (F::ZERO, F::ZERO),
         };
@@ -271,6 +327,48 @@ impl<F: Float> Mf<'_, F> {
                 spline_points(a, b, false, clip, w, &mut push);
                 spline_points(c, d, true, clip, w, &mut push);
             }
+            Mf::Ramp(start, end) => {
+                push(start);
+                push(end);
+                if clip {
+                    push(start + w * (end - start));
+                }
+            }
+            Mf::Rect(start, end) => {
+                push(start);
+                push(end);
+            }
+            Mf::Cos(center, width) => {
+                push(center);
+                push(center - F::HALF * width);
+                push(center + F::HALF * width);
+                if clip {
+                    // (1 + cos(2 pi t / width)) / 2 = w at |t| = width acos(2w - 1) / (2 pi).
+                    let t = width * (F::TWO * w - F::ONE).acos() / (F::TWO * F::PI);
+                    push(center - t);
+                    push(center + t);
+                }
+            }
+            Mf::Spike(center, width) => {
+                let tenth = width / F::of(10.0);
+                push(center);
+                push(center - tenth);
+                push(center + tenth);
+                if clip {
+                    let t = -w.ln() * tenth;
+                    push(center - t);
+                    push(center + t);
+                }
+            }
+            Mf::Concave(inflection, end) => {
+                push(end);
+                push(inflection);
+                // One more inflection-to-end distance out, where the curve is 1/3.
+                push(F::TWO * inflection - end);
+                if clip {
+                    push(F::TWO * end - inflection - (end - inflection) / w);
+                }
+            }
             Mf::Pts(points) => {
                 for &(x, _) in points {
                     push(x);
@@ -299,6 +397,20 @@ pub fn triangle<F: Float>(a: F, b: F, c: F, x: F) -> F {
         (x - a) / (b - a)
     } else if b < x && x < c {
         (c - x) / (c - b)
+    } else {
+        F::ZERO
+    }
+}
+
+/// fuzzylite's `Ramp`: `(x - start) / (end - start)` between the two, 1 from `end` on
+/// (away from `start`), 0 on `start`'s side.
+#[inline]
+fn ramp<F: Float>(start: F, end: F, x: F) -> F {
+    let rising = start < end;
+    if (rising && x >= end) || (!rising && x <= end) {
+        F::ONE
+    } else if (rising && x > start) || (!rising && x < start) {
+        (x - start) / (end - start)
     } else {
         F::ZERO
     }

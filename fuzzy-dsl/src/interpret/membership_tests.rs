@@ -392,3 +392,190 @@ fn pieces_are_one_sided_limits() {
     assert_eq!(linear_piece(&t, 1.0, 2.0), (1.0, 1.0));
     assert_eq!(linear_piece(&t, 2.0, 3.0), (1.0, 0.5));
 }
+
+/// fuzzylite's terms (Ramp, Rectangle, Cosine, Spike, Concave) against pyfuzzylite itself.
+mod fuzzylite_terms {
+    use super::*;
+
+    // Generated with pyfuzzylite 8.0.6 (`pip install pyfuzzylite==8.0.6`):
+    // term.membership(x) for x in XS, printed with repr().
+    const XS: [f64; 13] = [-6.0, -2.0, -1.0, -0.5, 0.0, 0.3, 1.0, 1.7, 2.5, 3.0, 3.5, 4.0, 7.0];
+    const FUZZYLITE: &[(&str, [f64; 13])] = &[
+        (
+            "Ramp { start: -1.0, end: 3.0 }",
+            [0.0, 0.0, 0.0, 0.125, 0.25, 0.325, 0.5, 0.675, 0.875, 1.0, 1.0, 1.0, 1.0],
+        ),
+        (
+            "Ramp { start: 3.0, end: -1.0 }",
+            [1.0, 1.0, 1.0, 0.875, 0.75, 0.675, 0.5, 0.325, 0.125, 0.0, 0.0, 0.0, 0.0],
+        ),
+        (
+            "Rectangle { start: -1.0, end: 3.0 }",
+            [0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0],
+        ),
+        (
+            "Cosine { center: 1.0, width: 6.0 }",
+            [
+                0.0,
+                0.0,
+                0.2500000000000001,
+                0.5,
+                0.75,
+                0.8715724127386972,
+                1.0,
+                0.8715724127386972,
+                0.5,
+                0.2500000000000001,
+                0.06698729810778076,
+                0.0,
+                0.0,
+            ],
+        ),
+        (
+            "Spike { center: 1.0, width: 4.0 }",
+            [
+                2.5109991557439816e-08,
+                0.0005530843701478336,
+                0.006737946999085467,
+                0.02351774585600911,
+                0.0820849986238988,
+                0.1737739434504451,
+                1.0,
+                0.1737739434504451,
+                0.02351774585600911,
+                0.006737946999085467,
+                0.0019304541362277093,
+                0.0005530843701478336,
+                3.059023205018258e-07,
+            ],
+        ),
+        (
+            "Concave { inflection: -1.0, end: 3.0 }",
+            [
+                0.3076923076923077,
+                0.4444444444444444,
+                0.5,
+                0.5333333333333333,
+                0.5714285714285714,
+                0.5970149253731343,
+                0.6666666666666666,
+                0.7547169811320755,
+                0.8888888888888888,
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+            ],
+        ),
+        (
+            "Concave { inflection: 3.0, end: -1.0 }",
+            [
+                1.0,
+                1.0,
+                1.0,
+                0.8888888888888888,
+                0.8,
+                0.7547169811320755,
+                0.6666666666666666,
+                0.5970149253731343,
+                0.5333333333333333,
+                0.5,
+                0.47058823529411764,
+                0.4444444444444444,
+                0.3333333333333333,
+            ],
+        ),
+    ];
+
+    fn shapes() -> Vec<Shape> {
+        vec![
+            Shape::Ramp { start: -1.0, end: 3.0 },
+            Shape::Ramp { start: 3.0, end: -1.0 },
+            Shape::Rectangle { start: -1.0, end: 3.0 },
+            Shape::Cosine {
+                center: 1.0,
+                width: 6.0,
+            },
+            Shape::Spike {
+                center: 1.0,
+                width: 4.0,
+            },
+            Shape::Concave {
+                inflection: -1.0,
+                end: 3.0,
+            },
+            Shape::Concave {
+                inflection: 3.0,
+                end: -1.0,
+            },
+        ]
+    }
+
+    #[test]
+    fn values_are_fuzzylites() {
+        let shapes = shapes();
+        assert_eq!(shapes.len(), FUZZYLITE.len());
+        for (s, (name, want)) in shapes.iter().zip(FUZZYLITE) {
+            assert_eq!(format!("{s:?}"), *name);
+            for (x, want) in XS.iter().zip(want) {
+                let got = membership(s, *x);
+                assert!((got - want).abs() <= 1e-15, "{name} at {x}: {got} (fuzzylite {want})");
+            }
+        }
+    }
+
+    /// Every extra special point under `min` is where the shape equals the strength.
+    #[test]
+    fn clip_crossings() {
+        for s in shapes() {
+            for w in [0.1, 0.3, 0.7, 0.95] {
+                let (mut plain, mut clipped) = (Vec::new(), Vec::new());
+                special_points(&s, Implication::Product, w, &mut plain);
+                special_points(&s, Implication::Min, w, &mut clipped);
+                for x in clipped.iter().filter(|x| !plain.contains(x)) {
+                    assert!((membership(&s, *x) - w).abs() < 1e-12, "{s:?} at {w}: μ({x})");
+                }
+                if !matches!(s, Shape::Rectangle { .. }) {
+                    assert!(clipped.len() > plain.len(), "{s:?} at {w}: no crossing");
+                }
+            }
+        }
+    }
+
+    /// The straight pieces of ramp and rectangle are the one-sided limits of the formula.
+    #[test]
+    fn pieces() {
+        let up = Shape::Ramp { start: -1.0, end: 3.0 };
+        assert_eq!(linear_piece(&up, -2.0, -1.0), (0.0, 0.0));
+        assert_eq!(linear_piece(&up, -1.0, 1.0), (0.0, 0.5));
+        assert_eq!(linear_piece(&up, 3.0, 5.0), (1.0, 1.0));
+        let down = Shape::Ramp { start: 3.0, end: -1.0 };
+        assert_eq!(linear_piece(&down, 1.0, 3.0), (0.5, 0.0));
+        assert_eq!(linear_piece(&down, -3.0, -1.0), (1.0, 1.0));
+        assert_eq!(linear_piece(&down, 3.0, 4.0), (0.0, 0.0));
+        let r = Shape::Rectangle { start: -1.0, end: 3.0 };
+        assert_eq!(linear_piece(&r, -2.0, -1.0), (0.0, 0.0));
+        assert_eq!(linear_piece(&r, -1.0, 3.0), (1.0, 1.0));
+        assert_eq!(linear_piece(&r, 3.0, 4.0), (0.0, 0.0));
+        for s in [up, down, r] {
+            assert!(s.is_piecewise_linear());
+        }
+    }
+
+    /// The smooth ones are continuous across their special points (spike and concave have
+    /// a kink, cosine a curvature jump, none a step).
+    #[test]
+    fn smooth_ones_are_continuous() {
+        for s in shapes().into_iter().filter(|s| !s.is_piecewise_linear()) {
+            let mut pts = Vec::new();
+            special_points(&s, Implication::Min, 0.3, &mut pts);
+            for x in pts {
+                let (l, m, r) = (membership(&s, x - 1e-9), membership(&s, x), membership(&s, x + 1e-9));
+                assert!(
+                    (l - m).abs() < 1e-7 && (r - m).abs() < 1e-7,
+                    "{s:?} at {x}: {l} {m} {r}"
+                );
+            }
+        }
+    }
+}
