@@ -539,8 +539,8 @@ pub static SHAPES: &[ShapeInfo] = &[
         rules: &[ParamRule::NotAllEqual(&[(0, 1)], "a ramp's start and end must differ")],
         peak: Peak::Beyond(1, 0),
         spread: &[],
-        fis: None,
-        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        // fuzzylite's FisExporter and FclExporter names (MATLAB and jFuzzyLogic have none).
+        fis: foreign("rampmf", SAME2, "[start end]"),
         fcl: foreign("Ramp", SAME2, "start end"),
         fll: foreign("Ramp", SAME2, "start end"),
         build: |p| Shape::Ramp { start: p[0], end: p[1] },
@@ -556,8 +556,8 @@ pub static SHAPES: &[ShapeInfo] = &[
         rules: &[ParamRule::Less(0, 1, "a rectangle's start must be below its end")],
         peak: Peak::Between(0, 1),
         spread: &[],
-        fis: None,
-        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        // fuzzylite's FisExporter and FclExporter names (MATLAB and jFuzzyLogic have none).
+        fis: foreign("rectmf", SAME2, "[start end]"),
         fcl: foreign("Rectangle", SAME2, "start end"),
         fll: foreign("Rectangle", SAME2, "start end"),
         build: |p| Shape::Rectangle { start: p[0], end: p[1] },
@@ -576,8 +576,8 @@ pub static SHAPES: &[ShapeInfo] = &[
             centre: 0,
             width: Width::Param(1),
         }],
-        fis: None,
-        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        // fuzzylite's FisExporter and FclExporter names (MATLAB and jFuzzyLogic have none).
+        fis: foreign("cosinemf", SAME2, "[center width]"),
         fcl: foreign("Cosine", SAME2, "center width"),
         fll: foreign("Cosine", SAME2, "center width"),
         build: |p| Shape::Cosine { center: p[0], width: p[1] },
@@ -596,8 +596,8 @@ pub static SHAPES: &[ShapeInfo] = &[
             centre: 0,
             width: Width::Param(1),
         }],
-        fis: None,
-        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        // fuzzylite's FisExporter and FclExporter names (MATLAB and jFuzzyLogic have none).
+        fis: foreign("spikemf", SAME2, "[center width]"),
         fcl: foreign("Spike", SAME2, "center width"),
         fll: foreign("Spike", SAME2, "center width"),
         build: |p| Shape::Spike { center: p[0], width: p[1] },
@@ -613,8 +613,8 @@ pub static SHAPES: &[ShapeInfo] = &[
         rules: &[ParamRule::NotAllEqual(&[(0, 1)], "a concave's inflection and end must differ")],
         peak: Peak::Beyond(1, 0),
         spread: &[],
-        fis: None,
-        // fuzzylite's class name, as its FclExporter writes it (jFuzzyLogic has none).
+        // fuzzylite's FisExporter and FclExporter names (MATLAB and jFuzzyLogic have none).
+        fis: foreign("concavemf", SAME2, "[inflection end]"),
         fcl: foreign("Concave", SAME2, "inflection end"),
         fll: foreign("Concave", SAME2, "inflection end"),
         build: |p| Shape::Concave {
