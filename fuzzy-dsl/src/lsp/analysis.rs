@@ -120,22 +120,8 @@ pub const OPERATORS: &[(&str, &[&str])] = &[
     ),
 ];
 
-const KEYWORDS: &[&str] = &[
-    "system",
-    "input",
-    "output",
-    "in",
-    "default",
-    "triangles",
-    "table",
-    "if",
-    "then",
-    "is",
-    "not",
-    "and",
-    "or",
-    "with",
-];
+/// The `.fz` keywords (completion offers them; names may not be one).
+const KEYWORDS: &[&str] = crate::keywords::FZ;
 
 impl Analysis {
     /// Analyse `text`, named `path` (its extension picks the format: `.fis` and `.fcl` get
