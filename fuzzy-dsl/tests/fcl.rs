@@ -604,7 +604,12 @@ END_FUNCTION_BLOCK
         let got = evaluate(s, &[x, y]).unwrap()[0];
         assert!((got - want).abs() < 1e-12, "({x}, {y}): {got} vs {want}");
     }
-    let r = rendered(&fcl_err(&text.replace("  ACCU : MAX;", "  DEFAULT := nan;")));
-    assert!(r.contains("`DEFAULT := NaN` (no default) is not supported"), "{r}");
+    // `DEFAULT := NaN` (fuzzylite's "no value") is read as no default, with a located warning.
+    let nan = text.replace("  ACCU : MAX;", "  DEFAULT := nan;");
+    let (m, warnings) = load_as(Format::Fcl, "bad.fcl", nan.as_bytes(), ImportOptions::default()).unwrap();
+    let r = warnings.render();
+    assert!(r.contains("`DEFAULT := NaN` (no default) is not supported yet"), "{r}");
     assert!(r.contains("bad.fcl:22:14"), "{r}");
+    let out = &m.systems[0].outputs[0];
+    assert_eq!(out.default, 0.5 * (out.var.universe.lo + out.var.universe.hi));
 }

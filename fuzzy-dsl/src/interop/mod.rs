@@ -112,7 +112,7 @@ pub fn load_as(
     let tree = match format {
         Format::Fz => return crate::load(path, text),
         Format::Fis => fis::parse(&file, options),
-        Format::Fcl => fcl::parse(&file, options),
+        Format::Fcl => return fcl::load(&file, options),
         Format::Fll => return fll::load(&file, options),
     };
     match tree {

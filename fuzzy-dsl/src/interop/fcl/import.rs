@@ -20,10 +20,19 @@ type P<'i> = Pair<'i, Rule>;
 ///
 /// `options` is ignored: see the [module docs](self).
 pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec<Diagnostic>> {
+    parse_warned(file, options).map(|(tree, _)| tree)
+}
+
+/// [`parse`], with the importer's warnings (what is read leniently, e.g. `DEFAULT := NaN`).
+pub(super) fn parse_warned(
+    file: &SourceFile,
+    options: ImportOptions,
+) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
     crate::limits::check_nesting(file.text(), crate::limits::Syntax::Fcl).map_err(|d| vec![d])?;
     let _ = options;
     let mut pairs = FclParser::parse(Rule::file, file.text()).map_err(|e| vec![syntax_error(file, e)])?;
     let mut errors = Vec::new();
+    let mut warnings = Vec::new();
     let mut systems = Vec::new();
     if let Some(top) = pairs.next() {
         for fb in top.into_inner().filter(|p| p.as_rule() == Rule::function_block) {
@@ -31,6 +40,7 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
             b.read(fb);
             let sys = b.system();
             errors.append(&mut b.errors);
+            warnings.append(&mut b.warnings);
             systems.push(sys);
         }
     }
@@ -43,7 +53,7 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
         );
     }
     if errors.is_empty() {
-        Ok(ast::File { systems })
+        Ok((ast::File { systems }, warnings))
     } else {
         Err(errors)
     }
@@ -164,6 +174,7 @@ struct Block {
     defuzzify: Vec<VarBlock>,
     rule_blocks: Vec<RuleBlock>,
     errors: Vec<Diagnostic>,
+    warnings: Vec<Diagnostic>,
 }
 
 impl Block {
@@ -288,11 +299,14 @@ impl Block {
                             "the model has no memory of the previous output; give a number, e.g. `DEFAULT := 0;`",
                         );
                     } else if n.as_rule() == Rule::kw_nan {
-                        self.error(
-                            "`DEFAULT := NaN` (no default) is not supported",
-                            span(&n),
-                            "not supported",
-                            "the model gives a number when no rule fires; write one, e.g. `DEFAULT := 0;`",
+                        // As FLL's `default: nan`: read as no default (the middle of the range).
+                        self.warnings.push(
+                            Diagnostic::warning(
+                                "`DEFAULT := NaN` (no default) is not supported yet: fz returns the middle of the range when no rule fires",
+                                span(&n),
+                            )
+                            .with_label("fuzzylite returns NaN here")
+                            .with_hint("write the value the controller should give when no rule fires, e.g. `DEFAULT := 0;`, to silence this"),
                         );
                     } else {
                         v.default = Some(number(&n));

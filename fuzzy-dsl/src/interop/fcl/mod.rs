@@ -34,8 +34,11 @@
 //! concluded by two rules; with `MAX`/`BSUM` and a singleton concluded twice the result
 //! would differ, so such a file is refused (located at the second conclusion).
 //!
+//! `DEFAULT := NaN` (fuzzylite's "none") is read as no default (the middle of the range, as
+//! FLL's `default: nan`), with a located warning.
+//!
 //! Refused with a located error saying what is not supported: other variable types, plain
-//! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `DEFAULT := NaN` (fuzzylite's "none"), `AND : BDIF`, `OR : BSUM`, unknown
+//! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `AND : BDIF`, `OR : BSUM`, unknown
 //! operators and methods, `COG` on singleton outputs (write `COGS`), different methods or
 //! accumulations for the outputs of one block (the model has one per system), different
 //! weights for the conclusions of one rule, rule blocks whose operators differ,
@@ -71,3 +74,20 @@ use super::{ExportError, ImportOptions};
 
 pub use export::export;
 pub use import::parse;
+
+/// Read `file` as FCL and check it: the model with every warning (the importer's, then the
+/// checker's), or every error.
+pub(super) fn load(
+    file: &crate::diagnostic::SourceFile,
+    options: ImportOptions,
+) -> Result<(crate::model::Model, crate::Diagnostics), crate::Diagnostics> {
+    let (tree, warnings) = import::parse_warned(file, options).map_err(|d| crate::Diagnostics::new(file.clone(), d))?;
+    let with_ours = |ds: crate::Diagnostics| {
+        let items = warnings.iter().cloned().chain(ds.items).collect();
+        crate::Diagnostics::new(file.clone(), items)
+    };
+    match crate::check::check(file, &tree) {
+        Ok((model, ds)) => Ok((model, with_ours(ds))),
+        Err(ds) => Err(with_ours(ds)),
+    }
+}
