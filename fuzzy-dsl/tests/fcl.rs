@@ -613,3 +613,63 @@ END_FUNCTION_BLOCK
     let out = &m.systems[0].outputs[0];
     assert_eq!(out.default, 0.5 * (out.var.universe.lo + out.var.universe.hi));
 }
+
+/// fuzzylite's FCL dialect for Sugeno outputs (what its FclExporter writes): `Linear c1 ...
+/// cn c0` and `Constant c` terms, `METHOD : COGS`, `DEFAULT := nan`. Read as the `.fz`
+/// system below (the terms' values checked by hand at one point).
+#[test]
+fn fuzzylites_linear_and_constant_terms_are_read() {
+    let text = "FUNCTION_BLOCK sg
+VAR_INPUT
+  a: REAL;
+  b: REAL;
+END_VAR
+VAR_OUTPUT
+  y: REAL;
+END_VAR
+FUZZIFY a
+  RANGE := (0.000 .. 10.000);
+  TERM lo := Ramp 10.000 0.000;
+  TERM hi := Ramp 0.000 10.000;
+END_FUZZIFY
+FUZZIFY b
+  RANGE := (-1.000 .. 1.000);
+  TERM n := Triangle -1.000 -1.000 1.000;
+  TERM p := Triangle -1.000 1.000 1.000;
+END_FUZZIFY
+DEFUZZIFY y
+  RANGE := (-50.000 .. 50.000);
+  TERM plane := Linear 2.000 -3.000 0.500;
+  TERM flat := Constant 4.000;
+  METHOD : COGS;
+  DEFAULT := nan;
+END_DEFUZZIFY
+RULEBLOCK
+  AND : MIN;
+  RULE 1 : if a is lo and b is n then y is plane
+  RULE 2 : if a is hi or b is p then y is flat
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+";
+    let (m, warnings) = load_as(Format::Fcl, "sg.fcl", text.as_bytes(), ImportOptions::default()).unwrap();
+    assert!(warnings.render().contains("`DEFAULT := NaN`"), "{}", warnings.render());
+    let want = fz("system sg {
+        input a in [0, 10] { lo = ramp(10, 0)  hi = ramp(0, 10) }
+        input b in [-1, 1] { n = triangle(-1, -1, 1)  p = triangle(-1, 1, 1) }
+        output y in [-50, 50] { plane = linear(2, -3, 0.5)  flat = constant(4) }
+        defuzzifier = weighted_average
+        if a is lo and b is n then y is plane
+        if a is hi or b is p then y is flat
+    }");
+    let (got, want) = (&m.systems[0], &want.systems[0]);
+    assert_eq!(got.ops, want.ops);
+    for i in 0..=20 {
+        for j in 0..=20 {
+            let x = [0.5 * f64::from(i), -1.0 + 0.1 * f64::from(j)];
+            assert_eq!(evaluate(got, &x).unwrap(), evaluate(want, &x).unwrap(), "at {x:?}");
+        }
+    }
+    // At a = 2, b = -0.5: rule 1 fires min(0.8, 0.75) = 0.75 with 2·2 - 3·(-0.5) + 0.5 = 6,
+    // rule 2 max(0.2, 0.25) = 0.25 with 4: (0.75·6 + 0.25·4) / (0.75 + 0.25) = 5.5.
+    assert!((evaluate(got, &[2.0, -0.5]).unwrap()[0] - 5.5).abs() < 1e-12);
+}

@@ -473,7 +473,7 @@ impl Block {
         }
         let sugeno = defuzzify
             .iter()
-            .any(|b| b.terms.iter().any(|t| matches!(t.body, Body::Singleton(_))));
+            .any(|b| b.terms.iter().any(|t| is_sugeno_term(&t.body)));
         let rule_blocks = std::mem::take(&mut self.rule_blocks);
         items.extend(self.operators(&rule_blocks, &defuzzify, sugeno, name.span));
         for rb in rule_blocks {
@@ -955,9 +955,21 @@ fn shape_spec(name: &str) -> Option<(&'static str, Foreign)> {
 }
 
 /// The fuzzylite class the importer reads for a shape: membership functions with a fixed
-/// parameter count.
+/// parameter count, and the Sugeno-only terms (`Linear c1 ... cn c0`, `Constant c`, as
+/// fuzzylite's FclExporter writes them).
 fn fll_class(s: &ShapeInfo) -> Option<Foreign> {
-    s.fll.filter(|_| s.membership && s.params.count().is_some())
+    s.fll.filter(|_| !s.membership || s.params.count().is_some())
+}
+
+/// Whether an output term makes its system Sugeno: a singleton, or a Sugeno-only shape.
+fn is_sugeno_term(body: &Body) -> bool {
+    match body {
+        Body::Singleton(_) => true,
+        Body::Shape(name, ..) => shape_spec(&name.name)
+            .and_then(|(keyword, _)| crate::shapes::lookup(keyword))
+            .is_some_and(|s| !s.membership),
+        Body::Points(..) => false,
+    }
 }
 
 /// The hint for an unknown shape.

@@ -34,6 +34,10 @@
 //! concluded by two rules; with `MAX`/`BSUM` and a singleton concluded twice the result
 //! would differ, so such a file is refused (located at the second conclusion).
 //!
+//! fuzzylite's FclExporter writes its own class names for shapes IEC 61131-7 lacks; they are
+//! read in fuzzylite's parameter order, including the Sugeno terms `Linear c1 ... cn c0` and
+//! `Constant c` (an output with one is a Sugeno output).
+//!
 //! `DEFAULT := NaN` (fuzzylite's "none") is read as no default (the middle of the range, as
 //! FLL's `default: nan`), with a located warning.
 //!
