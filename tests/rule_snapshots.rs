@@ -70,7 +70,8 @@ fn peak(shape: &Shape) -> f64 {
         Shape::SShape { b, .. } => b,
         Shape::ZShape { a, .. } => a,
         Shape::PiShape { b, c, .. } => 0.5 * (b + c),
-        Shape::Ramp { end, .. } | Shape::Concave { end, .. } => end,
+        Shape::Ramp { end, .. } | Shape::Concave { end, .. } | Shape::Arc { end, .. } => end,
+        Shape::SemiEllipse { start, end } => 0.5 * (start + end),
         Shape::Rectangle { start, end } => 0.5 * (start + end),
         Shape::Cosine { center, .. } | Shape::Spike { center, .. } => center,
         Shape::Points { ref points } => {

@@ -191,6 +191,7 @@ fn breakpoints(shape: &Shape) -> Vec<f64> {
         Shape::Gauss2 { mean1, mean2, .. } => vec![mean1, mean2],
         Shape::Cosine { center, width } => vec![center - 0.5 * width, center, center + 0.5 * width],
         Shape::Spike { center, .. } => vec![center],
+        Shape::SemiEllipse { start, end } => vec![start, 0.5 * start + 0.5 * end, end],
         Shape::Concave { end, .. } => vec![end],
         Shape::Sigmoid { .. } | Shape::ProdSigmoid { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {
             vec![]
@@ -232,6 +233,11 @@ fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
         Shape::PiShape { a, b, c, d } => (a < x && x < d, b <= x && x <= c),
         Shape::Cosine { center, width } => ((x - center).abs() < 0.5 * width, x == center),
         Shape::Spike { center, .. } => (true, x == center),
+        Shape::SemiEllipse { start, end } => (start < x && x < end, x == 0.5 * start + 0.5 * end),
+        Shape::Arc { start, end } => (
+            (start < end && x > start) || (start > end && x < start),
+            (start < end && x >= end) || (start > end && x <= end),
+        ),
         Shape::Concave { inflection, end } => (true, (inflection < end && x >= end) || (inflection > end && x <= end)),
         Shape::Constant { .. } | Shape::Linear { .. } => (false, false),
     }

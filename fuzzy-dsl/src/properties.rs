@@ -559,6 +559,14 @@ fn mirror(shape: &Shape) -> Option<Shape> {
             inflection: -inflection,
             end: -end,
         },
+        Shape::SemiEllipse { start, end } => Shape::SemiEllipse {
+            start: -end,
+            end: -start,
+        },
+        Shape::Arc { start, end } => Shape::Arc {
+            start: -start,
+            end: -end,
+        },
         Shape::SShape { a, b } => Shape::ZShape { a: -b, b: -a },
         Shape::ZShape { a, b } => Shape::SShape { a: -b, b: -a },
         Shape::Gauss2 {

@@ -177,6 +177,8 @@ pub enum Peak {
     From(usize),
     /// From `-inf` to a parameter.
     UpTo(usize),
+    /// The middle of two parameters.
+    Middle(usize, usize),
     /// From the first parameter to infinity on the side away from the second (a ramp's
     /// `end`, away from its `start`).
     Beyond(usize, usize),
@@ -194,6 +196,7 @@ impl Peak {
             Peak::Between(i, j) => Some((ps[i].min(ps[j]), ps[i].max(ps[j]))),
             Peak::From(i) => Some((ps[i], f64::INFINITY)),
             Peak::UpTo(i) => Some((f64::NEG_INFINITY, ps[i])),
+            Peak::Middle(i, j) => Some((0.5 * ps[i] + 0.5 * ps[j], 0.5 * ps[i] + 0.5 * ps[j])),
             Peak::Beyond(i, away) if ps[away] <= ps[i] => Some((ps[i], f64::INFINITY)),
             Peak::Beyond(i, _) => Some((f64::NEG_INFINITY, ps[i])),
             Peak::Points => Some(points_top(ps)),
@@ -623,6 +626,39 @@ pub static SHAPES: &[ShapeInfo] = &[
         },
     },
     ShapeInfo {
+        keyword: "semi_ellipse",
+        params: named(&["start", "end"]),
+        signature: "semi_ellipse(start, end): the upper half of an ellipse over [start, end], 1 at the middle",
+        example: &[-4.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Less(0, 1, "a semi_ellipse's start must be below its end")],
+        peak: Peak::Middle(0, 1),
+        spread: &[],
+        // fuzzylite's class name (newer than the C++ 6.0 exporters: no FIS or FCL name).
+        fis: None,
+        fcl: foreign("SemiEllipse", SAME2, "start end"),
+        fll: foreign("SemiEllipse", SAME2, "start end"),
+        build: |p| Shape::SemiEllipse { start: p[0], end: p[1] },
+    },
+    ShapeInfo {
+        keyword: "arc",
+        params: named(&["start", "end"]),
+        signature: "arc(start, end): a quarter circle from 0 at start to 1 at end, 1 beyond",
+        example: &[-4.0, 2.0],
+        piecewise_linear: false,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::NotAllEqual(&[(0, 1)], "an arc's start and end must differ")],
+        peak: Peak::Beyond(1, 0),
+        spread: &[],
+        fis: None,
+        fcl: foreign("Arc", SAME2, "start end"),
+        fll: foreign("Arc", SAME2, "start end"),
+        build: |p| Shape::Arc { start: p[0], end: p[1] },
+    },
+    ShapeInfo {
         keyword: "points",
         params: Params::Pairs,
         signature: "points(x1, m1, x2, m2, ...): at least two (x, membership) pairs, x non-decreasing",
@@ -875,6 +911,23 @@ pub enum Shape {
         /// Where it reaches 1.
         end: f64,
     },
+    /// fuzzylite's `SemiEllipse`: `sqrt(r² - (x - c)²) / r` on `[start, end]` with
+    /// `r = (end - start) / 2`, `c = start + r`; 0 elsewhere; `start < end`.
+    SemiEllipse {
+        /// Left end.
+        start: f64,
+        /// Right end.
+        end: f64,
+    },
+    /// fuzzylite's `Arc`: `sqrt(r² - (x - end)²) / |r|` between `start` and `end` with
+    /// `r = end - start` (a quarter circle rising from 0 at `start` to 1 at `end`), 1 from
+    /// `end` on (away from `start`), 0 on `start`'s side; `start != end`.
+    Arc {
+        /// Where it leaves 0.
+        start: f64,
+        /// Where it reaches 1.
+        end: f64,
+    },
     /// Piecewise linear through `(x, μ)` points (IEC 61131-7 `TERM t := (x1, m1) (x2, m2) ...`,
     /// fuzzylite `Discrete`; MATLAB `linsmf(a, b)` is `[(a, 0), (b, 1)]`, `linzmf(a, b)` is
     /// `[(a, 1), (b, 0)]`). At least 2 points, `x` non-decreasing, `μ` in `[0, 1]`. Between
@@ -926,10 +979,12 @@ impl Shape {
             Shape::Cosine { .. } => 13,
             Shape::Spike { .. } => 14,
             Shape::Concave { .. } => 15,
-            Shape::Points { .. } => 16,
-            Shape::Singleton { .. } => 17,
-            Shape::Constant { .. } => 18,
-            Shape::Linear { .. } => 19,
+            Shape::SemiEllipse { .. } => 16,
+            Shape::Arc { .. } => 17,
+            Shape::Points { .. } => 18,
+            Shape::Singleton { .. } => 19,
+            Shape::Constant { .. } => 20,
+            Shape::Linear { .. } => 21,
         };
         &SHAPES[index]
     }
@@ -986,6 +1041,8 @@ impl Shape {
             Shape::Cosine { center, width } => Mf::Cos(center, width),
             Shape::Spike { center, width } => Mf::Spike(center, width),
             Shape::Concave { inflection, end } => Mf::Concave(inflection, end),
+            Shape::SemiEllipse { start, end } => Mf::SemiEllipse(start, end),
+            Shape::Arc { start, end } => Mf::Arc(start, end),
             Shape::Points { ref points } => Mf::Pts(points),
             Shape::Singleton { x } => Mf::Single(x),
             Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
@@ -1021,7 +1078,10 @@ impl Shape {
             } => vec![*slope1, *center1, *slope2, *center2],
             Shape::SShape { a, b } | Shape::ZShape { a, b } => vec![*a, *b],
             Shape::PiShape { a, b, c, d } => vec![*a, *b, *c, *d],
-            Shape::Ramp { start, end } | Shape::Rectangle { start, end } => vec![*start, *end],
+            Shape::Ramp { start, end }
+            | Shape::Rectangle { start, end }
+            | Shape::SemiEllipse { start, end }
+            | Shape::Arc { start, end } => vec![*start, *end],
             Shape::Cosine { center, width } | Shape::Spike { center, width } => vec![*center, *width],
             Shape::Concave { inflection, end } => vec![*inflection, *end],
             Shape::Points { points } => points.iter().flat_map(|&(x, m)| [x, m]).collect(),

@@ -304,8 +304,8 @@ fn constructs_not_in_the_language_are_named_and_located() {
         ),
         (
             "lo Triangle 0 0 1",
-            "lo Arc 0 1",
-            "the term `Arc` is not supported yet (t.fll:4:12)",
+            "lo Binary 0 1",
+            "the term `Binary` is not supported yet (t.fll:4:12)",
         ),
         (
             "lo Triangle 0 0 1",

@@ -45,6 +45,10 @@ pub enum Mf<'a, F> {
     /// `concave(inflection, end)`: `(end - inflection) / (2 end - inflection - x)` on the
     /// inflection's side of `end`, 1 beyond.
     Concave(F, F),
+    /// `semi_ellipse(start, end)`: the upper half of the ellipse over `[start, end]`, of height 1.
+    SemiEllipse(F, F),
+    /// `arc(start, end)`: a quarter circle from 0 at `start` to 1 at `end`, 1 beyond.
+    Arc(F, F),
     /// `points(x1, m1, ...)`: the `(x, membership)` points, `x` non-decreasing.
     Pts(&'a [(F, F)]),
     /// `singleton(x)`.
@@ -111,6 +115,28 @@ impl<F: Float> Mf<'_, F> {
                     F::ONE
                 }
             }
+            Mf::SemiEllipse(start, end) => {
+                let r = F::HALF * (end - start);
+                let t = x - (start + r);
+                if start <= x && x <= end {
+                    (r * r - t * t).sqrt() / r
+                } else {
+                    F::ZERO
+                }
+            }
+            Mf::Arc(start, end) => {
+                // fuzzylite's Arc: radius end - start, centre at `end`.
+                let r = end - start;
+                let t = x - end;
+                let on = (start < end && start <= x && x <= end) || (start > end && end <= x && x <= start);
+                if on {
+                    (r * r - t * t).sqrt() / r.abs()
+                } else if (start < end && x > end) || (start > end && x < end) {
+                    F::ONE
+                } else {
+                    F::ZERO
+                }
+            }
             Mf::Pts(points) => points_at(points, x),
             Mf::Single(x0) => {
                 if x == x0 {
@@ -149,6 +175,8 @@ impl<F: Float> Mf<'_, F> {
             Mf::Cos(a, b) => ("Cos", [a, b, z, z], 2),
             Mf::Spike(a, b) => ("Spike", [a, b, z, z], 2),
             Mf::Concave(a, b) => ("Concave", [a, b, z, z], 2),
+            Mf::SemiEllipse(a, b) => ("SemiEllipse", [a, b, z, z], 2),
+            Mf::Arc(a, b) => ("Arc", [a, b, z, z], 2),
             Mf::Pts(_) => ("Pts", [z; 4], 0),
             Mf::Single(a) => ("Single", [a, z, z, z], 1),
             Mf::None => ("None", [z; 4], 0),
@@ -367,6 +395,26 @@ impl<F: Float> Mf<'_, F> {
                 push(F::TWO * inflection - end);
                 if clip {
                     push(F::TWO * end - inflection - (end - inflection) / w);
+                }
+            }
+            Mf::SemiEllipse(start, end) => {
+                let r = F::HALF * (end - start);
+                push(start);
+                push(start + r);
+                push(end);
+                if clip {
+                    // sqrt(r² - t²) / r = w at |t| = r sqrt(1 - w²).
+                    let t = r * (F::ONE - w * w).sqrt();
+                    push(start + r - t);
+                    push(start + r + t);
+                }
+            }
+            Mf::Arc(start, end) => {
+                push(start);
+                push(end);
+                if clip {
+                    // 1 at `end`, w at distance |r| sqrt(1 - w²) from it, towards `start`.
+                    push(end - (end - start) * (F::ONE - w * w).sqrt());
                 }
             }
             Mf::Pts(points) => {

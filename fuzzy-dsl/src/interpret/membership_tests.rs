@@ -393,7 +393,8 @@ fn pieces_are_one_sided_limits() {
     assert_eq!(linear_piece(&t, 2.0, 3.0), (1.0, 0.5));
 }
 
-/// fuzzylite's terms (Ramp, Rectangle, Cosine, Spike, Concave) against pyfuzzylite itself.
+/// fuzzylite's terms (Ramp, Rectangle, Cosine, Spike, Concave, SemiEllipse, Arc) against
+/// pyfuzzylite itself.
 mod fuzzylite_terms {
     use super::*;
 
@@ -485,6 +486,60 @@ mod fuzzylite_terms {
                 0.3333333333333333,
             ],
         ),
+        (
+            "SemiEllipse { start: -1.0, end: 3.0 }",
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.6614378277661477,
+                0.8660254037844386,
+                0.9367496997597597,
+                1.0,
+                0.9367496997597597,
+                0.6614378277661477,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        ),
+        (
+            "Arc { start: -1.0, end: 3.0 }",
+            [
+                0.0,
+                0.0,
+                0.0,
+                0.4841229182759271,
+                0.6614378277661477,
+                0.7378177281686853,
+                0.8660254037844386,
+                0.9457140159688869,
+                0.9921567416492215,
+                1.0,
+                1.0,
+                1.0,
+                1.0,
+            ],
+        ),
+        (
+            "Arc { start: 3.0, end: -1.0 }",
+            [
+                1.0,
+                1.0,
+                1.0,
+                0.9921567416492215,
+                0.9682458365518543,
+                0.9457140159688869,
+                0.8660254037844386,
+                0.7378177281686853,
+                0.4841229182759271,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+        ),
     ];
 
     fn shapes() -> Vec<Shape> {
@@ -508,6 +563,9 @@ mod fuzzylite_terms {
                 inflection: 3.0,
                 end: -1.0,
             },
+            Shape::SemiEllipse { start: -1.0, end: 3.0 },
+            Shape::Arc { start: -1.0, end: 3.0 },
+            Shape::Arc { start: 3.0, end: -1.0 },
         ]
     }
 
@@ -563,18 +621,20 @@ mod fuzzylite_terms {
     }
 
     /// The smooth ones are continuous across their special points (spike and concave have
-    /// a kink, cosine a curvature jump, none a step).
+    /// a kink, cosine a curvature jump, none a step; semi-ellipse and arc a vertical tangent
+    /// at their feet, where a step of 1e-9 moves the membership by sqrt(2e-9 / r)).
     #[test]
     fn smooth_ones_are_continuous() {
         for s in shapes().into_iter().filter(|s| !s.is_piecewise_linear()) {
             let mut pts = Vec::new();
             special_points(&s, Implication::Min, 0.3, &mut pts);
+            let tol = match s {
+                Shape::SemiEllipse { .. } | Shape::Arc { .. } => 1e-4,
+                _ => 1e-7,
+            };
             for x in pts {
                 let (l, m, r) = (membership(&s, x - 1e-9), membership(&s, x), membership(&s, x + 1e-9));
-                assert!(
-                    (l - m).abs() < 1e-7 && (r - m).abs() < 1e-7,
-                    "{s:?} at {x}: {l} {m} {r}"
-                );
+                assert!((l - m).abs() < tol && (r - m).abs() < tol, "{s:?} at {x}: {l} {m} {r}");
             }
         }
     }

@@ -813,11 +813,12 @@ impl Block {
                     "MAX" => Some("max"),
                     "BSUM" => Some("bounded_sum"),
                     "NSUM" | "SUM" => Some("sum"),
-                    "PROBOR" => Some("probor"),
+                    // ASUM: the algebraic sum (fuzzylite's FclExporter writes it for AlgebraicSum).
+                    "PROBOR" | "ASUM" => Some("probor"),
                     _ => None,
                 },
                 &[][..],
-                "MAX, BSUM, NSUM (or jFuzzyLogic's SUM, PROBOR)",
+                "MAX, BSUM, NSUM, ASUM (or jFuzzyLogic's SUM, PROBOR)",
             ),
         };
         if found.is_some() {

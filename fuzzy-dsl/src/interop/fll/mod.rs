@@ -34,8 +34,8 @@
 //! `UnboundedSum` (which counts every activation, as the model does).
 //!
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
-//! them to the language): the terms `Arc`, `Binary`, `Function` (its formula is parsed with
-//! [`crate::expr`] first, so a typo is located), `SemiEllipse`; heights other than 1; the hedges `very`, `somewhat`, `extremely`,
+//! them to the language): the terms `Binary`, `Function` (its formula is parsed with
+//! [`crate::expr`] first, so a typo is located); heights other than 1; the hedges `very`, `somewhat`, `extremely`,
 //! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
 //! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
 //! `EinsteinSum`, `HamacherSum`, `NilpotentMaximum` (and `AlgebraicSum` anywhere it has no
