@@ -109,15 +109,21 @@ pub fn load_as(
         Err(_) => return crate::load_bytes(path, bytes),
     };
     let file = SourceFile::new(path, text);
-    let tree = match format {
+    let parsed = match format {
         Format::Fz => return crate::load(path, text),
-        Format::Fis => fis::parse(&file, options),
-        Format::Fcl => return fcl::load(&file, options),
-        Format::Fll => return fll::load(&file, options),
+        Format::Fis => fis::parse(&file, options).map(|tree| (tree, Vec::new())),
+        Format::Fcl => fcl::parse_warned(&file, options),
+        Format::Fll => fll::parse(&file, options),
     };
-    match tree {
-        Ok(tree) => crate::check::check(&file, &tree),
-        Err(diags) => Err(Diagnostics::new(file, diags)),
+    let (tree, warnings) = parsed.map_err(|diags| Diagnostics::new(file.clone(), diags))?;
+    // The importer's warnings (what it read leniently) come first, then the checker's.
+    let with_ours = |ds: Diagnostics| {
+        let items = warnings.iter().cloned().chain(ds.items).collect();
+        Diagnostics::new(file.clone(), items)
+    };
+    match crate::check::check(&file, &tree) {
+        Ok((model, ds)) => Ok((model, with_ours(ds))),
+        Err(ds) => Err(with_ours(ds)),
     }
 }
 

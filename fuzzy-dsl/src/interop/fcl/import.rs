@@ -24,7 +24,7 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
 }
 
 /// [`parse`], with the importer's warnings (what is read leniently, e.g. `DEFAULT := NaN`).
-pub(super) fn parse_warned(
+pub(crate) fn parse_warned(
     file: &SourceFile,
     options: ImportOptions,
 ) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {

@@ -78,20 +78,4 @@ use super::{ExportError, ImportOptions};
 
 pub use export::export;
 pub use import::parse;
-
-/// Read `file` as FCL and check it: the model with every warning (the importer's, then the
-/// checker's), or every error.
-pub(super) fn load(
-    file: &crate::diagnostic::SourceFile,
-    options: ImportOptions,
-) -> Result<(crate::model::Model, crate::Diagnostics), crate::Diagnostics> {
-    let (tree, warnings) = import::parse_warned(file, options).map_err(|d| crate::Diagnostics::new(file.clone(), d))?;
-    let with_ours = |ds: crate::Diagnostics| {
-        let items = warnings.iter().cloned().chain(ds.items).collect();
-        crate::Diagnostics::new(file.clone(), items)
-    };
-    match crate::check::check(file, &tree) {
-        Ok((model, ds)) => Ok((model, with_ours(ds))),
-        Err(ds) => Err(with_ours(ds)),
-    }
-}
+pub(super) use import::parse_warned;

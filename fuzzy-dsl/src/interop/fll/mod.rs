@@ -228,20 +228,3 @@ const FLL_WORDS: &[&str] = &[
     "very",
     "none",
 ];
-
-/// Read `file` as FLL and check it: the model with every warning (the importer's and the
-/// checker's, in source order), or every error.
-pub(super) fn load(
-    file: &SourceFile,
-    options: ImportOptions,
-) -> Result<(Model, crate::Diagnostics), crate::Diagnostics> {
-    let (tree, warnings) = parse(file, options).map_err(|d| crate::Diagnostics::new(file.clone(), d))?;
-    let with_ours = |ds: crate::Diagnostics| {
-        let items = warnings.iter().cloned().chain(ds.items).collect();
-        crate::Diagnostics::new(file.clone(), items)
-    };
-    match crate::check::check(file, &tree) {
-        Ok((model, ds)) => Ok((model, with_ours(ds))),
-        Err(ds) => Err(with_ours(ds)),
-    }
-}
