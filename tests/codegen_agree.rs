@@ -11,7 +11,10 @@
 //! output specialisation (max/min and max/product closed-form centroids, sum aggregation,
 //! a non-partition output through the general defuzzifier, Sugeno), 3- and 4-input grids,
 //! and the general strategy with every shape, operator and defuzzifier (`shapes.fz`: the
-//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling).
+//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling), and outputs with
+//! operators of their own (`structure.fz`: a hybrid Mamdani/Sugeno system, and a grid-shaped
+//! system that the grid strategy leaves to the general one because an output sets its own,
+//! and a chained system whose rules read outputs).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -27,6 +30,9 @@ mod general {
 }
 mod shapes {
     fuzzy::fuzzy!("fixtures/shapes.fz");
+}
+mod structure {
+    fuzzy::fuzzy!("fixtures/structure.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -49,6 +55,7 @@ fn points(system: &str) -> usize {
         "smooth_som" if cfg!(debug_assertions) => 5_000,
         "shapes_smooth" if cfg!(debug_assertions) => 20_000,
         "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
+        "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
         _ => 100_000,
     }
 }
@@ -333,4 +340,28 @@ agree!(
     "fuzzylite_smooth",
     [0],
     [y]
+);
+agree!(
+    hybrid,
+    "fixtures/structure.fz",
+    structure::hybrid,
+    "hybrid",
+    [0, 1],
+    [clipped, scaled, weighted]
+);
+agree!(
+    grid_own_ops,
+    "fixtures/structure.fz",
+    structure::grid_own_ops,
+    "grid_own_ops",
+    [0, 1],
+    [u, v]
+);
+agree!(
+    chained,
+    "fixtures/structure.fz",
+    structure::chained,
+    "chained",
+    [0, 1],
+    [third, second, first]
 );

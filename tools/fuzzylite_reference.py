@@ -3,10 +3,15 @@
 
     python3 tools/fuzzylite_reference.py ENGINE.fll > ENGINE.expected.csv
 
-Evaluates the engine's first output on a seeded set of points (a 9 x 9 grid over the input
-ranges and 200 random points) with the integral defuzzifier at RESOLUTION samples, and
-prints `inputs...,output` rows with repr() floats. Two inputs only (what the tests use).
+Evaluates the engine on a seeded set of points, in this order: a grid over the input ranges
+(9 points per input for one input, 9 x 9 for two, 5 per input for three or more) and then
+200 random points; every integral defuzzifier at RESOLUTION samples. Prints
+`inputs...,outputs...` rows (every output, in declaration order) with repr() floats (`nan`
+for fuzzylite's "no value"). The engine is processed once per row, in row order, without
+a restart, so stateful outputs (`lock-previous: true`) see the previous row's value, as the
+tests' evaluator does when it walks the rows in order.
 """
+import itertools
 import random
 import sys
 
@@ -15,19 +20,27 @@ import fuzzylite as fl
 RESOLUTION = 1_000_000
 
 
+def grid(inputs):
+    k = {1: 9, 2: 9}.get(len(inputs), 5)
+    axes = [[v.minimum + i * (v.maximum - v.minimum) / (k - 1) for i in range(k)] for v in inputs]
+    return list(itertools.product(*axes))
+
+
 def main(path: str) -> None:
     engine = fl.FllImporter().from_string(open(path).read())
-    a, b = engine.input_variables
-    out = engine.output_variables[0]
-    out.defuzzifier.resolution = RESOLUTION
+    inputs = engine.input_variables
+    outputs = engine.output_variables
+    for out in outputs:
+        if isinstance(out.defuzzifier, fl.IntegralDefuzzifier):
+            out.defuzzifier.resolution = RESOLUTION
     rng = random.Random(20261215)
-    grid = [(a.minimum + i * (a.maximum - a.minimum) / 8, b.minimum + j * (b.maximum - b.minimum) / 8) for i in range(9) for j in range(9)]
-    rand = [(rng.uniform(a.minimum, a.maximum), rng.uniform(b.minimum, b.maximum)) for _ in range(200)]
-    print(f"{a.name},{b.name},{out.name}")
-    for x, y in grid + rand:
-        a.value, b.value = x, y
+    rand = [tuple(rng.uniform(v.minimum, v.maximum) for v in inputs) for _ in range(200)]
+    print(",".join(v.name for v in inputs + outputs))
+    for point in grid(inputs) + rand:
+        for v, x in zip(inputs, point):
+            v.value = x
         engine.process()
-        print(f"{x!r},{y!r},{float(out.value)!r}")
+        print(",".join(repr(float(x)) for x in list(point) + [o.value for o in outputs]))
 
 
 if __name__ == "__main__":

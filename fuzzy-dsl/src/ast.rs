@@ -70,6 +70,8 @@ pub struct VarDecl {
     pub universe_span: Span,
     /// `default N` (outputs only).
     pub default: Option<Number>,
+    /// `with KEY = VALUE, ...` (outputs only): operators of this output alone.
+    pub settings: Vec<Setting>,
     /// The terms.
     pub terms: TermSet,
     /// The whole declaration.

@@ -82,6 +82,8 @@ struct Checker<'a> {
 struct VarInfo {
     var: Variable,
     default: Option<f64>,
+    /// `with ...`: the output's own operator settings, as written.
+    settings: Vec<ast::Setting>,
 }
 
 impl Checker<'_> {
@@ -173,6 +175,7 @@ impl Checker<'_> {
         let declared_outputs = decl.items.iter().filter(|i| matches!(i, Item::Output(_))).count();
         self.kind_unknown = outputs.len() < declared_outputs;
         let ops = self.operators(decl, sugeno);
+        let output_ops = self.output_operators(decl, &outputs, ops);
         let mut ctx = RuleCtx {
             inputs: &inputs,
             outputs: &outputs,
@@ -196,6 +199,7 @@ impl Checker<'_> {
             );
         }
         self.conflicts(&rules, &inputs, &outputs);
+        self.cycles(&rules, &outputs);
         if self.error_count() > errors_before {
             return None;
         }
@@ -203,11 +207,13 @@ impl Checker<'_> {
         self.usage_warnings(&inputs, &outputs, &rules, sugeno);
         let outputs = outputs
             .into_iter()
-            .map(|o| {
+            .zip(output_ops)
+            .map(|(o, ops)| {
                 let mid = 0.5 * (o.var.universe.lo + o.var.universe.hi);
                 Output {
                     default: o.default.unwrap_or(mid),
                     var: o.var,
+                    ops,
                 }
             })
             .collect();
@@ -355,6 +361,7 @@ impl Checker<'_> {
                 span: d.span,
             },
             default,
+            settings: d.settings.clone(),
         })
     }
 
@@ -504,15 +511,18 @@ impl Checker<'_> {
             }
         }
         let is_sugeno = |t: &Term| t.shape.is_sugeno();
-        let sugeno = outputs.iter().any(|o| o.var.terms.iter().any(is_sugeno));
+        // The system's defuzzifier is Sugeno by default when every output is; a hybrid
+        // system's Sugeno outputs get their own (see `output_operators`).
+        let sugeno = !outputs.is_empty() && outputs.iter().all(|o| o.var.terms.iter().any(is_sugeno));
         for o in outputs {
+            let this = o.var.terms.iter().any(is_sugeno);
             for t in &o.var.terms {
-                if is_sugeno(t) != sugeno {
+                if is_sugeno(t) != this {
                     self.error(
                         format!("`{}` mixes Sugeno and Mamdani output terms", o.var.name),
                         t.span,
-                        if sugeno { "a membership function" } else { "a Sugeno term" },
-                        "in one system, outputs are either all Mamdani sets or all Sugeno terms (singleton, constant, linear)",
+                        if this { "a membership function" } else { "a Sugeno term" },
+                        "an output's terms are either all Mamdani sets or all Sugeno terms (singleton, constant, linear); different outputs may differ",
                     );
                 }
                 if let Shape::Linear { coeffs } = &t.shape {
@@ -550,12 +560,101 @@ impl Checker<'_> {
                 self.duplicate("setting", &s.key, first);
                 continue;
             }
-            self.setting(s, &mut ops, sugeno);
+            self.setting(s, &mut ops);
         }
         ops
     }
 
-    fn setting(&mut self, s: &ast::Setting, ops: &mut Operators, sugeno: bool) {
+    /// Each output's own operators (`with ...`), and the defuzzifier kind of every output:
+    /// an output without a defuzzifier of its own whose kind (Mamdani or Sugeno) differs
+    /// from the system's takes its kind's default (centroid, weighted average) when the
+    /// system's is not written, and is an error when it is. Settings equal to the
+    /// system's are dropped, so a model has overrides only where they differ.
+    fn output_operators(&mut self, decl: &ast::SystemDecl, outputs: &[VarInfo], sys: Operators) -> Vec<OutputOps> {
+        let written = decl.items.iter().find_map(|i| match i {
+            Item::Setting(s) if s.key.name == "defuzzifier" => Some(s),
+            _ => None,
+        });
+        let hybrid = outputs.iter().any(|o| o.var.terms.iter().any(|t| t.shape.is_sugeno()))
+            && outputs.iter().any(|o| !o.var.terms.iter().any(|t| t.shape.is_sugeno()));
+        let mut all = Vec::with_capacity(outputs.len());
+        for o in outputs {
+            let sugeno = o.var.terms.iter().any(|t| t.shape.is_sugeno());
+            let mut own = sys;
+            let mut seen: HashMap<&str, Span> = HashMap::new();
+            for s in &o.settings {
+                if let Some(first) = seen.insert(&s.key.name, s.span) {
+                    self.duplicate("setting", &s.key, first);
+                    continue;
+                }
+                if matches!(s.key.name.as_str(), "and" | "or") {
+                    self.error(
+                        format!("`{}` is set for the whole system, not per output", s.key.name),
+                        s.key.span,
+                        "not an output's operator",
+                        "an output sets its implication, aggregation and defuzzifier; write `and`/`or` as a system setting",
+                    );
+                    continue;
+                }
+                self.setting(s, &mut own);
+            }
+            let set = |key: &str| seen.contains_key(key);
+            let mut ops = OutputOps {
+                implication: set("implication").then_some(own.implication),
+                aggregation: set("aggregation").then_some(own.aggregation),
+                defuzzifier: set("defuzzifier").then_some(own.defuzzifier),
+            };
+            let d = own.defuzzifier;
+            match o.settings.iter().find(|s| s.key.name == "defuzzifier") {
+                Some(s) if d.is_sugeno() != sugeno => {
+                    self.defuzzifier_kind_error(s, sugeno, Some(&o.var.name));
+                }
+                Some(_) => {}
+                None if d.is_sugeno() == sugeno || self.kind_unknown => {}
+                None => match written {
+                    Some(s) => self.defuzzifier_kind_error(s, sugeno, hybrid.then_some(&o.var.name)),
+                    None if sugeno => ops.defuzzifier = Some(Defuzzifier::WeightedAverage),
+                    None => ops.defuzzifier = Some(Defuzzifier::Centroid(None)),
+                },
+            }
+            if ops.implication == Some(sys.implication) {
+                ops.implication = None;
+            }
+            if ops.aggregation == Some(sys.aggregation) {
+                ops.aggregation = None;
+            }
+            if ops.defuzzifier == Some(sys.defuzzifier) {
+                ops.defuzzifier = None;
+            }
+            all.push(ops);
+        }
+        all
+    }
+
+    /// A defuzzifier `s` of the wrong kind for an output (named when the system mixes kinds).
+    fn defuzzifier_kind_error(&mut self, s: &ast::Setting, sugeno: bool, output: Option<&str>) {
+        let (msg, hint) = match (sugeno, output) {
+            (true, None) => (
+                "a Sugeno system needs weighted_average or weighted_sum".to_string(),
+                "its outputs are singleton/constant/linear terms".to_string(),
+            ),
+            (false, None) => (
+                "weighted_average and weighted_sum are for Sugeno systems".to_string(),
+                "Mamdani outputs need centroid, bisector, mom, som or lom".to_string(),
+            ),
+            (true, Some(o)) => (
+                format!("the Sugeno output `{o}` needs weighted_average or weighted_sum"),
+                format!("its terms are Sugeno terms; write `with defuzzifier = weighted_average` in the declaration of `{o}`"),
+            ),
+            (false, Some(o)) => (
+                format!("the Mamdani output `{o}` needs centroid, bisector, mom, som or lom"),
+                format!("its terms are membership functions; write e.g. `with defuzzifier = centroid` in the declaration of `{o}`"),
+            ),
+        };
+        self.error(msg, s.value.span, "wrong kind of defuzzifier", hint);
+    }
+
+    fn setting(&mut self, s: &ast::Setting, ops: &mut Operators) {
         let v = s.value.name.as_str();
         let set = |found: Option<()>, expected: &'static str| found.ok_or(expected);
         let choices = match s.key.name.as_str() {
@@ -597,7 +696,7 @@ impl Checker<'_> {
                 .map(|op| ops.aggregation = op),
                 "max, sum, bounded_sum or probor",
             ),
-            _ => self.defuzzifier(s, ops, sugeno),
+            _ => self.defuzzifier(s, ops),
         };
         if let Err(expected) = choices {
             self.error(
@@ -620,7 +719,7 @@ impl Checker<'_> {
         }
     }
 
-    fn defuzzifier(&mut self, s: &ast::Setting, ops: &mut Operators, sugeno: bool) -> Result<(), &'static str> {
+    fn defuzzifier(&mut self, s: &ast::Setting, ops: &mut Operators) -> Result<(), &'static str> {
         let v = s.value.name.as_str();
         let grid = match &s.grid {
             None => Grid::Midpoint,
@@ -679,20 +778,6 @@ impl Checker<'_> {
                 "unexpected argument",
                 "only centroid, bisector, mom, som and lom take a sample count",
             );
-        }
-        if d.is_sugeno() != sugeno && !self.kind_unknown {
-            let (msg, hint) = if sugeno {
-                (
-                    "a Sugeno system needs weighted_average or weighted_sum",
-                    "its outputs are singleton/constant/linear terms",
-                )
-            } else {
-                (
-                    "weighted_average and weighted_sum are for Sugeno systems",
-                    "Mamdani outputs need centroid, bisector, mom, som or lom",
-                )
-            };
-            self.error(msg, s.value.span, "wrong kind of defuzzifier", hint);
         }
         ops.defuzzifier = d;
         Ok(())
@@ -937,6 +1022,25 @@ impl Checker<'_> {
 
     fn condition(&mut self, c: &Condition, ctx: &RuleCtx) -> Option<Antecedent> {
         match c {
+            Condition::Is { var, negated, term, .. }
+                if !ctx.inputs.iter().any(|v| v.var.name == var.name)
+                    && ctx.outputs.iter().any(|v| v.var.name == var.name) =>
+            {
+                let oi = ctx.outputs.iter().position(|v| v.var.name == var.name)?;
+                let v = &ctx.outputs[oi];
+                if v.var.terms.iter().any(|t| t.shape.is_sugeno()) {
+                    self.error(
+                        format!("reading the Sugeno output `{}` in a condition is not supported", var.name),
+                        var.span,
+                        "a Sugeno output",
+                        "a condition may read a Mamdani output (the activation degree of its term); Sugeno terms have none",
+                    );
+                    return None;
+                }
+                let ti = self.resolve_term(&term.name, term.span, v, "output")?;
+                let is = Antecedent::Output { output: oi, term: ti };
+                Some(if *negated { Antecedent::Not(Box::new(is)) } else { is })
+            }
             Condition::Is { var, negated, term, .. } => {
                 let (vi, v) = self.resolve_var(var, ctx.inputs, ctx.outputs, "input")?;
                 let ti = self.resolve_term(&term.name, term.span, v, "input")?;
@@ -958,6 +1062,38 @@ impl Checker<'_> {
 
     /// Two rules with the same condition must not conclude different terms for the same
     /// output (conflict), nor the same term (duplicate).
+    /// An output a rule reads is evaluated after every rule concluding it, so no output may
+    /// depend on itself: report the first cycle, at the rule that closes it.
+    fn cycles(&mut self, rules: &[Rule], outputs: &[VarInfo]) {
+        let n = outputs.len();
+        // edges[x]: (y, rule) for a rule reading x and concluding y.
+        let mut edges: Vec<Vec<(usize, usize)>> = vec![Vec::new(); n];
+        for (r, rule) in rules.iter().enumerate() {
+            for (x, _) in rule.antecedent.output_reads() {
+                for c in &rule.consequents {
+                    if x < n && !edges[x].contains(&(c.output, r)) {
+                        edges[x].push((c.output, r));
+                    }
+                }
+            }
+        }
+        // Depth-first search from each output; `state`: 0 new, 1 on the path, 2 done.
+        let mut state = vec![0u8; n];
+        for start in 0..n {
+            let mut path: Vec<(usize, usize)> = Vec::new();
+            if let Some((cycle, rule)) = find_cycle(start, &edges, &mut state, &mut path) {
+                let names: Vec<String> = cycle.iter().map(|&o| format!("`{}`", outputs[o].var.name)).collect();
+                self.error(
+                    format!("the outputs form a cycle: {}", names.join(" → ")),
+                    rules[rule].span,
+                    "closes the cycle",
+                    "a rule that reads an output is evaluated after every rule concluding it, so an output cannot depend on itself; break the cycle",
+                );
+                return;
+            }
+        }
+    }
+
     fn conflicts(&mut self, rules: &[Rule], inputs: &[VarInfo], outputs: &[VarInfo]) {
         let mut seen: HashMap<(String, usize), (usize, &Rule)> = HashMap::new();
         for rule in rules {
@@ -969,7 +1105,7 @@ impl Checker<'_> {
                 };
                 let out = &outputs[c.output].var;
                 let line = self.line_of(first.span);
-                let cond = crate::show::antecedent_text(&rule.antecedent, &inputs_vars(inputs));
+                let cond = crate::show::condition_text(&rule.antecedent, &inputs_vars(inputs), &inputs_vars(outputs));
                 if term == c.term {
                     self.error(
                         format!(
@@ -1098,9 +1234,45 @@ fn plural(n: usize, word: &str) -> String {
     }
 }
 
+/// A cycle reachable from output `x` in `edges` (see `Checker::cycles`): its outputs, first
+/// repeated at the end, and the rule of its last edge.
+fn find_cycle(
+    x: usize,
+    edges: &[Vec<(usize, usize)>],
+    state: &mut [u8],
+    path: &mut Vec<(usize, usize)>,
+) -> Option<(Vec<usize>, usize)> {
+    if state[x] == 2 {
+        return None;
+    }
+    state[x] = 1;
+    for &(y, rule) in &edges[x] {
+        if y >= state.len() {
+            continue;
+        }
+        if state[y] == 1 {
+            let from = path.iter().position(|&(o, _)| o == y).unwrap_or(path.len());
+            let mut cycle: Vec<usize> = path[from..].iter().map(|&(o, _)| o).collect();
+            cycle.push(x);
+            cycle.push(y);
+            return Some((cycle, rule));
+        }
+        path.push((x, rule));
+        if let Some(found) = find_cycle(y, edges, state, path) {
+            return Some(found);
+        }
+        path.pop();
+    }
+    state[x] = 2;
+    None
+}
+
 fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
     match a {
         Antecedent::Is { input, term } => used[*input][*term] = true,
+        // Reading an output is not concluding it: its terms' use is counted from the rules'
+        // conclusions.
+        Antecedent::Output { .. } => {}
         Antecedent::Not(inner) => mark_used(inner, used),
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
     }

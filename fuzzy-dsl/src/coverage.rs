@@ -167,7 +167,7 @@ fn used_terms(a: &Antecedent, input: usize) -> Vec<usize> {
     fn go(a: &Antecedent, input: usize, out: &mut Vec<usize>) {
         match a {
             Antecedent::Is { input: i, term } if *i == input => out.push(*term),
-            Antecedent::Is { .. } => {}
+            Antecedent::Is { .. } | Antecedent::Output { .. } => {}
             Antecedent::Not(x) => go(x, input, out),
             Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, input, out)),
         }
@@ -368,6 +368,8 @@ impl Literals<'_> {
                     vec![Cube::from([(*input, set.clone())])]
                 }
             }
+            // Where an output's term is active depends on other rules: coverage unknown.
+            Antecedent::Output { .. } => return None,
             Antecedent::Not(inner) => self.dnf(inner, !negated)?,
             Antecedent::And(ps) | Antecedent::Or(ps) => {
                 let parts: Vec<Vec<Cube>> = ps.iter().map(|p| self.dnf(p, negated)).collect::<Option<_>>()?;

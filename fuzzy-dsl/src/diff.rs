@@ -236,10 +236,13 @@ fn rules(s: &System) -> BTreeMap<String, (String, String)> {
                     rv.name,
                     cv.terms[t.col_terms[col]].name,
                     cv.name,
-                    show::antecedent_text(&r.antecedent, &s.inputs)
+                    show::condition_text(&r.antecedent, &s.inputs, &show::output_vars(s))
                 )
             }
-            RuleOrigin::Single => format!(" rule `if {}`", show::antecedent_text(&r.antecedent, &s.inputs)),
+            RuleOrigin::Single => format!(
+                " rule `if {}`",
+                show::condition_text(&r.antecedent, &s.inputs, &show::output_vars(s))
+            ),
         };
         out.insert(key, (show::rule_text(s, r), place));
     }
@@ -251,6 +254,10 @@ fn canonical_text(a: &Antecedent, s: &System) -> String {
     match a {
         Antecedent::Is { input, term } => {
             let v = &s.inputs[*input];
+            format!("{} is {}", v.name, v.terms[*term].name)
+        }
+        Antecedent::Output { output, term } => {
+            let v = &s.outputs[*output].var;
             format!("{} is {}", v.name, v.terms[*term].name)
         }
         Antecedent::Not(x) => format!("not ({})", canonical_text(x, s)),

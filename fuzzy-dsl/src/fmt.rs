@@ -342,6 +342,10 @@ impl<'s> Printer<'s> {
             if let Some(d) = &v.default {
                 head = format!("{head} default {}", self.num(d));
             }
+            if !v.settings.is_empty() {
+                let own: Vec<String> = v.settings.iter().map(|s| self.setting_text(s, 0)).collect();
+                head = format!("{head} with {}", own.join(", "));
+            }
             match &v.terms {
                 TermSet::Triangles { names, .. } => {
                     let names: Vec<&str> = names.iter().map(|n| n.name.as_str()).collect();
@@ -349,6 +353,7 @@ impl<'s> Printer<'s> {
                 }
                 TermSet::Explicit(terms) => {
                     let after = v.default.as_ref().map_or(v.universe_span.end, |d| d.span.end);
+                    let after = v.settings.last().map_or(after, |s| s.span.end);
                     let open = self.find(after, '{');
                     let close = v.span.end.saturating_sub(1);
                     let inner_comment = self.comments.iter().any(|c| c.start > open && c.end <= close);
@@ -370,13 +375,19 @@ impl<'s> Printer<'s> {
     }
 
     fn setting(&mut self, s: &ast::Setting, width: usize) {
+        let text = self.setting_text(s, width);
+        self.line(1, &text, s.span);
+    }
+
+    /// `KEY = VALUE[(N[, GRID])]`, the key padded to `width`.
+    fn setting_text(&self, s: &ast::Setting, width: usize) -> String {
         let mut text = format!("{:width$} = {}", s.key.name, s.value.name);
         match (&s.arg, &s.grid) {
             (Some(n), Some(g)) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
             (Some(n), None) => text.push_str(&format!("({})", self.num(n))),
             _ => {}
         }
-        self.line(1, &text, s.span);
+        text
     }
 
     fn rule(&mut self, r: &ast::RuleDecl, cond: &str, width: usize) {

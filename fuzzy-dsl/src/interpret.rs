@@ -37,6 +37,7 @@
 //!             tri("low", 0.0, 0.0, 15.0), tri("medium", 0.0, 15.0, 30.0), tri("high", 15.0, 30.0, 30.0),
 //!         ]),
 //!         default: 15.0,
+//!         ops: Default::default(),
 //!     }],
 //!     ops: Operators::default(), // min, max, min, max, exact centroid
 //!     rules: (0..3).map(rule).collect(),
@@ -359,6 +360,15 @@ pub struct Evaluator<'s> {
     compiled: Vec<(Compiled, f64)>,
     /// Evaluation stack of `program`.
     stack: Vec<f64>,
+    /// The order rules are evaluated in ([`System::rule_order`]).
+    order: Vec<usize>,
+    /// Every `(output, term)` some rule reads: the output's aggregation and the rules
+    /// concluding the term, whose strengths make its activation degree.
+    reads: Vec<(fuzzy_kernel::Agg, Vec<usize>)>,
+    /// Per rule: the indices into `reads` its antecedent reads.
+    rule_reads: Vec<Vec<usize>>,
+    /// The activation degree of each of `reads`, computed before the first rule reading it.
+    deg: Vec<f64>,
     mu: Vec<f64>,
     x: Vec<f64>,
     nan: bool,
@@ -413,7 +423,11 @@ impl<'s> Evaluator<'s> {
         let modes = system
             .outputs
             .iter()
-            .map(|o| mode_of(o, system.ops.defuzzifier, system.ops.aggregation))
+            .enumerate()
+            .map(|(i, o)| {
+                let ops = system.output_ops(i);
+                mode_of(o, ops.defuzzifier, ops.aggregation)
+            })
             .collect();
         let mut by_output = vec![Vec::new(); n_out];
         for (r, rule) in system.rules.iter().enumerate() {
@@ -435,9 +449,24 @@ impl<'s> Evaluator<'s> {
         let max_terms = system.outputs.iter().map(|o| o.var.terms.len()).max().unwrap_or(0);
         let mut program = Vec::new();
         let mut compiled = Vec::with_capacity(system.rules.len());
+        let mut read_keys: Vec<(usize, usize)> = Vec::new();
+        let mut rule_reads = Vec::with_capacity(system.rules.len());
         for rule in &system.rules {
             let start = program.len();
-            compile(&rule.antecedent, &mu_start, &mut program);
+            let mut ctx = CompileCtx {
+                mu_start: &mu_start,
+                outputs: &system.outputs,
+                reads: &mut read_keys,
+            };
+            compile(&rule.antecedent, &mut ctx, &mut program);
+            let mine: Vec<usize> = program[start..]
+                .iter()
+                .filter_map(|op| match op {
+                    Op::Deg(k) => Some(*k),
+                    _ => None,
+                })
+                .collect();
+            rule_reads.push(mine);
             let how = match program[start..] {
                 [Op::Mu(i), Op::Mu(j), Op::And(2)] => {
                     program.truncate(start);
@@ -447,6 +476,10 @@ impl<'s> Evaluator<'s> {
             };
             compiled.push((how, rule.weight));
         }
+        let reads: Vec<(fuzzy_kernel::Agg, Vec<usize>)> = read_keys
+            .iter()
+            .map(|&(o, t)| (system.output_ops(o).aggregation.kernel(), system.concluding(o, t)))
+            .collect();
         let in_mf = system
             .inputs
             .iter()
@@ -464,12 +497,13 @@ impl<'s> Evaluator<'s> {
             .enumerate()
             .map(|(o, out)| {
                 // At most one implied set per term with max aggregation, else one per consequent.
-                let sets = if system.ops.aggregation == Aggregation::Max {
+                let ops = system.output_ops(o);
+                let sets = if ops.aggregation == Aggregation::Max {
                     out.var.terms.len()
                 } else {
                     by_output[o].len()
                 };
-                scratch_sizes(out, system.ops, sets)
+                scratch_sizes(out, ops, sets)
             })
             .collect();
         let most = |f: fn(&Sizes) -> usize| sizes.iter().map(f).max().unwrap_or(0);
@@ -480,6 +514,10 @@ impl<'s> Evaluator<'s> {
             program,
             compiled,
             stack: Vec::new(),
+            order: system.rule_order(),
+            deg: vec![0.0; reads.len()],
+            reads,
+            rule_reads,
             mu: vec![0.0; n],
             x: vec![0.0; system.inputs.len()],
             nan: false,
@@ -615,7 +653,14 @@ impl<'s> Evaluator<'s> {
         }
         let (and, or) = (sys.ops.and, sys.ops.or);
         let mu = &self.mu[..];
-        for (w, &(how, weight)) in self.strengths.iter_mut().zip(&self.compiled) {
+        for &r in &self.order {
+            for &k in &self.rule_reads[r] {
+                let (agg, rules) = &self.reads[k];
+                self.deg[k] = rules
+                    .iter()
+                    .fold(0.0, |acc, &q| fuzzy_kernel::accumulate(*agg, acc, self.strengths[q]));
+            }
+            let (how, weight) = self.compiled[r];
             let value = match how {
                 // The common case, `a and b` on two memberships, without the stack; the
                 // same operations, in the same order, as the general fold from 1.
@@ -623,9 +668,11 @@ impl<'s> Evaluator<'s> {
                     AndOp::Min => 1.0f64.min(mu[i]).min(mu[j]),
                     AndOp::Product => 1.0 * mu[i] * mu[j],
                 },
-                Compiled::Program(start, end) => run(&self.program[start..end], mu, and, or, &mut self.stack),
+                Compiled::Program(start, end) => {
+                    run(&self.program[start..end], (mu, &self.deg), and, or, &mut self.stack)
+                }
             };
-            *w = value * weight;
+            self.strengths[r] = value * weight;
         }
         Ok(())
     }
@@ -637,7 +684,7 @@ impl<'s> Evaluator<'s> {
         if self.nan {
             return;
         }
-        if self.system.ops.aggregation == Aggregation::Max {
+        if self.system.output_ops(o).aggregation == Aggregation::Max {
             let n_terms = self.system.outputs[o].var.terms.len();
             let act = &mut self.act[..n_terms];
             act.iter_mut().for_each(|a| *a = 0.0);
@@ -695,7 +742,7 @@ impl<'s> Evaluator<'s> {
         if !positive(sw) {
             return None;
         }
-        match self.system.ops.defuzzifier {
+        match self.system.output_ops(o).defuzzifier {
             Defuzzifier::WeightedAverage => Some(swz / sw),
             Defuzzifier::WeightedSum => Some(swz),
             _ => None,
@@ -707,7 +754,7 @@ impl<'s> Evaluator<'s> {
         if self.sets.is_empty() {
             return None;
         }
-        let ops = self.system.ops;
+        let ops = self.system.output_ops(o);
         let u = self.system.outputs[o].var.universe;
         let terms = &self.out_mf[o][..];
         let kind = ops.defuzzifier.kind()?;
@@ -750,6 +797,8 @@ enum Op {
     Mu(usize),
     /// Push 0 (an antecedent on a missing input or term).
     Zero,
+    /// Push `deg[k]`: the activation degree of an output term a rule reads.
+    Deg(usize),
     /// Replace the top `a` by `1 - a`.
     Not,
     /// Replace the top `n` values by their AND, folded left from 1.
@@ -758,26 +807,50 @@ enum Op {
     Or(usize),
 }
 
-/// Append the postfix form of `a` to `program`; `mu_start[i]` is where input `i`'s
-/// memberships start in the membership buffer (one extra entry at the end).
-fn compile(a: &Antecedent, mu_start: &[usize], program: &mut Vec<Op>) {
+/// What compiling an antecedent needs: `mu_start[i]` is where input `i`'s memberships
+/// start in the membership buffer (one extra entry at the end); `reads` collects the
+/// `(output, term)` pairs read so far (an [`Op::Deg`] indexes it).
+struct CompileCtx<'a> {
+    mu_start: &'a [usize],
+    outputs: &'a [Output],
+    reads: &'a mut Vec<(usize, usize)>,
+}
+
+/// Append the postfix form of `a` to `program`.
+fn compile(a: &Antecedent, ctx: &mut CompileCtx<'_>, program: &mut Vec<Op>) {
     match a {
         Antecedent::Is { input, term } => {
+            let mu_start = ctx.mu_start;
             program.push(match (mu_start.get(*input), mu_start.get(input.wrapping_add(1))) {
                 (Some(&start), Some(&end)) if *term < end - start => Op::Mu(start + *term),
                 _ => Op::Zero,
             })
         }
+        Antecedent::Output { output, term } => {
+            if ctx.outputs.get(*output).is_some_and(|o| *term < o.var.terms.len()) {
+                let key = (*output, *term);
+                let k = match ctx.reads.iter().position(|&r| r == key) {
+                    Some(k) => k,
+                    None => {
+                        ctx.reads.push(key);
+                        ctx.reads.len() - 1
+                    }
+                };
+                program.push(Op::Deg(k));
+            } else {
+                program.push(Op::Zero);
+            }
+        }
         Antecedent::Not(a) => {
-            compile(a, mu_start, program);
+            compile(a, ctx, program);
             program.push(Op::Not);
         }
         Antecedent::And(list) => {
-            list.iter().for_each(|a| compile(a, mu_start, program));
+            list.iter().for_each(|a| compile(a, ctx, program));
             program.push(Op::And(list.len()));
         }
         Antecedent::Or(list) => {
-            list.iter().for_each(|a| compile(a, mu_start, program));
+            list.iter().for_each(|a| compile(a, ctx, program));
             program.push(Op::Or(list.len()));
         }
     }
@@ -785,11 +858,12 @@ fn compile(a: &Antecedent, mu_start: &[usize], program: &mut Vec<Op>) {
 
 /// Evaluate a compiled antecedent (see the module docs for the connectives).
 #[inline]
-fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -> f64 {
+fn run(program: &[Op], (mu, deg): (&[f64], &[f64]), and: AndOp, or: OrOp, stack: &mut Vec<f64>) -> f64 {
     stack.clear();
     for op in program {
         match *op {
             Op::Mu(i) => stack.push(mu[i]),
+            Op::Deg(k) => stack.push(deg[k]),
             Op::Zero => stack.push(0.0),
             Op::Not => {
                 if let Some(top) = stack.last_mut() {
@@ -904,7 +978,7 @@ pub fn aggregated_set(
 ) -> Result<Vec<(f64, f64)>, EvalError> {
     let mut ev = Evaluator::new(system);
     ev.implied_sets(output, inputs)?;
-    let ops = system.ops;
+    let ops = system.output_ops(output);
     let var = &system.outputs[output].var;
     let u = var.universe;
     let (imp, agg) = (ops.implication.kernel(), ops.aggregation.kernel());

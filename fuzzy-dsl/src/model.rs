@@ -69,11 +69,88 @@ impl System {
         self.outputs.iter().position(|v| v.var.name == name)
     }
 
-    /// Whether the outputs are Sugeno (constant or linear terms) rather than Mamdani sets.
+    /// Whether the outputs are Sugeno (constant or linear terms) rather than Mamdani sets
+    /// (some output is, in a hybrid system).
     pub fn is_sugeno(&self) -> bool {
-        self.outputs
-            .iter()
-            .any(|o| o.var.terms.iter().any(|t| t.shape.is_sugeno()))
+        self.outputs.iter().any(Output::is_sugeno)
+    }
+
+    /// The operators output `o` is inferred with: the system's, with the output's own
+    /// implication, aggregation and defuzzifier in place of the system's where it sets them
+    /// ([`Output::ops`]). The system's operators for an index past the outputs.
+    pub fn output_ops(&self, o: usize) -> Operators {
+        match self.outputs.get(o) {
+            Some(out) => out.ops.over(self.ops),
+            None => self.ops,
+        }
+    }
+
+    /// Whether some rule reads an output ([`Antecedent::Output`]): a chained system.
+    pub fn reads_outputs(&self) -> bool {
+        self.rules.iter().any(|r| !r.antecedent.output_reads().is_empty())
+    }
+
+    /// The order rules are evaluated in: every rule that concludes an output before every
+    /// rule that reads it, otherwise in source order (a stable sort by depth, where a rule
+    /// reading no output has depth 0 and one reading outputs is one deeper than the deepest
+    /// rule concluding them). `0..rules.len()` when no rule reads an output. With a cycle
+    /// (which the checker refuses) the rules on it keep their source order.
+    pub fn rule_order(&self) -> Vec<usize> {
+        let n = self.rules.len();
+        let reads: Vec<Vec<(usize, usize)>> = self.rules.iter().map(|r| r.antecedent.output_reads()).collect();
+        if reads.iter().all(Vec::is_empty) {
+            return (0..n).collect();
+        }
+        // Relax depths at most `n` times (enough for any acyclic chain of rules).
+        let mut depth = vec![0usize; n];
+        for _ in 0..n {
+            let mut out_depth = vec![0usize; self.outputs.len()];
+            for (r, rule) in self.rules.iter().enumerate() {
+                for c in &rule.consequents {
+                    if let Some(d) = out_depth.get_mut(c.output) {
+                        *d = (*d).max(depth[r] + 1);
+                    }
+                }
+            }
+            let mut changed = false;
+            for (r, rs) in reads.iter().enumerate() {
+                let d = rs
+                    .iter()
+                    .map(|&(o, _)| out_depth.get(o).copied().unwrap_or(0))
+                    .max()
+                    .unwrap_or(0);
+                if d > depth[r] && d <= n {
+                    depth[r] = d;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by_key(|&r| depth[r]);
+        order
+    }
+
+    /// The rules concluding `output is term`, in source order: whose strengths make the
+    /// term's activation degree when a rule reads it.
+    pub fn concluding(&self, output: usize, term: usize) -> Vec<usize> {
+        (0..self.rules.len())
+            .filter(|&r| {
+                self.rules[r]
+                    .consequents
+                    .iter()
+                    .any(|c| c.output == output && c.term == term)
+            })
+            .collect()
+    }
+
+    /// Whether some output sets an operator of its own (a *hybrid* system, in fuzzylite's
+    /// words, when the defuzzifiers differ). The specialised code paths (the grid
+    /// strategy, the C emitter) assume one set of operators and step aside for these.
+    pub fn has_output_ops(&self) -> bool {
+        self.outputs.iter().any(|o| o.ops != OutputOps::default())
     }
 }
 
@@ -186,6 +263,41 @@ pub struct Output {
     /// The value returned when the total firing strength for this output is zero, or when
     /// any input is NaN.
     pub default: f64,
+    /// Operators of this output alone (`.fz`: `output NAME in [lo, hi] with defuzzifier =
+    /// ...`); unset ones are the system's. See [`System::output_ops`].
+    pub ops: OutputOps,
+}
+
+impl Output {
+    /// Whether the output's terms are Sugeno terms (singleton, constant, linear).
+    pub fn is_sugeno(&self) -> bool {
+        self.var.terms.iter().any(|t| t.shape.is_sugeno())
+    }
+}
+
+/// The operators an output may set for itself, in place of its system's: fuzzylite sets
+/// the aggregation and the defuzzifier per output, and the implication per rule block
+/// (here, per output the block concludes about). `None`: the system's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct OutputOps {
+    /// The output's own implication.
+    pub implication: Option<Implication>,
+    /// The output's own aggregation.
+    pub aggregation: Option<Aggregation>,
+    /// The output's own defuzzifier.
+    pub defuzzifier: Option<Defuzzifier>,
+}
+
+impl OutputOps {
+    /// `system` with these settings in place of its own.
+    pub fn over(self, system: Operators) -> Operators {
+        Operators {
+            implication: self.implication.unwrap_or(system.implication),
+            aggregation: self.aggregation.unwrap_or(system.aggregation),
+            defuzzifier: self.defuzzifier.unwrap_or(system.defuzzifier),
+            ..system
+        }
+    }
 }
 
 /// Fuzzy AND (t-norm).
@@ -400,6 +512,18 @@ pub enum Antecedent {
         /// Term index within that input.
         term: usize,
     },
+    /// `output is term` (fuzzylite's chained outputs): the *activation degree* of the term
+    /// in the output's fuzzy set, not a membership of its crisp value: the strengths of
+    /// every rule concluding `output is term`, folded with the output's aggregation
+    /// ([`fuzzy_kernel::accumulate`]). Rules are evaluated in [`System::rule_order`], so
+    /// every rule concluding the output comes first; a cycle is refused by the checker.
+    /// Mamdani outputs only.
+    Output {
+        /// Output index.
+        output: usize,
+        /// Term index within that output.
+        term: usize,
+    },
     /// `not a`: `1 - μ`.
     Not(Box<Antecedent>),
     /// `a and b and ...` with the system's AND.
@@ -409,6 +533,21 @@ pub enum Antecedent {
 }
 
 impl Antecedent {
+    /// Every `(output, term)` the condition reads ([`Antecedent::Output`]), in order.
+    pub fn output_reads(&self) -> Vec<(usize, usize)> {
+        fn go(a: &Antecedent, out: &mut Vec<(usize, usize)>) {
+            match a {
+                Antecedent::Is { .. } => {}
+                Antecedent::Output { output, term } => out.push((*output, *term)),
+                Antecedent::Not(x) => go(x, out),
+                Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, out)),
+            }
+        }
+        let mut out = Vec::new();
+        go(self, &mut out);
+        out
+    }
+
     /// A canonical text for the condition: nested connectives of the same kind flattened and
     /// operands sorted and deduplicated, so `a and b` and `b and a` compare equal (the
     /// checker's duplicate-rule test; matching rules across formats).
@@ -422,6 +561,7 @@ impl Antecedent {
         }
         match self {
             Antecedent::Is { input, term } => format!("{input}:{term}"),
+            Antecedent::Output { output, term } => format!("o{output}:{term}"),
             Antecedent::Not(inner) => format!("!({})", inner.canonical()),
             Antecedent::And(_) | Antecedent::Or(_) => {
                 let and = matches!(self, Antecedent::And(_));

@@ -134,6 +134,7 @@ fn var_decl(p: P) -> ast::VarDecl {
     );
     let mut universe_span = sp;
     let mut default = None;
+    let mut settings = Vec::new();
     let mut terms = TermSet::Explicit(Vec::new());
     for c in children(p) {
         match c.as_rule() {
@@ -146,6 +147,7 @@ fn var_decl(p: P) -> ast::VarDecl {
                 }
             }
             Rule::default_clause => default = children(c).next().map(number),
+            Rule::output_ops => settings = children(c).map(setting).collect(),
             Rule::triangles => {
                 let tsp = span(&c);
                 terms = TermSet::Triangles {
@@ -167,6 +169,7 @@ fn var_decl(p: P) -> ast::VarDecl {
         hi,
         universe_span,
         default,
+        settings,
         terms,
         span: sp,
     }
@@ -527,6 +530,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::rule | Rule::kw_if => "a rule (`if ... then ...`)",
         Rule::universe | Rule::kw_in => "a universe `in [lo, hi]`",
         Rule::default_clause | Rule::kw_default => "`default`",
+        Rule::output_ops => "an output's operators (`with defuzzifier = centroid, ...`)",
         Rule::triangles => "`= triangles(...)`",
         Rule::kw_triangles => "`triangles`",
         Rule::term_block => "a term block `{ NAME = shape(...) ... }`",

@@ -612,14 +612,14 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
     let out = &sys.outputs[o];
     let ou = out.var.universe;
     let defuzz_ok = matches!(
-        sys.ops.defuzzifier,
+        sys.output_ops(o).defuzzifier,
         Defuzzifier::Centroid(_)
             | Defuzzifier::Bisector(_)
             | Defuzzifier::MeanOfMaximum(_)
             | Defuzzifier::WeightedAverage
             | Defuzzifier::WeightedSum
     );
-    if !defuzz_ok || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
+    if !defuzz_ok || sys.reads_outputs() || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
         return false;
     }
     let Some(in_maps) = sys
@@ -643,6 +643,11 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
             Antecedent::Is { input, term } => Antecedent::Is {
                 input: *input,
                 term: maps[*input][*term],
+            },
+            // An output read stays as it is; `mirror_symmetric` gives up on chained systems.
+            Antecedent::Output { output, term } => Antecedent::Output {
+                output: *output,
+                term: *term,
             },
             Antecedent::Not(x) => Antecedent::Not(Box::new(reflect(x, maps))),
             Antecedent::And(ps) => Antecedent::And(ps.iter().map(|p| reflect(p, maps)).collect()),
@@ -681,7 +686,7 @@ fn value_hull(sys: &System, o: usize) -> Option<(f64, f64)> {
     let mut hi = out.default;
     for r in &sys.rules {
         for c in r.consequents.iter().filter(|c| c.output == o) {
-            let (a, b) = match (&out.var.terms[c.term].shape, sys.ops.defuzzifier) {
+            let (a, b) = match (&out.var.terms[c.term].shape, sys.output_ops(o).defuzzifier) {
                 (_, Defuzzifier::WeightedSum) => return None,
                 (Shape::Constant { c } | Shape::Singleton { x: c }, Defuzzifier::WeightedAverage) => (*c, *c),
                 (_, Defuzzifier::WeightedAverage) => return None,

@@ -15,31 +15,40 @@ pub fn number(x: f64) -> String {
     format!("{x}")
 }
 
-/// A condition as text, e.g. `de is PB and e is NB`.
+/// A condition as text, e.g. `de is PB and e is NB` (a condition on inputs only; see
+/// [`condition_text`] for one that reads outputs).
 pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
-    fn go(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
+    condition_text(a, inputs, &[])
+}
+
+/// A condition as text, naming inputs from `inputs` and outputs it reads
+/// ([`Antecedent::Output`]) from `outputs` (`?` for an index past them).
+pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable]) -> String {
+    fn is(v: Option<&Variable>, term: usize, not: &str) -> String {
+        match v {
+            Some(v) => format!(
+                "{} is {not}{}",
+                v.name,
+                v.terms.get(term).map_or("?", |t| t.name.as_str())
+            ),
+            None => format!("? is {not}?"),
+        }
+    }
+    fn go(a: &Antecedent, vars: (&[Variable], &[Variable]), top: bool) -> String {
         match a {
-            Antecedent::Is { input, term } => {
-                let v = &inputs[*input];
-                format!("{} is {}", v.name, v.terms[*term].name)
-            }
+            Antecedent::Is { input, term } => is(vars.0.get(*input), *term, ""),
+            Antecedent::Output { output, term } => is(vars.1.get(*output), *term, ""),
             Antecedent::Not(inner) => match &**inner {
-                Antecedent::Is { input, term } => {
-                    let v = &inputs[*input];
-                    format!("{} is not {}", v.name, v.terms[*term].name)
-                }
+                Antecedent::Is { input, term } => is(vars.0.get(*input), *term, "not "),
+                Antecedent::Output { output, term } => is(vars.1.get(*output), *term, "not "),
                 // `not not A` needs no parentheses: the print nests no deeper than the
                 // source did (a `(` is a level of the nesting limit, as a `not` is).
-                inner @ Antecedent::Not(_) => format!("not {}", go(inner, inputs, true)),
-                other => format!("not ({})", go(other, inputs, true)),
+                inner @ Antecedent::Not(_) => format!("not {}", go(inner, vars, true)),
+                other => format!("not ({})", go(other, vars, true)),
             },
-            Antecedent::And(ps) => ps
-                .iter()
-                .map(|p| go(p, inputs, false))
-                .collect::<Vec<_>>()
-                .join(" and "),
+            Antecedent::And(ps) => ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" and "),
             Antecedent::Or(ps) => {
-                let s = ps.iter().map(|p| go(p, inputs, false)).collect::<Vec<_>>().join(" or ");
+                let s = ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" or ");
                 if top {
                     s
                 } else {
@@ -48,7 +57,7 @@ pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
             }
         }
     }
-    go(a, inputs, true)
+    go(a, (inputs, outputs), true)
 }
 
 /// A rule as one line of text: `if de is PB and e is NB then u is Z`.
@@ -63,13 +72,18 @@ pub fn rule_text(sys: &System, r: &Rule) -> String {
         .collect();
     let mut s = format!(
         "if {} then {}",
-        antecedent_text(&r.antecedent, &sys.inputs),
+        condition_text(&r.antecedent, &sys.inputs, &output_vars(sys)),
         cons.join(", ")
     );
     if r.weight != 1.0 {
         let _ = write!(s, " with {}", number(r.weight));
     }
     s
+}
+
+/// The outputs' variables (for naming the outputs a condition reads).
+pub fn output_vars(sys: &System) -> Vec<Variable> {
+    sys.outputs.iter().map(|o| o.var.clone()).collect()
 }
 
 /// The whole model as `.fz` text.
@@ -83,8 +97,9 @@ pub fn system_text(s: &System) -> String {
     for v in &s.inputs {
         out.push_str(&variable_text("input", v, None));
     }
-    for o in &s.outputs {
-        out.push_str(&variable_text("output", &o.var, Some(o.default)));
+    for (i, o) in s.outputs.iter().enumerate() {
+        let own = output_ops_text(s, i);
+        out.push_str(&variable_text("output", &o.var, Some((o.default, own))));
     }
     out.push('\n');
     out.push_str(&operators_text(&s.ops));
@@ -108,11 +123,38 @@ pub fn system_text(s: &System) -> String {
     out
 }
 
-fn variable_text(kind: &str, v: &Variable, default: Option<f64>) -> String {
+/// ` with implication = ..., aggregation = ..., defuzzifier = ...`: the operators output `o`
+/// sets for itself (empty when none).
+pub fn output_ops_text(s: &System, o: usize) -> String {
+    let Some(out) = s.outputs.get(o) else {
+        return String::new();
+    };
+    let all = operator_settings(&s.output_ops(o));
+    let own = out.ops;
+    let set = [
+        own.implication.is_some(),
+        own.aggregation.is_some(),
+        own.defuzzifier.is_some(),
+    ];
+    let parts: Vec<String> = all[2..]
+        .iter()
+        .zip(set)
+        .filter(|(_, set)| *set)
+        .map(|((k, v), _)| format!("{k} = {v}"))
+        .collect();
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" with {}", parts.join(", "))
+    }
+}
+
+/// An output's declaration head carries its default and its own operators (`with ...`).
+fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> String {
     let u = v.universe;
     let mut head = format!("    {kind} {} in [{}, {}]", v.name, number(u.lo), number(u.hi));
-    if let Some(d) = default {
-        let _ = write!(head, " default {}", number(d));
+    if let Some((d, own)) = output {
+        let _ = write!(head, " default {}{own}", number(d));
     }
     let shapes: Vec<Shape> = v.terms.iter().map(|t| t.shape.clone()).collect();
     if v.terms.len() >= 2 && shapes == triangle_partition(u, v.terms.len()) {

@@ -157,12 +157,18 @@ pub fn trace(sys: &System, file: &SourceFile, inputs: &[f64]) -> Result<Trace, E
                 }
             })
             .collect();
-        let defuzz = setting("defuzzifier");
+        let own = show::operator_settings(&sys.output_ops(o));
+        let own = |key: &str| {
+            own.iter()
+                .find(|(k, _)| *k == key)
+                .map_or_else(String::new, |(_, v)| v.clone())
+        };
+        let defuzz = own("defuzzifier");
         let how = if any_nan {
             format!("an input is NaN: the default {}", show::number(out.default))
         } else if implied.is_empty() {
             format!("no rule fires: the default {}", show::number(out.default))
-        } else if values[o] == out.default && !sys.is_sugeno() && zero_area(sys, o, inputs)? {
+        } else if values[o] == out.default && !out.is_sugeno() && zero_area(sys, o, inputs)? {
             format!(
                 "the aggregated set has zero area: the default {}",
                 show::number(out.default)
@@ -175,8 +181,8 @@ pub fn trace(sys: &System, file: &SourceFile, inputs: &[f64]) -> Result<Trace, E
             universe: (out.var.universe.lo, out.var.universe.hi),
             implied,
             operators: [
-                ("implication".into(), setting("implication")),
-                ("aggregation".into(), setting("aggregation")),
+                ("implication".into(), own("implication")),
+                ("aggregation".into(), own("aggregation")),
                 ("defuzzifier".into(), defuzz),
             ],
             aggregated: interpret::aggregated_set(sys, o, inputs, SAMPLES)?,

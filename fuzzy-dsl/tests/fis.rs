@@ -70,7 +70,7 @@ fn normalise(m: &Model) -> String {
                 ps.sort_by_key(key);
             }
             Antecedent::Not(inner) => sort(inner),
-            Antecedent::Is { .. } => {}
+            Antecedent::Is { .. } | Antecedent::Output { .. } => {}
         }
     }
     let mut m = strip(m);

@@ -379,14 +379,45 @@ fn malformed_files_get_located_errors() {
 }
 
 #[test]
-fn different_settings_per_output_are_refused() {
+fn different_settings_per_output_are_each_outputs_own() {
+    // A defuzzifier and an aggregation per output (fuzzylite's OutputVariable keys).
     let two = MINI.replace(
         "RuleBlock:",
-        "OutputVariable: z\n  range: 0 1\n  defuzzifier: Bisector\n  term: c Triangle 0 0 1\nRuleBlock:",
-    );
-    let e = fll_err(&two);
+        "OutputVariable: z\n  range: 0 1\n  aggregation: AlgebraicSum\n  defuzzifier: Bisector\n  term: c Triangle 0 0 1\nRuleBlock:",
+    )
+    .replace("then y is b", "then y is b and z is c");
+    let m = fll(&two);
+    let s = &m.systems[0];
+    assert_eq!(s.output_ops(0).defuzzifier, Defuzzifier::Centroid(None));
+    assert_eq!(s.output_ops(1).defuzzifier, Defuzzifier::Bisector(None));
+    assert_eq!(s.output_ops(0).aggregation, Aggregation::Max);
+    assert_eq!(s.output_ops(1).aggregation, Aggregation::ProbSum);
+    // .fz -> model -> FLL -> model keeps each output's operators.
+    let ops = |s: &System| s.outputs.iter().map(|o| o.ops).collect::<Vec<_>>();
+    let back = fll(&export(&m, Format::Fll).unwrap());
+    assert_eq!(ops(&back.systems[0]), ops(s));
+    // Rule blocks of different implications: each output takes its block's.
+    let blocks = MINI
+        .replace(
+            "  rule: if x is hi then y is b\n",
+            "RuleBlock: second\n  implication: AlgebraicProduct\n  rule: if x is hi then z is c\n",
+        )
+        .replace(
+            "RuleBlock:\n",
+            "OutputVariable: z\n  range: 0 1\n  term: c Triangle 0 0 1\nRuleBlock:\n",
+        );
+    let m = fll(&blocks);
+    let s = &m.systems[0];
+    assert_eq!(s.output_ops(0).implication, Implication::Min);
+    assert_eq!(s.output_ops(1).implication, Implication::Product);
+    let text = export(&m, Format::Fll).unwrap();
+    assert!(text.contains("RuleBlock: rules_minimum"), "{text}");
+    assert!(text.contains("RuleBlock: rules_algebraicproduct"), "{text}");
+    assert_eq!(ops(&fll(&text).systems[0]), ops(s));
+    // ... but one output concluded by blocks of different implications is refused.
+    let e = fll_err(&blocks.replace("then z is c", "then y is b"));
     assert!(
-        e.contains("a different defuzzifier for each output is not supported yet (t.fll:14:16)"),
+        e.contains("an implication differing between the rule blocks concluding about `y` is not supported yet"),
         "{e}"
     );
     let sugeno = data("mixer.fll").replace("if flow is large then pump is ramp", "if flow is large then pump is on");
@@ -515,22 +546,74 @@ proptest! {
 /// 1.0e-12 of the output range.
 #[test]
 fn fuzzylite_terms_match_pyfuzzylite() {
+    assert_eq!(matches_pyfuzzylite("fuzzylite_terms"), 281);
+}
+
+/// Several outputs, each with its own aggregation and defuzzifier, from two rule blocks
+/// with different implications (fuzzylite's hybrid engines).
+#[test]
+fn hybrid_outputs_match_pyfuzzylite() {
+    let m = fll(&std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/hybrid_outputs.fll")).unwrap());
+    let s = &m.systems[0];
+    assert_eq!(s.output_ops(1).implication, Implication::Product);
+    assert_eq!(s.output_ops(1).aggregation, Aggregation::ProbSum);
+    assert_eq!(s.output_ops(2).defuzzifier, Defuzzifier::WeightedAverage);
+    assert_eq!(matches_pyfuzzylite("hybrid_outputs"), 281);
+}
+
+/// Rules reading earlier outputs (fuzzylite's chained engines), across rule blocks, with a
+/// disabled block skipped: the activation degrees of the read terms, as pyfuzzylite.
+#[test]
+fn chained_outputs_match_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/chained_outputs.fll")).unwrap();
+    let (m, warnings) = fll_with(&text, exact()).unwrap();
+    assert!(warnings.contains("a disabled rule block is left out"), "{warnings}");
+    let s = &m.systems[0];
+    assert!(s.reads_outputs());
+    assert_eq!(s.rules.len(), 8, "the disabled block's rule is left out");
+    assert_eq!(matches_pyfuzzylite("chained_outputs"), 281);
+    // The FLL export writes the rules in an order fuzzylite evaluates the same way.
+    let back = fll(&export(&m, Format::Fll).unwrap());
+    same_outputs(s, &back.systems[0], 300);
+    // A rule reading an output above a rule concluding it reads less in fuzzylite: refused.
+    let moved = text
+        .replace("  rule: if a is low then first is big with 0.300\n", "")
+        .replace(
+            "  rule: if first is small then second is down\n",
+            "  rule: if first is small then second is down\n  rule: if a is low then first is big with 0.300\n",
+        );
+    let e = fll_err(&moved);
+    assert!(e.contains("reading `first` above a rule that concludes it"), "{e}");
+}
+
+/// Evaluate `tests/data/fuzzylite/NAME.fll` at every row of `NAME.expected.csv` (written
+/// by `tools/fuzzylite_reference.py`: the inputs, then every output), in row order with one
+/// evaluator, and compare every output within 1e-9 of its range (NaN equals NaN). The
+/// number of rows.
+fn matches_pyfuzzylite(name: &str) -> usize {
     let dir = crate_dir().join("tests/data/fuzzylite");
-    let m = fll(&std::fs::read_to_string(dir.join("fuzzylite_terms.fll")).unwrap());
-    let csv = std::fs::read_to_string(dir.join("fuzzylite_terms.expected.csv")).unwrap();
+    let m = fll(&std::fs::read_to_string(dir.join(format!("{name}.fll"))).unwrap());
+    let csv = std::fs::read_to_string(dir.join(format!("{name}.expected.csv"))).unwrap();
     let sys = &m.systems[0];
-    let range = sys.outputs[0].var.universe.hi - sys.outputs[0].var.universe.lo;
+    let n = sys.inputs.len();
+    let mut ev = fuzzy_dsl::interpret::Evaluator::new(sys);
     let mut rows = 0;
     for line in csv.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
-        let got = evaluate(sys, &v[..2]).unwrap()[0];
-        assert!(
-            (got - v[2]).abs() <= 1e-9 * range,
-            "at {:?}: fz {got}, pyfuzzylite {}",
-            &v[..2],
-            v[2]
-        );
+        assert_eq!(v.len(), n + sys.outputs.len(), "{name}: {line}");
+        let got = ev.evaluate(&v[..n]).unwrap();
+        for (o, out) in sys.outputs.iter().enumerate() {
+            let range = out.var.universe.hi - out.var.universe.lo;
+            let want = v[n + o];
+            assert!(
+                (got[o] - want).abs() <= 1e-9 * range || (got[o].is_nan() && want.is_nan()),
+                "{name} at {:?}: `{}` is {} in fz, {want} in pyfuzzylite",
+                &v[..n],
+                out.var.name,
+                got[o]
+            );
+        }
         rows += 1;
     }
-    assert_eq!(rows, 281);
+    rows
 }

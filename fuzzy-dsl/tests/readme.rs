@@ -41,3 +41,32 @@ fn markdown_table_pastes_in() {
     assert_eq!(t.cells.len(), 2);
     assert_eq!(t.cells[0].len(), 7);
 }
+
+#[test]
+fn hybrid_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Outputs with their own operators");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("tipper").expect("tipper");
+    assert_eq!(
+        sys.output_ops(1).defuzzifier,
+        fuzzy_dsl::model::Defuzzifier::WeightedAverage
+    );
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[8.0, 7.0]).expect("two inputs");
+    assert_eq!(out, [21.779661016949152, 23.666666666666668]);
+    // pyfuzzylite 8.0.6 (hybrid/tipper.fll, centroid on 10^6 samples), as the guide says.
+    assert!((out[0] - 21.779661016919864).abs() < 1e-9);
+}
+
+#[test]
+fn chained_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Chained outputs");
+    let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    let sys = model.system("dimmer").expect("dimmer");
+    assert!(sys.reads_outputs());
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[0.3]).expect("one input");
+    assert_eq!(out, [0.689655172413793, 0.27416881507011825]);
+    // pyfuzzylite 8.0.6 (centroid on 10^6 samples), as the guide says.
+    assert!((out[0] - 0.6896551724137929).abs() < 1e-12);
+    assert!((out[1] - 0.2741688150699243).abs() < 1e-10);
+}

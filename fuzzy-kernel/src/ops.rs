@@ -136,6 +136,24 @@ pub fn aggregate_at<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: 
     }
 }
 
+/// One more rule strength `w` folded into the activation degree `acc` of an output term, as
+/// fuzzylite aggregates the degrees of one term (`Aggregated.grouped_terms`) when a rule
+/// reads an output (`if Power is LOW then ...`): `max`, the sum, `min(1, sum)`, or
+/// `acc + w - acc w`. Strengths that are not positive (0, NaN) leave `acc` as it is. Fold
+/// from 0 over the rules that conclude the term, in rule order.
+#[inline]
+pub fn accumulate<F: Float>(agg: Agg, acc: F, w: F) -> F {
+    if !positive(w) {
+        return acc;
+    }
+    match agg {
+        Agg::Max => acc.max(w),
+        Agg::Sum => acc + w,
+        Agg::BoundedSum => (acc + w).min(F::ONE),
+        Agg::ProbSum => acc + w - acc * w,
+    }
+}
+
 /// The term of the largest implied set at `y` (`usize::MAX` where none is positive): the
 /// label whose changes are the kinks of a max aggregate.
 #[inline]

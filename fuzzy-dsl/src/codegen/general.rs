@@ -30,11 +30,45 @@ fn mu_ident(input: usize, term: usize) -> Ident {
     format_ident!("mu_{}_{}", input, term)
 }
 
+/// The local holding the activation degree of `output is term` (a chained system).
+fn degree_ident(output: usize, term: usize) -> Ident {
+    format_ident!("__d_{}_{}", output, term)
+}
+
+/// A chained system's firing strengths: one `let __w<r>` per rule in
+/// [`System::rule_order`], each preceded by the activation degrees it reads, folded with
+/// `kernel::accumulate` from 0 over the concluding rules in source order (as the
+/// interpreter folds them); then the strengths in rule order.
+fn chained_strengths(sys: &System, strengths: &[TokenStream]) -> (TokenStream, Vec<Ident>) {
+    let ws: Vec<Ident> = (0..sys.rules.len()).map(|r| format_ident!("__w{}", r)).collect();
+    let mut body = TokenStream::new();
+    let mut done = BTreeSet::new();
+    for r in sys.rule_order() {
+        for (o, t) in sys.rules[r].antecedent.output_reads() {
+            if t >= sys.outputs.get(o).map_or(0, |out| out.var.terms.len()) || !done.insert((o, t)) {
+                continue;
+            }
+            let agg = format_ident!("{}", format!("{:?}", sys.output_ops(o).aggregation.kernel()));
+            let mut acc = quote!(0.0f64);
+            for q in sys.concluding(o, t) {
+                let w = &ws[q];
+                acc = quote!(kernel::accumulate(kernel::Agg::#agg, #acc, #w));
+            }
+            let d = degree_ident(o, t);
+            body.extend(quote!(let #d: f64 = #acc;));
+        }
+        let (w, s) = (&ws[r], &strengths[r]);
+        body.extend(quote!(let #w: f64 = #s;));
+    }
+    (body, ws)
+}
+
 fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
     match a {
         Antecedent::Is { input, term } => {
             out.insert((*input, *term));
         }
+        Antecedent::Output { .. } => {}
         Antecedent::Not(a) => collect_tests(a, out),
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
     }
@@ -47,6 +81,14 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
                 let m = mu_ident(*input, *term);
                 quote!(#m)
+            } else {
+                quote!(0.0f64)
+            }
+        }
+        Antecedent::Output { output, term } => {
+            if sys.outputs.get(*output).is_some_and(|o| *term < o.var.terms.len()) {
+                let d = degree_ident(*output, *term);
+                quote!(#d)
             } else {
                 quote!(0.0f64)
             }
@@ -112,20 +154,23 @@ pub(crate) fn emit(sys: &System) -> Parts {
         let tl = usize_lit(t);
         body.extend(quote!(let #m = #c[#tl].at(#x);));
     }
-    let strengths = sys.rules.iter().map(|r| {
-        let a = antecedent(sys, &r.antecedent);
-        if r.weight == 1.0 {
-            a
-        } else {
-            let w = f64_lit(r.weight);
-            quote!(#a * #w)
-        }
+    let strengths: Vec<TokenStream> = sys
+        .rules
+        .iter()
+        .map(|r| {
+            let a = antecedent(sys, &r.antecedent);
+            if r.weight == 1.0 {
+                a
+            } else {
+                let w = f64_lit(r.weight);
+                quote!(#a * #w)
+            }
+        })
+        .collect();
+    let uses_x = sys.outputs.iter().enumerate().any(|(o, out)| {
+        sys.output_ops(o).defuzzifier.is_sugeno()
+            && out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }))
     });
-    let uses_x = sys.ops.defuzzifier.is_sugeno()
-        && sys
-            .outputs
-            .iter()
-            .any(|o| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. })));
     let (xfield, xinit) = if uses_x {
         (
             quote!(/// The clipped inputs.
@@ -135,9 +180,17 @@ pub(crate) fn emit(sys: &System) -> Parts {
     } else {
         (TokenStream::new(), TokenStream::new())
     };
-    body.extend(quote! {
-        __Fired { #xinit w: [#(#strengths),*] }
-    });
+    if sys.reads_outputs() {
+        let (lets, ws) = chained_strengths(sys, &strengths);
+        body.extend(quote! {
+            #lets
+            __Fired { #xinit w: [#(#ws),*] }
+        });
+    } else {
+        body.extend(quote! {
+            __Fired { #xinit w: [#(#strengths),*] }
+        });
+    }
     let fired = quote!({
         #xfield
         /// The firing strength of every rule, weight included, in rule order.
@@ -178,7 +231,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     let fname = format_ident!("__out_{}", name);
     let default = f64_lit(out.default);
     let cons = consequents(sys, o);
-    let ops = sys.ops;
+    let ops = sys.output_ops(o);
     let terms = &out.var.terms;
     let all_sugeno = terms.iter().all(|t| t.shape.is_sugeno());
     let any_sugeno = terms.iter().any(|t| t.shape.is_sugeno());
@@ -257,7 +310,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
-    let (p, call) = defuzz_call(sys, out, k);
+    let (p, call) = defuzz_call(ops, out, k);
     let f = quote! {
         #[inline(always)]
         fn #fname(f: &__Fired) -> f64 {
@@ -269,10 +322,10 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
 }
 
 /// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;
-/// k]` (zero strengths are ignored), and the constant term table it uses.
-pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream, TokenStream) {
+/// k]` (zero strengths are ignored) with the output's operators `ops`, and the constant
+/// term table it uses.
+pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize) -> (TokenStream, TokenStream) {
     let name = &out.var.name;
-    let ops = sys.ops;
     let terms = &out.var.terms;
     let tab = format_ident!("OUT_{}_TERMS", name);
     let nt = terms.len();

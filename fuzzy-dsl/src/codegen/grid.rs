@@ -257,7 +257,7 @@ impl Grid {
             });
             (quote!(let sets = [#(#items),*];), nc)
         };
-        let (p, call) = super::general::defuzz_call(sys, out, k);
+        let (p, call) = super::general::defuzz_call(sys.ops, out, k);
         prelude.extend(p);
         let f = quote! {
             #[inline(always)]

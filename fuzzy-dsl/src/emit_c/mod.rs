@@ -120,6 +120,14 @@ pub enum EmitCError {
         /// The system.
         system: String,
     },
+    /// Some output sets operators of its own (a hybrid system).
+    #[error(
+        "system `{system}` sets operators per output (`with ...`); the C emitter supports one set of operators per system so far"
+    )]
+    OutputOps {
+        /// The system.
+        system: String,
+    },
     /// One output needs a defuzzifier the C emitter does not have in closed form.
     #[error("output `{output}` of system `{system}` cannot be emitted as {number}: {why}")]
     Output {
@@ -185,6 +193,11 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
                 name: n.to_string(),
             });
         }
+    }
+    if sys.has_output_ops() {
+        return Err(EmitCError::OutputOps {
+            system: sys.name.clone(),
+        });
     }
     let grid = Grid::detect(sys).ok_or_else(|| EmitCError::NotGrid {
         system: sys.name.clone(),

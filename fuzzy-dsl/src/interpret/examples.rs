@@ -111,10 +111,12 @@ pub fn paper_system_with(ops: Operators) -> System {
         Output {
             var: variable("u", -1.0, 1.0, triangles(&ERROR_TERMS, -1.0, 1.0)),
             default: 0.0,
+            ops: Default::default(),
         },
         Output {
             var: variable("alpha", 0.0, 1.0, triangles(&ALPHA_TERMS, 0.0, 1.0)),
             default: 0.0,
+            ops: Default::default(),
         },
     ];
     // Rows are de = PB (index 6) down to NB (0); columns e = NB (0) .. PB (6).
@@ -181,6 +183,7 @@ pub fn tipper() -> System {
         outputs: vec![Output {
             var: variable("tip", 0.0, 30.0, triangles(&["low", "medium", "high"], 0.0, 30.0)),
             default: 15.0,
+            ops: Default::default(),
         }],
         ops: Operators::default(),
         rules: (0..3).map(rule).collect(),

@@ -80,6 +80,7 @@ fn fixed(lo: f64, hi: f64, shapes: &[Shape], strengths: &[(usize, f64)], ops: Op
         outputs: vec![Output {
             var: variable("y", lo, hi, terms),
             default,
+            ops: Default::default(),
         }],
         ops,
         rules: strengths
@@ -591,6 +592,7 @@ fn connectives(and: AndOp, or: OrOp) -> System {
         outputs: vec![Output {
             var: variable("y", 0.0, 1.0, terms()),
             default: 0.0,
+            ops: Default::default(),
         }],
         ops: Operators {
             and,
@@ -894,6 +896,7 @@ fn sugeno(defuzzifier: Defuzzifier) -> System {
                 ],
             ),
             default: -1.0,
+            ops: Default::default(),
         }],
         ops: Operators {
             defuzzifier,

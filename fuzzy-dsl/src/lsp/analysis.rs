@@ -669,6 +669,7 @@ fn peak(v: &crate::model::Variable, ti: usize) -> Option<String> {
 fn mentions(a: &Antecedent, input: usize, term: usize) -> bool {
     match a {
         Antecedent::Is { input: i, term: t } => *i == input && *t == term,
+        Antecedent::Output { .. } => false,
         Antecedent::Not(x) => mentions(x, input, term),
         Antecedent::And(xs) | Antecedent::Or(xs) => xs.iter().any(|x| mentions(x, input, term)),
     }

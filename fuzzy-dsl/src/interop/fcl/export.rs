@@ -70,6 +70,18 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
         }
     }
+    if let Some(r) = s.rules.iter().find(|r| !r.antecedent.output_reads().is_empty()) {
+        return Err(refuse(format!(
+            "the rule `{}` (it reads an output; this exporter writes rules on inputs only)",
+            crate::show::rule_text(s, r)
+        )));
+    }
+    if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
+        return Err(refuse(format!(
+            "the operators of output `{}` alone (`with ...`; this exporter writes one method, accumulation and activation per function block)",
+            o.var.name
+        )));
+    }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
     let method = match ops.defuzzifier {
@@ -221,6 +233,8 @@ fn term_fcl(shape: &Shape, u: Universe) -> Option<String> {
 
 fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
     match a {
+        // Refused before any rule is written (see `system`).
+        Antecedent::Output { .. } => String::new(),
         Antecedent::Is { input, term } => {
             let v = &inputs[*input];
             format!("{} IS {}", v.name, v.terms[*term].name)

@@ -576,6 +576,7 @@ impl Block {
             hi,
             universe_span,
             default: if output { b.default } else { None },
+            settings: Vec::new(),
             terms: TermSet::Explicit(terms),
             span: b.span,
         }

@@ -12,6 +12,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
+        return Err(refuse(format!(
+            "the operators of output `{}` alone (`with ...`; MATLAB's .fis has one implication, aggregation and defuzzifier per system)",
+            o.var.name
+        )));
+    }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
     let and = match ops.and {
@@ -157,6 +163,8 @@ fn rule(s: &System, r: &Rule) -> Option<String> {
     let mut ants = vec![0i64; s.inputs.len()];
     let (tests, connective): (Vec<&Antecedent>, u8) = match &r.antecedent {
         a @ (Antecedent::Is { .. } | Antecedent::Not(_)) => (vec![a], 1),
+        // MATLAB rules test inputs only (a FIS tree connects systems instead).
+        Antecedent::Output { .. } => return None,
         Antecedent::And(ps) => (ps.iter().collect(), 1),
         Antecedent::Or(ps) => (ps.iter().collect(), 2),
     };

@@ -780,6 +780,7 @@ impl<'t> Importer<'t> {
             hi,
             universe_span,
             default,
+            settings: Vec::new(),
             terms: ast::TermSet::Explicit(terms),
             span: s.span,
         };

@@ -14,7 +14,6 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         what,
     };
     check_names(s).map_err(refuse)?;
-    let sugeno = s.is_sugeno();
     let ops = s.ops;
     let mut out = String::new();
     let _ = writeln!(out, "Engine: {}", s.name);
@@ -26,23 +25,11 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "  lock-range: true");
         terms(&mut out, v, false).map_err(refuse)?;
     }
-    let (aggregation, implication) = if sugeno {
-        ("none", "none")
-    } else {
-        let agg = match ops.aggregation {
-            Aggregation::Max => "Maximum",
-            Aggregation::Sum => "UnboundedSum",
-            Aggregation::BoundedSum => "BoundedSum",
-            Aggregation::ProbSum => "AlgebraicSum",
-        };
-        let imp = match ops.implication {
-            Implication::Min => "Minimum",
-            Implication::Product => "AlgebraicProduct",
-        };
-        (agg, imp)
-    };
-    let defuzzifier = defuzzifier(ops.defuzzifier).map_err(refuse)?;
-    for o in &s.outputs {
+    for (i, o) in s.outputs.iter().enumerate() {
+        let own = s.output_ops(i);
+        let sugeno = o.is_sugeno();
+        let aggregation = if sugeno { "none" } else { aggregation(own.aggregation) };
+        let defuzzifier = defuzzifier(own.defuzzifier).map_err(refuse)?;
         let _ = writeln!(out, "OutputVariable: {}", o.var.name);
         let _ = writeln!(out, "  enabled: true");
         let _ = writeln!(
@@ -66,17 +53,73 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         OrOp::Max => "Maximum",
         OrOp::ProbSum => "AlgebraicSum",
     };
-    let _ = writeln!(out, "RuleBlock: rules");
-    let _ = writeln!(out, "  enabled: true");
-    let _ = writeln!(out, "  conjunction: {and}");
-    let _ = writeln!(out, "  disjunction: {or}");
-    let _ = writeln!(out, "  implication: {implication}");
-    let _ = writeln!(out, "  activation: General");
-    for r in &s.rules {
-        let line = rule(s, r).map_err(refuse)?;
-        let _ = writeln!(out, "  rule: {line}");
+    let blocks = rule_blocks(s).map_err(refuse)?;
+    let several = blocks.len() > 1;
+    for (imp, rules) in blocks {
+        let implication = imp.map_or("none", implication);
+        if several {
+            let _ = writeln!(out, "RuleBlock: rules_{}", implication.to_ascii_lowercase());
+        } else {
+            let _ = writeln!(out, "RuleBlock: rules");
+        }
+        let _ = writeln!(out, "  enabled: true");
+        let _ = writeln!(out, "  conjunction: {and}");
+        let _ = writeln!(out, "  disjunction: {or}");
+        let _ = writeln!(out, "  implication: {implication}");
+        let _ = writeln!(out, "  activation: General");
+        for r in rules {
+            let line = rule(s, r).map_err(refuse)?;
+            let _ = writeln!(out, "  rule: {line}");
+        }
     }
     Ok(out)
+}
+
+fn aggregation(a: Aggregation) -> &'static str {
+    match a {
+        Aggregation::Max => "Maximum",
+        Aggregation::Sum => "UnboundedSum",
+        Aggregation::BoundedSum => "BoundedSum",
+        Aggregation::ProbSum => "AlgebraicSum",
+    }
+}
+
+fn implication(i: Implication) -> &'static str {
+    match i {
+        Implication::Min => "Minimum",
+        Implication::Product => "AlgebraicProduct",
+    }
+}
+
+/// The rules grouped into FLL rule blocks by implication (`None`: rules about Sugeno
+/// outputs only, `implication: none`), in order of first appearance; one block when no
+/// output sets its own implication. A rule whose Mamdani outputs differ in implication
+/// cannot be written.
+#[allow(clippy::type_complexity)]
+fn rule_blocks(s: &System) -> Result<Vec<(Option<Implication>, Vec<&Rule>)>, String> {
+    let mamdani_imp = |o: usize| (!s.outputs[o].is_sugeno()).then(|| s.output_ops(o).implication);
+    if !s.outputs.iter().any(|o| o.ops.implication.is_some()) {
+        let imp = (0..s.outputs.len()).find_map(mamdani_imp);
+        // fuzzylite evaluates rules in file order: rules concluding an output come before
+        // the rules reading it.
+        return Ok(vec![(imp, s.rule_order().into_iter().map(|r| &s.rules[r]).collect())]);
+    }
+    let mut blocks: Vec<(Option<Implication>, Vec<&Rule>)> = Vec::new();
+    for r in s.rule_order().into_iter().map(|r| &s.rules[r]) {
+        let mut imps = r.consequents.iter().filter_map(|c| mamdani_imp(c.output));
+        let imp = imps.next();
+        if imps.any(|i| Some(i) != imp) {
+            return Err(format!(
+                "the rule `{}` (its outputs have different implications; FLL sets one per rule block)",
+                crate::show::rule_text(s, r)
+            ));
+        }
+        match blocks.iter_mut().find(|(i, _)| *i == imp) {
+            Some((_, rules)) => rules.push(r),
+            None => blocks.push((imp, vec![r])),
+        }
+    }
+    Ok(blocks)
 }
 
 fn check_names(s: &System) -> Result<(), String> {
@@ -168,9 +211,17 @@ fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
             let v = &s.inputs[*input];
             format!("{} is {}", v.name, v.terms[*term].name)
         }
+        Antecedent::Output { output, term } => {
+            let v = &s.outputs[*output].var;
+            format!("{} is {}", v.name, v.terms[*term].name)
+        }
         Antecedent::Not(inner) => match &**inner {
             Antecedent::Is { input, term } => {
                 let v = &s.inputs[*input];
+                format!("{} is not {}", v.name, v.terms[*term].name)
+            }
+            Antecedent::Output { output, term } => {
+                let v = &s.outputs[*output].var;
                 format!("{} is not {}", v.name, v.terms[*term].name)
             }
             _ => return None,

@@ -321,7 +321,7 @@ impl<'t> Importer<'t> {
             .filter(|b| b.kind == Kind::Output)
             .map(|b| sanitize_name(b.head.value.text))
             .collect();
-        let mut out_settings: Option<(Option<ast::Setting>, Option<ast::Setting>, Span)> = None;
+        let mut out_settings = Vec::new();
         for b in blocks {
             match b.kind {
                 Kind::Input => {
@@ -331,52 +331,201 @@ impl<'t> Importer<'t> {
                 }
                 Kind::Output => {
                     if let Some((v, agg, defuzz)) = self.variable(b, false, &inputs, &outputs) {
+                        out_settings.push((v.name.name.clone(), agg, defuzz));
                         items.push(Item::Output(v));
-                        self.same_per_system(&mut out_settings, agg, defuzz, b.head.key.span());
                     }
                 }
                 Kind::Engine | Kind::RuleBlock => {}
             }
         }
-        let mut block_ops: Option<(Vec<ast::Setting>, Span)> = None;
+        let mut block_ops = BlockOps::default();
         for b in blocks.iter().filter(|b| b.kind == Kind::RuleBlock) {
-            let (ops, rules) = self.rule_block(b);
-            match &block_ops {
-                None => {
-                    items.extend(ops.iter().cloned().map(Item::Setting));
-                    block_ops = Some((ops, b.head.key.span()));
-                }
-                Some((first, at)) => {
-                    let key = |s: &ast::Setting| (s.key.name.clone(), s.value.name.clone());
-                    if first.iter().map(key).ne(ops.iter().map(key)) {
-                        let line = SourceFile::new("", self.text).line_col(at.start).0;
-                        self.unsupported(
-                            "rule blocks with different operators",
-                            b.head.key.span(),
-                            format!("the model has one set of operators per system; the first block (line {line}) sets them"),
-                        );
-                    }
-                }
+            if let Some(off) = b
+                .lines
+                .iter()
+                .find(|l| l.key.text == "enabled" && l.value.text == "false")
+            {
+                // fuzzylite skips a disabled block (`Engine.process`): so does the import.
+                self.diags.push(
+                    Diagnostic::warning("a disabled rule block is left out", off.line.span())
+                        .with_label("`enabled: false`")
+                        .with_hint("fuzzylite skips disabled rule blocks; enable it to import its rules"),
+                );
+                continue;
             }
+            let (ops, rules) = self.rule_block(b);
+            self.merge_block_ops(&mut block_ops, ops, &rules, b.head.key.span());
             items.extend(rules.into_iter().map(Item::Rule));
         }
-        let (agg, defuzz) = out_settings.map_or((None, None), |(a, d, _)| (a, d));
-        let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
-        match agg {
-            Some(a) if weighted => self.weighted_aggregation(&a, &items),
-            Some(a) => items.push(Item::Setting(a)),
-            None => {}
-        }
-        items.extend(defuzz.map(Item::Setting));
+        self.reads_in_order(&items, &inputs, &outputs);
+        self.place_block_ops(block_ops, &mut items);
+        self.place_output_settings(out_settings, &mut items);
         Some(ast::File {
             systems: vec![ast::SystemDecl { name, items, span }],
         })
     }
 
+    /// fuzzylite evaluates rules in file order, so a rule reading an output sees only the
+    /// rules above it; the model evaluates every rule concluding the output first. They
+    /// agree when no rule concluding an output comes after a rule reading it: refuse the
+    /// others.
+    fn reads_in_order(&mut self, items: &[Item], inputs: &[String], outputs: &[String]) {
+        fn vars<'c>(c: &'c Condition, out: &mut Vec<&'c Ident>) {
+            match c {
+                Condition::Is { var, .. } => out.push(var),
+                Condition::Not(x) => vars(x, out),
+                Condition::And(ps) | Condition::Or(ps) => ps.iter().for_each(|p| vars(p, out)),
+            }
+        }
+        let rules: Vec<&ast::RuleDecl> = items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Rule(r) => Some(r),
+                _ => None,
+            })
+            .collect();
+        for (i, r) in rules.iter().enumerate() {
+            let mut read = Vec::new();
+            vars(&r.condition, &mut read);
+            for v in read {
+                if inputs.contains(&v.name) || !outputs.contains(&v.name) {
+                    continue;
+                }
+                let later = rules[i + 1..]
+                    .iter()
+                    .find(|q| q.consequents.iter().any(|(o, _)| o.name == v.name));
+                if let Some(q) = later {
+                    let line = SourceFile::new("", self.text).line_col(q.span.start).0;
+                    self.unsupported(
+                        format!("reading `{}` above a rule that concludes it (line {line})", v.name),
+                        v.span,
+                        format!("fuzzylite reads only the rules above; fz evaluates every rule concluding `{}` first: move this rule below line {line}", v.name),
+                    );
+                    return;
+                }
+            }
+        }
+    }
+
+    /// The operators of one more rule block: its conjunction and disjunction must be the
+    /// earlier blocks' (the model has one of each per system; `none` agrees with anything);
+    /// its implication is recorded for every output its rules conclude about.
+    fn merge_block_ops(&mut self, acc: &mut BlockOps, ops: Vec<ast::Setting>, rules: &[ast::RuleDecl], at: Span) {
+        for s in ops {
+            if s.key.name == "implication" {
+                for r in rules {
+                    for (o, _) in &r.consequents {
+                        acc.implication.push((o.name.clone(), s.clone()));
+                    }
+                }
+                continue;
+            }
+            let slot = if s.key.name == "and" { &mut acc.and } else { &mut acc.or };
+            match slot {
+                None => *slot = Some((s, at)),
+                Some((first, first_at)) if first.value.name != s.value.name => {
+                    let line = SourceFile::new("", self.text).line_col(first_at.start).0;
+                    let what = if s.key.name == "and" {
+                        "conjunction"
+                    } else {
+                        "disjunction"
+                    };
+                    self.unsupported(
+                        format!("a {what} differing between rule blocks"),
+                        s.value.span,
+                        format!(
+                            "the model has one `{}` per system; the block on line {line} sets it",
+                            s.key.name
+                        ),
+                    );
+                }
+                Some(_) => {}
+            }
+        }
+    }
+
+    /// The blocks' operators as settings: conjunction and disjunction for the system; the
+    /// implication for the system when every block that sets one agrees, else for each
+    /// output (an output concluded by blocks of different implications is refused).
+    fn place_block_ops(&mut self, ops: BlockOps, items: &mut Vec<Item>) {
+        let BlockOps {
+            and,
+            or,
+            mut implication,
+        } = ops;
+        items.extend(and.into_iter().chain(or).map(|(s, _)| Item::Setting(s)));
+        // Weighted (Sugeno) outputs take no implication.
+        implication.retain(|(o, _)| !is_sugeno_output(items, o));
+        let Some((_, first)) = implication.first() else { return };
+        if implication.iter().all(|(_, s)| s.value.name == first.value.name) {
+            items.push(Item::Setting(first.clone()));
+            return;
+        }
+        let mut per_output: Vec<(String, ast::Setting)> = Vec::new();
+        for (o, s) in implication {
+            match per_output.iter().find(|(name, _)| *name == o) {
+                None => per_output.push((o, s)),
+                Some((_, first)) if first.value.name != s.value.name => {
+                    let line = SourceFile::new("", self.text).line_col(first.span.start).0;
+                    self.unsupported(
+                        format!("an implication differing between the rule blocks concluding about `{o}`"),
+                        s.value.span,
+                        format!("an output has one implication; line {line} sets another for `{o}`"),
+                    );
+                    return;
+                }
+                Some(_) => {}
+            }
+        }
+        for (o, s) in per_output {
+            if let Some(v) = output_decl(items, &o) {
+                v.settings.push(s);
+            }
+        }
+    }
+
+    /// Each output's aggregation and defuzzifier: system settings when every output has
+    /// the same, else each output's own (`with ...`).
+    fn place_output_settings(&mut self, outs: Vec<OutputSettings>, items: &mut Vec<Item>) {
+        let text = |s: &Option<ast::Setting>| {
+            s.as_ref()
+                .map(|s| (s.value.name.clone(), s.arg.map(|a| a.value.to_bits())))
+        };
+        let same = outs
+            .windows(2)
+            .all(|w| text(&w[0].1) == text(&w[1].1) && text(&w[0].2) == text(&w[1].2));
+        if same {
+            let Some((_, agg, defuzz)) = outs.into_iter().next() else {
+                return;
+            };
+            let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
+            match agg {
+                Some(a) if weighted => self.weighted_aggregation(&a, items, None),
+                Some(a) => items.push(Item::Setting(a)),
+                None => {}
+            }
+            items.extend(defuzz.map(Item::Setting));
+            return;
+        }
+        for (name, agg, defuzz) in outs {
+            let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
+            let mut own: Vec<ast::Setting> = Vec::new();
+            match agg {
+                Some(a) if weighted => self.weighted_aggregation(&a, items, Some(&name)),
+                Some(a) => own.push(a),
+                None => {}
+            }
+            own.extend(defuzz);
+            if let Some(v) = output_decl(items, &name) {
+                v.settings.extend(own);
+            }
+        }
+    }
+
     /// A weighted output's aggregation: pyfuzzylite 8 aggregates the activations of one term
     /// with it, the model counts each; they agree unless a term is concluded twice (or the
-    /// aggregation is the plain sum).
-    fn weighted_aggregation(&mut self, agg: &ast::Setting, items: &[Item]) {
+    /// aggregation is the plain sum). `output`: only that output's conclusions count.
+    fn weighted_aggregation(&mut self, agg: &ast::Setting, items: &[Item], output: Option<&str>) {
         if agg.value.name == "sum" {
             return;
         }
@@ -384,6 +533,9 @@ impl<'t> Importer<'t> {
         for item in items {
             let Item::Rule(r) = item else { continue };
             for (o, t) in &r.consequents {
+                if output.is_some_and(|name| name != o.name) {
+                    continue;
+                }
                 let key = (o.name.as_str(), t.name.as_str());
                 if seen.contains(&key) {
                     let norm = self.text.get(agg.value.span.start..agg.value.span.end).unwrap_or("");
@@ -396,35 +548,6 @@ impl<'t> Importer<'t> {
                     return;
                 }
                 seen.push(key);
-            }
-        }
-    }
-
-    /// Aggregation and defuzzifier are per output in FLL, per system in the model.
-    fn same_per_system(
-        &mut self,
-        seen: &mut Option<(Option<ast::Setting>, Option<ast::Setting>, Span)>,
-        agg: Option<ast::Setting>,
-        defuzz: Option<ast::Setting>,
-        at: Span,
-    ) {
-        let Some((a0, d0, first)) = seen else {
-            *seen = Some((agg, defuzz, at));
-            return;
-        };
-        let text = |s: &Option<ast::Setting>| {
-            s.as_ref()
-                .map(|s| (s.value.name.clone(), s.arg.map(|a| a.value.to_bits())))
-        };
-        let line = SourceFile::new("", self.text).line_col(first.start).0;
-        for (mine, theirs, what) in [(&agg, &*a0, "aggregation"), (&defuzz, &*d0, "defuzzifier")] {
-            if text(mine) != text(theirs) {
-                let span = mine.as_ref().map_or(at, |s| s.value.span);
-                self.unsupported(
-                    format!("a different {what} for each output"),
-                    span,
-                    format!("the model has one {what} per system; the output on line {line} sets it"),
-                );
             }
         }
     }
@@ -523,6 +646,7 @@ impl<'t> Importer<'t> {
             hi,
             universe_span,
             default,
+            settings: Vec::new(),
             terms: ast::TermSet::Explicit(terms),
             span: b.span,
         };
@@ -871,6 +995,36 @@ impl<'t> Importer<'t> {
             span: l.line.span(),
         })
     }
+}
+
+/// An output's name, aggregation and defuzzifier settings as read.
+type OutputSettings = (String, Option<ast::Setting>, Option<ast::Setting>);
+
+/// The operators of the rule blocks read so far: the first conjunction and disjunction
+/// (with the block that set it), and each `(output, implication)` a block concludes with.
+#[derive(Default)]
+struct BlockOps {
+    and: Option<(ast::Setting, Span)>,
+    or: Option<(ast::Setting, Span)>,
+    implication: Vec<(String, ast::Setting)>,
+}
+
+/// Whether output `name` among `items` has Sugeno terms (constant, linear).
+fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
+    output_decl(items, name).is_some_and(|v| match &v.terms {
+        ast::TermSet::Explicit(ts) => ts
+            .iter()
+            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear")),
+        ast::TermSet::Triangles { .. } => false,
+    })
+}
+
+/// The declaration of output `name` among `items`.
+fn output_decl<'i>(items: &'i mut [Item], name: &str) -> Option<&'i mut ast::VarDecl> {
+    items.iter_mut().find_map(|i| match i {
+        Item::Output(v) if v.name.name == name => Some(v),
+        _ => None,
+    })
 }
 
 /// The tokens of a rule: words and `(`, `)`.
