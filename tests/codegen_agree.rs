@@ -365,3 +365,28 @@ agree!(
     [0, 1],
     [third, second, first]
 );
+
+/// Outputs with state (`lock_previous`): the generated `State::infer`, step after step, agrees
+/// with one interpreter `Evaluator` walking the same points; the stateless `infer` with a
+/// fresh evaluator per point.
+#[test]
+fn options() {
+    use std::cell::RefCell;
+    use structure::options as m;
+    let state = RefCell::new(m::State::new());
+    check("fixtures/structure.fz", "options", 0.0, |x: &[f64]| {
+        let out = state.borrow_mut().infer(x[0], x[1]);
+        vec![out.held, out.clipped, out.missing, out.both]
+    });
+    let path = format!("{}/fixtures/structure.fz", env!("CARGO_MANIFEST_DIR"));
+    let (model, _) = fuzzy_dsl::load("structure.fz", &std::fs::read_to_string(path).unwrap()).unwrap();
+    let sys = model.system("options").unwrap();
+    for &(a, b) in &[(0.0, 0.0), (1.0, -0.5), (7.5, 0.8), (4.0, 0.5), (f64::NAN, 0.1)] {
+        let want = fuzzy_dsl::interpret::evaluate(sys, &[a, b]).unwrap();
+        let got = m::infer(a, b);
+        let got = [got.held, got.clipped, got.missing, got.both];
+        let bits = |v: &[f64]| v.iter().map(|y| y.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&got), bits(&want), "at ({a}, {b})");
+        assert_eq!(m::infer_held(a, b).to_bits(), want[0].to_bits());
+    }
+}

@@ -34,7 +34,7 @@ For every example engine the script
 Semantic differences, and how they are handled:
 
 * no rule fires: fuzzylite gives NaN (every example has `default: nan`; a non-NaN default is
-  set to NaN here and noted), fz gives the output's default. Only points where fuzzylite's
+  set to NaN here and noted), fz gives the output's default (NaN too for `default: nan`). Only points where fuzzylite's
   high-resolution value is finite are compared; the number left out is reported.
 * inputs outside the range: fz clips them to the universe (README), fuzzylite does not (unless
   the input has `lock-range: true`). fuzzylite is therefore fed the clipped point and fz the
@@ -43,6 +43,9 @@ Semantic differences, and how they are handled:
   variables or rule blocks, activation methods other than General, more than one rule block
   in FIS): the exported file is then not the engine fuzzylite evaluates, so such engines are
   still run through fz but marked "excluded: REASON" and never count against the tolerance.
+  The `.fll` rows are pyfuzzylite's own export of the engine, so they are never excluded:
+  fz evaluates a table's rows in order with one evaluator, as pyfuzzylite processes the
+  points of a chunk, so `lock-previous` outputs are compared too.
 * what the exported file states but fz's model may lack (hedges, Concave/Cosine/Ramp/
   Rectangle/Spike/Binary/Function/... terms, einstein/hamacher/drastic norms, Tsukamoto,
   hybrid engines): listed in the "fuzzylite features" column. fz is expected to refuse them
@@ -593,7 +596,8 @@ def main() -> int:
                     ref = mat if fmt_name == "fis" else dflt
                     vals = [rel_max(nat[:, j], ref[:, j], widths[j])[0] for j in range(n_out) if defz[j] == "Centroid"]
                     row["native"] = max(vals) if vals else float("nan")
-            if info["dropped"]:
+            # The drops are the FIS/FCL exporters'; the .fll row is the engine itself.
+            if info["dropped"] and fmt_name != "fll":
                 row["status"] = "excluded: " + row["dropped"] + (f" (Δ {fmt(worst['hi'])})" if bad else "")
             elif bad:
                 row["status"] = "MISMATCH: " + ", ".join(bad)

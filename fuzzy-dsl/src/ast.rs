@@ -70,7 +70,8 @@ pub struct VarDecl {
     pub universe_span: Span,
     /// `default N` (outputs only).
     pub default: Option<Number>,
-    /// `with KEY = VALUE, ...` (outputs only): operators of this output alone.
+    /// `with KEY = VALUE, ...` (outputs only): operators of this output alone; the flags
+    /// `lock_previous` and `lock_range` are settings with that key and an empty value.
     pub settings: Vec<Setting>,
     /// The terms.
     pub terms: TermSet,

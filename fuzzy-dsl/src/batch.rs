@@ -37,7 +37,9 @@ fn at_line(line: u64, column: Option<&str>, message: impl Into<String>) -> CsvEr
 }
 
 /// Evaluate `sys` at every row of the CSV table read from `input`, writing the table with the
-/// outputs to `out`. Returns the number of rows evaluated.
+/// outputs to `out`. Returns the number of rows evaluated. The rows are steps of one
+/// [`interpret::Evaluator`], in order: a `lock_previous` output keeps its value from the row
+/// before where no rule fires.
 pub fn eval_csv(sys: &System, input: impl Read, out: &mut impl Write) -> Result<u64, CsvError> {
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
@@ -65,6 +67,7 @@ pub fn eval_csv(sys: &System, input: impl Read, out: &mut impl Write) -> Result<
     writer.write_record(names).map_err(write_error)?;
     let mut inputs = vec![0.0; sys.inputs.len()];
     let mut rows = 0;
+    let mut ev = interpret::Evaluator::new(sys);
     loop {
         match reader.read_byte_record(&mut record) {
             Ok(true) => {}
@@ -93,8 +96,8 @@ pub fn eval_csv(sys: &System, input: impl Read, out: &mut impl Write) -> Result<
                 )
             })?;
         }
-        let outputs = interpret::evaluate(sys, &inputs).map_err(|e| at_line(line, None, e.to_string()))?;
-        let row = inputs.iter().chain(&outputs).map(|x| show::number(*x));
+        let outputs = ev.evaluate(&inputs).map_err(|e| at_line(line, None, e.to_string()))?;
+        let row = inputs.iter().chain(outputs).map(|x| show::number(*x));
         writer.write_record(row).map_err(write_error)?;
         rows += 1;
     }

@@ -97,6 +97,11 @@ impl Checker<'_> {
             .push(Diagnostic::warning(msg, span).with_label(label).with_hint(hint));
     }
 
+    /// The source text of `span` (empty when out of the file).
+    fn written(&self, span: Span) -> &str {
+        self.file.text().get(span.start..span.end).unwrap_or("")
+    }
+
     fn line_of(&self, span: Span) -> usize {
         self.file.line_col(span.start).0
     }
@@ -313,6 +318,8 @@ impl Checker<'_> {
             }
         }
         let default = match d.default {
+            // `default nan` (fuzzylite's "no value") as written, not a NaN from `0/0`.
+            Some(n) if n.value.is_nan() && self.written(n.span).eq_ignore_ascii_case("nan") => Some(f64::NAN),
             Some(n) if self.finite(&n, "the default") => Some(n.value),
             _ => None,
         };
@@ -582,9 +589,18 @@ impl Checker<'_> {
             let sugeno = o.var.terms.iter().any(|t| t.shape.is_sugeno());
             let mut own = sys;
             let mut seen: HashMap<&str, Span> = HashMap::new();
+            let (mut lock_previous, mut lock_range) = (false, false);
             for s in &o.settings {
                 if let Some(first) = seen.insert(&s.key.name, s.span) {
                     self.duplicate("setting", &s.key, first);
+                    continue;
+                }
+                match s.key.name.as_str() {
+                    "lock_previous" => lock_previous = true,
+                    "lock_range" => lock_range = true,
+                    _ => {}
+                }
+                if s.value.name.is_empty() {
                     continue;
                 }
                 if matches!(s.key.name.as_str(), "and" | "or") {
@@ -603,6 +619,8 @@ impl Checker<'_> {
                 implication: set("implication").then_some(own.implication),
                 aggregation: set("aggregation").then_some(own.aggregation),
                 defuzzifier: set("defuzzifier").then_some(own.defuzzifier),
+                lock_previous,
+                lock_range,
             };
             let d = own.defuzzifier;
             match o.settings.iter().find(|s| s.key.name == "defuzzifier") {

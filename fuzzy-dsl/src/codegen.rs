@@ -118,6 +118,27 @@ pub fn generate_system(sys: &System) -> TokenStream {
         })
         .collect();
     let infer_doc = doc::infer_doc(sys);
+    if sys.outputs.iter().any(|o| o.ops.lock_previous || o.ops.lock_range) {
+        return stateful_system(
+            sys,
+            StatefulParts {
+                name: &name,
+                doc: &doc,
+                header: &header,
+                prelude: &prelude,
+                fired: &fired,
+                fire: &fire,
+                outputs: &outputs,
+                needs_rt,
+                in_params: &in_params,
+                in_args: &in_args,
+                xs: &xs,
+                nan_test: &nan_test,
+                core_fns: &core_fns,
+                infer_doc: &infer_doc,
+            },
+        );
+    }
     let kernel = if needs_rt {
         quote!(
             use ::fuzzy::kernel;
@@ -141,6 +162,153 @@ pub fn generate_system(sys: &System) -> TokenStream {
                 }
                 let f = __fire(#(#in_args),*);
                 Output { #(#out_fields: #core_fns(&f)),* }
+            }
+
+            #(#per_output)*
+
+            /// What the outputs need from the inputs, computed once and shared.
+            struct __Fired #fired
+
+            /// Clip the inputs and compute what fires.
+            #[inline(always)]
+            #[allow(unused_parens)]
+            fn __fire(#(#xs: f64),*) -> __Fired {
+                #fire
+            }
+
+            #(#outputs)*
+        }
+    }
+}
+
+/// What [`stateful_system`] assembles (the pieces [`generate_system`] made).
+struct StatefulParts<'a> {
+    name: &'a Ident,
+    doc: &'a str,
+    header: &'a TokenStream,
+    prelude: &'a TokenStream,
+    fired: &'a TokenStream,
+    fire: &'a TokenStream,
+    outputs: &'a [TokenStream],
+    needs_rt: bool,
+    in_params: &'a [TokenStream],
+    in_args: &'a [Ident],
+    xs: &'a [Ident],
+    nan_test: &'a TokenStream,
+    core_fns: &'a [Ident],
+    infer_doc: &'a str,
+}
+
+/// A system with `lock_previous` or `lock_range` outputs: `State` remembers every output's
+/// previous value (`State::new()`, then `state.infer(..)` per step); `infer(..)` and
+/// `infer_<output>(..)` are one step from a new `State` (the interpreter's `evaluate`).
+/// Each output's core function gives NaN where the output would take its default, and
+/// `settle` applies the interpreter's cascade: the previous value for `lock_previous` (if
+/// not NaN), else the default, then the clip of `lock_range`.
+fn stateful_system(sys: &System, p: StatefulParts<'_>) -> TokenStream {
+    let StatefulParts {
+        name,
+        doc,
+        header,
+        prelude,
+        fired,
+        fire,
+        outputs,
+        needs_rt,
+        in_params,
+        in_args,
+        xs,
+        nan_test,
+        core_fns,
+        infer_doc,
+    } = p;
+    let no = usize_lit(sys.outputs.len());
+    let fields: Vec<Ident> = sys.outputs.iter().map(|o| ident(&o.var.name)).collect();
+    let settled = sys.outputs.iter().enumerate().map(|(i, o)| {
+        let core = &core_fns[i];
+        let il = usize_lit(i);
+        let d = f64_lit(o.default);
+        let (lo, hi) = (f64_lit(o.var.universe.lo), f64_lit(o.var.universe.hi));
+        let keep = if o.ops.lock_previous {
+            quote!(if v.is_nan() && !self.previous[#il].is_nan() { v = self.previous[#il]; })
+        } else {
+            TokenStream::new()
+        };
+        let clip = if o.ops.lock_range {
+            quote!(if v < #lo { v = #lo; } else if v > #hi { v = #hi; })
+        } else {
+            TokenStream::new()
+        };
+        quote! {{
+            let mut v = match &f { Some(f) => #core(f), None => f64::NAN };
+            #keep
+            if v.is_nan() { v = #d; }
+            #clip
+            self.previous[#il] = v;
+            v
+        }}
+    });
+    let per_output = sys.outputs.iter().map(|o| {
+        let f = format_ident!("infer_{}", o.var.name);
+        let field = ident(&o.var.name);
+        let text = format!(
+            " Output `{}` only, one step from a new [`State`]: `infer(..).{}`.",
+            o.var.name, o.var.name
+        );
+        quote! {
+            #[doc = #text]
+            #[inline]
+            pub fn #f(#(#in_params),*) -> f64 {
+                infer(#(#in_args),*).#field
+            }
+        }
+    });
+    let kernel = if needs_rt {
+        quote!(
+            use ::fuzzy::kernel;
+        )
+    } else {
+        TokenStream::new()
+    };
+    quote! {
+        #[doc = #doc]
+        #[allow(non_snake_case, non_upper_case_globals, clippy::all)]
+        pub mod #name {
+            #kernel
+            #header
+            #prelude
+
+            /// Every output's previous value, for the outputs that keep it (`lock_previous`).
+            #[derive(Debug, Clone, Copy, PartialEq)]
+            pub struct State {
+                previous: [f64; #no],
+            }
+
+            impl State {
+                /// No previous values yet (as before the first evaluation).
+                pub const fn new() -> Self {
+                    State { previous: [f64::NAN; #no] }
+                }
+
+                /// Every output at the given inputs, remembering the values for the next step.
+                #[inline]
+                pub fn infer(&mut self, #(#in_params),*) -> Output {
+                    let f = if #nan_test { None } else { Some(__fire(#(#in_args),*)) };
+                    Output { #(#fields: #settled),* }
+                }
+            }
+
+            impl Default for State {
+                fn default() -> Self {
+                    State::new()
+                }
+            }
+
+            #[doc = #infer_doc]
+            /// One step from a new [`State`] (no previous values).
+            #[inline]
+            pub fn infer(#(#in_params),*) -> Output {
+                State::new().infer(#(#in_args),*)
             }
 
             #(#per_output)*

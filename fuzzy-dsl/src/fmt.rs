@@ -381,6 +381,9 @@ impl<'s> Printer<'s> {
 
     /// `KEY = VALUE[(N[, GRID])]`, the key padded to `width`.
     fn setting_text(&self, s: &ast::Setting, width: usize) -> String {
+        if s.value.name.is_empty() {
+            return s.key.name.clone();
+        }
         let mut text = format!("{:width$} = {}", s.key.name, s.value.name);
         match (&s.arg, &s.grid) {
             (Some(n), Some(g)) => text.push_str(&format!("({}, {})", self.num(n), g.name)),

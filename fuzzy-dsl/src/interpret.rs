@@ -369,6 +369,9 @@ pub struct Evaluator<'s> {
     rule_reads: Vec<Vec<usize>>,
     /// The activation degree of each of `reads`, computed before the first rule reading it.
     deg: Vec<f64>,
+    /// Every output's last value (NaN before the first evaluation): what a `lock_previous`
+    /// output keeps when it would take its default.
+    previous: Vec<f64>,
     mu: Vec<f64>,
     x: Vec<f64>,
     nan: bool,
@@ -515,6 +518,7 @@ impl<'s> Evaluator<'s> {
             compiled,
             stack: Vec::new(),
             order: system.rule_order(),
+            previous: vec![f64::NAN; n_out],
             deg: vec![0.0; reads.len()],
             reads,
             rule_reads,
@@ -709,22 +713,28 @@ impl<'s> Evaluator<'s> {
         }
     }
 
+    /// Forget every output's previous value (what `lock_previous` outputs keep), as before
+    /// the first evaluation.
+    pub fn reset(&mut self) {
+        self.previous.iter_mut().for_each(|p| *p = f64::NAN);
+    }
+
     /// Output `o` (inputs already loaded).
     fn output_value(&mut self, o: usize) -> f64 {
         let sys = self.system;
         let out = &sys.outputs[o];
-        if self.nan {
-            return out.default;
-        }
-        let value = match self.modes[o] {
-            Mode::Invalid => None,
-            Mode::Sugeno => self.sugeno(o),
-            mode => self.mamdani(o, mode).map(|v| clamp_to(v, out.var.universe)),
+        let value = if self.nan {
+            None
+        } else {
+            match self.modes[o] {
+                Mode::Invalid => None,
+                Mode::Sugeno => self.sugeno(o),
+                mode => self.mamdani(o, mode).map(|v| clamp_to(v, out.var.universe)),
+            }
         };
-        match value {
-            Some(v) if v.is_finite() => v,
-            _ => out.default,
-        }
+        let v = settle(out, value.filter(|v| v.is_finite()), self.previous[o]);
+        self.previous[o] = v;
+        v
     }
 
     fn sugeno(&self, o: usize) -> Option<f64> {
@@ -891,6 +901,23 @@ fn run(program: &[Op], (mu, deg): (&[f64], &[f64]), and: AndOp, or: OrOp, stack:
         }
     }
     stack.last().copied().unwrap_or(0.0)
+}
+
+/// The value of `out` given what inference made of it (`None`: no value, so the default)
+/// and its previous value: fuzzylite's cascade (`OutputVariable.defuzzify`) — a
+/// `lock_previous` output without a value keeps `previous` unless that is NaN; then the
+/// default; then `lock_range` clips to the universe (NaN stays NaN).
+pub(crate) fn settle(out: &Output, value: Option<f64>, previous: f64) -> f64 {
+    let v = match value {
+        Some(v) => v,
+        None if out.ops.lock_previous && !previous.is_nan() => previous,
+        None => out.default,
+    };
+    if out.ops.lock_range {
+        clamp_to(v, out.var.universe)
+    } else {
+        v
+    }
 }
 
 /// `x > 0`, false for NaN (the test that decides "nothing fired").

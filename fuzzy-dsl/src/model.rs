@@ -261,7 +261,7 @@ pub struct Output {
     /// The variable (universe and terms).
     pub var: Variable,
     /// The value returned when the total firing strength for this output is zero, or when
-    /// any input is NaN.
+    /// any input is NaN. NaN (`.fz`: `default nan`, fuzzylite's `default: nan`) is allowed.
     pub default: f64,
     /// Operators of this output alone (`.fz`: `output NAME in [lo, hi] with defuzzifier =
     /// ...`); unset ones are the system's. See [`System::output_ops`].
@@ -286,6 +286,15 @@ pub struct OutputOps {
     pub aggregation: Option<Aggregation>,
     /// The output's own defuzzifier.
     pub defuzzifier: Option<Defuzzifier>,
+    /// `lock_previous` (fuzzylite's `lock-previous: true`): when the output would take its
+    /// default (no rule fires, an input is NaN), it keeps its previous value instead, if it
+    /// has one (not NaN). State: [`crate::interpret::Evaluator`] remembers it between
+    /// evaluations; the generated code's `State::infer` does too, its `infer` starts afresh.
+    pub lock_previous: bool,
+    /// `lock_range` (fuzzylite's `lock-range: true` on an output): the value, default
+    /// included, is clipped to the universe (Mamdani values lie in it anyway; this clips
+    /// Sugeno outputs and defaults).
+    pub lock_range: bool,
 }
 
 impl OutputOps {

@@ -146,8 +146,23 @@ fn var_decl(p: P) -> ast::VarDecl {
                     (lo, hi) = (a, b);
                 }
             }
-            Rule::default_clause => default = children(c).next().map(number),
-            Rule::output_ops => settings = children(c).map(setting).collect(),
+            Rule::default_clause => {
+                default = children(c).next().map(|n| match n.as_rule() {
+                    Rule::kw_nan => Number {
+                        value: f64::NAN,
+                        span: span(&n),
+                    },
+                    _ => number(n),
+                })
+            }
+            Rule::output_ops => {
+                settings = children(c)
+                    .map(|s| match s.as_rule() {
+                        Rule::output_flag => flag(s),
+                        _ => setting(s),
+                    })
+                    .collect()
+            }
             Rule::triangles => {
                 let tsp = span(&c);
                 terms = TermSet::Triangles {
@@ -196,6 +211,24 @@ fn term_decl(p: P) -> ast::TermDecl {
         shape,
         params,
         params_span,
+        span: sp,
+    }
+}
+
+/// `lock_previous` / `lock_range`: a setting with the flag as key and an empty value.
+fn flag(p: P) -> ast::Setting {
+    let sp = span(&p);
+    ast::Setting {
+        key: Ident {
+            name: p.as_str().to_string(),
+            span: sp,
+        },
+        value: Ident {
+            name: String::new(),
+            span: sp,
+        },
+        arg: None,
+        grid: None,
         span: sp,
     }
 }
@@ -530,7 +563,10 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::rule | Rule::kw_if => "a rule (`if ... then ...`)",
         Rule::universe | Rule::kw_in => "a universe `in [lo, hi]`",
         Rule::default_clause | Rule::kw_default => "`default`",
-        Rule::output_ops => "an output's operators (`with defuzzifier = centroid, ...`)",
+        Rule::output_ops | Rule::output_flag => {
+            "an output's operators (`with defuzzifier = centroid, ...`, `lock_previous`, `lock_range`)"
+        }
+        Rule::kw_nan => "`nan`",
         Rule::triangles => "`= triangles(...)`",
         Rule::kw_triangles => "`triangles`",
         Rule::term_block => "a term block `{ NAME = shape(...) ... }`",

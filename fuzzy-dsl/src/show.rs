@@ -136,12 +136,18 @@ pub fn output_ops_text(s: &System, o: usize) -> String {
         own.aggregation.is_some(),
         own.defuzzifier.is_some(),
     ];
-    let parts: Vec<String> = all[2..]
+    let mut parts: Vec<String> = all[2..]
         .iter()
         .zip(set)
         .filter(|(_, set)| *set)
         .map(|((k, v), _)| format!("{k} = {v}"))
         .collect();
+    if own.lock_previous {
+        parts.push("lock_previous".into());
+    }
+    if own.lock_range {
+        parts.push("lock_range".into());
+    }
     if parts.is_empty() {
         String::new()
     } else {
@@ -154,7 +160,8 @@ fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> Str
     let u = v.universe;
     let mut head = format!("    {kind} {} in [{}, {}]", v.name, number(u.lo), number(u.hi));
     if let Some((d, own)) = output {
-        let _ = write!(head, " default {}{own}", number(d));
+        let d = if d.is_nan() { "nan".to_string() } else { number(d) };
+        let _ = write!(head, " default {d}{own}");
     }
     let shapes: Vec<Shape> = v.terms.iter().map(|t| t.shape.clone()).collect();
     if v.terms.len() >= 2 && shapes == triangle_partition(u, v.terms.len()) {

@@ -123,7 +123,7 @@ system mixer {
         on   = constant(1)
         ramp = linear(0.5, 0.05, 0.1)
     }
-    output drain in [-1, 1] {
+    output drain in [-1, 1] default nan {
         closed = constant(-1)
         trim   = linear(-0.25, 0.02, 0)
     }
@@ -171,10 +171,10 @@ fn heater_native_sampling_is_fuzzylites_midpoint_rule() {
 }
 
 #[test]
-fn mixer_equals_its_fz_translation_and_warns_about_nan_default() {
-    let (m, warnings) = fll_with(&data("mixer.fll"), exact()).unwrap();
-    assert!(warnings.contains("`default: nan` is not supported yet"), "{warnings}");
-    assert!(warnings.contains("t.fll:23:12"), "{warnings}");
+fn mixer_equals_its_fz_translation_with_a_nan_default() {
+    let (m, _) = fll_with(&data("mixer.fll"), exact()).unwrap();
+    // `default: nan` is fuzzylite's "no value": the output is NaN where no rule fires.
+    assert!(m.systems[0].outputs[1].default.is_nan());
     same_outputs(&m.systems[0], &fz(MIXER_FZ).systems[0], 2000);
 }
 
@@ -322,12 +322,6 @@ fn constructs_not_in_the_language_are_named_and_located() {
             "activation: Highest",
             "the activation method `Highest` is not supported yet (t.fll:13:15)",
         ),
-        (
-            "default: 0",
-            "lock-previous: true",
-            "`lock-previous: true` (holding the last value when no rule fires) is not supported yet (t.fll:9:3)",
-        ),
-        ("default: 0", "lock-range: true", "`lock-range: true` on an output"),
         (
             "default: 0",
             "enabled: false",
@@ -584,6 +578,34 @@ fn chained_outputs_match_pyfuzzylite() {
         );
     let e = fll_err(&moved);
     assert!(e.contains("reading `first` above a rule that concludes it"), "{e}");
+}
+
+/// `lock-previous`, `lock-range` and `default: nan` on outputs, evaluated row after row by
+/// one evaluator (its state: each output's previous value) as pyfuzzylite's engine was.
+#[test]
+fn output_options_match_pyfuzzylite() {
+    let m = fll(&std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/output_options.fll")).unwrap());
+    let s = &m.systems[0];
+    let flags: Vec<(bool, bool)> = s
+        .outputs
+        .iter()
+        .map(|o| (o.ops.lock_previous, o.ops.lock_range))
+        .collect();
+    assert_eq!(flags, [(true, false), (false, true), (false, false), (true, true)]);
+    assert!(s.outputs[2].default.is_nan());
+    assert_eq!(matches_pyfuzzylite("output_options"), 281);
+    // The flags and the NaN default survive FLL -> model -> FLL and .fz text.
+    let back = fll(&export(&m, Format::Fll).unwrap());
+    let ops = |s: &System| s.outputs.iter().map(|o| o.ops).collect::<Vec<_>>();
+    assert_eq!(ops(&back.systems[0]), ops(s));
+    let text = fuzzy_dsl::show::model_text(&m);
+    assert!(
+        text.contains("default nan with defuzzifier = weighted_average, lock_previous, lock_range"),
+        "{text}"
+    );
+    let again = fz(&text);
+    assert_eq!(ops(&again.systems[0]), ops(s));
+    assert!(again.systems[0].outputs[2].default.is_nan());
 }
 
 /// Evaluate `tests/data/fuzzylite/NAME.fll` at every row of `NAME.expected.csv` (written

@@ -70,3 +70,24 @@ fn chained_example_gives_the_stated_values() {
     assert!((out[0] - 0.6896551724137929).abs() < 1e-12);
     assert!((out[1] - 0.2741688150699243).abs() < 1e-10);
 }
+
+#[test]
+fn output_options_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Output options");
+    let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    let sys = model.system("level").expect("level");
+    let mut ev = fuzzy_dsl::interpret::Evaluator::new(sys);
+    let rows: Vec<Vec<f64>> = [1.0, 4.0, 8.0, 5.0]
+        .iter()
+        .map(|&e| ev.evaluate(&[e]).expect("one input").to_vec())
+        .collect();
+    let column = |o: usize| rows.iter().map(|r| r[o]).collect::<Vec<f64>>();
+    let (third, two_thirds) = (3.3333333333333335, 6.666666666666667);
+    assert_eq!(column(0), [third, third, two_thirds, two_thirds]);
+    let gap = column(1);
+    assert_eq!((gap[0], gap[2]), (third, two_thirds));
+    assert!(gap[1].is_nan() && gap[3].is_nan());
+    assert_eq!(column(2), [0.6, 1.0, 1.0, 1.0]);
+    // `evaluate` starts afresh: the default where nothing fires.
+    assert_eq!(fuzzy_dsl::interpret::evaluate(sys, &[4.0]).unwrap()[0], 5.0);
+}

@@ -120,6 +120,17 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
     }
 }
 
+/// What an output's core function returns when the output takes its default: the default,
+/// or NaN for an output with `lock_previous` or `lock_range`, whose value is settled after
+/// (see `settle` in `codegen.rs`, the interpreter's `settle`).
+pub(crate) fn core_default(out: &Output) -> TokenStream {
+    if out.ops.lock_previous || out.ops.lock_range {
+        quote!(f64::NAN)
+    } else {
+        f64_lit(out.default)
+    }
+}
+
 /// Emit the code of the system.
 pub(crate) fn emit(sys: &System) -> Parts {
     let n = sys.inputs.len();
@@ -229,7 +240,7 @@ fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
 fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
-    let default = f64_lit(out.default);
+    let default = core_default(out);
     let cons = consequents(sys, o);
     let ops = sys.output_ops(o);
     let terms = &out.var.terms;
@@ -333,7 +344,7 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize) -> (TokenStrea
     let d = format!(" The terms of `{name}`.");
     let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
     let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
-    let default = f64_lit(out.default);
+    let default = core_default(out);
     let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
     let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
     let kind = format_ident!(

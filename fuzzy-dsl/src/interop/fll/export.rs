@@ -38,11 +38,11 @@ pub fn system(s: &System) -> Result<String, ExportError> {
             number(o.var.universe.lo),
             number(o.var.universe.hi)
         );
-        let _ = writeln!(out, "  lock-range: false");
+        let _ = writeln!(out, "  lock-range: {}", o.ops.lock_range);
         let _ = writeln!(out, "  aggregation: {aggregation}");
         let _ = writeln!(out, "  defuzzifier: {defuzzifier}");
         let _ = writeln!(out, "  default: {}", number(o.default));
-        let _ = writeln!(out, "  lock-previous: false");
+        let _ = writeln!(out, "  lock-previous: {}", o.ops.lock_previous);
         terms(&mut out, &o.var, sugeno).map_err(refuse)?;
     }
     let and = match ops.and {

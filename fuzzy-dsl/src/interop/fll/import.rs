@@ -592,6 +592,7 @@ impl<'t> Importer<'t> {
         let mut default = None;
         let mut terms = Vec::new();
         let (mut agg, mut defuzz) = (None, None);
+        let mut flags = Vec::new();
         for l in &b.lines {
             match l.key.text {
                 "description" => {}
@@ -599,22 +600,14 @@ impl<'t> Importer<'t> {
                 "range" => range = self.range(l),
                 "lock-range" => {
                     // fz always clips inputs to their range (fuzzylite: `lock-range: true`);
-                    // clipping outputs is not in the model yet.
+                    // an output's is the flag `lock_range`.
                     if self.boolean(l.value) == Some(true) && !input {
-                        self.unsupported(
-                            "`lock-range: true` on an output (clipping the output to its range)",
-                            l.line.span(),
-                            "remove the line; the defuzzified value of a set on the range lies in the range anyway, except for Sugeno outputs",
-                        );
+                        flags.push(self.flag("lock_range", l));
                     }
                 }
                 "lock-previous" if !input => {
                     if self.boolean(l.value) == Some(true) {
-                        self.unsupported(
-                            "`lock-previous: true` (holding the last value when no rule fires)",
-                            l.line.span(),
-                            "set it to false; fz returns the output's default when no rule fires",
-                        );
+                        flags.push(self.flag("lock_previous", l));
                     }
                 }
                 "default" if !input => default = self.default(l),
@@ -646,7 +639,7 @@ impl<'t> Importer<'t> {
             hi,
             universe_span,
             default,
-            settings: Vec::new(),
+            settings: flags,
             terms: ast::TermSet::Explicit(terms),
             span: b.span,
         };
@@ -669,18 +662,16 @@ impl<'t> Importer<'t> {
         Some((lo, hi, l.value.span()))
     }
 
-    /// `default: X`; `nan` (fuzzylite's "no value") becomes the model's default, with a warning.
+    /// `default: X`, `nan` (fuzzylite's "no value") included.
     fn default(&mut self, l: &Line<'t>) -> Option<Number> {
-        let n = self.number(l.value)?;
-        if n.value.is_nan() {
-            self.diags.push(
-                Diagnostic::warning("`default: nan` is not supported yet: fz returns the middle of the range when no rule fires", n.span)
-                    .with_label("fuzzylite returns NaN here")
-                    .with_hint("write the value fuzzylite should return when no rule fires, e.g. `default: 0.000`, to silence this"),
-            );
-            return None;
-        }
-        Some(n)
+        self.number(l.value)
+    }
+
+    /// An output flag (`lock_previous`, `lock_range`) read from line `l`.
+    fn flag(&self, key: &str, l: &Line<'t>) -> ast::Setting {
+        let mut s = self.setting(key, l, "", l.value.span());
+        s.key.name = key.to_string();
+        s
     }
 
     fn setting(&self, key: &str, l: &Line<'t>, value: &str, span: Span) -> ast::Setting {
