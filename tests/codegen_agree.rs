@@ -14,7 +14,7 @@
 //! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling), and outputs with
 //! operators of their own (`structure.fz`: a hybrid Mamdani/Sugeno system, and a grid-shaped
 //! system that the grid strategy leaves to the general one because an output sets its own,
-//! and a chained system whose rules read outputs).
+//! a chained system whose rules read outputs, Tsukamoto outputs, and outputs with state).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -356,6 +356,14 @@ agree!(
     "grid_own_ops",
     [0, 1],
     [u, v]
+);
+agree!(
+    tsukamoto,
+    "fixtures/structure.fz",
+    structure::tsukamoto,
+    "tsukamoto",
+    [0, 1],
+    [linear, curved, summed]
 );
 agree!(
     chained,

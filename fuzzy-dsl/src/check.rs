@@ -623,12 +623,15 @@ impl Checker<'_> {
                 lock_range,
             };
             let d = own.defuzzifier;
+            // A weighted defuzzifier on monotone terms is Tsukamoto's method.
+            let monotone = !o.var.terms.is_empty() && o.var.terms.iter().all(|t| t.shape.to_mf().is_monotone());
+            let fits = |d: Defuzzifier| d.is_sugeno() == sugeno || (d.is_sugeno() && monotone);
             match o.settings.iter().find(|s| s.key.name == "defuzzifier") {
-                Some(s) if d.is_sugeno() != sugeno => {
+                Some(s) if !fits(d) => {
                     self.defuzzifier_kind_error(s, sugeno, Some(&o.var.name));
                 }
                 Some(_) => {}
-                None if d.is_sugeno() == sugeno || self.kind_unknown => {}
+                None if fits(d) || self.kind_unknown => {}
                 None => match written {
                     Some(s) => self.defuzzifier_kind_error(s, sugeno, hybrid.then_some(&o.var.name)),
                     None if sugeno => ops.defuzzifier = Some(Defuzzifier::WeightedAverage),

@@ -323,6 +323,8 @@ enum Mode {
     Smooth,
     /// Sugeno terms and defuzzifier.
     Sugeno,
+    /// A weighted defuzzifier on monotone terms ([`System::is_tsukamoto`]).
+    Tsukamoto,
     /// Terms and defuzzifier do not match (rejected by the checker): always the default.
     Invalid,
 }
@@ -429,6 +431,9 @@ impl<'s> Evaluator<'s> {
             .enumerate()
             .map(|(i, o)| {
                 let ops = system.output_ops(i);
+                if system.is_tsukamoto(i) {
+                    return Mode::Tsukamoto;
+                }
                 mode_of(o, ops.defuzzifier, ops.aggregation)
             })
             .collect();
@@ -729,6 +734,11 @@ impl<'s> Evaluator<'s> {
             match self.modes[o] {
                 Mode::Invalid => None,
                 Mode::Sugeno => self.sugeno(o),
+                Mode::Tsukamoto => {
+                    let degrees = sys.term_degrees(o, &self.strengths);
+                    let average = sys.output_ops(o).defuzzifier == Defuzzifier::WeightedAverage;
+                    Some(fuzzy_kernel::tsukamoto(&self.out_mf[o], &degrees, average))
+                }
                 mode => self.mamdani(o, mode).map(|v| clamp_to(v, out.var.universe)),
             }
         };

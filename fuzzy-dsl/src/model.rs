@@ -85,6 +85,37 @@ impl System {
         }
     }
 
+    /// Whether output `o` is inferred by Tsukamoto's method: a weighted defuzzifier
+    /// (`weighted_average`, `weighted_sum`) on monotone terms (ramp, sigmoid, s_shape,
+    /// z_shape, concave, arc), as fuzzylite infers the type of its weighted defuzzifiers.
+    /// Each concluded term's activation degree `w` (the strengths of the rules concluding it,
+    /// folded with the output's aggregation) gives the point `z` where the term reaches `w`;
+    /// the output is `Σ w z / Σ w` (or `Σ w z`) over the concluded terms
+    /// ([`fuzzy_kernel::tsukamoto`]).
+    pub fn is_tsukamoto(&self, o: usize) -> bool {
+        let Some(out) = self.outputs.get(o) else { return false };
+        self.output_ops(o).defuzzifier.is_sugeno()
+            && !out.var.terms.is_empty()
+            && out.var.terms.iter().all(|t| t.shape.to_mf().is_monotone())
+    }
+
+    /// `(term, degree)` of every term of output `o` some rule concludes, in order of first
+    /// conclusion, given every rule's strength: what [`fuzzy_kernel::tsukamoto`] weighs.
+    pub fn term_degrees(&self, o: usize, strengths: &[f64]) -> Vec<(usize, f64)> {
+        let agg = self.output_ops(o).aggregation.kernel();
+        let mut out: Vec<(usize, f64)> = Vec::new();
+        for (r, rule) in self.rules.iter().enumerate() {
+            for c in rule.consequents.iter().filter(|c| c.output == o) {
+                let w = strengths.get(r).copied().unwrap_or(0.0);
+                match out.iter_mut().find(|(t, _)| *t == c.term) {
+                    Some((_, d)) => *d = fuzzy_kernel::accumulate(agg, *d, w),
+                    None => out.push((c.term, fuzzy_kernel::accumulate(agg, 0.0, w))),
+                }
+            }
+        }
+        out
+    }
+
     /// Whether some rule reads an output ([`Antecedent::Output`]): a chained system.
     pub fn reads_outputs(&self) -> bool {
         self.rules.iter().any(|r| !r.antecedent.output_reads().is_empty())

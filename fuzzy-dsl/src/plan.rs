@@ -41,8 +41,9 @@ impl Grid {
     /// The grid of `sys`, if it has one.
     pub(crate) fn detect(sys: &System) -> Option<Grid> {
         let n = sys.inputs.len();
-        // The grid strategies assume one set of operators for every output.
-        if sys.has_output_ops() {
+        // The grid strategies assume one set of operators for every output, and no
+        // Tsukamoto output.
+        if sys.has_output_ops() || (0..sys.outputs.len()).any(|o| sys.is_tsukamoto(o)) {
             return None;
         }
         if n == 0 || n > MAX_INPUTS || !sys.inputs.iter().all(Variable::is_triangular_partition) {

@@ -330,7 +330,8 @@ fn constructs_not_in_the_language_are_named_and_located() {
         (
             "Centroid 100",
             "WeightedAverage Tsukamoto",
-            "Tsukamoto inference (`Tsukamoto`) is not supported yet (t.fll:8:32)",
+            // Tsukamoto needs monotone terms; these are triangles.
+            "weighted_average and weighted_sum are for Sugeno systems (t.fll:8:16)",
         ),
         (
             "a Triangle 0 0 1",
@@ -606,6 +607,30 @@ fn output_options_match_pyfuzzylite() {
     let again = fz(&text);
     assert_eq!(ops(&again.systems[0]), ops(s));
     assert!(again.systems[0].outputs[2].default.is_nan());
+}
+
+/// Tsukamoto inference (weighted defuzzifiers on monotone terms), with each term's
+/// repeated conclusions grouped by the output's aggregation (`none`: the sum).
+#[test]
+fn tsukamoto_terms_match_pyfuzzylite() {
+    let m = fll(&std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/tsukamoto_terms.fll")).unwrap());
+    let s = &m.systems[0];
+    assert!((0..3).all(|o| s.is_tsukamoto(o)));
+    assert_eq!(
+        s.output_ops(0).aggregation,
+        Aggregation::Sum,
+        "`aggregation: none` groups by the sum"
+    );
+    assert_eq!(matches_pyfuzzylite("tsukamoto_terms"), 281);
+    // FLL export writes the Tsukamoto type, which reads back the same.
+    let text = export(&m, Format::Fll).unwrap();
+    assert!(text.contains("WeightedAverage Tsukamoto"), "{text}");
+    same_outputs(s, &fll(&text).systems[0], 300);
+    // `TakagiSugeno` on such terms is fuzzylite's inverse Tsukamoto: refused.
+    let inverse = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/tsukamoto_terms.fll"))
+        .unwrap()
+        .replace("WeightedAverage Tsukamoto", "WeightedAverage TakagiSugeno");
+    assert!(fll_err(&inverse).contains("inverse Tsukamoto inference"));
 }
 
 /// Evaluate `tests/data/fuzzylite/NAME.fll` at every row of `NAME.expected.csv` (written

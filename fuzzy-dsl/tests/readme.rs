@@ -91,3 +91,13 @@ fn output_options_example_gives_the_stated_values() {
     // `evaluate` starts afresh: the default where nothing fires.
     assert_eq!(fuzzy_dsl::interpret::evaluate(sys, &[4.0]).unwrap()[0], 5.0);
 }
+
+#[test]
+fn tsukamoto_example_gives_the_stated_value() {
+    let src = block_after(&readme(), "### Tsukamoto inference");
+    let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    let sys = model.system("valve").expect("valve");
+    assert!(sys.is_tsukamoto(0));
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[2.5]).expect("one input")[0];
+    assert!((out - 0.725).abs() < 1e-15, "{out}");
+}

@@ -31,7 +31,7 @@ mod smooth;
 
 pub use float::Float;
 pub use mf::{triangle, Mf};
-pub use ops::{accumulate, aggregate_at, finish, imply, Agg, Grid, Imp, ImpliedSet, Kind, MAX_TOLERANCE};
+pub use ops::{accumulate, aggregate_at, finish, imply, tsukamoto, Agg, Grid, Imp, ImpliedSet, Kind, MAX_TOLERANCE};
 pub use pwl::Seg;
 pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 

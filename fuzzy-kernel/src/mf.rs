@@ -58,6 +58,54 @@ pub enum Mf<'a, F> {
 }
 
 impl<F: Float> Mf<'_, F> {
+    /// Whether the term is monotone, so that [`Mf::tsukamoto`] inverts it: ramp, sigmoid,
+    /// s- and z-shape, concave and arc (fuzzylite's `Term.is_monotonic`).
+    pub fn is_monotone(&self) -> bool {
+        matches!(
+            self,
+            Mf::Ramp(..) | Mf::Sig(..) | Mf::S(..) | Mf::Z(..) | Mf::Concave(..) | Mf::Arc(..)
+        )
+    }
+
+    /// The point where a monotone term reaches membership `w` (fuzzylite's
+    /// `Term.tsukamoto`, height 1, the same formulas): ramp `start + (end - start) w`;
+    /// sigmoid `center + ln(1 / w - 1) / -slope`; s-shape `a + (b - a) sqrt(w / 2)` for
+    /// `w <= 1/2`, else `b - (b - a) sqrt((1 - w) / 2)`, z-shape the mirror; concave
+    /// `(inflection - end) / w + 2 end - inflection`; arc `end ∓ sqrt(r² - (w r)²)`,
+    /// `r = end - start`, `-` when `start < end`. Not finite where the inverse is (a sigmoid or
+    /// concave at `w = 0`). `None` for a term that is not monotone.
+    pub fn tsukamoto(&self, w: F) -> Option<F> {
+        Some(match *self {
+            Mf::Ramp(start, end) => start + (end - start) * w,
+            Mf::Sig(slope, center) => center + (F::ONE / w - F::ONE).ln() / -slope,
+            Mf::S(a, b) => {
+                if w <= F::HALF {
+                    a + (b - a) * (w / F::TWO).sqrt()
+                } else {
+                    b - (b - a) * ((F::ONE - w) / F::TWO).sqrt()
+                }
+            }
+            Mf::Z(a, b) => {
+                if w <= F::HALF {
+                    b - (b - a) * (w / F::TWO).sqrt()
+                } else {
+                    a + (b - a) * ((F::ONE - w) / F::TWO).sqrt()
+                }
+            }
+            Mf::Concave(inflection, end) => (inflection - end) / w + F::TWO * end - inflection,
+            Mf::Arc(start, end) => {
+                let r = end - start;
+                let root = (r * r - (w * r) * (w * r)).sqrt();
+                if start < end {
+                    end - root
+                } else {
+                    end + root
+                }
+            }
+            _ => return None,
+        })
+    }
+
     /// Membership of `x` (NaN results, from NaN `x` or extreme parameters, become 0).
     #[inline]
     pub fn at(&self, x: F) -> F {

@@ -136,6 +136,31 @@ pub fn aggregate_at<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: 
     }
 }
 
+/// Tsukamoto inference (fuzzylite's weighted defuzzifiers on monotone terms): `degrees`
+/// holds `(term, w)` for every term some rule concludes, `w` its activation degree (see
+/// [`accumulate`]), in order of first conclusion; each gives `z = terms[term].tsukamoto(w)`.
+/// The weighted average `Σ w z / Σ w` (`average`) or the weighted sum `Σ w z`, summed in
+/// order, as fuzzylite does — a term at degree 0 whose inverse is infinite makes the result
+/// NaN there, and no terms, or a zero total for the average, give NaN too (the caller's
+/// "no value"). A term that is not monotone or missing counts as NaN.
+#[inline]
+pub fn tsukamoto<F: Float>(terms: &[Mf<'_, F>], degrees: &[(usize, F)], average: bool) -> F {
+    if degrees.is_empty() {
+        return F::NAN;
+    }
+    let (mut swz, mut sw) = (F::ZERO, F::ZERO);
+    for &(t, w) in degrees {
+        let z = terms.get(t).and_then(|m| m.tsukamoto(w)).unwrap_or(F::NAN);
+        swz = swz + w * z;
+        sw = sw + w;
+    }
+    if average {
+        swz / sw
+    } else {
+        swz
+    }
+}
+
 /// One more rule strength `w` folded into the activation degree `acc` of an output term, as
 /// fuzzylite aggregates the degrees of one term (`Aggregated.grouped_terms`) when a rule
 /// reads an output (`if Power is LOW then ...`): `max`, the sum, `min(1, sum)`, or

@@ -246,6 +246,9 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     let terms = &out.var.terms;
     let all_sugeno = terms.iter().all(|t| t.shape.is_sugeno());
     let any_sugeno = terms.iter().any(|t| t.shape.is_sugeno());
+    if sys.is_tsukamoto(o) && !cons.is_empty() {
+        return tsukamoto_output(sys, o, out, &cons);
+    }
     let invalid = if ops.defuzzifier.is_sugeno() {
         !all_sugeno
     } else {
@@ -330,6 +333,47 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         }
     };
     (p, f)
+}
+
+/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree folded with
+/// `kernel::accumulate` over its rules in rule order, in order of first conclusion (as
+/// [`System::term_degrees`]), then `kernel::tsukamoto`; no value gives the default.
+fn tsukamoto_output(sys: &System, o: usize, out: &Output, cons: &[(usize, usize)]) -> (TokenStream, TokenStream) {
+    let name = &out.var.name;
+    let fname = format_ident!("__out_{}", name);
+    let default = core_default(out);
+    let tab = format_ident!("OUT_{}_TERMS", name);
+    let nt = out.var.terms.len();
+    let ts = out.var.terms.iter().map(|t| mf(&t.shape));
+    let d = format!(" The terms of `{name}`.");
+    let prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
+    let ops = sys.output_ops(o);
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let mut order: Vec<usize> = Vec::new();
+    for &(_, t) in cons {
+        if !order.contains(&t) {
+            order.push(t);
+        }
+    }
+    let degrees = order.iter().map(|&t| {
+        let mut acc = quote!(0.0f64);
+        for &(r, _) in cons.iter().filter(|&&(_, u)| u == t) {
+            let rl = usize_lit(r);
+            acc = quote!(kernel::accumulate(kernel::Agg::#agg, #acc, f.w[#rl]));
+        }
+        let tl = usize_lit(t);
+        quote!((#tl, #acc))
+    });
+    let average = ops.defuzzifier == Defuzzifier::WeightedAverage;
+    let f = quote! {
+        #[inline(always)]
+        fn #fname(f: &__Fired) -> f64 {
+            let degrees = [#(#degrees),*];
+            let v = kernel::tsukamoto(&#tab, &degrees, #average);
+            if v.is_finite() { v } else { #default }
+        }
+    };
+    (prelude, f)
 }
 
 /// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;

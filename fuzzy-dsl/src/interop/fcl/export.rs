@@ -76,6 +76,12 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             crate::show::rule_text(s, r)
         )));
     }
+    if let Some(o) = (0..s.outputs.len()).find(|&o| s.is_tsukamoto(o)) {
+        return Err(refuse(format!(
+            "Tsukamoto inference (output `{}`: a weighted defuzzifier on monotone terms)",
+            s.outputs[o].var.name
+        )));
+    }
     if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
         return Err(refuse(format!(
             "the operators of output `{}` alone (`with ...`; this exporter writes one method, accumulation and activation per function block)",

@@ -12,6 +12,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    if let Some(o) = (0..s.outputs.len()).find(|&o| s.is_tsukamoto(o)) {
+        return Err(refuse(format!(
+            "Tsukamoto inference (output `{}`: a weighted defuzzifier on monotone terms)",
+            s.outputs[o].var.name
+        )));
+    }
     if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
         return Err(refuse(format!(
             "the operators of output `{}` alone (`with ...`; MATLAB's .fis has one implication, aggregation and defuzzifier per system)",

@@ -29,7 +29,10 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         let own = s.output_ops(i);
         let sugeno = o.is_sugeno();
         let aggregation = if sugeno { "none" } else { aggregation(own.aggregation) };
-        let defuzzifier = defuzzifier(own.defuzzifier).map_err(refuse)?;
+        let mut defuzzifier = defuzzifier(own.defuzzifier).map_err(refuse)?;
+        if s.is_tsukamoto(i) {
+            defuzzifier = defuzzifier.replace("TakagiSugeno", "Tsukamoto");
+        }
         let _ = writeln!(out, "OutputVariable: {}", o.var.name);
         let _ = writeln!(out, "  enabled: true");
         let _ = writeln!(

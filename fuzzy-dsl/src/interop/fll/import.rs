@@ -495,11 +495,15 @@ impl<'t> Importer<'t> {
             .windows(2)
             .all(|w| text(&w[0].1) == text(&w[1].1) && text(&w[0].2) == text(&w[1].2));
         if same {
+            let all_monotone = outs.iter().all(|(n, _, _)| is_monotone_output(items, n));
             let Some((_, agg, defuzz)) = outs.into_iter().next() else {
                 return;
             };
             let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
             match agg {
+                _ if weighted && all_monotone => {
+                    items.extend(tsukamoto_aggregation(agg, defuzz.as_ref()).map(Item::Setting))
+                }
                 Some(a) if weighted => self.weighted_aggregation(&a, items, None),
                 Some(a) => items.push(Item::Setting(a)),
                 None => {}
@@ -511,6 +515,9 @@ impl<'t> Importer<'t> {
             let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
             let mut own: Vec<ast::Setting> = Vec::new();
             match agg {
+                _ if weighted && is_monotone_output(items, &name) => {
+                    own.extend(tsukamoto_aggregation(agg, defuzz.as_ref()))
+                }
                 Some(a) if weighted => self.weighted_aggregation(&a, items, Some(&name)),
                 Some(a) => own.push(a),
                 None => {}
@@ -548,6 +555,29 @@ impl<'t> Importer<'t> {
                     return;
                 }
                 seen.push(key);
+            }
+        }
+    }
+
+    /// `WeightedAverage TakagiSugeno` (or `WeightedSum`) on terms that are not Constant or
+    /// Linear is fuzzylite's inverse Tsukamoto (`z = μ(w)`), which the model does not have.
+    fn inverse_tsukamoto(&mut self, b: &Block<'t>, terms: &[ast::TermDecl]) {
+        let sugeno = terms
+            .iter()
+            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear"));
+        if sugeno || terms.is_empty() {
+            return;
+        }
+        for l in b.lines.iter().filter(|l| l.key.text == "defuzzifier") {
+            let words = l.value.words();
+            if let [name, ty] = words.as_slice() {
+                if name.text.starts_with("Weighted") && ty.text == "TakagiSugeno" {
+                    self.unsupported(
+                        "inverse Tsukamoto inference (`TakagiSugeno` on terms that are not Constant or Linear)",
+                        ty.span(),
+                        "write `Tsukamoto` (or `Automatic`) for monotone terms, or use Constant and Linear terms",
+                    );
+                }
             }
         }
     }
@@ -620,6 +650,9 @@ impl<'t> Importer<'t> {
                 }
                 _ => self.unknown_key(l, block, known),
             }
+        }
+        if !input {
+            self.inverse_tsukamoto(b, &terms);
         }
         if self.error_count() > before {
             return None;
@@ -776,14 +809,8 @@ impl<'t> Importer<'t> {
             }
             (false, Some(ty), None) => match ty.text {
                 "Automatic" | "TakagiSugeno" => {}
-                "Tsukamoto" => {
-                    self.unsupported(
-                        "Tsukamoto inference (`Tsukamoto`)",
-                        ty.span(),
-                        "use `TakagiSugeno` or `Automatic` with Constant and Linear output terms",
-                    );
-                    return None;
-                }
+                // Tsukamoto: the model's weighted defuzzifiers on monotone terms.
+                "Tsukamoto" => {}
                 other => {
                     self.error(
                         format!("`{other}` is not a weighted-defuzzifier type"),
@@ -998,6 +1025,43 @@ struct BlockOps {
     and: Option<(ast::Setting, Span)>,
     or: Option<(ast::Setting, Span)>,
     implication: Vec<(String, ast::Setting)>,
+}
+
+/// Whether output `name` among `items` has only monotone terms (a Tsukamoto output when its
+/// defuzzifier is weighted).
+fn is_monotone_output(items: &mut [Item], name: &str) -> bool {
+    output_decl(items, name).is_some_and(|v| match &v.terms {
+        ast::TermSet::Explicit(ts) => {
+            !ts.is_empty()
+                && ts.iter().all(|t| {
+                    matches!(
+                        t.shape.name.as_str(),
+                        "ramp" | "sigmoid" | "s_shape" | "z_shape" | "concave" | "arc"
+                    )
+                })
+        }
+        ast::TermSet::Triangles { .. } => false,
+    })
+}
+
+/// A Tsukamoto output's aggregation, which groups the activation degrees of each term:
+/// the one given, or for `none` fuzzylite's default for grouping, the unbounded sum.
+fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting>) -> Option<ast::Setting> {
+    agg.or_else(|| {
+        defuzz.map(|d| ast::Setting {
+            key: Ident {
+                name: "aggregation".to_string(),
+                span: d.span,
+            },
+            value: Ident {
+                name: "sum".to_string(),
+                span: d.value.span,
+            },
+            arg: None,
+            grid: None,
+            span: d.span,
+        })
+    })
 }
 
 /// Whether output `name` among `items` has Sugeno terms (constant, linear).

@@ -13,7 +13,7 @@
 //! | --- | --- |
 //! | `Engine: name` | `system name` (names sanitised like `.fis` names, [`super::fis::sanitize_name`]); `description:` ignored |
 //! | `InputVariable: x`, `range: lo hi`, `term: ...` | `input x in [lo, hi] { ... }`. `lock-range` is accepted either way: fz always clips inputs to their range (fuzzylite only with `lock-range: true`) |
-//! | `OutputVariable: y`, `default: v` | `output y in [lo, hi] default v`; `default: nan` (fuzzylite's "no value", in every example) is accepted with a located warning: fz returns the middle of the range when no rule fires |
+//! | `OutputVariable: y`, `default: v` | `output y in [lo, hi] default v`; `default: nan` (fuzzylite's "no value", in every example) is `default nan`; `lock-previous: true`, `lock-range: true` are `with lock_previous`, `with lock_range` |
 //! | `term: t Triangle a b c`, `Trapezoid a b c d`, `Gaussian mean sigma`, `GaussianProduct m1 s1 m2 s2`, `SShape`, `ZShape`, `PiShape` | the same `.fz` shapes, same order |
 //! | `Bell center width slope`, `Sigmoid inflection slope`, `SigmoidDifference`/`SigmoidProduct left rising falling right` | `bell(width, slope, center)`, `sigmoid(slope, inflection)`, `dsigmoid`/`psigmoid(rising, left, falling, right)` |
 //! | `Discrete x1 y1 x2 y2 ...` | `points(x1, y1, x2, y2, ...)` |
@@ -23,9 +23,12 @@
 //! | `disjunction: Maximum`, `AlgebraicSum` | `or = max`, `probor` |
 //! | `aggregation: Maximum`, `AlgebraicSum`, `BoundedSum`, `UnboundedSum`, `NormalizedSum` | `aggregation = max`, `probor`, `bounded_sum`, `sum`, `bounded_sum` — fuzzylite folds the S-norm pairwise over the implied sets, and its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum |
 //! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples (no `N` written: 1000, pyfuzzylite 8's default, whose exporter leaves it out; C++ fuzzylite's is 100) |
-//! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
+//! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno\|Tsukamoto]`, `WeightedSum` | `weighted_average`, `weighted_sum` (Tsukamoto's method on monotone terms; `TakagiSugeno` on other Mamdani terms, inverse Tsukamoto, is refused) |
+//! | an `OutputVariable`'s `aggregation`/`defuzzifier` when outputs differ; a `RuleBlock`'s `implication` when blocks differ | the output's own `with aggregation = ..., defuzzifier = ...`; the implication of the outputs the block concludes |
+//! | a rule reading an output (`if Power is LOW ...`) | the same rule (the activation degree of the term); refused when a rule concluding the output comes after it |
+//! | a `RuleBlock` with `enabled: false` | left out, with a warning (fuzzylite skips it) |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
-//! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their operators agree |
+//! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their conjunctions and disjunctions agree |
 //! | `enabled: true`, `lock-previous: false`, `lock-range: false` on outputs, `none` operators | the `.fz` behaviour (nothing to write) |
 //!
 //! The aggregation of a weighted (Sugeno) output is not used by the model: pyfuzzylite 8
@@ -39,10 +42,9 @@
 //! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
 //! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
 //! `EinsteinSum`, `HamacherSum`, `NilpotentMaximum` (and `AlgebraicSum` anywhere it has no
-//! model counterpart), norm functions; activation methods other than `General`; Tsukamoto;
-//! `lock-previous: true`; `lock-range: true` on outputs; `enabled: false`; different
-//! aggregations or defuzzifiers for the outputs of one engine; rule blocks whose operators
-//! differ. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
+//! model counterpart), norm functions; activation methods other than `General`; inverse
+//! Tsukamoto; `enabled: false` on variables; rule blocks whose conjunctions or disjunctions
+//! differ, or whose implications differ for one output. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
 //! `Engine:`) are located too.
 //!
 //! # Export
