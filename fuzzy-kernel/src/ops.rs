@@ -151,8 +151,8 @@ pub fn tsukamoto<F: Float>(terms: &[Mf<'_, F>], degrees: &[(usize, F)], average:
     let (mut swz, mut sw) = (F::ZERO, F::ZERO);
     for &(t, w) in degrees {
         let z = terms.get(t).and_then(|m| m.tsukamoto(w)).unwrap_or(F::NAN);
-        swz = swz + w * z;
-        sw = sw + w;
+        swz += w * z;
+        sw += w;
     }
     if average {
         swz / sw
