@@ -127,3 +127,51 @@ fn comments_survive_a_chain_of_conversions() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Carrying comments is linear in their number: 20,000 rules with a comment each convert
+/// through the CLI to every format and back with every comment in place (a quadratic carrier
+/// took minutes here; the test has no clock, the suite's time shows it).
+#[test]
+fn twenty_thousand_commented_rules_convert_with_their_comments() {
+    let (na, nb) = (200, 100);
+    let names = |p: &str, n: usize| (0..n).map(|k| format!("{p}{k}")).collect::<Vec<_>>().join(", ");
+    let mut src = format!(
+        "# {} rules, one comment each.\nsystem big {{\n    input a in [0, 1] = triangles({})\n    input b in [0, 1] = triangles({})\n    output u in [0, 1] = triangles(L, M, H)\n\n",
+        na * nb,
+        names("A", na),
+        names("B", nb)
+    );
+    for i in 0..na {
+        for j in 0..nb {
+            let out = ["L", "M", "H"][(i + j) % 3];
+            src.push_str(&format!(
+                "    # rule {i}/{j}\n    if a is A{i} and b is B{j} then u is {out}\n"
+            ));
+        }
+    }
+    src.push_str("}\n");
+    let dir = std::env::temp_dir().join(format!("fz-convert-big-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let original = dir.join("big.fz");
+    std::fs::write(&original, &src).expect("write");
+    let mut from = original.clone();
+    for ext in ["fll", "fcl", "fis", "fz"] {
+        let to = dir.join(format!(
+            "big_from_{}.{ext}",
+            from.extension().unwrap().to_string_lossy()
+        ));
+        convert(&from, &to);
+        let text = std::fs::read_to_string(&to).expect("converted");
+        let mut at = 0;
+        for (i, j) in [(0, 0), (0, 1), (na / 2, nb / 2), (na - 1, nb - 1)] {
+            let w = format!("rule {i}/{j}");
+            at += text[at..]
+                .find(&w)
+                .unwrap_or_else(|| panic!("{ext}: `{w}` missing or out of order"))
+                + w.len();
+        }
+        assert_eq!(text.matches("rule ").count(), na * nb, "{ext}: every comment, once");
+        from = to;
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -41,9 +41,9 @@ pub fn carry(model: &Model, source: &str, from: Format, exported: &str, target: 
     let (back, _) = load_as(target, "exported", exported.as_bytes(), ImportOptions::default())
         .map_err(|d| format!("the export does not read back ({} error(s))", d.items.len()))?;
     let mut inserts: Vec<(usize, usize, String)> = Vec::new(); // (offset, order, text)
-    let mut used: Vec<Vec<bool>> = back.systems.iter().map(|s| vec![false; s.rules.len()]).collect();
+    let mut rules = RuleIndex::new(&back);
     for (order, note) in notes.iter().enumerate() {
-        let (at, after) = place(&back, &note.anchor, &mut used);
+        let (at, after) = place(&back, &note.anchor, &mut rules);
         let offset = if after {
             line_after(exported, at)
         } else {
@@ -72,20 +72,25 @@ pub fn carry(model: &Model, source: &str, from: Format, exported: &str, target: 
 /// The comments of `source` with their anchors in `model`, in source order.
 fn notes(model: &Model, source: &str, from: Format) -> Vec<Note> {
     let comments = comment_spans(source, from);
-    let items: Vec<(Span, Anchor)> = items(model)
+    let mut items: Vec<(Span, Anchor)> = items(model)
         .into_iter()
         .map(|(span, a)| (trimmed(span, source, &comments), a))
         .collect();
+    // Sorted by start once (stable, so equal starts keep the model's order), for the binary
+    // searches of `anchor`.
+    items.sort_by_key(|(s, _)| s.start);
+    let leading = leading_comments(source, &comments);
     comments
         .iter()
         .copied()
-        .filter_map(|c| {
+        .enumerate()
+        .filter_map(|(k, c)| {
             let lines = comment_text(&source[c.start..c.end], from);
             if lines.is_empty() || lines[0].trim_start().starts_with("fz:") {
                 return None;
             }
             let own_line = source[line_start(source, c.start)..c.start].trim().is_empty();
-            let anchor = if leads_file(source, &comments, c) {
+            let anchor = if k < leading {
                 Anchor::System(0)
             } else {
                 anchor(model, &items, c, own_line)
@@ -95,17 +100,19 @@ fn notes(model: &Model, source: &str, from: Format) -> Vec<Note> {
         .collect()
 }
 
-/// Whether only whitespace and comments precede the comment `c`: it heads the file (and goes
-/// to the head of the converted file, whatever span an importer gives the first system).
-fn leads_file(source: &str, comments: &[Span], c: Span) -> bool {
+/// How many of `comments` (in source order) head the file: only whitespace and comments
+/// precede them (they go to the head of the converted file, whatever span an importer gives
+/// the first system).
+fn leading_comments(source: &str, comments: &[Span]) -> usize {
     let mut at = 0;
-    for k in comments.iter().take_while(|k| k.start < c.start) {
-        if !source[at..k.start].trim().is_empty() {
-            return false;
-        }
-        at = k.end;
-    }
-    source[at.min(c.start)..c.start].trim().is_empty()
+    comments
+        .iter()
+        .take_while(|k| {
+            let lead = source[at.min(k.start)..k.start].trim().is_empty();
+            at = k.end;
+            lead
+        })
+        .count()
 }
 
 /// Every anchorable item of `model` with its span.
@@ -130,7 +137,10 @@ fn items(model: &Model) -> Vec<(Span, Anchor)> {
 fn trimmed(span: Span, text: &str, comments: &[Span]) -> Span {
     let mut end = span.end.min(text.len());
     while end > span.start {
-        if let Some(c) = comments.iter().find(|c| c.start < end && end <= c.end) {
+        // The comments are in source order and disjoint: the one that could hold `end` is the
+        // first ending at or after it.
+        let holder = comments.get(comments.partition_point(|c| c.end < end));
+        if let Some(c) = holder.filter(|c| c.start < end && end <= c.end) {
             end = c.start;
         } else if text[..end].ends_with(char::is_whitespace) {
             end -= text[..end].chars().next_back().map_or(1, char::len_utf8);
@@ -144,11 +154,9 @@ fn trimmed(span: Span, text: &str, comments: &[Span]) -> Span {
 /// The anchor of the comment at `c`: a trailing comment belongs to the item on its line (the
 /// last one starting before it); an own-line comment to the variable or rule it sits inside,
 /// else to the next item of its system, else to the end of its system.
+/// `items` are sorted by start.
 fn anchor(model: &Model, items: &[(Span, Anchor)], c: Span, own_line: bool) -> Anchor {
-    let before = items
-        .iter()
-        .filter(|(s, _)| s.start <= c.start)
-        .max_by_key(|(s, _)| s.start);
+    let before = items[..items.partition_point(|(s, _)| s.start <= c.start)].last();
     if !own_line {
         if let Some((_, a)) = before {
             return a.clone();
@@ -157,10 +165,7 @@ fn anchor(model: &Model, items: &[(Span, Anchor)], c: Span, own_line: bool) -> A
     if let Some((_, a)) = before.filter(|(s, a)| c.start < s.end && !matches!(a, Anchor::System(_))) {
         return a.clone();
     }
-    let next = items
-        .iter()
-        .filter(|(s, _)| s.start >= c.end)
-        .min_by_key(|(s, _)| s.start);
+    let next = items.get(items.partition_point(|(s, _)| s.start < c.end));
     let system = model
         .systems
         .iter()
@@ -191,7 +196,7 @@ fn rule_key(r: &crate::model::Rule) -> String {
 
 /// Where `anchor` is in the read-back export: an offset, and whether the comment goes after
 /// that offset's line (the end of a system) rather than before it.
-fn place(back: &Model, anchor: &Anchor, used: &mut [Vec<bool>]) -> (usize, bool) {
+fn place(back: &Model, anchor: &Anchor, rules: &mut RuleIndex) -> (usize, bool) {
     let sys = |si: usize| back.systems.get(si).or(back.systems.last());
     let end = |si: usize| sys(si).map_or((0, false), |s| (last_offset(s), true));
     match anchor {
@@ -212,24 +217,43 @@ fn place(back: &Model, anchor: &Anchor, used: &mut [Vec<bool>]) -> (usize, bool)
             let Some(s) = back.systems.get(*si) else {
                 return end(*si);
             };
-            let found = s
-                .rules
-                .iter()
-                .enumerate()
-                .find(|(ri, r)| !used[*si][*ri] && rule_key(r) == *key)
-                .or_else(|| s.rules.iter().enumerate().find(|(_, r)| rule_key(r) == *key));
-            match found {
-                Some((ri, r)) => {
-                    used[*si][ri] = true;
-                    match r.origin {
-                        RuleOrigin::Table { table, .. } => (s.tables[table].span.start, false),
-                        RuleOrigin::Single => (r.span.start, false),
-                    }
-                }
+            match rules.take(*si, key).map(|ri| &s.rules[ri]) {
+                Some(r) => match r.origin {
+                    RuleOrigin::Table { table, .. } => (s.tables[table].span.start, false),
+                    RuleOrigin::Single => (r.span.start, false),
+                },
                 None => end(*si),
             }
         }
         Anchor::End(si) => end(*si),
+    }
+}
+
+/// The rules of the read-back export by system and [`rule_key`], each list in rule order
+/// with a cursor: a comment goes to the first rule with its key not yet given one, else to
+/// the first rule with its key (built once, so placing n comments is linear).
+struct RuleIndex {
+    by_key: std::collections::HashMap<(usize, String), (Vec<usize>, usize)>,
+}
+
+impl RuleIndex {
+    fn new(back: &Model) -> Self {
+        let mut by_key: std::collections::HashMap<(usize, String), (Vec<usize>, usize)> =
+            std::collections::HashMap::new();
+        for (si, s) in back.systems.iter().enumerate() {
+            for (ri, r) in s.rules.iter().enumerate() {
+                by_key.entry((si, rule_key(r))).or_default().0.push(ri);
+            }
+        }
+        RuleIndex { by_key }
+    }
+
+    /// The index of the rule of system `si` the next comment with `key` goes before.
+    fn take(&mut self, si: usize, key: &str) -> Option<usize> {
+        let (list, next) = self.by_key.get_mut(&(si, key.to_string()))?;
+        let ri = list.get(*next).or(list.first()).copied();
+        *next += 1;
+        ri
     }
 }
 
