@@ -676,8 +676,9 @@ pub static SHAPES: &[ShapeInfo] = &[
         ],
         peak: Peak::Points,
         spread: &[],
-        // MATLAB's `linsmf`/`linzmf` are two-point lists: see `interop::fis`.
-        fis: None,
+        // fuzzylite's `.fis` dialect writes point lists as `discretemf` (MATLAB has no such
+        // type); MATLAB's `linsmf`/`linzmf` are two-point lists: see `interop::fis`.
+        fis: foreign("discretemf", &[], "[x1 y1 x2 y2 ...]"),
         // FCL writes point lists as `(x1, m1) (x2, m2) ...`.
         fcl: None,
         fll: foreign("Discrete", &[], "x1 y1 x2 y2 ..."),

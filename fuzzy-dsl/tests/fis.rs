@@ -757,17 +757,19 @@ fn export_refuses_what_fis_cannot_say() {
             }
         }
     }
-    // Points that are not linsmf/linzmf, and two systems in one file.
+    // Points that are not linsmf/linzmf go out as fuzzylite's `discretemf` and come back.
     let m = fz("system s {
     input x in [0, 10] { a = points(0, 0, 5, 1, 10, 0) }
     output y in [0, 1] = triangles(lo, hi)
     if x is a then y is hi
 }");
-    let e = export(&m, Format::Fis).unwrap_err().to_string();
-    assert!(
-        e.contains("the term `a` of `x`: `points(0, 0, 5, 1, 10, 0)` has no MATLAB membership function"),
-        "{e}"
-    );
+    let text = export(&m, Format::Fis).expect("points export as discretemf");
+    assert!(text.contains("'a':'discretemf',[0 0 5 1 10 0]"), "{text}");
+    let back = fuzzy_dsl::interop::load_as(Format::Fis, "s.fis", text.as_bytes(), Default::default())
+        .expect("reads back")
+        .0;
+    assert_eq!(back.systems[0].inputs[0].terms[0].shape, m.systems[0].inputs[0].terms[0].shape);
+    // Two systems in one file.
     let two = fz(&format!(
         "{}\n{}",
         base.replace("RULES", "if x is lo then y is lo"),

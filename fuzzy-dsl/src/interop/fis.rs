@@ -32,6 +32,7 @@
 //! | `dsigmf [a1 c1 a2 c2]` / `psigmf [...]` | `dsigmoid(a1, c1, a2, c2)` / `psigmoid(a1, c1, a2, c2)` |
 //! | `pimf [a b c d]`, `smf [a b]`, `zmf [a b]` | `pi_shape(a, b, c, d)`, `s_shape(a, b)`, `z_shape(a, b)` |
 //! | `linsmf [a b]` / `linzmf [a b]` | `points(a, 0, b, 1)` / `points(a, 1, b, 0)` |
+//! | `discretemf [x1 y1 x2 y2 ...]` (fuzzylite's `.fis` dialect; MATLAB has no such type) | `points(x1, y1, x2, y2, ...)` |
 //! | `constant [c]` / `linear [c1 ... cn c0]` | `constant(c)` / `linear(c1, ..., cn, c0)` |
 //! | rule `1 -2, 3 0 (0.5) : 1` | `if in1 is T1 and in2 is not T2 then out1 is T3 with 0.5` |
 //!
@@ -60,9 +61,11 @@
 //!
 //! [`export`] writes the model's only system ([`export_system`] writes any one system):
 //! the reverse of the table above, plus `singleton(x)` as a Sugeno output → `constant [x]`.
+//! A two-point `points` list of the `linsmf`/`linzmf` pattern is written as that MATLAB type,
+//! any other as fuzzylite's `discretemf` (which MATLAB itself does not read).
 //! It refuses (with an [`ExportError`]) a model with several systems, `bounded_sum`
-//! aggregation, sampled defuzzifiers other than MATLAB's 101 linspace samples, `points`
-//! other than the `linsmf`/`linzmf` patterns, singleton input terms, and rules that are
+//! aggregation, sampled defuzzifiers other than MATLAB's 101 linspace samples, singleton
+//! input terms, and rules that are
 //! not a flat `and` or `or` of (possibly negated) tests with at most one test per input
 //! (tables are flat ands). Rules in `.fis` have no order of tests: re-importing writes each
 //! rule's tests in input order, and rule tables come back as single rules.

@@ -141,15 +141,18 @@ fn mf(shape: &Shape, sugeno_output: bool) -> Option<(&'static str, Vec<f64>)> {
         Shape::Points { points } => match points.as_slice() {
             [(a, y0), (b, y1)] if *y0 == 0.0 && *y1 == 1.0 && a < b => Some(("linsmf", vec![*a, *b])),
             [(a, y0), (b, y1)] if *y0 == 1.0 && *y1 == 0.0 && a < b => Some(("linzmf", vec![*a, *b])),
-            _ => None,
+            _ => table(shape),
         },
         // A Sugeno singleton is MATLAB's constant output.
         Shape::Singleton { x } if sugeno_output => mf(&Shape::Constant { c: *x }, true),
-        _ => {
-            let fis = shape.info().fis?;
-            Some((fis.name, fis.from_fz(&shape.params())))
-        }
+        _ => table(shape),
     }
+}
+
+/// The shape as the table's MATLAB type.
+fn table(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
+    let fis = shape.info().fis?;
+    Some((fis.name, fis.from_fz(&shape.params())))
 }
 
 /// The rule in index notation, if it can be written so.
