@@ -53,32 +53,19 @@ fn snapshot_file(path: &std::path::Path) {
     });
 }
 
-/// The point where a term is fully true (or as close as the shape gets).
+/// The point where a term is fully true (or as close as the shape gets): the middle of the
+/// table of shapes' peak interval, its finite end when it runs to infinity; a Sugeno term's
+/// constant (0 for a linear one).
 fn peak(shape: &Shape) -> f64 {
-    match *shape {
-        Shape::Triangle { b, .. } => b,
-        Shape::Trapezoid { b, c, .. } => 0.5 * (b + c),
-        Shape::Gaussian { mean, .. } => mean,
-        Shape::Bell { c, .. } => c,
-        Shape::Sigmoid { center, .. } => center,
-        Shape::Singleton { x } => x,
-        Shape::Constant { c } => c,
-        Shape::Gauss2 { mean1, mean2, .. } => 0.5 * (mean1 + mean2),
-        Shape::DiffSigmoid { center1, center2, .. } | Shape::ProdSigmoid { center1, center2, .. } => {
-            0.5 * (center1 + center2)
-        }
-        Shape::SShape { b, .. } => b,
-        Shape::ZShape { a, .. } => a,
-        Shape::PiShape { b, c, .. } => 0.5 * (b + c),
-        Shape::Ramp { end, .. } | Shape::Concave { end, .. } | Shape::Arc { end, .. } => end,
-        Shape::SemiEllipse { start, end } => 0.5 * (start + end),
-        Shape::Rectangle { start, end } => 0.5 * (start + end),
-        Shape::Cosine { center, .. } | Shape::Spike { center, .. } => center,
-        Shape::Points { ref points } => {
-            let top = points.iter().fold(0.0f64, |m, p| m.max(p.1));
-            points.iter().find(|p| p.1 == top).map_or(0.0, |p| p.0)
-        }
-        Shape::Linear { .. } => 0.0,
+    let ps = shape.params();
+    match shape.info().peak.interval(&ps) {
+        Some((lo, hi)) if lo.is_finite() && hi.is_finite() => 0.5 * (lo + hi),
+        Some((lo, _)) if lo.is_finite() => lo,
+        Some((_, hi)) if hi.is_finite() => hi,
+        _ => match *shape {
+            Shape::Constant { c } => c,
+            _ => 0.0,
+        },
     }
 }
 

@@ -285,7 +285,10 @@ impl Checker<'_> {
     fn variable(&mut self, d: &ast::VarDecl, is_output: bool) -> Option<VarInfo> {
         let before = self.error_count();
         let ok_bounds = self.finite(&d.lo, "the lower bound") & self.finite(&d.hi, "the upper bound");
-        if ok_bounds && d.lo.value >= d.hi.value {
+        // A single point `[x, x]` is MATLAB's (juggler's output): allowed where no set over
+        // the universe is defuzzified, decided once the terms are known.
+        let point = ok_bounds && d.lo.value == d.hi.value;
+        if ok_bounds && d.lo.value > d.hi.value {
             self.error(
                 format!(
                     "the universe of `{}` is empty: [{}, {}]",
@@ -338,13 +341,25 @@ impl Checker<'_> {
             TermSet::Triangles { names, span } => self.triangles(names, *span, universe),
             TermSet::Explicit(defs) => self.explicit_terms(&d.name, defs, universe),
         }?;
-        if terms.is_empty() {
+        if terms.is_empty() && is_output {
             self.error(
                 format!("`{}` has no terms", d.name.name),
                 d.name.span,
                 "declared here",
                 "give the terms as `= triangles(A, B, C)` or in a `{ NAME = shape(...) }` block",
             );
+            return None;
+        }
+        if terms.is_empty() {
+            // MATLAB's `NumMFs=0` on an unused input (slcp1, sltbu_fl).
+            self.warning(
+                format!("`{}` has no terms", d.name.name),
+                d.name.span,
+                "no rule can test it",
+                "the input is taken and ignored; give it terms to use it in rules, or remove it",
+            );
+        }
+        if point && !self.point_universe(d, &terms, is_output) {
             return None;
         }
         Some(VarInfo {
@@ -396,6 +411,35 @@ impl Checker<'_> {
         ok
     }
 
+    /// A universe `[x, x]`: a warning on an input (every value is clipped to `x`) and on a
+    /// Sugeno output (whose universe only gives the default); an error on a Mamdani output,
+    /// which has no set to defuzzify. Whether it may stand.
+    fn point_universe(&mut self, d: &ast::VarDecl, terms: &[Term], is_output: bool) -> bool {
+        let msg = format!(
+            "the universe of `{}` is a single point: [{}, {}]",
+            d.name.name, d.lo.value, d.hi.value
+        );
+        // Singletons, constants and linear terms: Sugeno conclusions (FCL writes Sugeno
+        // constants as singletons).
+        let sugeno = !terms.is_empty() && terms.iter().all(|t| t.shape.is_sugeno());
+        if is_output && !sugeno {
+            self.error(
+                msg,
+                d.universe_span,
+                "lower bound must be below upper bound",
+                "a Mamdani output's set is defuzzified over its universe; write `in [lo, hi]` with lo < hi",
+            );
+            return false;
+        }
+        let hint = if is_output {
+            "a Sugeno output's universe gives only its default; write `in [lo, hi]` with lo < hi"
+        } else {
+            "every value of the input is clipped to this point; write `in [lo, hi]` with lo < hi"
+        };
+        self.warning(msg, d.universe_span, "a single point", hint);
+        true
+    }
+
     fn explicit_terms(&mut self, var: &Ident, defs: &[ast::TermDecl], u: Universe) -> Option<Vec<Term>> {
         let unique = self.unique_terms(defs.iter().map(|d| &d.name));
         let terms: Vec<Option<Term>> = defs.iter().map(|d| self.term(var, d, u)).collect();
@@ -417,13 +461,17 @@ impl Checker<'_> {
             );
             return None;
         };
-        let ps: Vec<f64> = d.params.iter().map(|n| n.value).collect();
+        let mut ps: Vec<f64> = d.params.iter().map(|n| n.value).collect();
         self.param_count(d, info, ps.len())?;
-        for n in &d.params {
+        for (i, n) in d.params.iter().enumerate() {
+            if n.value.is_infinite() && info.direction_of(i).is_some() {
+                continue;
+            }
             if !self.finite(n, "a parameter") {
                 return None;
             }
         }
+        info.resolve_directions(&mut ps);
         self.shape_rules(var, d, info, &ps, u)?;
         Some(Term {
             name: d.name.name.clone(),
@@ -474,16 +522,16 @@ impl Checker<'_> {
         }
         if let Some((lo, hi)) = info.peak.interval(ps) {
             if hi < u.lo || lo > u.hi {
-                self.error(
+                // MATLAB allows it (invkine1/2, membrn1): a warning, not a refusal.
+                self.warning(
                     format!("`{}` lies outside the universe of `{}`", d.name.name, var.name),
                     d.params_span,
-                    "outside the universe",
+                    "peak outside the universe",
                     format!(
-                        "the universe is [{}, {}]; the term's peak must lie inside it",
+                        "the universe is [{}, {}]; inside it the term never reaches its peak, so rules on it fire at most partially",
                         u.lo, u.hi
                     ),
                 );
-                return None;
             }
         }
         Some(())

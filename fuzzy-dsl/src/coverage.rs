@@ -213,6 +213,7 @@ fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
         | Shape::Trapezoid { .. }
         | Shape::Ramp { .. }
         | Shape::Rectangle { .. }
+        | Shape::Binary { .. }
         | Shape::Points { .. }
         | Shape::Singleton { .. } => {
             let m = crate::interpret::membership(shape, x);

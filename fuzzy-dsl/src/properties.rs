@@ -549,6 +549,10 @@ fn mirror(shape: &Shape) -> Option<Shape> {
             start: -start,
             end: -end,
         },
+        Shape::Binary { start, direction } => Shape::Binary {
+            start: -start,
+            direction: -direction,
+        },
         Shape::Rectangle { start, end } => Shape::Rectangle {
             start: -end,
             end: -start,

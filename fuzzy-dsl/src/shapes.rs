@@ -48,6 +48,26 @@ pub struct ShapeInfo {
     pub build: fn(&[f64]) -> Shape,
 }
 
+impl ShapeInfo {
+    /// The parameter that parameter `i` is a direction from ([`ParamRule::Direction`]), if it
+    /// is one.
+    pub fn direction_of(&self, i: usize) -> Option<usize> {
+        self.rules.iter().find_map(|r| match *r {
+            ParamRule::Direction(from, dir, _) if dir == i => Some(from),
+            _ => None,
+        })
+    }
+
+    /// `ps` with every infinite direction replaced by its origin `± 1` (the same side).
+    pub fn resolve_directions(&self, ps: &mut [f64]) {
+        for i in 0..ps.len() {
+            if let Some(from) = self.direction_of(i).filter(|_| ps[i].is_infinite()) {
+                ps[i] = ps[from] + ps[i].signum();
+            }
+        }
+    }
+}
+
 /// The parameters a shape takes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Params {
@@ -129,6 +149,10 @@ pub enum ParamRule {
     PointsOrdered(&'static str),
     /// `(x, μ)` pairs: every `μ` is in `[0, 1]`.
     PointsInUnit(&'static str),
+    /// Parameter `.1` is a direction seen from parameter `.0`: only its side matters, so it
+    /// may be `±inf` (fuzzylite's convention; the checker reads it as `.0 ± 1`) and must
+    /// differ from `.0`.
+    Direction(usize, usize, &'static str),
 }
 
 /// How a broken [`ParamRule`] is reported.
@@ -151,6 +175,7 @@ impl ParamRule {
                 (!ix.windows(2).all(|w| ps[w[0]] <= ps[w[1]])).then_some(Broken::Order(hint))
             }
             ParamRule::Less(i, j, hint) => (ps[i] >= ps[j]).then_some(Broken::Order(hint)),
+            ParamRule::Direction(from, dir, hint) => (ps[from] == ps[dir]).then_some(Broken::Degenerate(hint)),
             ParamRule::Positive(ix, hint) => ix.iter().any(|&i| ps[i] <= 0.0).then_some(Broken::Degenerate(hint)),
             ParamRule::NonZero(ix, hint) => ix.iter().any(|&i| ps[i] == 0.0).then_some(Broken::Degenerate(hint)),
             ParamRule::NotAllEqual(pairs, hint) => pairs
@@ -182,6 +207,9 @@ pub enum Peak {
     /// From the first parameter to infinity on the side away from the second (a ramp's
     /// `end`, away from its `start`).
     Beyond(usize, usize),
+    /// From the first parameter to infinity on the side of the second (a binary's `start`,
+    /// towards its `direction`).
+    Toward(usize, usize),
     /// `(x, μ)` pairs: from the first to the last point with the largest membership,
     /// extended to infinity when that is the first (last) point.
     Points,
@@ -199,6 +227,8 @@ impl Peak {
             Peak::Middle(i, j) => Some((0.5 * ps[i] + 0.5 * ps[j], 0.5 * ps[i] + 0.5 * ps[j])),
             Peak::Beyond(i, away) if ps[away] <= ps[i] => Some((ps[i], f64::INFINITY)),
             Peak::Beyond(i, _) => Some((f64::NEG_INFINITY, ps[i])),
+            Peak::Toward(i, dir) if ps[dir] > ps[i] => Some((ps[i], f64::INFINITY)),
+            Peak::Toward(i, _) => Some((f64::NEG_INFINITY, ps[i])),
             Peak::Points => Some(points_top(ps)),
             Peak::None => None,
         }
@@ -659,6 +689,29 @@ pub static SHAPES: &[ShapeInfo] = &[
         build: |p| Shape::Arc { start: p[0], end: p[1] },
     },
     ShapeInfo {
+        keyword: "binary",
+        params: named(&["start", "direction"]),
+        signature: "binary(start, direction): 1 from start on towards direction (inf or -inf, or any number on that side), 0 on the other side",
+        example: &[1.0, 10.0],
+        piecewise_linear: true,
+        membership: true,
+        sugeno: false,
+        rules: &[ParamRule::Direction(
+            0,
+            1,
+            "a binary's direction must differ from its start: a number (or inf, -inf) on the side where the membership is 1",
+        )],
+        peak: Peak::Toward(0, 1),
+        spread: &[],
+        fis: foreign("binarymf", SAME2, "[start direction]"),
+        fcl: foreign("Binary", SAME2, "start direction"),
+        fll: foreign("Binary", SAME2, "start direction"),
+        build: |p| Shape::Binary {
+            start: p[0],
+            direction: p[1],
+        },
+    },
+    ShapeInfo {
         keyword: "points",
         params: Params::Pairs,
         signature: "points(x1, m1, x2, m2, ...): at least two (x, membership) pairs, x non-decreasing",
@@ -929,6 +982,16 @@ pub enum Shape {
         /// Where it reaches 1.
         end: f64,
     },
+    /// fuzzylite's `Binary`: membership 1 for `x >= start` when `direction > start`, for
+    /// `x <= start` when `direction < start`, 0 elsewhere (a step with a vertical edge at
+    /// `start`). Piecewise linear, so defuzzified exactly. fuzzylite writes the direction as
+    /// `inf` or `-inf`; the checker reads an infinite direction as `start ± 1`.
+    Binary {
+        /// Where the step is.
+        start: f64,
+        /// Any number on the side where the membership is 1.
+        direction: f64,
+    },
     /// Piecewise linear through `(x, μ)` points (IEC 61131-7 `TERM t := (x1, m1) (x2, m2) ...`,
     /// fuzzylite `Discrete`; MATLAB `linsmf(a, b)` is `[(a, 0), (b, 1)]`, `linzmf(a, b)` is
     /// `[(a, 1), (b, 0)]`). At least 2 points, `x` non-decreasing, `μ` in `[0, 1]`. Between
@@ -982,10 +1045,11 @@ impl Shape {
             Shape::Concave { .. } => 15,
             Shape::SemiEllipse { .. } => 16,
             Shape::Arc { .. } => 17,
-            Shape::Points { .. } => 18,
-            Shape::Singleton { .. } => 19,
-            Shape::Constant { .. } => 20,
-            Shape::Linear { .. } => 21,
+            Shape::Binary { .. } => 18,
+            Shape::Points { .. } => 19,
+            Shape::Singleton { .. } => 20,
+            Shape::Constant { .. } => 21,
+            Shape::Linear { .. } => 22,
         };
         &SHAPES[index]
     }
@@ -1044,6 +1108,7 @@ impl Shape {
             Shape::Concave { inflection, end } => Mf::Concave(inflection, end),
             Shape::SemiEllipse { start, end } => Mf::SemiEllipse(start, end),
             Shape::Arc { start, end } => Mf::Arc(start, end),
+            Shape::Binary { start, direction } => Mf::Binary(start, direction),
             Shape::Points { ref points } => Mf::Pts(points),
             Shape::Singleton { x } => Mf::Single(x),
             Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
@@ -1085,6 +1150,7 @@ impl Shape {
             | Shape::Arc { start, end } => vec![*start, *end],
             Shape::Cosine { center, width } | Shape::Spike { center, width } => vec![*center, *width],
             Shape::Concave { inflection, end } => vec![*inflection, *end],
+            Shape::Binary { start, direction } => vec![*start, *direction],
             Shape::Points { points } => points.iter().flat_map(|&(x, m)| [x, m]).collect(),
             Shape::Singleton { x } => vec![*x],
             Shape::Constant { c } => vec![*c],

@@ -352,9 +352,10 @@ fn checker_errors_point_into_the_fcl_text() {
         r.contains("45 |     RULE 2 : IF service IS good THEN tip IS avrage;"),
         "{r}"
     );
-    // A term peak outside RANGE.
+    // A term peak outside RANGE: a warning (MATLAB and fuzzylite files have such terms).
     let text = data("tipper.fcl").replace("RANGE := (0 .. 30);", "RANGE := (0 .. 20);");
-    let r = rendered(&fcl_err(&text));
+    let (_, warnings) = load_as(Format::Fcl, "bad.fcl", text.as_bytes(), ImportOptions::default()).expect("imports");
+    let r = rendered(&warnings);
     assert!(r.contains("`generous` lies outside the universe of `tip`"), "{r}");
     assert!(r.contains("bad.fcl:34:"), "{r}");
 }

@@ -768,7 +768,10 @@ fn export_refuses_what_fis_cannot_say() {
     let back = fuzzy_dsl::interop::load_as(Format::Fis, "s.fis", text.as_bytes(), Default::default())
         .expect("reads back")
         .0;
-    assert_eq!(back.systems[0].inputs[0].terms[0].shape, m.systems[0].inputs[0].terms[0].shape);
+    assert_eq!(
+        back.systems[0].inputs[0].terms[0].shape,
+        m.systems[0].inputs[0].terms[0].shape
+    );
     // Two systems in one file.
     let two = fz(&format!(
         "{}\n{}",
@@ -779,4 +782,35 @@ fn export_refuses_what_fis_cannot_say() {
     let e = export(&two, Format::Fis).unwrap_err().to_string();
     assert!(e.contains("2 systems in one file"), "{e}");
     assert!(fuzzy_dsl::interop::fis::export_system(&two.systems[1]).is_ok());
+}
+
+/// fuzzylite 6.0's `.fis` dialect: `binarymf` lines without the type's closing quote and with
+/// an infinite direction, and two terms with one name (MATLAB's juggler). Both are read with
+/// a located warning; the rules keep referring to terms by number, so the renamed duplicate
+/// keeps its own conclusion.
+#[test]
+fn fuzzylites_binarymf_lines_and_duplicate_names_are_read_with_warnings() {
+    let text = "[System]\nName='b'\nType='sugeno'\nNumInputs=1\nNumOutputs=1\nNumRules=2\nAndMethod='min'\nOrMethod='max'\nImpMethod='prod'\nAggMethod='sum'\nDefuzzMethod='wtaver'\n\n[Input1]\nName='x'\nRange=[0 1]\nNumMFs=2\nMF1='low':'binarymf,[0.5 -inf]\nMF2='high':'binarymf,[0.5 inf]\n\n[Output1]\nName='y'\nRange=[0 10]\nNumMFs=2\nMF1='z':'constant',[2]\nMF2='z':'constant',[8]\n\n[Rules]\n1, 1 (1) : 1\n2, 2 (1) : 1\n";
+    let (m, warnings) = load_as(Format::Fis, "t.fis", text.as_bytes(), exact()).expect("imports");
+    let w = warnings.render();
+    assert!(w.contains("the type `binarymf` has no closing quote"), "{w}");
+    assert!(w.contains("t.fis:17:"), "located on the first binarymf line: {w}");
+    assert!(w.contains("a second term named `z`, read as `z_2`"), "{w}");
+    let s = &m.systems[0];
+    assert_eq!(
+        s.inputs[0].terms[0].shape,
+        Shape::Binary {
+            start: 0.5,
+            direction: -0.5
+        },
+        "-inf read as start - 1"
+    );
+    assert_eq!(evaluate(s, &[0.25]).unwrap(), vec![2.0]);
+    assert_eq!(
+        evaluate(s, &[0.75]).unwrap(),
+        vec![8.0],
+        "rule 2 concludes the second `z`"
+    );
+    // At the step both hold (x <= 0.5 and x >= 0.5).
+    assert_eq!(evaluate(s, &[0.5]).unwrap(), vec![5.0]);
 }

@@ -304,11 +304,6 @@ fn constructs_not_in_the_language_are_named_and_located() {
         ),
         (
             "lo Triangle 0 0 1",
-            "lo Binary 0 1",
-            "the term `Binary` is not supported yet (t.fll:4:12)",
-        ),
-        (
-            "lo Triangle 0 0 1",
             "lo Triangle 0 0 1 0.5",
             "a term height other than 1 (`0.5`) is not supported yet (t.fll:4:27)",
         ),
@@ -515,22 +510,40 @@ proptest! {
 /// 1.0e-12 of the output range.
 #[test]
 fn fuzzylite_terms_match_pyfuzzylite() {
+    assert_matches_pyfuzzylite("fuzzylite_terms", 281, 1e-9);
+}
+
+/// fuzzylite's `Binary` (steps written with an infinite direction) on both inputs and the
+/// output (`tests/data/fuzzylite/fuzzylite_binary.fll`, our own engine), against pyfuzzylite
+/// 8.0.6 at a resolution of 1,000,000 (`python3 tools/fuzzylite_reference.py
+/// fuzzy-dsl/tests/data/fuzzylite/fuzzylite_binary.fll`): 281 points.
+#[test]
+fn fuzzylite_binary_matches_pyfuzzylite() {
+    assert_matches_pyfuzzylite("fuzzylite_binary", 281, 1e-9);
+}
+
+/// `NAME.fll` of `tests/data/fuzzylite` gives `NAME.expected.csv`'s `rows` outputs within
+/// `tol` of the output range.
+fn assert_matches_pyfuzzylite(name: &str, rows: usize, tol: f64) {
     let dir = crate_dir().join("tests/data/fuzzylite");
-    let m = fll(&std::fs::read_to_string(dir.join("fuzzylite_terms.fll")).unwrap());
-    let csv = std::fs::read_to_string(dir.join("fuzzylite_terms.expected.csv")).unwrap();
+    let m = fll(&std::fs::read_to_string(dir.join(format!("{name}.fll"))).unwrap());
+    let csv = std::fs::read_to_string(dir.join(format!("{name}.expected.csv"))).unwrap();
     let sys = &m.systems[0];
     let range = sys.outputs[0].var.universe.hi - sys.outputs[0].var.universe.lo;
-    let mut rows = 0;
+    let mut seen = 0;
+    let mut worst: f64 = 0.0;
     for line in csv.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
         let got = evaluate(sys, &v[..2]).unwrap()[0];
+        worst = worst.max((got - v[2]).abs() / range);
         assert!(
-            (got - v[2]).abs() <= 1e-9 * range,
-            "at {:?}: fz {got}, pyfuzzylite {}",
+            (got - v[2]).abs() <= tol * range,
+            "{name} at {:?}: fz {got}, pyfuzzylite {}",
             &v[..2],
             v[2]
         );
-        rows += 1;
+        seen += 1;
     }
-    assert_eq!(rows, 281);
+    assert_eq!(seen, rows);
+    eprintln!("{name}: worst difference {worst:.1e} of the range");
 }

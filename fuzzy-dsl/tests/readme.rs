@@ -41,3 +41,44 @@ fn markdown_table_pastes_in() {
     assert_eq!(t.cells.len(), 2);
     assert_eq!(t.cells[0].len(), 7);
 }
+
+/// The fuzzylite shapes example: it checks clean, and at `h = 9` only `full` holds (the
+/// binary step at 8), so the valve is the centroid of `closed` = `rectangle(0, 0.2)`: 0.1.
+#[test]
+fn fuzzylite_shapes_example_checks_and_evaluates() {
+    let src = block_after(&readme(), "fuzzylite's shapes in a system");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("level").expect("level");
+    let at = |h: f64| fuzzy_dsl::interpret::evaluate(sys, &[h]).expect("one input")[0];
+    assert!((at(9.0) - 0.1).abs() < 1e-12, "{}", at(9.0));
+    assert!(at(0.5) > 0.6, "low level opens the valve: {}", at(0.5));
+}
+
+/// The guide's vocabulary table has one row per shape of the table of shapes, with the names
+/// fuzzylite, MATLAB and FCL files use for it (the importers read and the exporters write
+/// exactly these), so the table cannot fall behind the code.
+#[test]
+fn the_vocabulary_table_lists_every_shape_with_its_foreign_names() {
+    let text = readme();
+    let name =
+        |f: Option<fuzzy_dsl::shapes::Foreign>| f.map_or("–".to_string(), |f| format!("`{}` {}", f.name, f.written));
+    let mut missing = Vec::new();
+    for s in fuzzy_dsl::shapes::SHAPES {
+        let row = format!(
+            "| `{}` | {} | {} | {} |",
+            s.signature.split(':').next().unwrap_or(s.keyword),
+            name(s.fll),
+            name(s.fis),
+            name(s.fcl)
+        );
+        if !text.contains(&row) {
+            missing.push(row);
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "rows missing from fuzzy-dsl/README.md's vocabulary table:\n{}",
+        missing.join("\n")
+    );
+}

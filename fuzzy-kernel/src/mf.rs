@@ -49,6 +49,9 @@ pub enum Mf<'a, F> {
     SemiEllipse(F, F),
     /// `arc(start, end)`: a quarter circle from 0 at `start` to 1 at `end`, 1 beyond.
     Arc(F, F),
+    /// `binary(start, direction)`: 1 from `start` on towards `direction` (`start`
+    /// included), 0 on the other side.
+    Binary(F, F),
     /// `points(x1, m1, ...)`: the `(x, membership)` points, `x` non-decreasing.
     Pts(&'a [(F, F)]),
     /// `singleton(x)`.
@@ -93,6 +96,13 @@ impl<F: Float> Mf<'_, F> {
             Mf::Ramp(start, end) => ramp(start, end, x),
             Mf::Rect(start, end) => {
                 if start <= x && x <= end {
+                    F::ONE
+                } else {
+                    F::ZERO
+                }
+            }
+            Mf::Binary(start, direction) => {
+                if (direction > start && x >= start) || (direction < start && x <= start) {
                     F::ONE
                 } else {
                     F::ZERO
@@ -172,6 +182,7 @@ impl<F: Float> Mf<'_, F> {
             Mf::Pi(a, b, c, d) => ("Pi", [a, b, c, d], 4),
             Mf::Ramp(a, b) => ("Ramp", [a, b, z, z], 2),
             Mf::Rect(a, b) => ("Rect", [a, b, z, z], 2),
+            Mf::Binary(a, b) => ("Binary", [a, b, z, z], 2),
             Mf::Cos(a, b) => ("Cos", [a, b, z, z], 2),
             Mf::Spike(a, b) => ("Spike", [a, b, z, z], 2),
             Mf::Concave(a, b) => ("Concave", [a, b, z, z], 2),
@@ -189,7 +200,7 @@ impl<F: Float> Mf<'_, F> {
     pub fn is_piecewise_linear(&self) -> bool {
         matches!(
             self,
-            Mf::Tri(..) | Mf::Trap(..) | Mf::Ramp(..) | Mf::Rect(..) | Mf::Pts(..)
+            Mf::Tri(..) | Mf::Trap(..) | Mf::Ramp(..) | Mf::Rect(..) | Mf::Binary(..) | Mf::Pts(..)
         )
     }
 
@@ -246,6 +257,9 @@ impl<F: Float> Mf<'_, F> {
                 }
             }
             Mf::Rect(start, end) if start < m && m < end => return (F::ONE, F::ONE),
+            Mf::Binary(start, direction) if (direction > start && m > start) || (direction < start && m < start) => {
+                return (F::ONE, F::ONE)
+            }
             Mf::Pts(points) => points_piece(points, p, q),
             _ => return (F::ZERO, F::ZERO),
         };
@@ -366,6 +380,7 @@ impl<F: Float> Mf<'_, F> {
                 push(start);
                 push(end);
             }
+            Mf::Binary(start, _) => push(start),
             Mf::Cos(center, width) => {
                 push(center);
                 push(center - F::HALF * width);

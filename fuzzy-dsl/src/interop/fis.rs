@@ -77,7 +77,7 @@
 //! are (model names are already identifiers).
 
 mod export;
-mod import;
+pub(crate) mod import;
 
 pub(crate) use import::comment_start;
 

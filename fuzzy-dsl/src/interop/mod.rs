@@ -111,7 +111,7 @@ pub fn load_as(
     let file = SourceFile::new(path, text);
     let parsed = match format {
         Format::Fz => return crate::load(path, text),
-        Format::Fis => fis::parse(&file, options).map(|tree| (tree, Vec::new())),
+        Format::Fis => fis::import::parse_warned(&file, options),
         Format::Fcl => fcl::parse_warned(&file, options),
         Format::Fll => fll::parse(&file, options),
     };
@@ -134,5 +134,40 @@ pub fn export(model: &Model, format: Format) -> Result<String, ExportError> {
         Format::Fis => fis::export(model),
         Format::Fcl => fcl::export(model),
         Format::Fll => fll::export(model),
+    }
+}
+
+/// MATLAB and fuzzylite allow two terms of a variable to share a name (MATLAB's juggler
+/// names all nine output terms `out1mf`); `.fz` does not. Every later duplicate is renamed
+/// `NAME_2`, `NAME_3`, … (skipping names in use), with a warning at its name: `what_rules`
+/// says what the rules then refer to (by name, fuzzylite's first term; by index, each its
+/// own term).
+pub(crate) fn rename_duplicate_terms(
+    terms: &mut [crate::ast::TermDecl],
+    what_rules: &str,
+    warnings: &mut Vec<Diagnostic>,
+) {
+    let mut taken: std::collections::HashSet<String> = terms.iter().map(|t| t.name.name.clone()).collect();
+    let mut seen = std::collections::HashSet::new();
+    for t in terms.iter_mut() {
+        if seen.insert(t.name.name.clone()) {
+            continue;
+        }
+        let base = t.name.name.clone();
+        let renamed = (2..)
+            .map(|k| format!("{base}_{k}"))
+            .find(|n| !taken.contains(n))
+            .unwrap_or_default();
+        taken.insert(renamed.clone());
+        seen.insert(renamed.clone());
+        warnings.push(
+            Diagnostic::warning(
+                format!("a second term named `{base}`, read as `{renamed}`"),
+                t.name.span,
+            )
+            .with_label("duplicate name")
+            .with_hint(format!("give each term its own name; {what_rules}")),
+        );
+        t.name.name = renamed;
     }
 }

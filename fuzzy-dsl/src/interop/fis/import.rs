@@ -13,6 +13,14 @@ pub const MATLAB_SAMPLES: u32 = 101;
 
 /// Parse `file` as a `.fis` file.
 pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec<Diagnostic>> {
+    parse_warned(file, options).map(|(tree, _)| tree)
+}
+
+/// [`parse`], with the warnings about what was read leniently.
+pub(crate) fn parse_warned(
+    file: &SourceFile,
+    options: ImportOptions,
+) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
     let mut p = Importer {
         text: file.text(),
         diags: Vec::new(),
@@ -27,7 +35,7 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
         p.diags.sort_by_key(|d| d.span.start);
         Err(p.diags)
     } else {
-        Ok(tree.unwrap_or(ast::File { systems: Vec::new() }))
+        Ok((tree.unwrap_or(ast::File { systems: Vec::new() }), p.diags))
     }
 }
 
@@ -770,6 +778,11 @@ impl<'t> Importer<'t> {
         }
         let (name, name_span) = name?;
         let (lo, hi, universe_span) = range?;
+        super::super::rename_duplicate_terms(
+            &mut terms,
+            "the rules refer to terms by number, so each keeps its own (MATLAB's meaning; fuzzylite reads them by name, as the first)",
+            &mut self.diags,
+        );
         let n_terms = terms.len();
         let decl = ast::VarDecl {
             name: Ident {
@@ -791,6 +804,27 @@ impl<'t> Importer<'t> {
         self.diags.iter().filter(|d| d.is_error()).count()
     }
 
+    /// fuzzylite 6.0's `.fis` exporter writes `'binarymf,[...]` without the type's closing
+    /// quote: read `'type,` as `'type',` (with a warning) when a `,[` follows a type name.
+    fn unclosed_type(&mut self, cur: &mut Cursor<'t>) -> Option<(String, Span)> {
+        let rest = cur.rest().strip_prefix('\'')?;
+        let end = rest.find(",[")?;
+        let ty = &rest[..end];
+        if ty.is_empty() || !ty.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return None;
+        }
+        let span = Span::new(cur.p.start + cur.pos + 1, cur.p.start + cur.pos + 1 + end);
+        cur.pos += 1 + end;
+        self.diags.push(
+            Diagnostic::warning(format!("the type `{ty}` has no closing quote"), span)
+                .with_label("read as if quoted")
+                .with_hint(format!(
+                    "write '{ty}' (fuzzylite 6.0 writes its binarymf lines without the quote)"
+                )),
+        );
+        Some((ty.to_string(), span))
+    }
+
     /// `MFk='name':'type',[params]`.
     fn mf(&mut self, e: &Entry<'t>) -> Option<ast::TermDecl> {
         let mut cur = Cursor { p: e.value, pos: 0 };
@@ -809,7 +843,15 @@ impl<'t> Importer<'t> {
         cur.ws();
         let colon = cur.eat(':');
         cur.ws();
-        let ty = if colon { cur.quoted() } else { None };
+        let at_type = cur.pos;
+        let ty = match colon.then(|| cur.quoted()).flatten() {
+            Some(ty) => Some(ty),
+            None if colon => {
+                cur.pos = at_type;
+                self.unclosed_type(&mut cur)
+            }
+            None => None,
+        };
         cur.ws();
         let comma = cur.eat(',');
         cur.ws();
@@ -1259,6 +1301,12 @@ fn or_list(names: &[&str]) -> String {
 
 /// A decimal number as MATLAB writes it: `1`, `-0.5`, `.25`, `2.5e-3`, `+1`, `-0`.
 fn parse_number(s: &str) -> Option<f64> {
+    // MATLAB and fuzzylite write infinities as `Inf` / `inf` (e.g. a binarymf's direction).
+    match s.to_ascii_lowercase().as_str() {
+        "inf" | "+inf" => return Some(f64::INFINITY),
+        "-inf" => return Some(f64::NEG_INFINITY),
+        _ => {}
+    }
     let b = s.as_bytes();
     let mut i = 0;
     if i < b.len() && (b[i] == b'+' || b[i] == b'-') {

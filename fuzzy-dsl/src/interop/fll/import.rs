@@ -517,6 +517,11 @@ impl<'t> Importer<'t> {
             );
             return None;
         };
+        super::super::rename_duplicate_terms(
+            &mut terms,
+            "rules naming it mean the first, as in fuzzylite",
+            &mut self.diags,
+        );
         let decl = ast::VarDecl {
             name,
             lo,

@@ -34,7 +34,7 @@
 //! `UnboundedSum` (which counts every activation, as the model does).
 //!
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
-//! them to the language): the terms `Binary`, `Function` (its formula is parsed with
+//! them to the language): the term `Function` (its formula is parsed with
 //! [`crate::expr`] first, so a typo is located); heights other than 1; the hedges `very`, `somewhat`, `extremely`,
 //! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
 //! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
