@@ -1268,10 +1268,7 @@ mod tests {
     /// The editor grammar highlights exactly the table's keywords.
     #[test]
     fn the_editor_grammar_lists_the_table() {
-        let path = concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../editors/vscode/syntaxes/fz.tmLanguage.json"
-        );
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fz.tmLanguage.json");
         let grammar = std::fs::read_to_string(path).unwrap();
         let start = grammar.find("(triangle|").expect("the shape alternation") + 1;
         let len = grammar[start..].find(')').unwrap();

@@ -332,7 +332,7 @@ mod tests {
 
     #[test]
     fn the_paper_controller_tokenizes_and_a_general_system_is_refused() {
-        let src = include_str!("../../../rules/self_tuning.fz");
+        let src = include_str!("../../rules/self_tuning.fz");
         let (model, _) = crate::load("self_tuning.fz", src).unwrap();
         let code = generate(&model, Number::Q15).unwrap().to_string();
         assert!(code.contains("pub fn infer (e : i16 , de : i16) -> Output"), "{code}");

@@ -121,10 +121,7 @@ fn with_defuzzifier(sys: &System, d: Defuzzifier) -> System {
 
 #[test]
 fn paper_system_matches_reference_grid() {
-    let csv = include_str!(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../tests/data/self_tuning_grid.csv"
-    ));
+    let csv = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/self_tuning_grid.csv"));
     let sys = paper_system();
     let mut ev = Evaluator::new(&sys);
     let mut rows = 0;

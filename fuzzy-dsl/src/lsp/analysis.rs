@@ -776,7 +776,7 @@ fn condition_occurrences(c: &Condition, f: &mut impl FnMut(&ast::Ident, &ast::Id
 mod tests {
     use super::*;
 
-    const SRC: &str = include_str!("../../../rules/self_tuning.fz");
+    const SRC: &str = include_str!("../../rules/self_tuning.fz");
 
     fn at(text: &str, needle: &str, nth: usize) -> usize {
         text.match_indices(needle).nth(nth).map(|(i, _)| i).unwrap()
