@@ -1,10 +1,10 @@
 //! The command-line front end (feature `cli`): the options of `hybrid-sim run`,
-//! `compare` and `sweep` (clap), and the commands, which load scenarios, call the
+//! `compare`, `sweep` and `tune` (clap), and the commands, which load scenarios, call the
 //! experiments and the report writers, print progress to stderr and results to stdout.
 //! `src/main.rs` only parses the arguments and calls these.
 //!
-//! Exit status: 0 when every run completed (for `sweep`: when the sweep finished, its
-//! diverging runs being results), 2 when `run` or `compare` carried out their runs but
+//! Exit status: 0 when every run completed (for `sweep` and `tune`: when they finished,
+//! their diverging runs being results), 2 when `run` or `compare` carried out their runs but
 //! one of them diverged or its controller failed (the status is in the outputs), 1 on
 //! an error (bad scenario or option, I/O), with a located message on stderr.
 
@@ -112,6 +112,58 @@ pub struct SweepArgs {
     /// Range of the approach overshoot past the wall (mm) [default 0.5,5].
     #[arg(long, value_name = "LO,HI", value_parser = parse_range)]
     pub overshoot_mm: Option<[f64; 2]>,
+}
+
+/// Options of `hybrid-sim tune`.
+#[derive(clap::Args)]
+pub struct TuneArgs {
+    /// Training draws (indices 0 .. N of the seed).
+    #[arg(long, default_value_t = 16)]
+    pub train_draws: usize,
+    /// Held-out draws (the next indices, never seen by the optimiser).
+    #[arg(long, default_value_t = 100)]
+    pub test_draws: usize,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Base scenario TOML file (its [fuzzy] factors are the starting point, its [sweep]
+    /// section the ranges of the draws). Default: the shipped uncertain scenario.
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
+    /// Output directory (created if missing): summary.md, runs.csv, tuned.toml.
+    #[arg(long, default_value = "out/tune")]
+    pub out: PathBuf,
+    /// Force profile (repeatable). Default: exp and step.
+    #[arg(long, value_enum)]
+    pub force: Vec<ForceShape>,
+    /// Eq. (24) reading to tune (repeatable; one optimisation each, the better one is
+    /// kept). Default: printed and no_inv_ke.
+    #[arg(long, value_enum)]
+    pub reading: Vec<crate::tune::Reading>,
+    /// Most Nelder–Mead iterations per reading.
+    #[arg(long, default_value_t = 60)]
+    pub max_iters: u64,
+    /// Each factor stays within [base / B, base · B].
+    #[arg(long, default_value_t = 1000.0)]
+    pub bound: f64,
+    /// The initial simplex multiplies one factor at a time by this.
+    #[arg(long, default_value_t = 4.0)]
+    pub initial_step: f64,
+    /// Quantile of the run costs that is minimised.
+    #[arg(long, default_value_t = 0.95)]
+    pub quantile: f64,
+    /// RMS tangent error worth one unit of cost (m).
+    #[arg(long, default_value_t = 1e-3)]
+    pub tangent_scale_m: f64,
+    /// RMS force error worth one unit of cost (N).
+    #[arg(long, default_value_t = 1.0)]
+    pub force_scale_n: f64,
+    /// Override the base scenario's simulated duration (s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Worker threads (default: all cores); the result does not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
 }
 
 /// `LO,HI` or a single value `V` (= `V,V`).
@@ -372,7 +424,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         cfg.forces = a.force.clone();
     }
     if !a.controller.is_empty() {
-        cfg.controllers = a.controller.clone();
+        cfg.controllers = a.controller.iter().map(|&c| c.into()).collect();
     }
     cfg.check().map_err(|e| miette!("--runs: {e}"))?;
     std::fs::create_dir_all(&a.out)
@@ -429,6 +481,110 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
          {not_completed} did not complete; {:.2} s in total; wrote {}",
         1e3 * sim_s * threads as f64 / total.max(1) as f64,
         total as f64 / sim_s.max(1e-9),
+        t_all.elapsed().as_secs_f64(),
+        a.out.display()
+    );
+    print!("{md}");
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `hybrid-sim tune`: tunes the fuzzy factors on training draws, evaluates them on held-out
+/// draws against PD and the base factors; writes `summary.md` (also on stdout), `runs.csv`
+/// and `tuned.toml` ([`crate::report::write_tune`]).
+pub fn tune(a: TuneArgs) -> Result<ExitCode> {
+    use crate::tune::{self, CostWeights, Reading, TuneConfig, TuneProgress};
+    use std::io::IsTerminal;
+    use std::sync::Arc;
+
+    let t_all = Instant::now();
+    let (label, text) = match &a.scenario {
+        Some(path) => (path.display().to_string(), Scenario::read(path).into_diagnostic()?),
+        None => {
+            let (path, text) = SHIPPED[1];
+            (format!("built-in {path}"), text.to_string())
+        }
+    };
+    let (mut sc, warnings) = Scenario::parse(&text, &label).into_diagnostic()?;
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(d) = a.duration {
+        sc.sim.t_end = d;
+        sc.validate()
+            .into_diagnostic()
+            .wrap_err_with(|| format!("--duration {d} for base scenario {label}"))?;
+    }
+    let cfg = TuneConfig {
+        seed: a.seed,
+        train_draws: a.train_draws,
+        test_draws: a.test_draws,
+        forces: if a.force.is_empty() {
+            ForceShape::ALL.to_vec()
+        } else {
+            a.force.clone()
+        },
+        readings: if a.reading.is_empty() {
+            Reading::ALL.to_vec()
+        } else {
+            a.reading.clone()
+        },
+        max_iters: a.max_iters,
+        bound: a.bound,
+        initial_step: a.initial_step,
+        quantile: a.quantile,
+        weights: CostWeights {
+            tangent_scale_m: a.tangent_scale_m,
+            force_scale_n: a.force_scale_n,
+        },
+    };
+    cfg.check().map_err(|e| miette!("{e}"))?;
+    std::fs::create_dir_all(&a.out)
+        .into_diagnostic()
+        .wrap_err_with(|| format!("creating {}", a.out.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads.unwrap_or(0))
+        .build()
+        .into_diagnostic()
+        .wrap_err("starting the worker threads")?;
+    let threads = pool.current_num_threads();
+    eprintln!(
+        "tune: {} reading(s) × at most {} Nelder–Mead iterations, each cost {} training draws × {} profiles of {} s; \
+         then {} held-out draws × 4 controllers; {threads} threads, seed {}, base {label}",
+        cfg.readings.len(),
+        cfg.max_iters,
+        cfg.train_draws,
+        cfg.forces.len(),
+        sc.sim.t_end,
+        cfg.test_draws,
+        cfg.seed
+    );
+    let total = cfg.readings.len() as u64 * cfg.max_iters;
+    let pb = if std::io::stderr().is_terminal() {
+        let pb = indicatif::ProgressBar::new(total);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{elapsed_precise} [{bar:40.cyan/blue}] {pos}/{len} iterations, {msg}, ETA {eta}",
+            )
+            .expect("valid template")
+            .progress_chars("=> "),
+        );
+        pb
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let (bar, max_iters, readings) = (pb.clone(), cfg.max_iters, cfg.readings.clone());
+    let on_progress: tune::ProgressFn = Arc::new(move |p: TuneProgress| {
+        bar.set_position(p.reading_index as u64 * max_iters + p.iteration.min(max_iters));
+        bar.set_message(format!("{}: best {:.4}", readings[p.reading_index].label(), p.best));
+    });
+    let result = pool
+        .install(|| tune::run_tune(&sc, &cfg, on_progress))
+        .into_diagnostic()?;
+    pb.finish_and_clear();
+    let md = crate::report::write_tune(&text, &sc, &cfg, &result, &a.out).into_diagnostic()?;
+    let evaluations: usize = result.readings.iter().map(|r| r.evaluations).sum();
+    eprintln!(
+        "{evaluations} training-cost evaluations, {:.2} s in total on {threads} threads; wrote {}",
         t_all.elapsed().as_secs_f64(),
         a.out.display()
     );

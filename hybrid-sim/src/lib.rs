@@ -18,6 +18,7 @@
 //! * [`output`]: CSV writing;
 //! * [`plot`]: the figures of Figs. 6–9 (PNG/SVG) from finished traces;
 //! * [`sweep`]: the Monte-Carlo robustness sweep (draws, parallel runs, summary);
+//! * [`tune`]: tuning the fuzzy scaling factors on sweep draws (Nelder–Mead), held-out report;
 //! * [`sweep_plot`]: the sweep's figures (ECDFs, error against wall stiffness);
 //! * [`rules`]: the paper's Tables 1–2, compiled from `rules/self_tuning.fz` by `fuzzy!`.
 
@@ -40,3 +41,4 @@ pub mod sim;
 pub mod sweep;
 pub mod sweep_plot;
 pub mod trajectory;
+pub mod tune;

@@ -4,11 +4,12 @@
 //! * `hybrid-sim run [--scenario FILE] [--controller pd|fuzzy|fuzzy_no_inv_ke] [--force exp|step] [--out DIR]`
 //! * `hybrid-sim compare [--scenario FILE]... [--force F]... [--controller C]... [--out DIR] [--duration S]`
 //! * `hybrid-sim sweep [--runs N] [--seed S] [--scenario FILE] [--out DIR] [range options]`
+//! * `hybrid-sim tune [--train-draws N] [--test-draws N] [--seed S] [--scenario FILE] [--out DIR] [--max-iters N] ...`
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-use hybrid_sim::cli::{self, CompareArgs, RunArgs, SweepArgs};
+use hybrid_sim::cli::{self, CompareArgs, RunArgs, SweepArgs, TuneArgs};
 
 #[derive(Parser)]
 #[command(name = "hybrid-sim", version, about = "Hybrid force/position control simulator")]
@@ -27,6 +28,10 @@ enum Command {
     /// controller and force profile on each draw (in parallel); write runs.csv,
     /// summary.md and figures.
     Sweep(SweepArgs),
+    /// Tune the fuzzy controller's scaling factors (Nelder–Mead) on training draws of the
+    /// sweep; report on held-out draws against PD and the paper's factors; write the tuned
+    /// scenario file.
+    Tune(TuneArgs),
 }
 
 fn main() -> miette::Result<ExitCode> {
@@ -34,5 +39,6 @@ fn main() -> miette::Result<ExitCode> {
         Command::Run(a) => cli::run(a),
         Command::Compare(a) => cli::compare(a),
         Command::Sweep(a) => cli::sweep(a),
+        Command::Tune(a) => cli::tune(a),
     }
 }

@@ -337,7 +337,7 @@ impl Default for ControllerSection {
 /// loop and by the normal loop before contact; the force set by the normal loop after
 /// contact. Inputs are normalised as `clip(−G_e e)`, `clip(−G_ė ė)` (see
 /// [`crate::control::fuzzy`] for the sign convention) and `u = G_u α u_f`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FuzzySection {
     /// `G_ep`: error scaling of the position loops (1/m). Default 100.
@@ -638,6 +638,42 @@ pub struct ContactMode {
     pub lambda: f64,
     /// `lambda · dt`.
     pub lambda_dt: f64,
+}
+
+/// The scenario text `text` with its name, description, `[fuzzy]` factors and
+/// `controller.fuzzy_force_inv_ke` replaced, every other field and comment kept, and
+/// `header` (comment lines, without `#`) put first. `text` must be a valid scenario.
+pub fn with_fuzzy_factors(
+    text: &str,
+    header: &str,
+    name: &str,
+    description: &str,
+    factors: &FuzzySection,
+    inv_ke: bool,
+) -> Result<String, ScenarioError> {
+    Scenario::from_toml_str(text)?;
+    let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| ScenarioError::Invalid {
+        field: "(scenario text)",
+        reason: e.to_string(),
+    })?;
+    doc["name"] = toml_edit::value(name);
+    doc["description"] = toml_edit::value(description);
+    doc["controller"]["fuzzy_force_inv_ke"] = toml_edit::value(inv_ke);
+    let f = &mut doc["fuzzy"];
+    for (key, v) in [
+        ("g_ep", factors.g_ep),
+        ("g_dep", factors.g_dep),
+        ("g_up", factors.g_up),
+        ("g_ef", factors.g_ef),
+        ("g_def", factors.g_def),
+        ("g_uf", factors.g_uf),
+    ] {
+        f[key] = toml_edit::value(v);
+    }
+    let mut out: String = header.lines().map(|l| format!("# {l}\n")).collect();
+    out.push('\n');
+    out.push_str(&doc.to_string());
+    Ok(out)
 }
 
 impl Scenario {

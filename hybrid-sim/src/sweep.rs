@@ -21,7 +21,7 @@ use rayon::prelude::*;
 
 use crate::compare::{sig_digits, ControllerKind};
 use crate::metrics::{Metrics, MetricsObserver};
-use crate::scenario::Scenario;
+use crate::scenario::{FuzzySection, Scenario};
 use crate::sim::RunStatus;
 use crate::trajectory::ForceShape;
 
@@ -39,6 +39,72 @@ impl Draw {
         s.task.normal_target_x = s.wall.x_e + 1e-3 * self.overshoot_mm;
         s.sensor.seed = self.sensor_seed;
         s
+    }
+}
+
+/// A fuzzy controller's scaling factors and eq. (24) reading, replacing the base
+/// scenario's `[fuzzy]` section and `controller.fuzzy_force_inv_ke` (a tuned controller,
+/// see [`crate::tune`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FuzzyOverride {
+    /// The scaling factors.
+    pub factors: FuzzySection,
+    /// Eq. (24) as printed (`1/k̂_e` on the fuzzy term) when `true`.
+    pub inv_ke: bool,
+}
+
+impl FuzzyOverride {
+    /// Writes the factors and the reading into `scenario`.
+    pub fn apply(&self, scenario: &mut Scenario) {
+        scenario.fuzzy = self.factors;
+        scenario.controller.fuzzy_force_inv_ke = self.inv_ke;
+    }
+}
+
+/// A controller of a sweep: a built-in kind with the base scenario's factors, or the
+/// fuzzy controller with tuned ones (labelled `tuned`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepController {
+    /// The controller built for each run.
+    pub kind: ControllerKind,
+    /// Factors and reading replacing the base scenario's (fuzzy kinds only).
+    pub tuned: Option<FuzzyOverride>,
+}
+
+impl From<ControllerKind> for SweepController {
+    fn from(kind: ControllerKind) -> Self {
+        Self { kind, tuned: None }
+    }
+}
+
+impl SweepController {
+    /// The fuzzy controller with tuned factors and reading.
+    pub fn tuned(o: FuzzyOverride) -> Self {
+        Self {
+            kind: ControllerKind::Fuzzy,
+            tuned: Some(o),
+        }
+    }
+
+    /// Label in tables, `runs.csv` and file names (`tuned` for a tuned controller).
+    pub fn label(self) -> &'static str {
+        match self.tuned {
+            Some(_) => "tuned",
+            None => self.kind.label(),
+        }
+    }
+
+    /// Title in figures and legends.
+    pub fn title(self) -> &'static str {
+        match self.tuned {
+            Some(_) => "fuzzy (tuned factors)",
+            None => self.kind.title(),
+        }
+    }
+
+    /// The PD controller (the reference of the "beats PD" table).
+    pub fn is_pd(self) -> bool {
+        self.kind == ControllerKind::Pd && self.tuned.is_none()
     }
 }
 
@@ -83,7 +149,7 @@ pub struct SweepRun {
     /// Force profile.
     pub force: ForceShape,
     /// Controller.
-    pub controller: ControllerKind,
+    pub controller: SweepController,
     /// How it ended.
     pub status: SweepStatus,
     /// Simulated time reached (s); 0 for failed runs.
@@ -107,12 +173,15 @@ pub const MAX_DRAWS: usize = 1_000_000;
 pub struct SweepConfig {
     /// Number of draws.
     pub runs: usize,
+    /// Index of the first draw (draws `first_draw .. first_draw + runs` of the seed; 0 for
+    /// `hybrid-sim sweep`, disjoint ranges for a tuner's training and test sets).
+    pub first_draw: usize,
     /// Seed of the sweep.
     pub seed: u64,
     /// Force profiles run on every draw.
     pub forces: Vec<ForceShape>,
     /// Controllers run on every draw and profile.
-    pub controllers: Vec<ControllerKind>,
+    pub controllers: Vec<SweepController>,
 }
 
 impl SweepConfig {
@@ -124,9 +193,10 @@ impl SweepConfig {
     pub fn new(runs: usize, seed: u64) -> Self {
         Self {
             runs,
+            first_draw: 0,
             seed,
             forces: vec![ForceShape::Exponential, ForceShape::Step],
-            controllers: Self::CONTROLLERS.to_vec(),
+            controllers: Self::CONTROLLERS.map(SweepController::from).to_vec(),
         }
     }
 
@@ -139,7 +209,7 @@ impl SweepConfig {
 
     /// Checks the counts: 1 to [`MAX_DRAWS`] draws, at least one profile and controller.
     pub fn check(&self) -> Result<(), String> {
-        if self.runs == 0 || self.runs > MAX_DRAWS {
+        if self.runs == 0 || self.runs.saturating_add(self.first_draw) > MAX_DRAWS {
             return Err(format!(
                 "the number of draws must be 1 to {MAX_DRAWS}, got {}",
                 self.runs
@@ -153,7 +223,7 @@ impl SweepConfig {
 }
 
 /// Runs one draw with one profile and one controller; never panics or fails.
-pub fn run_draw(base: &Scenario, draw: &Draw, force: ForceShape, controller: ControllerKind) -> SweepRun {
+pub fn run_draw(base: &Scenario, draw: &Draw, force: ForceShape, controller: SweepController) -> SweepRun {
     let failed = |msg: String| SweepRun {
         draw: *draw,
         force,
@@ -162,13 +232,16 @@ pub fn run_draw(base: &Scenario, draw: &Draw, force: ForceShape, controller: Con
         t_end: 0.0,
         metrics: None,
     };
-    let scenario = draw.apply(base);
+    let mut scenario = draw.apply(base);
+    if let Some(o) = controller.tuned {
+        o.apply(&mut scenario);
+    }
     let setup = match scenario.build(force) {
         Ok(s) => s,
         Err(e) => return failed(format!("setup: {e}")),
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        let mut ctrl = controller.build(&setup);
+        let mut ctrl = controller.kind.build(&setup);
         let mut acc = MetricsObserver::new(setup.reference.force.final_force());
         let outcome = setup.run(ctrl.as_mut(), &mut acc)?;
         Ok::<_, crate::sim::SimError>((outcome, acc.metrics()))
@@ -211,7 +284,7 @@ pub fn run_sweep(base: &Scenario, cfg: &SweepConfig, on_done: &(dyn Fn() + Sync)
     (0..cfg.total_runs())
         .into_par_iter()
         .map(|j| {
-            let draw = ranges.draw(cfg.seed, j / (nf * nc));
+            let draw = ranges.draw(cfg.seed, cfg.first_draw + j / (nf * nc));
             let force = cfg.forces[(j / nc) % nf];
             let controller = cfg.controllers[j % nc];
             let r = run_draw(base, &draw, force, controller);
@@ -403,8 +476,13 @@ pub fn summary_markdown(base: &Scenario, cfg: &SweepConfig, runs: &[SweepRun], s
     let _ = writeln!(s, "# Sweep summary\n");
     let _ = writeln!(
         s,
-        "{} draws, seed {}, base scenario `{}`, {} s simulated, dt = {} s, controller {} Hz.\n",
+        "{} draws{}, seed {}, base scenario `{}`, {} s simulated, dt = {} s, controller {} Hz.\n",
         cfg.runs,
+        if cfg.first_draw == 0 {
+            String::new()
+        } else {
+            format!(" (indices {} to {})", cfg.first_draw, cfg.first_draw + cfg.runs - 1)
+        },
         cfg.seed,
         base.name,
         sig_digits(base.sim.t_end, sig),
@@ -443,7 +521,7 @@ pub fn summary_markdown(base: &Scenario, cfg: &SweepConfig, runs: &[SweepRun], s
          (linear interpolation).\n"
     );
 
-    let select = |f: ForceShape, c: ControllerKind| runs.iter().filter(move |r| r.force == f && r.controller == c);
+    let select = |f: ForceShape, c: SweepController| runs.iter().filter(move |r| r.force == f && r.controller == c);
     for &force in &cfg.forces {
         let _ = writeln!(s, "## {} force profile\n", force.label());
         let mut header = String::from("| metric |");
@@ -505,7 +583,7 @@ pub fn summary_markdown(base: &Scenario, cfg: &SweepConfig, runs: &[SweepRun], s
     }
     s.push('\n');
 
-    if cfg.controllers.contains(&ControllerKind::Pd) && cfg.controllers.len() > 1 {
+    if cfg.controllers.iter().any(|c| c.is_pd()) && cfg.controllers.len() > 1 {
         let _ = writeln!(s, "## Fuzzy vs PD on the same draw\n");
         let _ = writeln!(
             s,
@@ -519,14 +597,10 @@ pub fn summary_markdown(base: &Scenario, cfg: &SweepConfig, runs: &[SweepRun], s
         let _ = writeln!(s, "| --- | --- | --- | --- | --- |");
         let nf = cfg.forces.len();
         let nc = cfg.controllers.len();
-        let pd_i = cfg
-            .controllers
-            .iter()
-            .position(|&c| c == ControllerKind::Pd)
-            .unwrap_or(0);
+        let pd_i = cfg.controllers.iter().position(|c| c.is_pd()).unwrap_or(0);
         for (fi, &force) in cfg.forces.iter().enumerate() {
             for (ci, &c) in cfg.controllers.iter().enumerate() {
-                if c == ControllerKind::Pd {
+                if c.is_pd() {
                     continue;
                 }
                 let (mut wt, mut wf, mut wb, mut n) = (0, 0, 0, 0);

@@ -14,9 +14,8 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::compare::ControllerKind;
 use crate::plot::{register_bundled_font, PlotError, COLORS, FIGURE_SIZE};
-use crate::sweep::SweepRun;
+use crate::sweep::{SweepController, SweepRun};
 use crate::trajectory::ForceShape;
 
 /// One error quantity of the sweep figures.
@@ -40,7 +39,7 @@ const QUANTITIES: [Quantity; 2] = [
 ];
 
 /// Which controllers and profiles appear, in first-seen order.
-fn present(runs: &[SweepRun]) -> (Vec<ControllerKind>, Vec<ForceShape>) {
+fn present(runs: &[SweepRun]) -> (Vec<SweepController>, Vec<ForceShape>) {
     let mut cs = Vec::new();
     let mut fs = Vec::new();
     for r in runs {
@@ -170,7 +169,7 @@ fn header<DB: DrawingBackend>(
     Ok(body)
 }
 
-fn color_of(cs: &[ControllerKind], c: ControllerKind) -> RGBColor {
+fn color_of(cs: &[SweepController], c: SweepController) -> RGBColor {
     COLORS[cs.iter().position(|&x| x == c).unwrap_or(0) % COLORS.len()]
 }
 
