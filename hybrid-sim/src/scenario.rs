@@ -1006,6 +1006,29 @@ mod tests {
     use super::*;
 
     #[test]
+    fn fuzzy_factors_are_written_into_any_valid_scenario_text() {
+        let f = FuzzySection {
+            g_ep: 123.5,
+            g_uf: 4.25e5,
+            ..FuzzySection::default()
+        };
+        for text in [
+            "",
+            "name = \"x\"\n[fuzzy]\ng_ep = 50.0\n",
+            "fuzzy = { g_dep = 2.0 }\ncontroller = { kp = 90.0 }\n",
+            include_str!("../scenarios/uncertain.toml"),
+        ] {
+            let out = with_fuzzy_factors(text, "made by a test", "t", "d", &f, false).unwrap();
+            assert!(out.starts_with("# made by a test\n"), "{out}");
+            let s = Scenario::from_toml_str(&out).unwrap();
+            assert_eq!(s.fuzzy, f, "{out}");
+            assert!(!s.controller.fuzzy_force_inv_ke);
+            assert_eq!((s.name.as_str(), s.description.as_str()), ("t", "d"));
+        }
+        assert!(with_fuzzy_factors("[wall]\nk_ee = 1.0\n", "", "t", "d", &f, true).is_err());
+    }
+
+    #[test]
     fn empty_file_gives_defaults() {
         let s = Scenario::from_toml_str("").unwrap();
         assert_eq!(s, Scenario::default());

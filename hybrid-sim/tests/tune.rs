@@ -4,13 +4,14 @@
 //! `scenarios/uncertain_tuned.toml`.
 
 use std::process::Command;
+use std::sync::{Arc, Mutex};
 
 use hybrid_sim::compare::{run_compare, sig_digits, ControllerKind};
 use hybrid_sim::report::{chosen_line, held_out_markdown, tune_markdown, write_tune};
 use hybrid_sim::scenario::Scenario;
 use hybrid_sim::sweep::{run_sweep, runs_csv, FuzzyOverride, SweepConfig, SweepController};
 use hybrid_sim::trajectory::ForceShape;
-use hybrid_sim::tune::{held_out, run_tune, Cost, Reading, TuneConfig, TuneResult};
+use hybrid_sim::tune::{held_out, run_tune, Cost, Reading, TuneConfig, TuneProgress, TuneResult};
 
 const UNCERTAIN: &str = include_str!("../scenarios/uncertain.toml");
 
@@ -39,20 +40,32 @@ fn tiny() -> (Scenario, TuneConfig) {
     (base, cfg)
 }
 
-fn tune_on(threads: usize, base: &Scenario, cfg: &TuneConfig) -> TuneResult {
-    rayon::ThreadPoolBuilder::new()
+/// The tune on a pool of `threads`, and the progress reports it made.
+fn tune_on(threads: usize, base: &Scenario, cfg: &TuneConfig) -> (TuneResult, Vec<TuneProgress>) {
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let log = seen.clone();
+    let r = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap()
-        .install(|| run_tune(base, cfg, std::sync::Arc::new(|_| {})))
-        .unwrap()
+        .install(|| run_tune(base, cfg, Arc::new(move |p| log.lock().unwrap().push(p))))
+        .unwrap();
+    let seen = seen.lock().unwrap().clone();
+    (r, seen)
 }
 
 #[test]
 fn tiny_tune_is_deterministic_improves_and_writes_a_loadable_scenario() {
     let (base, cfg) = tiny();
-    let one = tune_on(1, &base, &cfg);
-    let two = tune_on(2, &base, &cfg);
+    let (one, progress) = tune_on(1, &base, &cfg);
+    let (two, _) = tune_on(2, &base, &cfg);
+    // One progress report per iteration and reading, the best cost never rising.
+    for (i, r) in one.readings.iter().enumerate() {
+        let mine: Vec<&TuneProgress> = progress.iter().filter(|p| p.reading_index == i).collect();
+        assert_eq!(mine.len() as u64, r.iterations, "{progress:?}");
+        assert_eq!(mine.last().unwrap().best, r.tuned_cost.penalised);
+        assert!(mine.windows(2).all(|w| w[1].best <= w[0].best), "{progress:?}");
+    }
     // Bit-identical factors, costs and held-out runs whatever the thread count.
     assert_eq!(one.readings.len(), 2);
     for (a, b) in one.readings.iter().zip(&two.readings) {
