@@ -17,8 +17,8 @@
 //! * **Optimiser.** argmin's Nelder–Mead, started from the base factors (`x = 0`) with an
 //!   initial simplex of steps `ln initial_step` along each axis, at most `max_iters`
 //!   iterations. Nelder–Mead needs finite, ordered costs, so it minimises a stand-in
-//!   ([`penalised_run_cost`]): a failed run costs [`PENALTY`]` · (2 − t_stop / t_end)` (a
-//!   later failure is better), a completed run `min(cost, PENALTY)`, and a point outside
+//!   ([`penalised_run_cost`]): a failed run costs `PENALTY · (2 − t_stop / t_end)` with
+//!   [`PENALTY`] = 10⁴ (a later failure is better), a completed run `min(cost, PENALTY)`, and a point outside
 //!   the bounds is evaluated at its projection plus `PENALTY · (distance)²`. Where the
 //!   stated cost is finite and below [`PENALTY`] the two are equal.
 //! * **Determinism.** The cost's runs go through [`run_sweep`] (parallel with rayon, results
