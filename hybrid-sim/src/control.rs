@@ -138,6 +138,9 @@ impl ContactDetector {
 pub struct TaskContext {
     /// Sample time (s).
     pub t: f64,
+    /// Sines and cosines of the measured `q`, shared with the torque of eq. (10)
+    /// ([`HybridCore::command`]).
+    pub trig: Trig,
     /// Measured task position `x = ĥ(q) = [x_N, x_T]` (m).
     pub x: Vector2<f64>,
     /// Task velocity `ẋ = Ĵ(q) q̇` (m/s).
@@ -219,6 +222,7 @@ impl HybridCore {
         let e_force_dot = force_d.vel - self.ke_hat * xd[0];
         Ok(TaskContext {
             t,
+            trig,
             x,
             xd,
             desired,
@@ -239,7 +243,8 @@ impl HybridCore {
         feedback_linearisation(&self.model, meas, a)
     }
 
-    /// Builds the full [`Command`] for a task acceleration `a = [a_N, a_T]`.
+    /// Builds the full [`Command`] for a task acceleration `a = [a_N, a_T]`; `ctx` is
+    /// [`HybridCore::context`] of the same `meas` (its trigonometric terms are reused).
     pub fn command(
         &self,
         ctx: &TaskContext,
@@ -247,7 +252,7 @@ impl HybridCore {
         a: Vector2<f64>,
         alpha: Alphas,
     ) -> Result<Command, ControlError> {
-        let tau = self.torque(meas, &a)?;
+        let tau = feedback_linearisation_t(&self.model, meas, &ctx.trig, &a)?;
         Ok(Command {
             tau,
             a,
@@ -267,9 +272,19 @@ pub fn feedback_linearisation(
     meas: &Measurement,
     a: &Vector2<f64>,
 ) -> Result<Vector2<f64>, ControlError> {
+    feedback_linearisation_t(model, meas, &Trig::new(&meas.q), a)
+}
+
+/// [`feedback_linearisation`] with the trigonometric terms `t` of `meas.q` already computed.
+fn feedback_linearisation_t(
+    model: &ArmParams,
+    meas: &Measurement,
+    t: &Trig,
+    a: &Vector2<f64>,
+) -> Result<Vector2<f64>, ControlError> {
     let q = &meas.q;
     let qd = &meas.qd;
-    let t = Trig::new(q);
+    let t = *t;
     let j = model.J_t(&t);
     let j_inv = model.invert_jacobian(&j, q)?;
     let f = Vector2::new(meas.force, 0.0);

@@ -84,19 +84,21 @@ impl JointFriction {
 
     /// Friction torque `F(q̇)`.
     pub fn torque(&self, qd: &Vector2<f64>) -> Vector2<f64> {
-        let sgn = |v: f64| {
-            if v > 0.0 {
-                1.0
-            } else if v < 0.0 {
-                -1.0
-            } else {
-                0.0
-            }
-        };
-        Vector2::new(
-            self.viscous[0] * qd[0] + self.coulomb[0] * sgn(qd[0]),
-            self.viscous[1] * qd[1] + self.coulomb[1] * sgn(qd[1]),
-        )
+        Vector2::new(self.joint(0, qd[0]), self.joint(1, qd[1]))
+    }
+
+    /// Friction torque `b_i q̇_i + c_i sign(q̇_i)` of joint `i` (0 or 1) at speed `v`
+    /// (`sign(0) = sign(NaN) = 0`). The integrator's stages evaluate it eight times per
+    /// step: the Coulomb term is skipped when `c_i = 0` (the same for a whole run, so the
+    /// branch is predicted) and its sign is taken without a branch on `v`.
+    #[inline(always)]
+    pub fn joint(&self, i: usize, v: f64) -> f64 {
+        let viscous = self.viscous[i] * v;
+        if self.coulomb[i] == 0.0 {
+            return viscous;
+        }
+        let sgn = if v.abs() > 0.0 { 1f64.copysign(v) } else { 0.0 };
+        viscous + self.coulomb[i] * sgn
     }
 }
 
@@ -160,12 +162,26 @@ impl Trig {
         if !(d1.abs() <= Self::NEAR_LIMIT && d12.abs() <= Self::NEAR_LIMIT) {
             return Self::new(q);
         }
-        let (sd1, cd1) = small_sin_cos(d1);
-        let (sd12, cd12) = small_sin_cos(d12);
-        let s1 = base.s1 * cd1 + base.c1 * sd1;
-        let c1 = base.c1 * cd1 - base.s1 * sd1;
-        let s12 = base.s12 * cd12 + base.c12 * sd12;
-        let c12 = base.c12 * cd12 - base.s12 * sd12;
+        base.rotated(d1, d12)
+    }
+
+    /// The terms of the configuration whose `q1` is `d1` and whose `q1 + q2` is `d12` away
+    /// from this one's, by the angle-addition formulas with Taylor polynomials of the
+    /// increments (valid for increments up to [`Trig::NEAR_LIMIT`], not checked; see
+    /// [`Trig::near`]). Zero increments give back exactly these terms.
+    #[inline(always)]
+    pub fn rotated(&self, d1: f64, d12: f64) -> Self {
+        self.rotated_by(small_sin_cos(d1), small_sin_cos(d12))
+    }
+
+    /// The angle-addition formulas for increments of `q1` and `q1 + q2` with the given
+    /// `(sin, cos)`.
+    #[inline(always)]
+    fn rotated_by(&self, (sd1, cd1): (f64, f64), (sd12, cd12): (f64, f64)) -> Self {
+        let s1 = self.s1 * cd1 + self.c1 * sd1;
+        let c1 = self.c1 * cd1 - self.s1 * sd1;
+        let s12 = self.s12 * cd12 + self.c12 * sd12;
+        let c12 = self.c12 * cd12 - self.s12 * sd12;
         Self {
             s1,
             c1,
@@ -178,8 +194,8 @@ impl Trig {
 }
 
 /// Configuration-independent products of the Appendix A parameters, computed once per
-/// run so that the integrator's hot path ([`crate::plant::Plant::derivative_near`]) only
-/// multiplies them by the trigonometric terms.
+/// run so that the integrator's hot path ([`crate::plant::Stepper`]) only multiplies them
+/// by the trigonometric terms.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ArmCoeffs {
     /// `m1 lc1² + m2 (l1² + lc2²) + I1 + I2` (constant part of `M11`).
@@ -217,7 +233,7 @@ impl ArmCoeffs {
 }
 
 /// `(sin d, cos d)` for small `|d|` (≤ [`Trig::NEAR_LIMIT`]) by Taylor polynomials.
-#[inline]
+#[inline(always)]
 fn small_sin_cos(d: f64) -> (f64, f64) {
     // Taylor coefficients (−1)^k/(2k+1)! and (−1)^k/(2k)!, folded at compile time.
     // For |d| ≤ 2e-3 the first omitted terms are d⁷/7! < 3e-23 and d⁸/8! < 7e-27.

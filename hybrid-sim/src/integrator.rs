@@ -5,16 +5,50 @@ use nalgebra::SVector;
 /// Default integration step: 0.1 ms.
 pub const DEFAULT_DT: f64 = 1e-4;
 
-/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h`.
-/// Works on fixed-size nalgebra vectors (no heap allocation).
-pub fn rk4_step<const N: usize, F>(f: F, t: f64, x: &SVector<f64, N>, h: f64) -> SVector<f64, N>
+/// The right-hand side `f(t, x)` of `ẋ = f(t, x)` for [`rk4_step_of`]. Every closure
+/// `Fn(f64, &SVector<f64, N>) -> SVector<f64, N>` is one. [`rk4_step_of`] evaluates it at
+/// the four stages in order (`k1` at `x` itself, then `k2`, `k3`, `k4`), and a right-hand
+/// side may carry terms from one evaluation to the next (`&mut self`): the simulator's hot
+/// path does (`plant::Stage`), and implements the trait on a type because a closure cannot
+/// be marked `#[inline(always)]`.
+pub trait Rhs<const N: usize> {
+    /// `f(t, x)`.
+    fn eval(&mut self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N>;
+}
+
+impl<const N: usize, F> Rhs<N> for F
 where
     F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {
-    let k1 = f(t, x);
-    let k2 = f(t + 0.5 * h, &(x + k1 * (0.5 * h)));
-    let k3 = f(t + 0.5 * h, &(x + k2 * (0.5 * h)));
-    let k4 = f(t + h, &(x + k3 * h));
+    #[inline(always)]
+    fn eval(&mut self, t: f64, x: &SVector<f64, N>) -> SVector<f64, N> {
+        self(t, x)
+    }
+}
+
+/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h`, for a closure `f`
+/// ([`rk4_step_of`] with it).
+#[inline(always)]
+pub fn rk4_step<const N: usize, F>(mut f: F, t: f64, x: &SVector<f64, N>, h: f64) -> SVector<f64, N>
+where
+    F: Fn(f64, &SVector<f64, N>) -> SVector<f64, N>,
+{
+    rk4_step_of(&mut f, t, x, h)
+}
+
+/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` with step `h` (the one RK4 of the
+/// crate). Works on fixed-size nalgebra vectors (no heap allocation). Always inlined, so
+/// that the stages and their vector arithmetic are compiled into the caller (one call per
+/// step in the simulator's hot path, [`crate::plant::Stepper::step`]).
+#[inline(always)]
+pub fn rk4_step_of<const N: usize, F>(f: &mut F, t: f64, x: &SVector<f64, N>, h: f64) -> SVector<f64, N>
+where
+    F: Rhs<N> + ?Sized,
+{
+    let k1 = f.eval(t, x);
+    let k2 = f.eval(t + 0.5 * h, &(x + k1 * (0.5 * h)));
+    let k3 = f.eval(t + 0.5 * h, &(x + k2 * (0.5 * h)));
+    let k4 = f.eval(t + h, &(x + k3 * h));
     x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 

@@ -7,7 +7,7 @@ use nalgebra::{Vector2, Vector4};
 
 use crate::dynamics::{ArmCoeffs, ArmParams, Trig};
 use crate::environment::Wall;
-use crate::integrator::rk4_step;
+use crate::integrator::{rk4_step_of, Rhs};
 
 /// Plant state `(q, q̇)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -102,6 +102,7 @@ impl Plant {
             c: ArmCoeffs::new(&self.arm),
             base: Trig::new(&Vector2::zeros()),
             base_q: Vector2::zeros(),
+            base_q12: 0.0,
         }
     }
 }
@@ -110,9 +111,10 @@ impl Plant {
 /// parameter products ([`ArmCoeffs`], once per run) and the trigonometric terms of the
 /// last step's start ([`Trig`]): [`Stepper::sync`] evaluates them exactly (`sin_cos`, at
 /// every controller sample); between syncs each step carries them forward by the
-/// addition formulas ([`Trig::near`]), and the RK4 stages derive theirs from the step's
+/// addition formulas ([`Trig::rotated`]), and the RK4 stages derive theirs from the step's
 /// start the same way, so rounding cannot accumulate. The 2×2 system of eq. (2) is solved
-/// in closed form, in scalars; nothing is allocated. Agreement with the readable
+/// in closed form, in scalars; the four stages are inlined into the step
+/// ([`crate::integrator::rk4_step_of`]); nothing is allocated. Agreement with the readable
 /// [`Plant::acceleration`] is tested.
 #[derive(Debug, Clone)]
 pub struct Stepper<'a> {
@@ -120,6 +122,8 @@ pub struct Stepper<'a> {
     c: ArmCoeffs,
     base: Trig,
     base_q: Vector2<f64>,
+    /// `base_q[0] + base_q[1]`, the angle of link 2 at the step's start.
+    base_q12: f64,
 }
 
 impl Stepper<'_> {
@@ -128,17 +132,23 @@ impl Stepper<'_> {
     pub fn sync(&mut self, q: &Vector2<f64>) {
         self.base = Trig::new(q);
         self.base_q = *q;
+        self.base_q12 = q[0] + q[1];
     }
 
     /// One RK4 step of length `dt` from `s` with the held torque `tau`.
     #[inline]
     pub fn step(&mut self, s: &State, tau: &Vector2<f64>, dt: f64) -> State {
         if s.q != self.base_q {
-            self.base = Trig::near(&self.base, &self.base_q, &s.q);
+            self.base = self.trig_at(s.q[0], s.q[1]);
             self.base_q = s.q;
+            self.base_q12 = s.q[0] + s.q[1];
         }
-        let next = rk4_step(|_t, x| self.derivative(x, tau), 0.0, &s.to_vector(), dt);
-        State::from_vector(&next)
+        let mut stage = Stage {
+            stepper: self,
+            tau: (tau[0], tau[1]),
+            next: 0,
+        };
+        State::from_vector(&rk4_step_of(&mut stage, 0.0, &s.to_vector(), dt))
     }
 
     /// [`Plant::energy`] of `s`, from the cached terms (valid right after
@@ -154,33 +164,84 @@ impl Stepper<'_> {
         kinetic + gravity + self.plant.wall.potential_energy(c.l1 * t.c1 + c.l2 * t.c12)
     }
 
-    /// `d/dt [q, q̇]` at `x` (near the step's start), eq. (2).
-    #[inline]
-    fn derivative(&self, x: &Vector4<f64>, tau: &Vector2<f64>) -> Vector4<f64> {
+    /// The trigonometric terms at `(q1, q2)` near the step's start: [`Trig::near`] with
+    /// the start's `q1 + q2` cached (the same numbers).
+    #[inline(always)]
+    fn trig_at(&self, q1: f64, q2: f64) -> Trig {
+        let d1 = q1 - self.base_q[0];
+        let d12 = (q1 + q2) - self.base_q12;
+        if d1.abs() <= Trig::NEAR_LIMIT && d12.abs() <= Trig::NEAR_LIMIT {
+            self.base.rotated(d1, d12)
+        } else {
+            trig_far(q1, q2)
+        }
+    }
+
+    /// `q̈` of eq. (2) from the trigonometric terms `t` of `q` and the speeds `q̇`.
+    #[inline(always)]
+    fn acceleration(&self, t: &Trig, qd1: f64, qd2: f64, tau: (f64, f64)) -> (f64, f64) {
         let c = &self.c;
-        let (qd1, qd2) = (x[2], x[3]);
-        let t = Trig::near(&self.base, &self.base_q, &Vector2::new(x[0], x[1]));
         // J first row (normal direction) and the contact force (eq. 17)
-        let j00 = -c.l1 * t.s1 - c.l2 * t.s12;
         let j01 = -c.l2 * t.s12;
+        let j00 = j01 - c.l1 * t.s1;
         let x_n = c.l1 * t.c1 + c.l2 * t.c12;
         let f_n = self.plant.wall.normal_force(x_n, j00 * qd1 + j01 * qd2);
         // Vm q̇ = h S2 (−q̇2 (2 q̇1 + q̇2), q̇1²)
         let hs = c.h * t.s2;
-        let fr = c.friction.torque(&Vector2::new(qd1, qd2));
         let g2 = c.g2 * t.c12;
-        let r1 = tau[0] + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - fr[0] - j00 * f_n;
-        let r2 = tau[1] - hs * qd1 * qd1 - g2 - fr[1] - j01 * f_n;
+        let r1 = tau.0 + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - c.friction.joint(0, qd1) - j00 * f_n;
+        let r2 = tau.1 - hs * qd1 * qd1 - g2 - c.friction.joint(1, qd2) - j01 * f_n;
+        // M = [[m11, m12], [m12, m22]]
         let hc = c.h * t.c2;
         let m11 = c.m11 + 2.0 * hc;
         let m12 = c.m22 + hc;
         let m22 = c.m22;
         let det = m11 * m22 - m12 * m12;
-        if !(det > 0.0 && det.is_finite()) {
-            return Vector4::new(qd1, qd2, f64::NAN, f64::NAN);
+        if !(det > 0.0) {
+            // Only for non-finite states (M is positive definite); the loop flags them.
+            return (f64::NAN, f64::NAN);
         }
         let inv = 1.0 / det;
-        Vector4::new(qd1, qd2, (m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv)
+        ((m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv)
+    }
+}
+
+/// [`Trig::new`] for a stage farther than [`Trig::NEAR_LIMIT`] from the step's start
+/// (joint speeds above 40 rad/s at 0.1 ms), kept out of the inlined stages.
+#[cold]
+#[inline(never)]
+fn trig_far(q1: f64, q2: f64) -> Trig {
+    Trig::new(&Vector2::new(q1, q2))
+}
+
+/// One step's right-hand side for [`rk4_step_of`]: eq. (2) with the held torque, the
+/// stages' trigonometric terms from the step's start.
+struct Stage<'s, 'a> {
+    stepper: &'s Stepper<'a>,
+    tau: (f64, f64),
+    /// Index of the next evaluation, 0 (`k1`, at the step's start, whose terms are the
+    /// start's) to 3 (`k4`): a constant at each of the inlined stages, so the test costs
+    /// nothing.
+    next: u8,
+}
+
+impl Stage<'_, '_> {
+    /// `d/dt [q, q̇]` at `x`, eq. (2).
+    #[inline(always)]
+    fn derivative(&mut self, x: &Vector4<f64>) -> Vector4<f64> {
+        let (q1, q2, qd1, qd2) = (x[0], x[1], x[2], x[3]);
+        let st = self.stepper;
+        let t = if self.next == 0 { st.base } else { st.trig_at(q1, q2) };
+        self.next += 1;
+        let (qdd1, qdd2) = st.acceleration(&t, qd1, qd2, self.tau);
+        Vector4::new(qd1, qd2, qdd1, qdd2)
+    }
+}
+
+impl Rhs<4> for Stage<'_, '_> {
+    #[inline(always)]
+    fn eval(&mut self, _t: f64, x: &Vector4<f64>) -> Vector4<f64> {
+        self.derivative(x)
     }
 }
 
@@ -212,8 +273,14 @@ mod tests {
             (Vector2::new(0.2, 0.1), Vector2::new(1.0, 2.0)),
         ] {
             let s = State { q: base_q + dq, qd };
-            let fast = stepper.derivative(&s.to_vector(), &tau);
             let slow = plant.derivative(&s.to_vector(), &tau);
+            // As a stage after the first (terms from the step's start).
+            let mut stage = Stage {
+                stepper: &stepper,
+                tau: (tau[0], tau[1]),
+                next: 1,
+            };
+            let fast = stage.derivative(&s.to_vector());
             assert!((fast - slow).abs().max() < 1e-12, "{fast} vs {slow}");
         }
         // A whole step, and the cached energy, against the readable versions.
@@ -222,11 +289,63 @@ mod tests {
             stepper.sync(&s.q);
             assert!((stepper.energy(&s) - plant.energy(&s)).abs() < 1e-12);
             let fast = stepper.step(&s, &tau, 1e-4);
-            let slow = State::from_vector(&rk4_step(|_t, x| plant.derivative(x, &tau), 0.0, &s.to_vector(), 1e-4));
+            let slow = State::from_vector(&crate::integrator::rk4_step(
+                |_t, x| plant.derivative(x, &tau),
+                0.0,
+                &s.to_vector(),
+                1e-4,
+            ));
             assert!(
                 (fast.to_vector() - slow.to_vector()).abs().max() < 1e-14,
                 "{fast:?} vs {slow:?}"
             );
+        }
+    }
+
+    /// Ten steps (one controller period) with the terms carried from step to step stay
+    /// within a few ulps of `sin_cos`, and each step agrees with the readable RK4 of
+    /// eq. (2) from the same state.
+    #[test]
+    fn carried_terms_stay_exact_over_a_controller_period() {
+        let plant = Plant {
+            arm: ArmParams::paper().with_payload(1.0),
+            wall: Wall::default(),
+        };
+        let q = plant
+            .arm
+            .inverse_kinematics(&Vector2::new(1.2005, 0.6), crate::dynamics::Elbow::Down)
+            .unwrap();
+        let tau = Vector2::new(40.0, -25.0);
+        for qd in [
+            Vector2::new(0.3, -0.5),
+            Vector2::new(-3.0, 4.0),
+            Vector2::new(12.0, -9.0),
+        ] {
+            let mut s = State { q, qd };
+            let mut stepper = plant.stepper();
+            stepper.sync(&s.q);
+            for _ in 0..10 {
+                let slow = rk4_step_of(
+                    &mut |_t, x: &Vector4<f64>| plant.derivative(x, &tau),
+                    0.0,
+                    &s.to_vector(),
+                    1e-4,
+                );
+                s = stepper.step(&s, &tau, 1e-4);
+                assert!((s.to_vector() - slow).abs().max() < 1e-13, "{s:?} vs {slow}");
+                // the terms the next step starts from, carried from this step's start
+                let (a, b) = (stepper.trig_at(s.q[0], s.q[1]), Trig::new(&s.q));
+                for (x, y) in [
+                    (a.s1, b.s1),
+                    (a.c1, b.c1),
+                    (a.s12, b.s12),
+                    (a.c12, b.c12),
+                    (a.s2, b.s2),
+                    (a.c2, b.c2),
+                ] {
+                    assert!((x - y).abs() < 1e-15, "{qd}: {x} vs {y}");
+                }
+            }
         }
     }
 

@@ -333,9 +333,16 @@ pub fn run(
     let mut tau = Vector2::zeros();
     let mut samples = 0usize;
     let mut status = RunStatus::Completed;
-    let mut t_final = 0.0;
+    let mut t_final;
 
-    for k in 0..=n_total {
+    // A speed limit that also rejects non-finite speeds on the fast path below.
+    let fast_speed_limit = if cfg.max_joint_speed.is_finite() {
+        cfg.max_joint_speed
+    } else {
+        f64::MAX
+    };
+    let mut k = 0u64;
+    'run: loop {
         let t = k as f64 * cfg.dt;
         t_final = t;
         if k % n_sub == 0 {
@@ -400,26 +407,26 @@ pub fn run(
         if k == n_total {
             break;
         }
-        let next = stepper.step(&state, &tau, cfg.dt);
-        if !next.is_finite() {
-            status = RunStatus::Diverged {
-                t: t + cfg.dt,
-                reason: Divergence::NonFiniteState,
-            };
-            break;
+        // The RK4 steps up to the next controller sample (or the end).
+        let until = (k + n_sub - k % n_sub).min(n_total);
+        while k < until {
+            let next = stepper.step(&state, &tau, cfg.dt);
+            let [qd1, qd2] = [next.qd[0].abs(), next.qd[1].abs()];
+            let plausible =
+                qd1 <= fast_speed_limit && qd2 <= fast_speed_limit && next.q[0].is_finite() && next.q[1].is_finite();
+            if !plausible {
+                if let Some(reason) = divergence(&next, cfg.max_joint_speed) {
+                    t_final = k as f64 * cfg.dt;
+                    status = RunStatus::Diverged {
+                        t: t_final + cfg.dt,
+                        reason,
+                    };
+                    break 'run;
+                }
+            }
+            state = next;
+            k += 1;
         }
-        let speed = next.qd.amax();
-        if speed > cfg.max_joint_speed {
-            status = RunStatus::Diverged {
-                t: t + cfg.dt,
-                reason: Divergence::JointSpeed {
-                    speed,
-                    limit: cfg.max_joint_speed,
-                },
-            };
-            break;
-        }
-        state = next;
     }
 
     Ok(RunOutcome {
@@ -428,6 +435,19 @@ pub fn run(
         t_final,
         samples,
     })
+}
+
+/// Why the state `next` of an RK4 step stops the run, if it does: non-finite, or a joint
+/// speed above `limit`. Off the hot path: the loop calls it only when a cheaper test
+/// has failed.
+#[cold]
+#[inline(never)]
+fn divergence(next: &State, limit: f64) -> Option<Divergence> {
+    if !next.is_finite() {
+        return Some(Divergence::NonFiniteState);
+    }
+    let speed = next.qd.amax();
+    (speed > limit).then_some(Divergence::JointSpeed { speed, limit })
 }
 
 #[cfg(test)]
