@@ -61,6 +61,11 @@ fn compare_writes_every_file() {
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     let svg = std::fs::read_to_string(out.join("compare_uncertain_exp.svg")).unwrap();
     assert!(svg.contains("<svg") && svg.contains("tracking position error"));
+    // panel a's unit suits each figure: millimetres of PD lag under the uncertain
+    // scenario, micrometres on the nominal one (0.3 s runs)
+    assert!(svg.contains("e_T (mm)"), "uncertain: e_T in mm");
+    let nominal = std::fs::read_to_string(out.join("compare_nominal_exp.svg")).unwrap();
+    assert!(nominal.contains("e_T (µm)"), "nominal: e_T in µm");
     let metrics = std::fs::read_to_string(out.join("metrics.csv")).unwrap();
     assert!(metrics.starts_with(
         "scenario,force,controller,rms_tangent_error_m,max_tangent_error_m,rms_force_error_n,\
