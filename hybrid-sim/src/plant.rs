@@ -197,7 +197,7 @@ impl Stepper<'_> {
         let m12 = c.m22 + hc;
         let m22 = c.m22;
         let det = m11 * m22 - m12 * m12;
-        if !(det > 0.0) {
+        if det.is_nan() || det <= 0.0 {
             // Only for non-finite states (M is positive definite); the loop flags them.
             return (f64::NAN, f64::NAN);
         }

@@ -529,8 +529,8 @@ fn mark_width(e: &LegendEntry) -> i32 {
 }
 
 /// Draws the title and the legend rows at the top of `root`; returns the area below.
-fn draw_header<'r, DB: DrawingBackend>(
-    root: &'r DrawingArea<DB, Shift>,
+fn draw_header<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
     title: &str,
     entries: &[LegendEntry],
 ) -> Result<DrawingArea<DB, Shift>, String> {
