@@ -29,7 +29,7 @@ For every example engine the script
    `fz eval` has a native-sampling flag, once more with it on the .fis — against MATLAB's
    101-point centroid — and on the .fll — against pyfuzzylite at the resolution the file
    states) and compares each output over the points where fuzzylite's value is finite, as
-   max |Δ| / (output range).
+   max |Δ| / (output range); an output whose range is a single point is compared absolutely.
 
 Semantic differences, and how they are handled:
 
@@ -172,6 +172,11 @@ def survey(engine) -> dict:
         for t in v.terms:
             if getattr(t, "height", 1.0) != 1.0:
                 dropped.append(f"term `{v.name}.{t.name}` height {t.height}")
+        names = [t.name for t in v.terms]
+        for n in sorted({n for n in names if names.count(n) > 1}):
+            # Not an exporter's loss but an ambiguity: rules name the term, and pyfuzzylite
+            # takes the last term of that name where C++ fuzzylite (and fz) take the first.
+            dropped.append(f"`{v.name}` has {names.count(n)} terms named `{n}` (pyfuzzylite reads the last, C++ fuzzylite and fz the first)")
     for v in engine.input_variables:
         if not v.enabled:
             dropped.append(f"input `{v.name}` disabled")
@@ -493,7 +498,8 @@ def main() -> int:
         n_in, n_out = len(engine.input_variables), len(engine.output_variables)
         in_names = [v.name for v in engine.input_variables]
         out_names = [v.name for v in engine.output_variables]
-        widths = [v.maximum - v.minimum for v in engine.output_variables]
+        # A single-point output range (juggler's theta, [0, 0]) is compared absolutely.
+        widths = [(v.maximum - v.minimum) or 1.0 for v in engine.output_variables]
         integral = [isinstance(v.defuzzifier, fl.IntegralDefuzzifier) for v in engine.output_variables]
         defz = [cls(v.defuzzifier) for v in engine.output_variables]
         jump = has_inner_jump(engine)

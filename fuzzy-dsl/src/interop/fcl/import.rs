@@ -553,11 +553,16 @@ impl Block {
                 (at(lo), at(hi), block_name_span)
             }
         };
-        let terms = b
+        let mut terms: Vec<ast::TermDecl> = b
             .terms
             .iter()
             .filter_map(|t| self.term(t, lo.value, hi.value))
             .collect();
+        super::super::rename_duplicate_terms(
+            &mut terms,
+            "rules naming it mean the first, as in C++ fuzzylite",
+            &mut self.warnings,
+        );
         if !output {
             for (what, item) in [("METHOD", &b.method), ("ACCU", &b.accu)] {
                 if let Some(i) = item {

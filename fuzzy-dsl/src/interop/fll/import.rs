@@ -519,7 +519,7 @@ impl<'t> Importer<'t> {
         };
         super::super::rename_duplicate_terms(
             &mut terms,
-            "rules naming it mean the first, as in fuzzylite",
+            "rules naming it mean the first, as in C++ fuzzylite (pyfuzzylite takes the last)",
             &mut self.diags,
         );
         let decl = ast::VarDecl {
