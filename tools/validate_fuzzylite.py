@@ -533,6 +533,7 @@ def main() -> int:
                          if np.isfinite(cpp[:, j]).any()), default=float("nan"))
         no_fire = int((~np.isfinite(hi)).any(axis=1).sum())
 
+        export_failed: dict[str, str] = {}
         for fmt_name in EXPORTER_FORMATS:
             target = out / (f"{name}.fcl" if fmt_name == "fcl*" else f"{name}.{fmt_name}")
             row = {"engine": name, "format": fmt_name, "type": info["type"], "inputs": n_in, "outputs": n_out,
@@ -544,13 +545,15 @@ def main() -> int:
                 err = None  # written above by pyfuzzylite's FllExporter
             elif fmt_name == "fcl*":
                 plain = out / f"{name}.fcl"
-                err = None if plain.exists() else "see the fcl row"
+                # fuzzylite may leave a file behind when it fails: go by the fcl row.
+                err = export_failed.get("fcl") or (None if plain.exists() else "see the fcl row")
                 if err is None:
                     target = out / f"{name}.iec.fcl"
                     target.write_text(normalize_fcl(plain.read_text()))
             else:
                 err = cpp_export(args.fuzzylite_bin, fll, fmt_name, target, args.decimals)
             if err is not None:
+                export_failed[fmt_name] = err
                 row["status"] = f"fuzzylite export failed: {err}"
                 rows.append(row)
                 continue
