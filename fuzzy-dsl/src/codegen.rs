@@ -51,20 +51,110 @@ pub(crate) struct Parts {
     pub needs_rt: bool,
 }
 
-/// Rust code for every system of a model.
+/// The number type of the generated code: every input, output, constant and intermediate
+/// value, and the kernel's instantiation (`fuzzy_kernel` is generic over [`fuzzy_kernel::Float`]).
+///
+/// `F64` (the default) agrees with the interpreter bit for bit (general strategy) or to
+/// 1e-12 (grid); `F32` is the same code in single precision, for FPUs without double
+/// precision (Cortex-M4F), within the per-output bound `tests/codegen_f32.rs` states.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum FloatType {
+    /// `f64`.
+    #[default]
+    F64,
+    /// `f32`.
+    F32,
+}
+
+impl FloatType {
+    /// The option value of `fuzzy!(.., float = ..)`: `f64` or `f32`.
+    pub fn name(self) -> &'static str {
+        match self {
+            FloatType::F64 => "f64",
+            FloatType::F32 => "f32",
+        }
+    }
+
+    /// The type of that name, if it is one.
+    pub fn from_name(name: &str) -> Option<FloatType> {
+        match name {
+            "f64" => Some(FloatType::F64),
+            "f32" => Some(FloatType::F32),
+            _ => None,
+        }
+    }
+
+    /// The type as a token (`f64`, `f32`).
+    pub(crate) fn ty(self) -> TokenStream {
+        match self {
+            FloatType::F64 => quote!(f64),
+            FloatType::F32 => quote!(f32),
+        }
+    }
+
+    /// `x` rounded to this type, as an unsuffixed literal (negative values as `-x`;
+    /// NaN, infinities and values beyond the type's range as its constants).
+    pub(crate) fn lit(self, x: f64) -> TokenStream {
+        match self {
+            FloatType::F64 => f64_lit(x),
+            FloatType::F32 => {
+                let y = x as f32;
+                if y.is_nan() {
+                    quote!(f32::NAN)
+                } else if y.is_infinite() {
+                    if y > 0.0 {
+                        quote!(f32::INFINITY)
+                    } else {
+                        quote!(f32::NEG_INFINITY)
+                    }
+                } else if y.is_sign_negative() {
+                    let l = Literal::f32_unsuffixed(-y);
+                    quote!(-#l)
+                } else {
+                    let l = Literal::f32_unsuffixed(y);
+                    quote!(#l)
+                }
+            }
+        }
+    }
+
+    /// `0.0` suffixed with the type, where nothing else fixes the type of an expression.
+    pub(crate) fn zero(self) -> TokenStream {
+        match self {
+            FloatType::F64 => quote!(0.0f64),
+            FloatType::F32 => quote!(0.0f32),
+        }
+    }
+
+    /// `1.0` suffixed with the type.
+    pub(crate) fn one(self) -> TokenStream {
+        match self {
+            FloatType::F64 => quote!(1.0f64),
+            FloatType::F32 => quote!(1.0f32),
+        }
+    }
+}
+
+/// Rust code for every system of a model, in `f64`.
 pub fn generate(model: &Model) -> TokenStream {
-    model.systems.iter().map(generate_system).collect()
+    generate_as(model, FloatType::F64)
+}
+
+/// Rust code for every system of a model in the number type `ft`.
+pub fn generate_as(model: &Model, ft: FloatType) -> TokenStream {
+    model.systems.iter().map(|s| generate_system(s, ft)).collect()
 }
 
 /// Rust code for one system: a module named after it with `Output`, `infer`, one
-/// `infer_<output>` per output, and constants describing the variables.
-pub fn generate_system(sys: &System) -> TokenStream {
+/// `infer_<output>` per output, and constants describing the variables, all in `ft`.
+pub fn generate_system(sys: &System, ft: FloatType) -> TokenStream {
     let name = ident(&sys.name);
     let doc = doc::system_doc(sys);
-    let header = header_items(sys);
+    let header = header_items(sys, ft);
+    let t = ft.ty();
     let parts = match grid::Grid::detect(sys) {
-        Some(g) => g.emit(sys),
-        None => general::emit(sys),
+        Some(g) => g.emit(sys, ft),
+        None => general::emit(sys, ft),
     };
     let Parts {
         prelude,
@@ -78,7 +168,7 @@ pub fn generate_system(sys: &System) -> TokenStream {
         .iter()
         .map(|v| {
             let i = ident(&v.name);
-            quote!(#i: f64)
+            quote!(#i: #t)
         })
         .collect();
     let in_args: Vec<Ident> = sys.inputs.iter().map(|v| ident(&v.name)).collect();
@@ -100,7 +190,7 @@ pub fn generate_system(sys: &System) -> TokenStream {
         .map(|(i, o)| {
             let f = format_ident!("infer_{}", o.var.name);
             let core = &core_fns[i];
-            let d = f64_lit(o.default);
+            let d = ft.lit(o.default);
             let text = format!(
                 " Output `{}` only: the same value as `infer(..).{}`, without computing the other outputs.",
                 o.var.name, o.var.name
@@ -108,7 +198,7 @@ pub fn generate_system(sys: &System) -> TokenStream {
             quote! {
                 #[doc = #text]
                 #[inline]
-                pub fn #f(#(#in_params),*) -> f64 {
+                pub fn #f(#(#in_params),*) -> #t {
                     if #nan_test {
                         return #d;
                     }
@@ -151,7 +241,7 @@ pub fn generate_system(sys: &System) -> TokenStream {
             /// Clip the inputs and compute what fires.
             #[inline(always)]
             #[allow(unused_parens)]
-            fn __fire(#(#xs: f64),*) -> __Fired {
+            fn __fire(#(#xs: #t),*) -> __Fired {
                 #fire
             }
 
@@ -161,13 +251,14 @@ pub fn generate_system(sys: &System) -> TokenStream {
 }
 
 /// The constants, the `Output` struct and `DEFAULT`.
-fn header_items(sys: &System) -> TokenStream {
+fn header_items(sys: &System, ft: FloatType) -> TokenStream {
+    let ty = ft.ty();
     let ni = usize_lit(sys.inputs.len());
     let no = usize_lit(sys.outputs.len());
     let in_names = sys.inputs.iter().map(|v| v.name.as_str());
     let out_names = sys.outputs.iter().map(|o| o.var.name.as_str());
     let uni = |u: Universe| {
-        let (lo, hi) = (f64_lit(u.lo), f64_lit(u.hi));
+        let (lo, hi) = (ft.lit(u.lo), ft.lit(u.hi));
         quote!((#lo, #hi))
     };
     let in_u = sys.inputs.iter().map(|v| uni(v.universe));
@@ -183,11 +274,11 @@ fn header_items(sys: &System) -> TokenStream {
             t.join(", "),
             crate::show::number(o.default)
         );
-        quote!(#[doc = #d] pub #f: f64)
+        quote!(#[doc = #d] pub #f: #ty)
     });
     let defaults = sys.outputs.iter().map(|o| {
         let f = ident(&o.var.name);
-        let d = f64_lit(o.default);
+        let d = ft.lit(o.default);
         quote!(#f: #d)
     });
     quote! {
@@ -196,9 +287,9 @@ fn header_items(sys: &System) -> TokenStream {
         /// The output names, in the field order of [`Output`].
         pub const OUTPUTS: [&str; #no] = [#(#out_names),*];
         /// The universe `(lo, hi)` of each input; inputs are clipped to it.
-        pub const INPUT_UNIVERSES: [(f64, f64); #ni] = [#(#in_u),*];
+        pub const INPUT_UNIVERSES: [(#ty, #ty); #ni] = [#(#in_u),*];
         /// The universe `(lo, hi)` of each output.
-        pub const OUTPUT_UNIVERSES: [(f64, f64); #no] = [#(#out_u),*];
+        pub const OUTPUT_UNIVERSES: [(#ty, #ty); #no] = [#(#out_u),*];
         /// What [`infer`] returns when an input is NaN (each output's default, which is
         /// also its value when no rule fires).
         pub const DEFAULT: Output = Output { #(#defaults),* };
@@ -256,6 +347,17 @@ pub(crate) fn usize_lit(x: usize) -> Literal {
 /// skeleton of each module (same names and signatures, as far as they can be recovered),
 /// so a mistake in the file gives one error, not a cascade at the use sites.
 pub fn expand(written: &str, full: &str, contents: std::io::Result<Vec<u8>>, span: Span) -> TokenStream {
+    expand_as(written, full, contents, span, FloatType::F64)
+}
+
+/// [`expand`] generating code in the number type `ft` (`fuzzy!("path.fz", float = f32)`).
+pub fn expand_as(
+    written: &str,
+    full: &str,
+    contents: std::io::Result<Vec<u8>>,
+    span: Span,
+    ft: FloatType,
+) -> TokenStream {
     let bytes = match contents {
         Ok(b) => b,
         Err(e) => {
@@ -280,14 +382,14 @@ pub fn expand(written: &str, full: &str, contents: std::io::Result<Vec<u8>>, spa
             if let Err(diags) = crate::properties::build_time_check(&file, &model) {
                 let msg = error_message(&diags);
                 let err = with_span(quote!(::core::compile_error!(#msg);), span);
-                let code = generate(&model);
+                let code = generate_as(&model, ft);
                 return quote! {
                     #include
                     #err
                     #code
                 };
             }
-            let code = generate(&model);
+            let code = generate_as(&model, ft);
             quote! {
                 #include
                 #code
@@ -295,7 +397,7 @@ pub fn expand(written: &str, full: &str, contents: std::io::Result<Vec<u8>>, spa
         }
         Err(diags) => {
             let msg = error_message(&diags);
-            let skel = skeleton(&recover_names(&bytes));
+            let skel = skeleton_as(&recover_names(&bytes), ft);
             let err = with_span(quote!(::core::compile_error!(#msg);), span);
             quote! {
                 #include
@@ -461,6 +563,12 @@ pub fn recover_names(bytes: &[u8]) -> Vec<SkeletonSystem> {
 /// Modules with the public items of the real expansion, whose functions return zeros
 /// (never run: the build fails on the `compile_error!`).
 pub fn skeleton(systems: &[SkeletonSystem]) -> TokenStream {
+    skeleton_as(systems, FloatType::F64)
+}
+
+/// [`skeleton`] with the signatures of the number type `ft`.
+pub fn skeleton_as(systems: &[SkeletonSystem], ft: FloatType) -> TokenStream {
+    let t = ft.ty();
     systems
         .iter()
         .map(|s| {
@@ -472,12 +580,12 @@ pub fn skeleton(systems: &[SkeletonSystem]) -> TokenStream {
                 .iter()
                 .map(|i| {
                     let i = format_ident!("_{}", i);
-                    quote!(#i: f64)
+                    quote!(#i: #t)
                 })
                 .collect();
             let per_fns: Vec<TokenStream> = per
                 .iter()
-                .map(|p| quote!(pub fn #p(#(#params),*) -> f64 { 0.0 }))
+                .map(|p| quote!(pub fn #p(#(#params),*) -> #t { 0.0 }))
                 .collect();
             let ni = s.inputs.len();
             let no = s.outputs.len();
@@ -488,10 +596,10 @@ pub fn skeleton(systems: &[SkeletonSystem]) -> TokenStream {
                 pub mod #name {
                     pub const INPUTS: [&str; #ni] = [#(#in_names),*];
                     pub const OUTPUTS: [&str; #no] = [#(#out_names),*];
-                    pub const INPUT_UNIVERSES: [(f64, f64); #ni] = [(0.0, 0.0); #ni];
-                    pub const OUTPUT_UNIVERSES: [(f64, f64); #no] = [(0.0, 0.0); #no];
+                    pub const INPUT_UNIVERSES: [(#t, #t); #ni] = [(0.0, 0.0); #ni];
+                    pub const OUTPUT_UNIVERSES: [(#t, #t); #no] = [(0.0, 0.0); #no];
                     #[derive(Debug, Clone, Copy, PartialEq)]
-                    pub struct Output { #(pub #fields: f64),* }
+                    pub struct Output { #(pub #fields: #t),* }
                     pub const DEFAULT: Output = Output { #(#fields: 0.0),* };
                     pub fn infer(#(#params),*) -> Output { DEFAULT }
                     #(#per_fns)*
@@ -510,6 +618,12 @@ mod tests {
         assert_eq!(f64_lit(-1.5).to_string(), "- 1.5");
         assert_eq!(f64_lit(0.0).to_string(), "0.0");
         assert_eq!(f64_lit(1.0 / 3.0).to_string(), "0.3333333333333333");
+        let f32 = FloatType::F32;
+        assert_eq!(f32.lit(1.0 / 3.0).to_string(), "0.33333334");
+        assert_eq!(f32.lit(-0.1).to_string(), "- 0.1");
+        assert_eq!(f32.lit(1e300).to_string(), "f32 :: INFINITY");
+        assert_eq!(f32.lit(-1e300).to_string(), "f32 :: NEG_INFINITY");
+        assert_eq!(f32.zero().to_string(), "0.0f32");
     }
 
     #[test]

@@ -36,6 +36,8 @@ pub trait Float:
     const NEG_INFINITY: Self;
     /// NaN.
     const NAN: Self;
+    /// The machine epsilon (the distance from 1 to the next larger number).
+    const EPSILON: Self;
 
     /// `x` rounded to this type (for constants).
     fn of(x: f64) -> Self;
@@ -80,6 +82,7 @@ macro_rules! float_impl {
             const INFINITY: Self = <$t>::INFINITY;
             const NEG_INFINITY: Self = <$t>::NEG_INFINITY;
             const NAN: Self = <$t>::NAN;
+            const EPSILON: Self = <$t>::EPSILON;
 
             #[inline(always)]
             fn of(x: f64) -> Self {

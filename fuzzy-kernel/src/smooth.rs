@@ -10,8 +10,13 @@ use crate::ops::{
 
 /// Absolute tolerance on both `∫ μ` and `∫ y μ`.
 const ABS_TOL: f64 = 1e-10;
-/// Relative floor of the tolerance, so huge universes still converge.
+/// Relative floor of the tolerance, so huge universes still converge. Never below
+/// [`REL_TOL_ULPS`] machine epsilons of the number type, which its rounding can reach
+/// (`f64`: 1e-13 = 450 ε; `f32`: 16 ε ≈ 1.9e-6, since 1e-13 is below `f32`'s rounding
+/// and the quadrature would bisect to its limit on every call).
 const REL_TOL: f64 = 1e-13;
+/// The relative tolerance in machine epsilons at least (see [`REL_TOL`]).
+const REL_TOL_ULPS: f64 = 16.0;
 /// Samples (intervals) of the maximum search: `MAX_SAMPLES + 1` equally spaced points.
 pub const MAX_SAMPLES: usize = 10_000;
 /// At most this many local maxima are refined by golden-section search.
@@ -205,7 +210,8 @@ fn gk15<F: Float, G: Fn(F) -> F>(f: &G, a: F, b: F) -> Piece<F> {
 
 /// Globally adaptive quadrature of `∫ f` and `∫ y f` over `[pts[0], pts[last]]`, first
 /// split at every point of `pts`. Repeatedly bisects the subinterval with the largest error
-/// relative to the tolerance until both total errors are within `max(1e-10, 1e-13 |I|)` or
+/// relative to the tolerance until both total errors are within `max(1e-10, 1e-13 |I|)`
+/// (`f32`: `max(1e-10, 16 ε |I|)`, see [`REL_TOL`]) or
 /// `pieces` is full. Returns the number of subintervals (left in `pieces`, sorted) and
 /// `(∫ f, ∫ y f)`.
 fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> (usize, F, F) {
@@ -217,7 +223,7 @@ fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>])
             n += 1;
         }
     }
-    let (abs_tol, rel_tol) = (F::of(ABS_TOL), F::of(REL_TOL));
+    let (abs_tol, rel_tol) = (F::of(ABS_TOL), F::of(REL_TOL).max(F::of(REL_TOL_ULPS) * F::EPSILON));
     loop {
         let (mut t0, mut t1, mut e0, mut e1) = (F::ZERO, F::ZERO, F::ZERO, F::ZERO);
         for p in &pieces[..n] {

@@ -6,6 +6,8 @@
 //! let out = self_tuning::infer(e, de); // one module per system, one argument per input
 //! let (u, alpha) = (out.u, out.alpha); // one field per output
 //! let u = self_tuning::infer_u(e, de); // or one output only
+//!
+//! fuzzy_macros::fuzzy!("rules/self_tuning.fz", float = f32); // the same API in f32
 //! ```
 //!
 //! The macro is a thin shim: it reads the file and hands it to
@@ -17,22 +19,69 @@ use proc_macro::TokenStream;
 use std::path::Path;
 
 /// Compile the `.fz` file at the given path (relative to the invoking crate's
-/// `CARGO_MANIFEST_DIR`) into one module per system.
+/// `CARGO_MANIFEST_DIR`) into one module per system: `fuzzy!("rules/x.fz")` in `f64`,
+/// `fuzzy!("rules/x.fz", float = f32)` in `f32` (the same items, every `f64` an `f32`).
 #[proc_macro]
 pub fn fuzzy(input: TokenStream) -> TokenStream {
-    let lit = match syn::parse::<syn::LitStr>(input) {
-        Ok(l) => l,
-        Err(e) => {
-            let msg = "`fuzzy!` takes one string literal: the path of a .fz file, e.g. fuzzy!(\"rules/controller.fz\")";
-            return syn::Error::new(e.span(), msg).to_compile_error().into();
-        }
+    let (lit, ft) = match syn::parse::Parser::parse(parse_fuzzy_args, input) {
+        Ok(v) => v,
+        Err(e) => return e.to_compile_error().into(),
     };
     let written = lit.value();
     // Read at expansion time (not `env!`), so the path is the invoking crate's.
     let dir = std::env::var("CARGO_MANIFEST_DIR").unwrap_or_else(|_| ".".to_string());
     let full = Path::new(&dir).join(&written);
     let contents = fuzzy_dsl::limits::read_source(&full);
-    fuzzy_dsl::codegen::expand(&shown_path(&full), &full.to_string_lossy(), contents, lit.span()).into()
+    fuzzy_dsl::codegen::expand_as(&shown_path(&full), &full.to_string_lossy(), contents, lit.span(), ft).into()
+}
+
+/// The arguments of `fuzzy!`: the path, then optionally `, float = f64|f32` (and a
+/// trailing comma). Each mistake is an error at the token that is wrong.
+fn parse_fuzzy_args(s: syn::parse::ParseStream) -> syn::Result<(syn::LitStr, fuzzy_dsl::codegen::FloatType)> {
+    let usage = "`fuzzy!` takes one string literal, the path of a .fz file, then optionally the number type: fuzzy!(\"rules/controller.fz\") or fuzzy!(\"rules/controller.fz\", float = f32)";
+    let lit: syn::LitStr = s.parse().map_err(|e| syn::Error::new(e.span(), usage))?;
+    let mut ft = fuzzy_dsl::codegen::FloatType::F64;
+    if s.is_empty() {
+        return Ok((lit, ft));
+    }
+    let _: syn::Token![,] = s.parse().map_err(|e| syn::Error::new(e.span(), usage))?;
+    if s.is_empty() {
+        return Ok((lit, ft));
+    }
+    let key: syn::Ident = s.parse().map_err(|e| syn::Error::new(e.span(), usage))?;
+    if key != "float" {
+        let msg = format!("unknown option `{key}` of `fuzzy!`: the only option is the number type, `float = f64` (the default) or `float = f32`");
+        return Err(syn::Error::new(key.span(), msg));
+    }
+    let _: syn::Token![=] = s
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), "expected `=` after `float`, as in `float = f32`"))?;
+    let value: syn::Ident = s
+        .parse()
+        .map_err(|e| syn::Error::new(e.span(), "expected a number type after `float =`: `f64` or `f32`"))?;
+    ft = match fuzzy_dsl::codegen::FloatType::from_name(&value.to_string()) {
+        Some(ft) => ft,
+        None => {
+            let hint = if matches!(value.to_string().as_str(), "q15" | "q31") {
+                format!("; fixed point is `fuzzy_fixed!(\"{}\", {value})`", lit.value())
+            } else {
+                String::new()
+            };
+            let msg =
+                format!("`float = {value}` is not a number type of `fuzzy!`: use `f64` (the default) or `f32`{hint}");
+            return Err(syn::Error::new(value.span(), msg));
+        }
+    };
+    if !s.is_empty() {
+        let _: syn::Token![,] = s.parse().map_err(|e| syn::Error::new(e.span(), usage))?;
+    }
+    if !s.is_empty() {
+        return Err(syn::Error::new(
+            s.span(),
+            "unexpected argument: `fuzzy!` takes the path and at most one option, `float = ...`",
+        ));
+    }
+    Ok((lit, ft))
 }
 
 /// Compile the grid systems of a `.fz` file into integer-only fixed-point Rust:

@@ -16,6 +16,15 @@
 //! let (u, alpha) = (out.u, out.alpha); // one field per output
 //! ```
 //!
+//! The number type is an option: `fuzzy!("rules/self_tuning.fz", float = f32)` generates
+//! the same module (`infer`, `Output`, `infer_<output>`, `INPUTS`, `OUTPUTS`,
+//! `INPUT_UNIVERSES`, `OUTPUT_UNIVERSES`, `DEFAULT`) with every `f64` an `f32`, for FPUs
+//! without double precision such as the Cortex-M4F; the default is `f64`. NaN and
+//! out-of-range inputs behave as in `f64` (NaN gives `DEFAULT`, inputs are clipped to their
+//! universe); the results agree with the `f64` interpreter within `256 · 2⁻²⁴` of each
+//! output's universe width for continuous defuzzifiers (maximum-based ones can jump where
+//! two maxima tie: `tests/codegen_f32.rs` states and checks the bounds).
+//!
 //! The generated code calls [`kernel`] (the `no_std` inference kernel, re-exported here)
 //! by absolute path, `::fuzzy::kernel::...`, so it needs nothing but this crate and `core`.
 //!

@@ -1,20 +1,20 @@
 //! The general strategy: every membership and every rule's firing strength in straight-line
 //! code, then the kernel's defuzzifiers (`::fuzzy::kernel`, the interpreter's too).
 
-use super::{f64_lit, usize_lit, Parts};
+use super::{usize_lit, FloatType, Parts};
 use crate::model::*;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
 
 /// A term as a `kernel::Mf` constant expression.
-fn mf(shape: &Shape) -> TokenStream {
+fn mf(shape: &Shape, ft: FloatType) -> TokenStream {
     let m = shape.to_mf();
     let (name, params, n) = m.parts();
     let name = format_ident!("{}", name);
     if let fuzzy_kernel::Mf::Pts(points) = m {
         let pairs = points.iter().map(|&(x, m)| {
-            let (x, m) = (f64_lit(x), f64_lit(m));
+            let (x, m) = (ft.lit(x), ft.lit(m));
             quote!((#x, #m))
         });
         return quote!(kernel::Mf::Pts(&[#(#pairs),*]));
@@ -22,7 +22,7 @@ fn mf(shape: &Shape) -> TokenStream {
     if n == 0 {
         return quote!(kernel::Mf::#name);
     }
-    let p = params[..n].iter().map(|&x| f64_lit(x));
+    let p = params[..n].iter().map(|&x| ft.lit(x));
     quote!(kernel::Mf::#name(#(#p),*))
 }
 
@@ -41,35 +41,36 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
 }
 
 /// The antecedent as an expression, folding from the identity as the interpreter does.
-fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
+fn antecedent(sys: &System, a: &Antecedent, ft: FloatType) -> TokenStream {
+    let (zero, one, t) = (ft.zero(), ft.one(), ft.ty());
     match a {
         Antecedent::Is { input, term } => {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
                 let m = mu_ident(*input, *term);
                 quote!(#m)
             } else {
-                quote!(0.0f64)
+                quote!(#zero)
             }
         }
         Antecedent::Not(a) => {
-            let a = antecedent(sys, a);
+            let a = antecedent(sys, a, ft);
             quote!((1.0 - #a))
         }
         Antecedent::And(list) => {
-            let parts = list.iter().map(|p| antecedent(sys, p));
+            let parts = list.iter().map(|p| antecedent(sys, p, ft));
             match sys.ops.and {
-                AndOp::Min => quote!(1.0f64 #(.min(#parts))*),
-                AndOp::Product => quote!((1.0f64 #(* #parts)*)),
+                AndOp::Min => quote!(#one #(.min(#parts))*),
+                AndOp::Product => quote!((#one #(* #parts)*)),
             }
         }
         Antecedent::Or(list) => {
-            let parts: Vec<TokenStream> = list.iter().map(|p| antecedent(sys, p)).collect();
+            let parts: Vec<TokenStream> = list.iter().map(|p| antecedent(sys, p, ft)).collect();
             match sys.ops.or {
-                OrOp::Max => quote!(0.0f64 #(.max(#parts))*),
+                OrOp::Max => quote!(#zero #(.max(#parts))*),
                 OrOp::ProbSum => {
-                    let mut acc = quote!(0.0f64);
+                    let mut acc = quote!(#zero);
                     for p in parts {
-                        acc = quote!({ let p: f64 = #acc; let q: f64 = #p; p + q - p * q });
+                        acc = quote!({ let p: #t = #acc; let q: #t = #p; p + q - p * q });
                     }
                     acc
                 }
@@ -79,7 +80,8 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
 }
 
 /// Emit the code of the system.
-pub(crate) fn emit(sys: &System) -> Parts {
+pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
+    let t = ft.ty();
     let n = sys.inputs.len();
     let nr = sys.rules.len();
     let mut prelude = TokenStream::new();
@@ -90,15 +92,15 @@ pub(crate) fn emit(sys: &System) -> Parts {
     for v in &sys.inputs {
         let c = format_ident!("IN_{}_TERMS", v.name);
         let nt = v.terms.len();
-        let ts = v.terms.iter().map(|t| mf(&t.shape));
+        let ts = v.terms.iter().map(|t| mf(&t.shape, ft));
         let d = format!(" The terms of `{}`.", v.name);
-        prelude.extend(quote!(#[doc = #d] const #c: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];));
+        prelude.extend(quote!(#[doc = #d] const #c: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];));
     }
     let xs: Vec<Ident> = (0..n).map(|i| format_ident!("__x{}", i)).collect();
     let mut body = TokenStream::new();
     for (i, v) in sys.inputs.iter().enumerate() {
         let x = &xs[i];
-        let (lo, hi) = (f64_lit(v.universe.lo), f64_lit(v.universe.hi));
+        let (lo, hi) = (ft.lit(v.universe.lo), ft.lit(v.universe.hi));
         body.extend(quote!(let #x = if #x < #lo { #lo } else if #x > #hi { #hi } else { #x };));
     }
     for &(i, t) in &used {
@@ -113,11 +115,11 @@ pub(crate) fn emit(sys: &System) -> Parts {
         body.extend(quote!(let #m = #c[#tl].at(#x);));
     }
     let strengths = sys.rules.iter().map(|r| {
-        let a = antecedent(sys, &r.antecedent);
+        let a = antecedent(sys, &r.antecedent, ft);
         if r.weight == 1.0 {
             a
         } else {
-            let w = f64_lit(r.weight);
+            let w = ft.lit(r.weight);
             quote!(#a * #w)
         }
     });
@@ -129,7 +131,7 @@ pub(crate) fn emit(sys: &System) -> Parts {
     let (xfield, xinit) = if uses_x {
         (
             quote!(/// The clipped inputs.
-            x: [f64; #n],),
+            x: [#t; #n],),
             quote!(x: [#(#xs),*],),
         )
     } else {
@@ -141,11 +143,11 @@ pub(crate) fn emit(sys: &System) -> Parts {
     let fired = quote!({
         #xfield
         /// The firing strength of every rule, weight included, in rule order.
-        w: [f64; #nr],
+        w: [#t; #nr],
     });
     let mut outputs = Vec::new();
     for (o, out) in sys.outputs.iter().enumerate() {
-        let (p, f) = output(sys, o, out);
+        let (p, f) = output(sys, o, out, ft);
         prelude.extend(p);
         outputs.push(f);
     }
@@ -173,10 +175,11 @@ fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
     v
 }
 
-fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
+fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, TokenStream) {
+    let (t, zero) = (ft.ty(), ft.zero());
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
-    let default = f64_lit(out.default);
+    let default = ft.lit(out.default);
     let cons = consequents(sys, o);
     let ops = sys.ops;
     let terms = &out.var.terms;
@@ -188,7 +191,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         any_sugeno
     };
     if invalid || cons.is_empty() {
-        let f = quote!(#[inline(always)] fn #fname(_f: &__Fired) -> f64 { #default });
+        let f = quote!(#[inline(always)] fn #fname(_f: &__Fired) -> #t { #default });
         return (TokenStream::new(), f);
     }
     if ops.defuzzifier.is_sugeno() {
@@ -197,18 +200,18 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         for &(r, t) in &cons {
             let rl = usize_lit(r);
             let z = match &terms[t].shape {
-                Shape::Singleton { x } => f64_lit(*x),
-                Shape::Constant { c } => f64_lit(*c),
+                Shape::Singleton { x } => ft.lit(*x),
+                Shape::Constant { c } => ft.lit(*c),
                 Shape::Linear { coeffs } => {
                     let parts = (0..n_in.min(coeffs.len())).map(|i| {
-                        let c = f64_lit(coeffs[i]);
+                        let c = ft.lit(coeffs[i]);
                         let il = usize_lit(i);
                         quote!(+ #c * f.x[#il])
                     });
-                    let k = f64_lit(coeffs.get(n_in).copied().unwrap_or(0.0));
+                    let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
                     quote!((0.0 #(#parts)* + #k))
                 }
-                _ => quote!(f64::NAN),
+                _ => quote!(#t::NAN),
             };
             steps.extend(quote! {
                 let w = f.w[#rl];
@@ -225,8 +228,8 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         };
         let f = quote! {
             #[inline(always)]
-            fn #fname(f: &__Fired) -> f64 {
-                let (mut sw, mut swz) = (0.0f64, 0.0f64);
+            fn #fname(f: &__Fired) -> #t {
+                let (mut sw, mut swz) = (#zero, #zero);
                 #steps
                 if !(sw > 0.0) {
                     return #default;
@@ -239,7 +242,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     }
     let nt = terms.len();
     let (sets, k) = if ops.aggregation == Aggregation::Max {
-        let mut s = quote!(let mut l = [0.0f64; #nt];);
+        let mut s = quote!(let mut l = [#zero; #nt];);
         for &(r, t) in &cons {
             let (rl, tl) = (usize_lit(r), usize_lit(t));
             s.extend(quote!(if f.w[#rl] > l[#tl] { l[#tl] = f.w[#rl]; }));
@@ -257,10 +260,10 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
-    let (p, call) = defuzz_call(sys, out, k);
+    let (p, call) = defuzz_call(sys, out, k, ft);
     let f = quote! {
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
+        fn #fname(f: &__Fired) -> #t {
             #sets
             #call
         }
@@ -270,17 +273,18 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
 
 /// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;
 /// k]` (zero strengths are ignored), and the constant term table it uses.
-pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream, TokenStream) {
+pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize, ft: FloatType) -> (TokenStream, TokenStream) {
+    let (t, zero) = (ft.ty(), ft.zero());
     let name = &out.var.name;
     let ops = sys.ops;
     let terms = &out.var.terms;
     let tab = format_ident!("OUT_{}_TERMS", name);
     let nt = terms.len();
-    let ts = terms.iter().map(|t| mf(&t.shape));
+    let ts = terms.iter().map(|t| mf(&t.shape, ft));
     let d = format!(" The terms of `{name}`.");
-    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
-    let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
-    let default = f64_lit(out.default);
+    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];);
+    let (lo, hi) = (ft.lit(out.var.universe.lo), ft.lit(out.var.universe.hi));
+    let default = ft.lit(out.default);
     let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
     let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
     let kind = format_ident!(
@@ -316,16 +320,16 @@ pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream,
             let grid = format_ident!("{}", format!("{:?}", grid.kernel()));
             quote! {
                 let v = kernel::defuzzify::sampled(
-                    &|y: f64| kernel::aggregate_at(#args, y), #lo, #hi, #n, kernel::Grid::#grid, kernel::Kind::#kind
+                    &|y: #t| kernel::aggregate_at(#args, y), #lo, #hi, #n, kernel::Grid::#grid, kernel::Kind::#kind
                 );
             }
         }
         None if pwl => {
             prelude.extend(sizes_item);
             quote! {
-                let mut points = [0.0f64; #scratch.points];
-                let mut lines = [(0.0f64, 0.0f64); #scratch.lines];
-                let mut splits = [0.0f64; #scratch.splits];
+                let mut points = [#zero; #scratch.points];
+                let mut lines = [(#zero, #zero); #scratch.lines];
+                let mut splits = [#zero; #scratch.splits];
                 let mut scratch = kernel::defuzzify::PwlScratch { points: &mut points, lines: &mut lines, splits: &mut splits };
                 let v = kernel::defuzzify::pwl(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);
             }
@@ -333,7 +337,7 @@ pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream,
         None => {
             prelude.extend(sizes_item);
             quote! {
-                let mut points = [0.0f64; #scratch.points];
+                let mut points = [#zero; #scratch.points];
                 let mut pieces = [kernel::Piece::ZERO; #scratch.pieces];
                 let mut scratch = kernel::defuzzify::SmoothScratch { points: &mut points, pieces: &mut pieces };
                 let v = kernel::defuzzify::smooth(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);

@@ -1,7 +1,7 @@
 //! The specialised strategy: a (possibly partial) grid of AND rules over inputs whose
 //! terms are triangular partitions, which is what a rule table gives.
 
-use super::{f64_lit, usize_lit, Parts};
+use super::{usize_lit, FloatType, Parts};
 use crate::model::*;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
@@ -10,18 +10,20 @@ pub(crate) use crate::plan::{peaks, Grid, Q};
 
 impl Grid {
     /// Emit the code of the system.
-    pub(crate) fn emit(&self, sys: &System) -> Parts {
+    pub(crate) fn emit(&self, sys: &System, ft: FloatType) -> Parts {
+        let t = ft.ty();
+        let lit = |x: f64| ft.lit(x);
         let n = self.m.len();
         let nc = self.corners();
         // `min`/`max` for values that are never NaN (NaN inputs return early): plain
         // selects (`minsd`/`maxsd`), without `f64::min`'s NaN handling.
         let mut prelude = quote! {
             #[inline(always)]
-            fn __min(a: f64, b: f64) -> f64 {
+            fn __min(a: #t, b: #t) -> #t {
                 if a < b { a } else { b }
             }
             #[inline(always)]
-            fn __max(a: f64, b: f64) -> f64 {
+            fn __max(a: #t, b: #t) -> #t {
                 if a > b { a } else { b }
             }
         };
@@ -35,25 +37,25 @@ impl Grid {
             let pk = format_ident!("IN_{}_PEAKS", v.name);
             let wd = format_ident!("IN_{}_WIDTHS", v.name);
             let (np, nw) = (p.len(), widths.len());
-            let pl = p.iter().map(|&x| f64_lit(x));
-            let wl = widths.iter().map(|&x| f64_lit(1.0 / x));
+            let pl = p.iter().map(|&x| lit(x));
+            let wl = widths.iter().map(|&x| lit(1.0 / x));
             let names: Vec<&str> = v.terms.iter().map(|t| t.name.as_str()).collect();
             let d1 = format!(" Peaks of the terms of `{}` ({}).", v.name, names.join(", "));
             let d2 = format!(" Distances between consecutive peaks of `{}`.", v.name);
             prelude.extend(quote! {
                 #[doc = #d1]
-                const #pk: [f64; #np] = [#(#pl),*];
+                const #pk: [#t; #np] = [#(#pl),*];
                 #[doc = #d2]
-                const #wd: [f64; #nw] = [#(#wl),*];
+                const #wd: [#t; #nw] = [#(#wl),*];
             });
             let (x, k, mu) = (&xs[i], &ks[i], &mus[i]);
-            let (lo, hi) = (f64_lit(v.universe.lo), f64_lit(v.universe.hi));
+            let (lo, hi) = (lit(v.universe.lo), lit(v.universe.hi));
             // Clip, then the index of the segment [P_k, P_k+1) holding x: one comparison per
             // inner peak (branch-free: summed booleans).
             let cmps: Vec<TokenStream> = p[1..p.len() - 1]
                 .iter()
                 .map(|&q| {
-                    let q = f64_lit(q);
+                    let q = lit(q);
                     quote!((#x >= #q) as usize)
                 })
                 .collect();
@@ -103,7 +105,7 @@ impl Grid {
                 .iter()
                 .any(|o| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. })));
         let (xfield, xinit) = if uses_x {
-            (quote!(x: [f64; #n],), quote!(x: [#(#xs),*],))
+            (quote!(x: [#t; #n],), quote!(x: [#(#xs),*],))
         } else {
             (TokenStream::new(), TokenStream::new())
         };
@@ -118,7 +120,7 @@ impl Grid {
             /// Cell index of the lower corner of the firing cells.
             base: usize,
             /// AND of the memberships at each firing cell.
-            s: [f64; #nc],
+            s: [#t; #nc],
             #xfield
         });
         let mut needs_rt = false;
@@ -127,7 +129,7 @@ impl Grid {
             .iter()
             .enumerate()
             .map(|(o, out)| {
-                let (p, f, rt) = self.output(sys, o, out);
+                let (p, f, rt) = self.output(sys, o, out, ft);
                 prelude.extend(p);
                 needs_rt |= rt;
                 f
@@ -143,7 +145,9 @@ impl Grid {
     }
 
     /// The tables and function of one output.
-    fn output(&self, sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream, bool) {
+    fn output(&self, sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, TokenStream, bool) {
+        let t = ft.ty();
+        let lit = |x: f64| ft.lit(x);
         let cells = &self.by_output[o];
         let nt = out.var.terms.len();
         let name = &out.var.name;
@@ -174,15 +178,15 @@ impl Grid {
             static #term_tab: [#ty; #ncells] = [#(#tvals),*];
         };
         if weighted {
-            let wv = cells.iter().map(|c| f64_lit(c.map_or(0.0, |(_, w)| w)));
+            let wv = cells.iter().map(|c| lit(c.map_or(0.0, |(_, w)| w)));
             let dw = format!(" Rule weight in each cell for `{name}` (0: no rule).");
             prelude.extend(quote! {
                 #[doc = #dw]
-                static #weight_tab: [f64; #ncells] = [#(#wv),*];
+                static #weight_tab: [#t; #ncells] = [#(#wv),*];
             });
         }
-        let default = f64_lit(out.default);
-        let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
+        let default = lit(out.default);
+        let (lo, hi) = (lit(out.var.universe.lo), lit(out.var.universe.hi));
         // Firing cell j: its consequent term and its strength.
         let corner = |j: usize| -> (TokenStream, TokenStream) {
             let off = usize_lit(self.offset(j));
@@ -208,14 +212,14 @@ impl Grid {
         };
         let constant_default = quote! {
             #[inline(always)]
-            fn #fname(_f: &__Fired) -> f64 { #default }
+            fn #fname(_f: &__Fired) -> #t { #default }
         };
 
         if sugeno {
             if !out.var.terms.iter().all(|t| t.shape.is_sugeno()) {
                 return (prelude, constant_default, false);
             }
-            return sugeno_output(sys, out, corner, nc, default, prelude);
+            return sugeno_output(sys, out, corner, nc, default, prelude, ft);
         }
         if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
             return (prelude, constant_default, false);
@@ -226,7 +230,8 @@ impl Grid {
         let nl = nt + 1;
         // Max aggregation: the level of each term is the largest strength concluding it
         // (slot `nt` collects the empty cells). `__max` is a select, not a branch.
-        let mut levels = quote!(let mut l = [0.0f64; #nl];);
+        let zero = ft.zero();
+        let mut levels = quote!(let mut l = [#zero; #nl];);
         for j in 0..nc {
             let (t, st) = corner(j);
             levels.extend(quote! {
@@ -235,11 +240,11 @@ impl Grid {
             });
         }
         if partition && exact && ops.aggregation == Aggregation::Max {
-            let f = max_centroid(out, &fname, ops.implication, levels, finish, nc);
+            let f = max_centroid(out, &fname, ops.implication, levels, finish, nc, ft);
             return (prelude, f, false);
         }
         if partition && exact && ops.aggregation == Aggregation::Sum {
-            let (p, f) = sum_centroid(out, &fname, ops.implication, corner, nc, finish);
+            let (p, f) = sum_centroid(out, &fname, ops.implication, corner, nc, finish, ft);
             prelude.extend(p);
             return (prelude, f, false);
         }
@@ -257,11 +262,11 @@ impl Grid {
             });
             (quote!(let sets = [#(#items),*];), nc)
         };
-        let (p, call) = super::general::defuzz_call(sys, out, k);
+        let (p, call) = super::general::defuzz_call(sys, out, k, ft);
         prelude.extend(p);
         let f = quote! {
             #[inline(always)]
-            fn #fname(f: &__Fired) -> f64 {
+            fn #fname(f: &__Fired) -> #t {
                 #sets
                 #call
             }
@@ -278,7 +283,9 @@ fn sugeno_output(
     nc: usize,
     default: TokenStream,
     mut prelude: TokenStream,
+    ft: FloatType,
 ) -> (TokenStream, TokenStream, bool) {
+    let t = ft.ty();
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
     let nt = out.var.terms.len();
@@ -287,17 +294,17 @@ fn sugeno_output(
     let zk = format_ident!("OUT_{}_COEFFS", name);
     let (consts, coeffs) = crate::plan::sugeno_tables(n_in, out);
     let any_linear = coeffs.is_some();
-    let consts = consts.into_iter().map(f64_lit);
+    let consts = consts.into_iter().map(|x| ft.lit(x));
     let ncn = nt + 1;
     let dz = format!(" Constant part of each term of `{name}`.");
-    prelude.extend(quote!(#[doc = #dz] static #zc: [f64; #ncn] = [#(#consts),*];));
+    prelude.extend(quote!(#[doc = #dz] static #zc: [#t; #ncn] = [#(#consts),*];));
     if let Some(rows) = coeffs {
         let rows = rows.into_iter().map(|r| {
-            let cs = r.into_iter().map(f64_lit);
+            let cs = r.into_iter().map(|x| ft.lit(x));
             quote!([#(#cs),*])
         });
         let dk = format!(" Input coefficients of each term of `{name}`.");
-        prelude.extend(quote!(#[doc = #dk] static #zk: [[f64; #n_in]; #ncn] = [#(#rows),*];));
+        prelude.extend(quote!(#[doc = #dk] static #zk: [[#t; #n_in]; #ncn] = [#(#rows),*];));
     }
     let mut steps = TokenStream::new();
     for j in 0..nc {
@@ -325,10 +332,11 @@ fn sugeno_output(
     } else {
         quote!(swz)
     };
+    let zero = ft.zero();
     let f = quote! {
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
-            let (mut sw, mut swz) = (0.0f64, 0.0f64);
+        fn #fname(f: &__Fired) -> #t {
+            let (mut sw, mut swz) = (#zero, #zero);
             #steps
             if !(sw > 0.0) {
                 return #default;
@@ -342,11 +350,11 @@ fn sugeno_output(
 
 /// `c_0 e_0 + c_1 e_1 - ...` with the signs folded into the operators (the plan has
 /// dropped negligible coefficients already).
-fn linear_sum(terms: &[(f64, TokenStream)]) -> TokenStream {
+fn linear_sum(terms: &[(f64, TokenStream)], ft: FloatType) -> TokenStream {
     let mut out = TokenStream::new();
     let mut first = true;
     for (c, e) in terms {
-        let mag = f64_lit(c.abs());
+        let mag = ft.lit(c.abs());
         let term = if c.abs() == 1.0 { quote!(#e) } else { quote!(#mag * #e) };
         out.extend(match (first, *c < 0.0) {
             (true, false) => term,
@@ -373,10 +381,12 @@ fn max_centroid(
     levels: TokenStream,
     finish: TokenStream,
     nc: usize,
+    ft: FloatType,
 ) -> TokenStream {
+    let t = ft.ty();
     let nt = out.var.terms.len();
     let name = &out.var.name;
-    let default = f64_lit(out.default);
+    let default = ft.lit(out.default);
     let q = peaks(&out.var);
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
     let (area, moment) = crate::plan::max_centroid_sums(out, imp);
@@ -404,7 +414,7 @@ fn max_centroid(
     for k in 0..nt - 1 {
         let (a, b) = (&ls[k], &ls[k + 1]);
         let c = format_ident!("c{}", k);
-        let hk = f64_lit(h[k]);
+        let hk = ft.lit(h[k]);
         match imp {
             Implication::Min => {
                 // Both neighbours on [Q_k, Q_k+1]: their minimum is a tent clipped at
@@ -418,7 +428,7 @@ fn max_centroid(
                 // The minimum of two scaled neighbours is a triangle over the segment
                 // with its apex where a (1 - t) = b t.
                 let m = format_ident!("cm{}", k);
-                let qk = f64_lit(q[k]);
+                let qk = ft.lit(q[k]);
                 per_pair.extend(quote! {
                     let (#c, #m) = {
                         let s = #a + #b;
@@ -450,12 +460,12 @@ fn max_centroid(
             (*c, quote!(#i))
         })
         .collect();
-    let area_sum = linear_sum(&area);
-    let moment_sum = linear_sum(&moment);
+    let area_sum = linear_sum(&area, ft);
+    let moment_sum = linear_sum(&moment, ft);
     quote! {
         #[doc = #doc]
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
+        fn #fname(f: &__Fired) -> #t {
             #levels
             let [#(#ls,)* _] = l;
             #per_term
@@ -480,11 +490,13 @@ fn sum_centroid(
     corner: impl Fn(usize) -> (TokenStream, TokenStream),
     nc: usize,
     finish: TokenStream,
+    ft: FloatType,
 ) -> (TokenStream, TokenStream) {
+    let t = ft.ty();
     let nt = out.var.terms.len();
     let nl = nt + 1;
     let name = &out.var.name;
-    let default = f64_lit(out.default);
+    let default = ft.lit(out.default);
     let [c1, c2, c3] = crate::plan::sum_centroid_tables(out, imp);
     let tabs: Vec<Ident> = ["AREA", "MOMENT", "SKEW"]
         .iter()
@@ -492,8 +504,8 @@ fn sum_centroid(
         .collect();
     let mut prelude = TokenStream::new();
     for (tab, vals) in tabs.iter().zip([&c1, &c2, &c3]) {
-        let v = vals.iter().map(|&x| f64_lit(x));
-        prelude.extend(quote!(static #tab: [f64; #nl] = [#(#v),*];));
+        let v = vals.iter().map(|&x| ft.lit(x));
+        prelude.extend(quote!(static #tab: [#t; #nl] = [#(#v),*];));
     }
     let (ta, tm, ts) = (&tabs[0], &tabs[1], &tabs[2]);
     let mut steps = TokenStream::new();
@@ -515,10 +527,11 @@ fn sum_centroid(
             },
         });
     }
+    let zero = ft.zero();
     let f = quote! {
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
-            let (mut area, mut moment) = (0.0f64, 0.0f64);
+        fn #fname(f: &__Fired) -> #t {
+            let (mut area, mut moment) = (#zero, #zero);
             #steps
             if !(area > 0.0) {
                 return #default;

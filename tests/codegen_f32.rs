@@ -1,0 +1,404 @@
+//! `fuzzy!(path, float = f32)`: every codegen fixture compiled in single precision agrees
+//! with the `f64` interpreter within a stated bound per output, on 100,000 seeded points
+//! per system (the points of `codegen_agree`: uniform inside and outside the universes, the
+//! terms' parameters, the bounds, ±inf and NaN), each rounded to `f32` first and the
+//! interpreter evaluated at the rounded inputs, so the difference is the f32 arithmetic
+//! alone.
+//!
+//! The bound of an output is `K · 2⁻²⁴ · W`, `W` its universe width and `2⁻²⁴` the unit
+//! roundoff of `f32`, with `K` from the output's defuzzifier ([`f32_factor`]):
+//!
+//! - continuous defuzzifiers computed exactly or by sampling (closed-form and
+//!   piecewise-linear centroid and bisector, `centroid(N)`, weighted average / sum):
+//!   `K = 256`. Each is a short chain of roundings (a membership, one or two t-norms, the
+//!   area and moment sums of a few dozen terms, one division); the closed-form centroid
+//!   loses a few bits more to cancellation where the area is small, so `K` allows 8 bits
+//!   where the measured worst is at most 4 (16 u·W, the snapshot).
+//! - the same through the adaptive quadrature (smooth terms or probor aggregation, exact
+//!   centroid or bisector): `K = 1024`. The quadrature stops when its error estimate is
+//!   within 16 ε of the integrals (`fuzzy_kernel`'s tolerance for `f32`), and the kinks of
+//!   clipped smooth sets are located in `f32`; the measured worst is 235 u·W
+//!   (`shapes_smooth`), so `K` is four times that, rounded up to a power of two.
+//! - a weighted mean is ill-conditioned when every strength is small: `f32` computes a
+//!   strength to an absolute error of a few ε (`not x = 1 - x` cancels near 1; a
+//!   membership far in a tail underflows), so where the largest strength `s` concluding
+//!   the output is below 1 the bound is divided by `s` (capped at `W`: where nothing fires
+//!   in `f64` but a strength of a few ε does in `f32`, the `f64` default and an `f32`
+//!   centroid differ by up to the width). `shapes_pwl.w` shows it: at `a = 5.5` every
+//!   strength concluding `w` is below 1e-6.
+//! - maximum-based defuzzifiers (`mom`, `som`, `lom`, exact or sampled): the result jumps
+//!   where two maxima tie, and a tie decided differently in `f32` moves it by up to the
+//!   whole universe. `f32` cannot promise more than `W` there; the bound is `W`, and the
+//!   snapshot shows how far the measured worst is from it.
+//!
+//! NaN and out-of-range inputs behave as in `f64` (checked on every sampled point, and
+//! directly below): NaN gives `DEFAULT`, `±inf` and values outside the universe are clipped.
+//! The measured worst error per output is snapshotted
+//! (`tests/snapshots/codegen_f32__f32_worst_errors.snap`; the README quotes it).
+
+use fuzzy_dsl::interpret::Evaluator;
+use fuzzy_dsl::model::{Aggregation, Defuzzifier, Output, Shape, System};
+use std::fmt::Write as _;
+
+mod paper {
+    fuzzy::fuzzy!("../rules/self_tuning.fz", float = f32);
+}
+mod variants {
+    fuzzy::fuzzy!("fixtures/grid_variants.fz", float = f32);
+}
+mod general {
+    fuzzy::fuzzy!("fixtures/general.fz", float = f32);
+}
+mod shapes {
+    fuzzy::fuzzy!("fixtures/shapes.fz", float = f32);
+}
+mod grids {
+    fuzzy::fuzzy!("fixtures/grid3.fz", float = f32);
+    fuzzy::fuzzy!("fixtures/grid4.fz", float = f32);
+    fuzzy::fuzzy!("fixtures/grid_sum.fz", float = f32);
+}
+
+/// The unit roundoff of `f32`.
+const U32: f64 = 1.0 / (1u64 << 24) as f64;
+
+/// `K` of an output's bound `K · 2⁻²⁴ · W` (see the crate docs), `None` when the bound is
+/// the whole width (maximum-based defuzzifiers).
+fn f32_factor(sys: &System, out: &Output) -> Option<f64> {
+    let d = sys.ops.defuzzifier;
+    match d {
+        Defuzzifier::MeanOfMaximum(_) | Defuzzifier::SmallestOfMaximum(_) | Defuzzifier::LargestOfMaximum(_) => None,
+        _ => {
+            let smooth = sys.ops.aggregation == Aggregation::ProbSum
+                || out.var.terms.iter().any(|t| !t.shape.is_piecewise_linear());
+            let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
+            Some(if quadrature { 1024.0 } else { 256.0 })
+        }
+    }
+}
+
+/// Points per system (override with `FUZZY_AGREE_POINTS`): 100,000, but in a debug build
+/// fewer for the three systems with the adaptive smooth defuzzifier, as in
+/// `codegen_agree` (its docs give the times); an optimised build
+/// (`cargo test --release -p integration-tests --test codegen_f32`) runs 100,000 for
+/// every system and checks its own snapshot.
+fn points(system: &str) -> usize {
+    if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
+        return n;
+    }
+    match system {
+        "smooth_som" if cfg!(debug_assertions) => 5_000,
+        "shapes_smooth" if cfg!(debug_assertions) => 20_000,
+        "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
+        _ => 100_000,
+    }
+}
+
+/// xorshift64*: a small seeded generator, so failures reproduce.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+/// One input value for input `i`: mostly uniform, often special (as `codegen_agree`).
+fn sample(rng: &mut Rng, sys: &System, i: usize) -> f64 {
+    let v = &sys.inputs[i];
+    let (lo, hi) = (v.universe.lo, v.universe.hi);
+    let w = hi - lo;
+    match rng.below(100) {
+        0..=39 => lo + rng.unit() * w,
+        40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
+        60..=79 => {
+            let specials: Vec<f64> = v
+                .terms
+                .iter()
+                .flat_map(|t| match &t.shape {
+                    Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
+                    s => s.params(),
+                })
+                .collect();
+            specials[rng.below(specials.len())]
+        }
+        80..=89 => {
+            if rng.below(2) == 0 {
+                lo
+            } else {
+                hi
+            }
+        }
+        90..=92 => f64::NAN,
+        93..=94 => f64::INFINITY,
+        95..=96 => f64::NEG_INFINITY,
+        _ => lo + (rng.below(9) as f64) * w / 8.0,
+    }
+}
+
+/// One system: its file, its name, and its f32 `infer` on a slice.
+struct Case {
+    file: &'static str,
+    system: &'static str,
+    infer: fn(&[f32]) -> Vec<f32>,
+}
+
+macro_rules! case {
+    ($file:literal, $m:path, $name:literal, [$($i:tt),*], [$($o:ident),*]) => {
+        Case {
+            file: $file,
+            system: $name,
+            infer: |x: &[f32]| {
+                use $m as m;
+                let out = m::infer($(x[$i]),*);
+                vec![$(out.$o),*]
+            },
+        }
+    };
+}
+
+const CASES: &[Case] = &[
+    case!(
+        "../rules/self_tuning.fz",
+        paper::self_tuning,
+        "self_tuning",
+        [0, 1],
+        [u, alpha]
+    ),
+    case!(
+        "fixtures/grid_variants.fz",
+        variants::grid_product,
+        "grid_product",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/grid_variants.fz",
+        variants::grid_sum,
+        "grid_sum",
+        [0, 1],
+        [y, z]
+    ),
+    case!(
+        "fixtures/grid_variants.fz",
+        variants::grid_general_out,
+        "grid_general_out",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/grid_variants.fz",
+        variants::grid_sugeno,
+        "grid_sugeno",
+        [0, 1],
+        [y]
+    ),
+    case!("fixtures/grid3.fz", grids::grid3, "grid3", [0, 1, 2], [y]),
+    case!("fixtures/grid4.fz", grids::grid4, "grid4", [0, 1, 2, 3], [y]),
+    case!("fixtures/grid_sum.fz", grids::grid_sum, "grid_sum", [0, 1], [y, z]),
+    case!("fixtures/general.fz", general::tipper, "tipper", [0, 1], [tip]),
+    case!("fixtures/general.fz", general::logic, "logic", [0, 1], [y, z]),
+    case!("fixtures/general.fz", general::sampled, "sampled", [0, 1], [y]),
+    case!("fixtures/general.fz", general::smooth_out, "smooth_out", [0], [y]),
+    case!("fixtures/general.fz", general::smooth_som, "smooth_som", [0], [y]),
+    case!("fixtures/general.fz", general::sugeno, "sugeno", [0, 1], [y]),
+    case!("fixtures/shapes.fz", shapes::shapes_pwl, "shapes_pwl", [0, 1], [y, w]),
+    case!(
+        "fixtures/shapes.fz",
+        shapes::shapes_bisector,
+        "shapes_bisector",
+        [0],
+        [y]
+    ),
+    case!("fixtures/shapes.fz", shapes::shapes_probor, "shapes_probor", [0], [y]),
+    case!("fixtures/shapes.fz", shapes::shapes_smooth, "shapes_smooth", [0], [y]),
+    case!(
+        "fixtures/shapes.fz",
+        shapes::shapes_linspace,
+        "shapes_linspace",
+        [0],
+        [y]
+    ),
+    case!(
+        "fixtures/shapes.fz",
+        shapes::shapes_linspace_mom,
+        "shapes_linspace_mom",
+        [0],
+        [y]
+    ),
+    case!(
+        "fixtures/shapes.fz",
+        shapes::fuzzylite_pwl,
+        "fuzzylite_pwl",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/shapes.fz",
+        shapes::fuzzylite_smooth,
+        "fuzzylite_smooth",
+        [0],
+        [y]
+    ),
+];
+
+/// One row of the table: the worst error of each output and its bound.
+fn check(case: &Case) -> String {
+    let path = format!("{}/{}", env!("CARGO_MANIFEST_DIR"), case.file);
+    let src = std::fs::read_to_string(&path).unwrap();
+    let (model, _) = fuzzy_dsl::load(case.file, &src).unwrap_or_else(|d| panic!("{}", d.render()));
+    let sys = model.system(case.system).unwrap();
+    let mut ev = Evaluator::new(sys);
+    let mut sets = Evaluator::general(sys);
+    let widths: Vec<f64> = sys.outputs.iter().map(|o| o.var.universe.width()).collect();
+    let factors: Vec<Option<f64>> = sys.outputs.iter().map(|o| f32_factor(sys, o)).collect();
+    // The bound at one point (see the crate docs): `K u W / min(1, s)`, at most `W`.
+    let mut bound_at = |o: usize, x: &[f64]| -> f64 {
+        let w = widths[o];
+        let Some(k) = factors[o] else { return w };
+        let s = sets
+            .implied_sets(o, x)
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |m, set| m.max(set.strength));
+        (k * U32 * w / s.min(1.0)).min(w)
+    };
+    // The bound where every strength is at least 1, as the table shows it.
+    let bounds: Vec<f64> = (0..sys.outputs.len())
+        .map(|o| factors[o].map_or(widths[o], |k| k * U32 * widths[o]))
+        .collect();
+    // Points where the error exceeded that plain bound (allowed by small strengths).
+    let mut widened = vec![0usize; sys.outputs.len()];
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ case.system.len() as u64);
+    let n = points(case.system);
+    let start = std::time::Instant::now();
+    let mut worst = vec![0.0f64; sys.outputs.len()];
+    // Every point is checked; the first few violations are reported together.
+    let mut violations: Vec<String> = Vec::new();
+    let mut x32 = vec![0.0f32; sys.inputs.len()];
+    let mut x = vec![0.0f64; sys.inputs.len()];
+    for k in 0..n {
+        for i in 0..x.len() {
+            x32[i] = sample(&mut rng, sys, i) as f32;
+            x[i] = f64::from(x32[i]);
+        }
+        let want = ev.evaluate(&x).unwrap().to_vec();
+        let got = (case.infer)(&x32);
+        for (o, (&g, &w)) in got.iter().zip(&want).enumerate() {
+            let g = f64::from(g);
+            let d = (g - w).abs();
+            let d = if d.is_nan() && g.is_nan() == w.is_nan() { 0.0 } else { d };
+            let b = if d <= bounds[o] {
+                bounds[o]
+            } else {
+                widened[o] += 1;
+                bound_at(o, &x)
+            };
+            if !(d <= b) && violations.len() < 5 {
+                violations.push(format!(
+                    "{}.{} at point {k} {x:?}: f32 {g:e}, interpreter {w:e} (error {d:e} > bound {b:e})",
+                    case.system, sys.outputs[o].var.name
+                ));
+            }
+            worst[o] = worst[o].max(d);
+        }
+    }
+    let cols: Vec<String> = sys
+        .outputs
+        .iter()
+        .zip(worst.iter().zip(&bounds))
+        .zip(&widened)
+        .map(|((o, (w, b)), &n)| {
+            let small = if n > 0 {
+                format!("; {n} points above it, all within it / s")
+            } else {
+                String::new()
+            };
+            format!("{} {w:.1e} (bound {b:.1e}{small})", o.var.name)
+        })
+        .collect();
+    let row = format!("{:<20} {:>7} points  {}", case.system, n, cols.join(", "));
+    eprintln!("{row}  [{:.1} s]", start.elapsed().as_secs_f64());
+    assert!(violations.is_empty(), "{row}\n{}", violations.join("\n"));
+    row
+}
+
+#[test]
+fn f32_agrees_with_the_f64_interpreter_on_every_fixture() {
+    // Two threads: the slow smooth systems do not hold up the rest.
+    let rows: Vec<String> = std::thread::scope(|s| {
+        let (a, b): (Vec<_>, Vec<_>) = CASES.iter().enumerate().partition(|(i, _)| i % 2 == 0);
+        let ha = s.spawn(move || a.into_iter().map(|(i, c)| (i, check(c))).collect::<Vec<_>>());
+        let hb = s.spawn(move || b.into_iter().map(|(i, c)| (i, check(c))).collect::<Vec<_>>());
+        let mut all = ha.join().unwrap();
+        all.extend(hb.join().unwrap());
+        all.sort_by_key(|(i, _)| *i);
+        all.into_iter().map(|(_, r)| r).collect()
+    });
+    let mut table = String::new();
+    for r in rows {
+        let _ = writeln!(table, "{r}");
+    }
+    eprintln!("{table}");
+    // Debug builds run fewer points for three systems (see `points`), so each profile has
+    // its own snapshot.
+    let name = if cfg!(debug_assertions) {
+        "f32_worst_errors"
+    } else {
+        "f32_worst_errors_release"
+    };
+    insta::assert_snapshot!(name, table);
+}
+
+/// The same API shape as `f64`: `infer`, `Output`, per-output functions and the constants,
+/// in `f32`; NaN gives `DEFAULT`, out-of-range inputs are clipped.
+#[test]
+fn the_f32_module_has_the_f64_api() {
+    use paper::self_tuning as st;
+    let out: st::Output = st::infer(0.3f32, -0.2f32);
+    let u: f32 = st::infer_u(0.3, -0.2);
+    let alpha: f32 = st::infer_alpha(0.3, -0.2);
+    assert_eq!(out.u.to_bits(), u.to_bits());
+    assert_eq!(out.alpha.to_bits(), alpha.to_bits());
+    assert_eq!(st::INPUTS, ["e", "de"]);
+    assert_eq!(st::OUTPUTS, ["u", "alpha"]);
+    let universes: [(f32, f32); 2] = st::INPUT_UNIVERSES;
+    assert_eq!(universes, [(-1.0, 1.0), (-1.0, 1.0)]);
+    assert_eq!(st::OUTPUT_UNIVERSES, [(-1.0f32, 1.0f32), (0.0, 1.0)]);
+    assert_eq!(st::infer(f32::NAN, 0.0), st::DEFAULT);
+    assert_eq!(st::infer_u(0.0, f32::NAN), st::DEFAULT.u);
+    assert_eq!(st::infer(f32::INFINITY, f32::NEG_INFINITY), st::infer(1.0, -1.0));
+    assert_eq!(st::infer(7.0, -3.5), st::infer(1.0, -1.0));
+    // The general strategy too (kernel at f32).
+    use general::tipper as t;
+    assert_eq!(t::infer(f32::NAN, 3.0), t::DEFAULT);
+    assert_eq!(t::infer(-4.0, 12.0), t::infer(0.0, 10.0));
+}
+
+/// The README quotes rows of the optimised build's snapshot (100,000 points per system).
+#[test]
+fn readme_rows_are_in_the_snapshot() {
+    let root = integration_tests::workspace_root();
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let snap =
+        std::fs::read_to_string(root.join("tests/snapshots/codegen_f32__f32_worst_errors_release.snap")).unwrap();
+    let start = readme
+        .find("Worst error of `fuzzy!(.., float = f32)`")
+        .expect("the README section");
+    let rest = &readme[start..];
+    let open = rest.find("```text\n").unwrap() + "```text\n".len();
+    let close = rest[open..].find("```").unwrap();
+    let rows: Vec<&str> = rest[open..open + close].lines().collect();
+    assert!(rows.len() >= 4);
+    for row in rows {
+        assert!(snap.lines().any(|l| l == row), "README row not in the snapshot: {row}");
+    }
+}
