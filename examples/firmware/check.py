@@ -9,8 +9,8 @@ report code size and instructions per inference.
 Needs the `thumbv7em-none-eabihf` target (`rustup target add thumbv7em-none-eabihf`) and
 `qemu-system-arm` (Debian package). Exit status: 0 all good, 1 a mismatch or a failed step.
 
-Every output the firmware prints (the bits of an f64) must be within 1e-12 of
-`fz eval rules/self_tuning.fz` at the same inputs (the generated code's guarantee).
+Every output the firmware prints (the bits of an f64) must be within the type's bound of
+`fz eval rules/self_tuning.fz` at the same inputs (see TOL: 1e-12 for f64).
 Instructions are counted by QEMU: `-icount shift=0` advances virtual time by 1 ns per
 instruction, and the firmware reads SysTick (25 MHz on mps2-an386) around its loops; a
 calibration loop of known length gives the instructions per tick.
@@ -25,8 +25,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 ELF = os.path.join(HERE, "target", "thumbv7em-none-eabihf", "release", "firmware")
 # Per type, per output: how far the firmware may be from the host. f64: the generated
-# code's guarantee; fixed point: the bound the generator states (printed by the firmware).
-TOL = {"f64": {"u": 1e-12, "alpha": 1e-12}}
+# code's guarantee; f32: the bound tests/codegen_f32.rs states and checks on the host,
+# 256 * 2^-24 * the output's universe width (u in [-1, 1], alpha in [0, 1]; the host
+# evaluates at the f32-rounded inputs the firmware prints); fixed point: the bound the
+# generator states (printed by the firmware).
+F32_K = 256 * 2.0 ** -24
+TOL = {"f64": {"u": 1e-12, "alpha": 1e-12}, "f32": {"u": F32_K * 2.0, "alpha": F32_K * 1.0}}
 QEMU = ["qemu-system-arm", "-cpu", "cortex-m4", "-machine", "mps2-an386", "-nographic",
         "-icount", "shift=0", "-semihosting-config", "enable=on,target=native", "-kernel"]
 
@@ -68,7 +72,7 @@ def elf_sizes(path):
 def main():
     pinned = "--pinned" in sys.argv
     alone = {}
-    for ty in ("f64", "q15"):
+    for ty in ("f64", "f32", "q15"):
         run(["cargo", "build", "--release", "--locked", "--no-default-features", "--features", ty], cwd=HERE)
         alone[ty] = elf_sizes(ELF)[0][".text"]
     run(["cargo", "build", "--release", "--locked"], cwd=HERE)

@@ -10,9 +10,9 @@
 //! - `timing TYPE TICKS_INFER TICKS_BASE N`: ticks of `N` inferences and of the same loop
 //!   calling a function that does nothing, so the difference is the inference alone.
 //!
-//! Each number type of the controller is one `variant!` line in `main`: to add one (f32,
-//! once `fuzzy!` takes `float = f32`), add a module compiled with that option, an
-//! `#[inline(never)]` wrapper, and a line.
+//! Each number type of the controller (f64, f32, q15) is one `variant!` line in `main`:
+//! to add one, add a module compiled with that option, an `#[inline(never)]` wrapper, a
+//! baseline and a line.
 
 #![no_std]
 #![no_main]
@@ -40,6 +40,26 @@ fn infer_f64(e: f64, de: f64) -> f64_ctrl::self_tuning::Output {
 #[inline(never)]
 fn nothing_f64(e: f64, de: f64) -> f64_ctrl::self_tuning::Output {
     f64_ctrl::self_tuning::Output { u: e, alpha: de }
+}
+
+/// The controller in `f32` (`fuzzy!(.., float = f32)`: the M4F's single-precision FPU).
+#[cfg(feature = "f32")]
+mod f32_ctrl {
+    fuzzy_macros::fuzzy!("../../rules/self_tuning.fz", float = f32);
+}
+
+/// The f32 inference as one symbol.
+#[cfg(feature = "f32")]
+#[inline(never)]
+fn infer_f32(e: f32, de: f32) -> f32_ctrl::self_tuning::Output {
+    f32_ctrl::self_tuning::infer(e, de)
+}
+
+/// The timing baseline for f32.
+#[cfg(feature = "f32")]
+#[inline(never)]
+fn nothing_f32(e: f32, de: f32) -> f32_ctrl::self_tuning::Output {
+    f32_ctrl::self_tuning::Output { u: e, alpha: de }
 }
 
 /// The controller in Q15 fixed point (integer-only, `fuzzy_fixed!`).
@@ -179,9 +199,15 @@ fn main() -> ! {
         infer_f64,
         nothing_f64
     );
-    // f32 goes here once `fuzzy!` takes `float = f32` (issue 9): a module, two wrappers and
-    // `variant!("f32", f32, |e, de| (e as f32, de as f32), |e: f32, de: f32, o: ...| (e as
-    // f64, de as f64, o.u as f64, o.alpha as f64), infer_f32, nothing_f32);`.
+    #[cfg(feature = "f32")]
+    variant!(
+        "f32",
+        f32,
+        |e: f64, de: f64| (e as f32, de as f32),
+        |e: f32, de: f32, o: f32_ctrl::self_tuning::Output| (e as f64, de as f64, o.u as f64, o.alpha as f64),
+        infer_f32,
+        nothing_f32
+    );
     #[cfg(feature = "q15")]
     {
         use q15_ctrl::self_tuning as q;
