@@ -302,7 +302,7 @@ fn check(case: &Case) -> String {
                 widened[o] += 1;
                 bound_at(o, &x)
             };
-            if !(d <= b) && violations.len() < 5 {
+            if (d.is_nan() || d > b) && violations.len() < 5 {
                 violations.push(format!(
                     "{}.{} at point {k} {x:?}: f32 {g:e}, interpreter {w:e} (error {d:e} > bound {b:e})",
                     case.system, sys.outputs[o].var.name

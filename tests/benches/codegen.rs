@@ -9,7 +9,9 @@
 //!    the aggregate sampled at 100 midpoints (hand-written, no allocation).
 //!
 //! Then the scaling of the generated code with the number of inputs (`grid3`, `grid4`:
-//! 7^3 and 7^4 rules), and the macro's expansion time (parse + check + generate + print).
+//! 7^3 and 7^4 rules), the grid path in `f32` (`fuzzy!(.., float = f32)`) beside the same
+//! code in `f64` on the same inputs (group `f32_vs_f64_10k`), and the macro's expansion
+//! time (parse + check + generate + print).
 //!
 //! Run: `cargo bench -p integration-tests --bench codegen`. Each criterion "time" is for
 //! the whole set of 10,000 inputs, so ns per evaluation = time / 10,000 (printed at the end).
@@ -23,6 +25,12 @@ mod paper {
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
     fuzzy::fuzzy!("fixtures/grid4.fz");
+}
+/// The same three systems generated in `f32`.
+mod single {
+    fuzzy::fuzzy!("../rules/self_tuning.fz", float = f32);
+    fuzzy::fuzzy!("fixtures/grid3.fz", float = f32);
+    fuzzy::fuzzy!("fixtures/grid4.fz", float = f32);
 }
 
 const N: usize = 10_000;
@@ -294,6 +302,73 @@ fn scaling_bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// The grid path in `f32` and in `f64`, side by side on the same inputs (the `f32` inputs
+/// are the `f64` ones rounded, converted before timing).
+fn f32_bench(c: &mut Criterion) {
+    let x2 = inputs(2);
+    let x3 = inputs(3);
+    let x4 = inputs(4);
+    let single =
+        |xs: &[Vec<f64>]| -> Vec<Vec<f32>> { xs.iter().map(|v| v.iter().map(|&x| x as f32).collect()).collect() };
+    let (y2, y3, y4) = (single(&x2), single(&x3), single(&x4));
+    let mut group = c.benchmark_group("f32_vs_f64_10k");
+    group.bench_function("self_tuning_f64", |b| {
+        b.iter(|| {
+            black_box(&x2)
+                .iter()
+                .map(|v| {
+                    let o = paper::self_tuning::infer(v[0], v[1]);
+                    o.u + o.alpha
+                })
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("self_tuning_f32", |b| {
+        b.iter(|| {
+            black_box(&y2)
+                .iter()
+                .map(|v| {
+                    let o = single::self_tuning::infer(v[0], v[1]);
+                    o.u + o.alpha
+                })
+                .sum::<f32>()
+        })
+    });
+    group.bench_function("grid3_f64", |b| {
+        b.iter(|| {
+            black_box(&x3)
+                .iter()
+                .map(|v| grids::grid3::infer(v[0], v[1], v[2]).y)
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("grid3_f32", |b| {
+        b.iter(|| {
+            black_box(&y3)
+                .iter()
+                .map(|v| single::grid3::infer(v[0], v[1], v[2]).y)
+                .sum::<f32>()
+        })
+    });
+    group.bench_function("grid4_f64", |b| {
+        b.iter(|| {
+            black_box(&x4)
+                .iter()
+                .map(|v| grids::grid4::infer(v[0], v[1], v[2], v[3]).y)
+                .sum::<f64>()
+        })
+    });
+    group.bench_function("grid4_f32", |b| {
+        b.iter(|| {
+            black_box(&y4)
+                .iter()
+                .map(|v| single::grid4::infer(v[0], v[1], v[2], v[3]).y)
+                .sum::<f32>()
+        })
+    });
+    group.finish();
+}
+
 fn expansion_bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("expansion");
     for (name, path, src) in [
@@ -369,6 +444,27 @@ fn summary() {
     let g3 = time(|| x3.iter().map(|v| grids::grid3::infer(v[0], v[1], v[2]).y).sum());
     let g4 = time(|| x4.iter().map(|v| grids::grid4::infer(v[0], v[1], v[2], v[3]).y).sum());
     let gu = time(|| pairs.iter().map(|&(e, d)| paper::self_tuning::infer_u(e, d)).sum());
+    let p32: Vec<(f32, f32)> = pairs.iter().map(|&(e, d)| (e as f32, d as f32)).collect();
+    let y3: Vec<Vec<f32>> = x3.iter().map(|v| v.iter().map(|&x| x as f32).collect()).collect();
+    let y4: Vec<Vec<f32>> = x4.iter().map(|v| v.iter().map(|&x| x as f32).collect()).collect();
+    let g32 = time(|| {
+        p32.iter()
+            .map(|&(e, d)| {
+                let o = single::self_tuning::infer(e, d);
+                f64::from(o.u + o.alpha)
+            })
+            .sum()
+    });
+    let g3_32 = time(|| {
+        y3.iter()
+            .map(|v| f64::from(single::grid3::infer(v[0], v[1], v[2]).y))
+            .sum()
+    });
+    let g4_32 = time(|| {
+        y4.iter()
+            .map(|v| f64::from(single::grid4::infer(v[0], v[1], v[2], v[3]).y))
+            .sum()
+    });
     let expand = |path: &str, src: &str| {
         let mut best = f64::INFINITY;
         for _ in 0..5 {
@@ -386,6 +482,7 @@ fn summary() {
     println!("  self_tuning u only   generated {gu:7.1}");
     println!("  grid3 (343 rules)    generated {g3:7.1}");
     println!("  grid4 (2401 rules)   generated {g4:7.1}");
+    println!("  f32 (float = f32)    self_tuning {g32:7.1}  grid3 {g3_32:7.1}  grid4 {g4_32:7.1}");
     println!(
         "expansion (load + generate + print), ms: self_tuning {:.2}  grid3 {:.2}  grid4 {:.2}",
         expand("rules/self_tuning.fz", PAPER),
@@ -397,7 +494,7 @@ fn summary() {
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
-    targets = paper_bench, scaling_bench, expansion_bench
+    targets = paper_bench, scaling_bench, f32_bench, expansion_bench
 }
 
 fn main() {

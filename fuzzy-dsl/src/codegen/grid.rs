@@ -230,13 +230,23 @@ impl Grid {
         let nl = nt + 1;
         // Max aggregation: the level of each term is the largest strength concluding it
         // (slot `nt` collects the empty cells). `__max` is a select, not a branch.
+        //
+        // In `f32` each level sits in its own 8-byte slot (`[[f32; 2]; _]`, the second
+        // element unused): with packed `f32` levels LLVM vectorises the centroid's per-pair
+        // terms into 8-byte loads of two levels just written by 4-byte stores, which stall
+        // on store forwarding (measured: the f32 grid3 and grid4 paths 1.3x slower than f64;
+        // `cargo bench -p integration-tests --bench codegen`, group `f32_vs_f64_10k`).
         let zero = ft.zero();
-        let mut levels = quote!(let mut l = [#zero; #nl];);
+        let (init, slot) = match ft {
+            FloatType::F64 => (quote!(#zero), quote!()),
+            FloatType::F32 => (quote!([#zero; 2]), quote!([0])),
+        };
+        let mut levels = quote!(let mut l = [#init; #nl];);
         for j in 0..nc {
             let (t, st) = corner(j);
             levels.extend(quote! {
                 let t = #t;
-                l[t] = __max(l[t], #st);
+                l[t]#slot = __max(l[t]#slot, #st);
             });
         }
         if partition && exact && ops.aggregation == Aggregation::Max {
@@ -252,7 +262,7 @@ impl Grid {
         let (sets, k) = if ops.aggregation == Aggregation::Max {
             let items = (0..nt).map(|t| {
                 let tl = usize_lit(t);
-                quote!(kernel::ImpliedSet::new(#tl, l[#tl]))
+                quote!(kernel::ImpliedSet::new(#tl, l[#tl]#slot))
             });
             (quote!(#levels let sets = [#(#items),*];), nt)
         } else {
@@ -391,6 +401,11 @@ fn max_centroid(
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
     let (area, moment) = crate::plan::max_centroid_sums(out, imp);
     let ls: Vec<Ident> = (0..nt).map(|j| format_ident!("l{}", j)).collect();
+    // The levels' slots (see `Grid::output`: one `[f32; 2]` per level in f32).
+    let unpack = match ft {
+        FloatType::F64 => quote!(let [#(#ls,)* _] = l;),
+        FloatType::F32 => quote!(let [#([#ls, _],)* _] = l;),
+    };
     let ident = |x: &Q| match *x {
         Q::A(j) => format_ident!("a{}", j),
         Q::Sm(j) => format_ident!("sm{}", j),
@@ -467,7 +482,7 @@ fn max_centroid(
         #[inline(always)]
         fn #fname(f: &__Fired) -> #t {
             #levels
-            let [#(#ls,)* _] = l;
+            #unpack
             #per_term
             #per_pair
             let area = #area_sum;
