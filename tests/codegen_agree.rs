@@ -11,7 +11,8 @@
 //! output specialisation (max/min and max/product closed-form centroids, sum aggregation,
 //! a non-partition output through the general defuzzifier, Sugeno), 3- and 4-input grids,
 //! and the general strategy with every shape, operator and defuzzifier (`shapes.fz`: the
-//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling).
+//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling; `norms.fz`: every
+//! T-norm and S-norm of fuzzylite as AND, OR, implication and aggregation).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -27,6 +28,9 @@ mod general {
 }
 mod shapes {
     fuzzy::fuzzy!("fixtures/shapes.fz");
+}
+mod norms {
+    fuzzy::fuzzy!("fixtures/norms.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -49,6 +53,7 @@ fn points(system: &str) -> usize {
         "smooth_som" if cfg!(debug_assertions) => 5_000,
         "shapes_smooth" if cfg!(debug_assertions) => 20_000,
         "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
+        "einstein_hamacher" if cfg!(debug_assertions) => 10_000,
         _ => 100_000,
     }
 }
@@ -333,4 +338,37 @@ agree!(
     "fuzzylite_smooth",
     [0],
     [y]
+);
+
+agree!(
+    einstein_hamacher,
+    "fixtures/norms.fz",
+    norms::einstein_hamacher,
+    "einstein_hamacher",
+    [0, 1],
+    [y]
+);
+agree!(
+    drastic_nilpotent,
+    "fixtures/norms.fz",
+    norms::drastic_nilpotent,
+    "drastic_nilpotent",
+    [0, 1],
+    [y]
+);
+agree!(
+    sampled_norms,
+    "fixtures/norms.fz",
+    norms::sampled_norms,
+    "sampled_norms",
+    [0, 1],
+    [y]
+);
+agree!(
+    table_einstein,
+    "fixtures/norms.fz",
+    norms::table_einstein,
+    "table_einstein",
+    [0, 1],
+    [u]
 );

@@ -557,55 +557,42 @@ impl Checker<'_> {
 
     fn setting(&mut self, s: &ast::Setting, ops: &mut Operators, sugeno: bool) {
         let v = s.value.name.as_str();
-        let set = |found: Option<()>, expected: &'static str| found.ok_or(expected);
         let choices = match s.key.name.as_str() {
-            "and" => set(
-                match v {
-                    "min" => Some(AndOp::Min),
-                    "product" | "prod" => Some(AndOp::Product),
-                    _ => None,
-                }
-                .map(|op| ops.and = op),
-                "min or product",
-            ),
-            "or" => set(
-                match v {
-                    "max" => Some(OrOp::Max),
-                    "probor" | "probsum" | "prob_sum" => Some(OrOp::ProbSum),
-                    _ => None,
-                }
-                .map(|op| ops.or = op),
-                "max or probor",
-            ),
-            "implication" => set(
-                match v {
-                    "min" => Some(Implication::Min),
-                    "product" | "prod" => Some(Implication::Product),
-                    _ => None,
-                }
-                .map(|op| ops.implication = op),
-                "min or product",
-            ),
-            "aggregation" => set(
-                match v {
-                    "max" => Some(Aggregation::Max),
-                    "sum" => Some(Aggregation::Sum),
-                    "bounded_sum" => Some(Aggregation::BoundedSum),
-                    "probor" | "probsum" | "prob_sum" => Some(Aggregation::ProbSum),
-                    _ => None,
-                }
-                .map(|op| ops.aggregation = op),
-                "max, sum, bounded_sum or probor",
-            ),
-            _ => self.defuzzifier(s, ops, sugeno),
+            "and" => crate::norms::tnorm_named(v)
+                .map(|t| ops.and = t)
+                .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
+            "or" => crate::norms::snorm_named(v)
+                .map(|t| ops.or = t)
+                .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
+            "implication" => crate::norms::tnorm_named(v)
+                .map(|t| ops.implication = t)
+                .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
+            "aggregation" => crate::norms::snorm_named(v)
+                .map(|t| ops.aggregation = t)
+                .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
+            _ => self.defuzzifier(s, ops, sugeno).map_err(str::to_string),
         };
         if let Err(expected) = choices {
-            self.error(
-                format!("unknown {} operator `{v}`", s.key.name),
-                s.value.span,
-                "not an operator",
-                format!("`{}` takes {expected}", s.key.name),
-            );
+            let key = s.key.name.as_str();
+            let wrong_family = match key {
+                "and" | "implication" => crate::norms::snorm_named(v).map(|_| ("an S-norm", "`or` and `aggregation`")),
+                "or" | "aggregation" => crate::norms::tnorm_named(v).map(|_| ("a T-norm", "`and` and `implication`")),
+                _ => None,
+            };
+            match wrong_family {
+                Some((family, keys)) => self.error(
+                    format!("`{v}` is {family}, which {keys} take, not `{key}`"),
+                    s.value.span,
+                    family,
+                    format!("`{key}` takes {expected}"),
+                ),
+                None => self.error(
+                    format!("unknown {key} operator `{v}`"),
+                    s.value.span,
+                    "not an operator",
+                    format!("`{key}` takes {expected}"),
+                ),
+            }
             return;
         }
         if s.key.name != "defuzzifier" {

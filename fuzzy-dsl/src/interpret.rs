@@ -117,22 +117,25 @@
 //! ## Rules
 //!
 //! A rule's antecedent is evaluated recursively: `Is` is the membership of the input in
-//! the term; `Not(a)` is `1 - a`; `And([a, b, ...])` folds left from `1` with the system's
-//! AND (`min(p, q)` or `p * q`); `Or([...])` folds left from `0` with the OR (`max(p, q)` or
-//! `p + q - p * q`). (Folding from the identity gives bit-for-bit the same result as
-//! folding from the first element; an empty `And` is 1, an empty `Or` is 0.) The firing
+//! the term; `Not(a)` is `1 - a`; `And([a, b, ...])` folds left from `a` with the system's
+//! AND, a T-norm (`min(p, q)`, `p * q`, ...: [`fuzzy_kernel::TNorm::apply`]); `Or([...])`
+//! folds left from its first operand with the OR, an S-norm (`max(p, q)`,
+//! `p + q - p * q`, ...: [`fuzzy_kernel::SNorm::apply`]), as fuzzylite evaluates its
+//! left-associative tree (an empty `And` is 1, an empty `Or` is 0). The firing
 //! strength is that value times the rule's `weight`. A rule contributes to an output once
 //! for each of its consequents on that output.
 //!
 //! ## Mamdani outputs
 //!
-//! Each rule `r` with a consequent `o is t` and strength `w_r > 0` gives an *implied set*:
-//! `min(w_r, μ_t(y))` ([`Implication::Min`]) or `w_r * μ_t(y)` ([`Implication::Product`]).
-//! They are aggregated pointwise: [`Aggregation::Max`] `max`, [`Aggregation::Sum`] the sum
-//! (in rule order), [`Aggregation::BoundedSum`] `min(1, sum)`, [`Aggregation::ProbSum`] a
-//! fold from 0 in rule order with `acc + v - acc * v`. With `Max`, implied sets on
+//! Each rule `r` with a consequent `o is t` and strength `w_r > 0` gives an *implied set*
+//! `T(w_r, μ_t(y))` with the implication T-norm: `min(w_r, μ_t(y))` ([`Implication::Min`]),
+//! `w_r * μ_t(y)` ([`Implication::Product`]), and so on (as fuzzylite's `Activated` term).
+//! They are aggregated pointwise with the aggregation S-norm folded from 0 in rule order
+//! (as fuzzylite's `Aggregated` term): [`Aggregation::Max`] `max`, [`Aggregation::Sum`]
+//! the sum, [`Aggregation::BoundedSum`] `min(1, acc + v)`, [`Aggregation::ProbSum`]
+//! `acc + v - acc * v`, and so on. With `Max`, implied sets on
 //! the same term are first merged into one with the largest strength (exactly equivalent,
-//! since `max(min(w1, μ), min(w2, μ)) = min(max(w1, w2), μ)` and likewise for product).
+//! since every T-norm is monotone: `max(T(w1, μ), T(w2, μ)) = T(max(w1, w2), μ)`).
 //!
 //! If no rule has `w_r > 0` for the output, the output is its `default`. The defuzzifier
 //! works on the output universe `[lo, hi]` only (terms may extend beyond it). It gives the
@@ -144,9 +147,10 @@
 //!
 //! ### Exact piecewise-linear defuzzification
 //!
-//! When every term of the output is a triangle, trapezoid or points shape and the
-//! aggregation is not [`Aggregation::ProbSum`], the `None` (exact) defuzzifiers work in
-//! closed form. The aggregate is linear between consecutive *breakpoints*: `lo`, `hi`, and,
+//! When every term of the output is a triangle, trapezoid or points shape, the implication
+//! is `min` or `product` and the aggregation `max`, `sum`, `bounded_sum` or `normalized_sum`
+//! (the same as `bounded_sum` on values in `[0, 1]`), the `None` (exact) defuzzifiers work
+//! in closed form. The aggregate is linear between consecutive *breakpoints*: `lo`, `hi`, and,
 //! inside `(lo, hi)`, every foot, peak and plateau end of an active term (every `x_i` of a
 //! points shape), plus for `Min` implication with `w < 1` the points where the term
 //! crosses `w` (`a + w (b - a)` on a rising edge `[a, b]`, `c - w (c - b)` on a falling
@@ -172,8 +176,10 @@
 //! ### Smooth sets
 //!
 //! When some term of the output is smooth (any shape but triangle, trapezoid and points),
-//! or the aggregation is [`Aggregation::ProbSum`] (a product of lines is not a line), the
-//! exact defuzzifiers are numeric. *Special points* are `lo`, `hi` and, inside, the
+//! or the implication or aggregation is another norm ([`Aggregation::ProbSum`], the
+//! Einstein and Hamacher norms: a product or quotient of lines is not a line; the drastic
+//! and nilpotent norms and the bounded difference: kinks and jumps the closed form does not
+//! track), the exact defuzzifiers are numeric. *Special points* are `lo`, `hi` and, inside, the
 //! breakpoints above for piecewise-linear terms, plus for smooth terms the centre and the
 //! points one width away (`mean ± sigma`, `c ± a`, `center ± 2 / slope`) and, for `Min`
 //! implication, where the term crosses `w`. For the newer shapes: `gauss2` gives `m1`, `m2`,
@@ -183,8 +189,9 @@
 //! zero `(s1 c1 - s2 c2) / (s1 - s2)`; the splines `a`, `mid`, `b` (for `pi_shape` of both
 //! halves) and their crossings (`a + (b - a) sqrt(v / 2)` for `v <= 1/2`, else
 //! `b - (b - a) sqrt((1 - v) / 2)`, with `v = w` rising and `v = 1 - w` falling).
-//! With `Max` (`BoundedSum`) aggregation the kinks where the largest implied set changes
-//! (where the sum reaches 1) are added too: each interval between special points is
+//! With `Max` aggregation the kinks where the largest implied set changes, and with the
+//! aggregations that saturate (`bounded_sum`, `normalized_sum`, `nilpotent_maximum`,
+//! `drastic_sum`) where the aggregate reaches 1, are added too: each interval between special points is
 //! sampled at 9 equally spaced points (ends included), and each change between
 //! neighbouring samples is located by bisection down to adjacent floats (one point per
 //! sample step; a change that reverts within one step, an eighth of the interval, is not
@@ -326,7 +333,15 @@ enum Mode {
     Invalid,
 }
 
-fn mode_of(output: &Output, defuzzifier: Defuzzifier, aggregation: Aggregation) -> Mode {
+/// Whether the exact defuzzifiers of Mamdani output `out` work in closed form: its terms
+/// and the implied sets' implication and aggregation are all piecewise linear.
+pub(crate) fn closed_form(out: &Output, implication: Implication, aggregation: Aggregation) -> bool {
+    implication.is_piecewise_linear()
+        && aggregation.is_piecewise_linear()
+        && out.var.terms.iter().all(|t| t.shape.is_piecewise_linear())
+}
+
+fn mode_of(output: &Output, defuzzifier: Defuzzifier, implication: Implication, aggregation: Aggregation) -> Mode {
     let terms = &output.var.terms;
     let all_sugeno = terms.iter().all(|t| t.shape.is_sugeno());
     let any_sugeno = terms.iter().any(|t| t.shape.is_sugeno());
@@ -338,7 +353,7 @@ fn mode_of(output: &Output, defuzzifier: Defuzzifier, aggregation: Aggregation) 
         }
     } else if any_sugeno {
         Mode::Invalid
-    } else if aggregation != Aggregation::ProbSum && terms.iter().all(|t| t.shape.is_piecewise_linear()) {
+    } else if closed_form(output, implication, aggregation) {
         Mode::Pwl
     } else {
         Mode::Smooth
@@ -389,7 +404,7 @@ pub(crate) fn scratch_sizes(out: &Output, ops: crate::model::Operators, sets: us
         .map(|t| t.shape.to_mf().special_point_capacity())
         .max()
         .unwrap_or(6);
-    let smooth = ops.aggregation == Aggregation::ProbSum || !terms.iter().all(|t| t.shape.is_piecewise_linear());
+    let smooth = !closed_form(out, ops.implication, ops.aggregation);
     let method = if ops.defuzzifier.resolution().is_some() {
         Method::Sampled
     } else {
@@ -413,7 +428,14 @@ impl<'s> Evaluator<'s> {
         let modes = system
             .outputs
             .iter()
-            .map(|o| mode_of(o, system.ops.defuzzifier, system.ops.aggregation))
+            .map(|o| {
+                mode_of(
+                    o,
+                    system.ops.defuzzifier,
+                    system.ops.implication,
+                    system.ops.aggregation,
+                )
+            })
             .collect();
         let mut by_output = vec![Vec::new(); n_out];
         for (r, rule) in system.rules.iter().enumerate() {
@@ -618,11 +640,8 @@ impl<'s> Evaluator<'s> {
         for (w, &(how, weight)) in self.strengths.iter_mut().zip(&self.compiled) {
             let value = match how {
                 // The common case, `a and b` on two memberships, without the stack; the
-                // same operations, in the same order, as the general fold from 1.
-                Compiled::And2(i, j) => match and {
-                    AndOp::Min => 1.0f64.min(mu[i]).min(mu[j]),
-                    AndOp::Product => 1.0 * mu[i] * mu[j],
-                },
+                // same operation as the general fold.
+                Compiled::And2(i, j) => and.apply(mu[i], mu[j]),
                 Compiled::Program(start, end) => run(&self.program[start..end], mu, and, or, &mut self.stack),
             };
             *w = value * weight;
@@ -711,7 +730,7 @@ impl<'s> Evaluator<'s> {
         let u = self.system.outputs[o].var.universe;
         let terms = &self.out_mf[o][..];
         let kind = ops.defuzzifier.kind()?;
-        let (imp, agg) = (ops.implication.kernel(), ops.aggregation.kernel());
+        let (imp, agg) = (ops.implication, ops.aggregation);
         let sets = &self.sets[..];
         if let Some(s) = ops.defuzzifier.resolution() {
             let f = |y: f64| fuzzy_kernel::aggregate_at(terms, sets, imp, agg, y);
@@ -752,9 +771,9 @@ enum Op {
     Zero,
     /// Replace the top `a` by `1 - a`.
     Not,
-    /// Replace the top `n` values by their AND, folded left from 1.
+    /// Replace the top `n` values by their AND, folded left from the first.
     And(usize),
-    /// Replace the top `n` values by their OR, folded left from 0.
+    /// Replace the top `n` values by their OR, folded left from the first.
     Or(usize),
 }
 
@@ -798,19 +817,13 @@ fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -
             }
             Op::And(n) => {
                 let from = stack.len().saturating_sub(n);
-                let v = match and {
-                    AndOp::Min => stack[from..].iter().fold(1.0, |acc: f64, &b| acc.min(b)),
-                    AndOp::Product => stack[from..].iter().fold(1.0, |acc, &b| acc * b),
-                };
+                let v = and.fold(stack[from..].iter().copied());
                 stack.truncate(from);
                 stack.push(v);
             }
             Op::Or(n) => {
                 let from = stack.len().saturating_sub(n);
-                let v = match or {
-                    OrOp::Max => stack[from..].iter().fold(0.0, |acc: f64, &b| acc.max(b)),
-                    OrOp::ProbSum => stack[from..].iter().fold(0.0, |acc, &b| acc + b - acc * b),
-                };
+                let v = or.fold(stack[from..].iter().copied());
                 stack.truncate(from);
                 stack.push(v);
             }
@@ -862,7 +875,7 @@ pub fn aggregate_at(
     y: f64,
 ) -> f64 {
     let mf: Vec<Mf<'_, f64>> = terms.iter().map(|t| t.shape.to_mf()).collect();
-    fuzzy_kernel::aggregate_at(&mf, sets, implication.kernel(), aggregation.kernel(), y)
+    fuzzy_kernel::aggregate_at(&mf, sets, implication, aggregation, y)
 }
 
 /// Firing strength of every rule (weight included) at `inputs`, in rule order. All zero
@@ -907,7 +920,7 @@ pub fn aggregated_set(
     let ops = system.ops;
     let var = &system.outputs[output].var;
     let u = var.universe;
-    let (imp, agg) = (ops.implication.kernel(), ops.aggregation.kernel());
+    let (imp, agg) = (ops.implication, ops.aggregation);
     let step = if samples > 1 {
         u.width() / (samples - 1) as f64
     } else {

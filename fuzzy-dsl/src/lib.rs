@@ -27,6 +27,7 @@ pub mod limits;
 #[cfg(feature = "lsp")]
 pub mod lsp;
 pub mod model;
+pub mod norms;
 pub mod parse;
 mod plan;
 #[cfg(feature = "cli")]

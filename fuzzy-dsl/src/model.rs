@@ -188,47 +188,25 @@ pub struct Output {
     pub default: f64,
 }
 
-/// Fuzzy AND (t-norm).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AndOp {
-    /// `min(a, b)`.
-    Min,
-    /// `a * b`.
-    Product,
-}
+/// Fuzzy AND (a T-norm: `min`, `product`, `einstein_product`, ...; see
+/// [`fuzzy_kernel::TNorm`]). `a and b and c` folds left from `a`.
+pub type AndOp = fuzzy_kernel::TNorm;
 
-/// Fuzzy OR (s-norm).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OrOp {
-    /// `max(a, b)`.
-    Max,
-    /// Probabilistic sum `a + b - a b`.
-    ProbSum,
-}
+/// Fuzzy OR (an S-norm: `max`, `probor`, `einstein_sum`, ...; see [`fuzzy_kernel::SNorm`]).
+/// `a or b or c` folds left from `a`.
+pub type OrOp = fuzzy_kernel::SNorm;
 
-/// How a rule's firing strength shapes its consequent set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Implication {
-    /// Clip the consequent at the firing strength.
-    Min,
-    /// Scale the consequent by the firing strength.
-    Product,
-}
+/// How a rule's firing strength `w` shapes its consequent set: `T(w, μ(y))` with a T-norm
+/// ([`fuzzy_kernel::TNorm`]): `min` clips, `product` scales.
+pub type Implication = fuzzy_kernel::TNorm;
 
-/// How the implied sets of all rules are combined into one output set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Aggregation {
-    /// Pointwise maximum.
-    Max,
-    /// Pointwise sum, capped at 1.
-    BoundedSum,
-    /// Pointwise sum (may exceed 1).
-    Sum,
-    /// Probabilistic sum (MATLAB `probor`): the implied sets folded in rule order from 0
-    /// with `a + b - a b`. Not piecewise linear even on piecewise-linear terms, so the exact
-    /// defuzzifiers integrate it numerically (adaptive quadrature, as for smooth terms).
-    ProbSum,
-}
+/// How the implied sets of all rules are combined into one output set: an S-norm
+/// ([`fuzzy_kernel::SNorm`]) folded pointwise from 0 in rule order. `max`, `sum`,
+/// `bounded_sum` and `normalized_sum` of piecewise-linear sets are piecewise linear (the
+/// exact defuzzifiers work in closed form); the others (`probor`, `einstein_sum`, ...) are
+/// not, and the exact defuzzifiers integrate them numerically (adaptive quadrature, as for
+/// smooth terms).
+pub type Aggregation = fuzzy_kernel::SNorm;
 
 /// Where a discretised defuzzifier samples the output universe `[lo, hi]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -283,28 +261,6 @@ impl Grid {
         match self {
             Grid::Midpoint => fuzzy_kernel::Grid::Midpoint,
             Grid::Linspace => fuzzy_kernel::Grid::Linspace,
-        }
-    }
-}
-
-impl Implication {
-    /// The kernel's implication.
-    pub fn kernel(self) -> fuzzy_kernel::Imp {
-        match self {
-            Implication::Min => fuzzy_kernel::Imp::Min,
-            Implication::Product => fuzzy_kernel::Imp::Product,
-        }
-    }
-}
-
-impl Aggregation {
-    /// The kernel's aggregation.
-    pub fn kernel(self) -> fuzzy_kernel::Agg {
-        match self {
-            Aggregation::Max => fuzzy_kernel::Agg::Max,
-            Aggregation::BoundedSum => fuzzy_kernel::Agg::BoundedSum,
-            Aggregation::Sum => fuzzy_kernel::Agg::Sum,
-            Aggregation::ProbSum => fuzzy_kernel::Agg::ProbSum,
         }
     }
 }

@@ -26,6 +26,17 @@ pub(crate) struct Grid {
     pub(crate) and_order: Vec<usize>,
 }
 
+/// Whether `ops` are among the operators the grid strategy is written for (see
+/// [`Grid::detect`]).
+pub(crate) fn classic_operators(ops: &Operators) -> bool {
+    matches!(ops.and, AndOp::Min | AndOp::Product)
+        && matches!(ops.implication, Implication::Min | Implication::Product)
+        && matches!(
+            ops.aggregation,
+            Aggregation::Max | Aggregation::Sum | Aggregation::BoundedSum | Aggregation::ProbSum
+        )
+}
+
 /// The peaks of a triangular partition.
 pub(crate) fn peaks(v: &Variable) -> Vec<f64> {
     v.terms
@@ -38,9 +49,15 @@ pub(crate) fn peaks(v: &Variable) -> Vec<f64> {
 }
 
 impl Grid {
-    /// The grid of `sys`, if it has one.
+    /// The grid of `sys`, if it has one. Only systems with the classic operators have one
+    /// (AND and implication `min` or `product`, aggregation `max`, `sum`, `bounded_sum` or
+    /// `probor`): the specialised code of both the generator and the interpreter (and the C
+    /// emitter) is written for those.
     pub(crate) fn detect(sys: &System) -> Option<Grid> {
         let n = sys.inputs.len();
+        if !classic_operators(&sys.ops) {
+            return None;
+        }
         if n == 0 || n > MAX_INPUTS || !sys.inputs.iter().all(Variable::is_triangular_partition) {
             return None;
         }
@@ -169,7 +186,7 @@ pub(crate) fn max_centroid_sums(out: &Output, imp: Implication) -> (LinearSum, L
                     moment.push((cs - cg, Q::Sm(j)));
                 }
             }
-            Implication::Product => {
+            _ => {
                 area.push((0.5 * (hl + hr), Q::L(j)));
                 moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), Q::L(j)));
             }
@@ -181,7 +198,7 @@ pub(crate) fn max_centroid_sums(out: &Output, imp: Implication) -> (LinearSum, L
                 area.push((-h[k], Q::C(k)));
                 moment.push((-h[k] * (q[k] + 0.5 * h[k]), Q::C(k)));
             }
-            Implication::Product => {
+            _ => {
                 area.push((-1.0, Q::C(k)));
                 moment.push((-1.0, Q::Cm(k)));
             }
@@ -208,7 +225,7 @@ pub(crate) fn sum_centroid_tables(out: &Output, imp: Implication) -> [Vec<f64>; 
                 c2.push(hl * ql + hr * q[j] + hr * hr);
                 c3.push(hl * hl - hr * hr);
             }
-            Implication::Product => {
+            _ => {
                 c1.push(0.5 * (hl + hr));
                 c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
                 c3.push(0.0);

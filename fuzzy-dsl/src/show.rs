@@ -145,24 +145,10 @@ fn operators_text(ops: &Operators) -> String {
 /// The five operator settings as the language writes them: `("and", "min")`, ...,
 /// `("defuzzifier", "centroid")`.
 pub fn operator_settings(ops: &Operators) -> [(&'static str, String); 5] {
-    let and = match ops.and {
-        AndOp::Min => "min",
-        AndOp::Product => "product",
-    };
-    let or = match ops.or {
-        OrOp::Max => "max",
-        OrOp::ProbSum => "probor",
-    };
-    let imp = match ops.implication {
-        Implication::Min => "min",
-        Implication::Product => "product",
-    };
-    let agg = match ops.aggregation {
-        Aggregation::Max => "max",
-        Aggregation::Sum => "sum",
-        Aggregation::BoundedSum => "bounded_sum",
-        Aggregation::ProbSum => "probor",
-    };
+    let and = crate::norms::tnorm(ops.and).fz;
+    let or = crate::norms::snorm(ops.or).fz;
+    let imp = crate::norms::tnorm(ops.implication).fz;
+    let agg = crate::norms::snorm(ops.aggregation).fz;
     [
         ("and", and.to_string()),
         ("or", or.to_string()),

@@ -277,18 +277,43 @@ fn syntax_error_is_located_and_worded() {
     assert!(r.contains("`END_FUZZIFY`"), "{r}");
 }
 
+/// IEC 61131-7's bounded difference and bounded sum, and fuzzylite's names of its other
+/// norms, are read (and written back the same).
+#[test]
+fn every_norm_of_fuzzylite_is_read_and_written() {
+    for (from, to, setting) in [
+        ("AND : MIN;", "AND : BDIF;", "and = bounded_difference"),
+        ("AND : MIN;", "AND : EPROD;", "and = einstein_product"),
+        ("AND : MIN;", "AND : HPROD;", "and = hamacher_product"),
+        ("AND : MIN;", "AND : DPROD;", "and = drastic_product"),
+        ("AND : MIN;", "AND : NMIN;", "and = nilpotent_minimum"),
+        ("ACT : MIN;", "ACT : EPROD;", "implication = einstein_product"),
+        ("ACCU : MAX;", "OR : BSUM;\n    ACCU : MAX;", "or = bounded_sum"),
+        ("ACCU : MAX;", "OR : NMAX;\n    ACCU : MAX;", "or = nilpotent_maximum"),
+        ("ACCU : MAX;", "ACCU : ESUM;", "aggregation = einstein_sum"),
+        ("ACCU : MAX;", "ACCU : HSUM;", "aggregation = hamacher_sum"),
+        ("ACCU : MAX;", "ACCU : DSUM;", "aggregation = drastic_sum"),
+    ] {
+        let text = data("tipper.fcl").replace(from, to);
+        assert_ne!(text, data("tipper.fcl"), "{from}");
+        let m = load_as(Format::Fcl, "t.fcl", text.as_bytes(), Default::default())
+            .unwrap_or_else(|e| panic!("{to}: {e}"))
+            .0;
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(setting), "{to}: want {setting} in\n{shown}");
+        let back = export(&m, Format::Fcl).unwrap();
+        let word = to.rsplit(": ").next().unwrap();
+        assert!(back.contains(word), "{to}: want {word} in\n{back}");
+    }
+}
+
 #[test]
 fn unsupported_operators_are_located() {
-    let text = data("tipper.fcl").replace("AND : MIN;", "AND : BDIF;");
+    let text = data("tipper.fcl").replace("AND : MIN;", "AND : XPROD;");
     let r = rendered(&fcl_err(&text));
-    assert!(
-        r.contains("`AND : BDIF` (the bounded difference) is not supported"),
-        "{r}"
-    );
+    assert!(r.contains("the AND operator `XPROD` is not supported"), "{r}");
+    assert!(r.contains("BDIF (or fuzzylite's DPROD"), "{r}");
     assert!(r.contains("bad.fcl:40:11"), "{r}");
-    let text = data("tipper.fcl").replace("ACCU : MAX;", "OR : BSUM;\n    ACCU : MAX;");
-    let r = rendered(&fcl_err(&text));
-    assert!(r.contains("`OR : BSUM` (the bounded sum) is not supported"), "{r}");
     let text = data("tipper.fcl").replace("METHOD : COG;", "METHOD : COGF;");
     let r = rendered(&fcl_err(&text));
     assert!(r.contains("method `COGF` is not supported"), "{r}");

@@ -730,6 +730,21 @@ fn export_refuses_what_fis_cannot_say() {
             "the defuzzifier `centroid(100)`",
         ),
         (
+            "if x is lo and z is hi then y is lo",
+            "and = einstein_product",
+            "einstein_product and (MATLAB's and is min or prod; .fll has it)",
+        ),
+        (
+            "if x is lo or z is hi then y is lo",
+            "or = hamacher_sum",
+            "hamacher_sum or",
+        ),
+        (
+            "if x is lo then y is lo",
+            "implication = drastic_product",
+            "drastic_product implication",
+        ),
+        (
             "if x is lo and (x is mid or z is hi) then y is lo",
             "",
             "the rule `if x is lo and (x is mid or z is hi) then y is lo`",
@@ -777,4 +792,41 @@ fn export_refuses_what_fis_cannot_say() {
     let e = export(&two, Format::Fis).unwrap_err().to_string();
     assert!(e.contains("2 systems in one file"), "{e}");
     assert!(fuzzy_dsl::interop::fis::export_system(&two.systems[1]).is_ok());
+}
+
+/// fuzzylite's `.fis` exporter names the norms MATLAB lacks by their `.fz` names
+/// (`AndMethod='einstein_product'`); they are read.
+#[test]
+fn fuzzylite_norm_names_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "AndMethod='min'",
+            "AndMethod='einstein_product'",
+            "and = einstein_product",
+        ),
+        (
+            "OrMethod='max'",
+            "OrMethod='nilpotent_maximum'",
+            "or = nilpotent_maximum",
+        ),
+        (
+            "ImpMethod='min'",
+            "ImpMethod='hamacher_product'",
+            "implication = hamacher_product",
+        ),
+        (
+            "AggMethod='max'",
+            "AggMethod='normalized_sum'",
+            "aggregation = normalized_sum",
+        ),
+        ("AggMethod='max'", "AggMethod='sum'", "aggregation = sum"),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
 }

@@ -314,8 +314,8 @@ fn constructs_not_in_the_language_are_named_and_located() {
         ),
         (
             "implication: Minimum",
-            "implication: EinsteinProduct",
-            "the T-norm `EinsteinProduct` as implication is not supported yet (t.fll:13:16)",
+            "implication: NormFunction",
+            "the T-norm `NormFunction` as implication is not supported yet (t.fll:13:16)",
         ),
         (
             "implication: Minimum",
@@ -533,4 +533,103 @@ fn fuzzylite_terms_match_pyfuzzylite() {
         rows += 1;
     }
     assert_eq!(rows, 281);
+}
+
+/// `text` with the settings of one `tools/fuzzylite_variants.py` variant replaced (the
+/// script's `apply`): `key: value` replaces every line with that key, `rule N: text` the N-th
+/// rule.
+fn apply_variant(text: &str, variant: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for setting in variant.split(';').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = setting.split_once(':').unwrap();
+        let (key, value) = (key.trim(), value.trim());
+        if let Some(n) = key.strip_prefix("rule ") {
+            let n: usize = n.trim().parse().unwrap();
+            let i = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.trim_start().starts_with("rule:"))
+                .nth(n - 1)
+                .unwrap()
+                .0;
+            lines[i] = format!("  rule: {value}");
+            continue;
+        }
+        let mut hit = false;
+        for l in lines.iter_mut() {
+            if l.trim_start().starts_with(&format!("{key}:")) {
+                *l = format!("  {key}: {value}");
+                hit = true;
+            }
+        }
+        assert!(hit, "variant `{variant}`: no `{key}:` line");
+    }
+    lines.join("\n") + "\n"
+}
+
+/// Every variant of `tests/data/fuzzylite/NAME.fll` (its `.variants` file) against
+/// pyfuzzylite 8.0.6's outputs in `NAME.expected.csv` (`python3 tools/fuzzylite_variants.py
+/// ...`): imported with fuzzylite's sampling (`centroid(1000, midpoint)`), every point within
+/// `sampled_tol` of the output range; imported exact, within `exact_tol` of the sampled
+/// result for the variants not listed in `loose`; exported to FLL and read back with the same
+/// operators (whose aggregates jump, so the midpoint rule
+/// on 1000 samples is only within about a sample width of the exact centroid), and within
+/// `loose_tol` for those. Returns the number of (variant, point) pairs compared.
+fn variants_match_pyfuzzylite(name: &str, sampled_tol: f64, exact_tol: f64, loose: &[&str], loose_tol: f64) -> usize {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let text = std::fs::read_to_string(dir.join(format!("{name}.fll"))).unwrap();
+    let csv = std::fs::read_to_string(dir.join(format!("{name}.expected.csv"))).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|s| s.parse().unwrap()).collect())
+        .collect();
+    let sampled = ImportOptions { native_sampling: true };
+    let mut compared = 0;
+    for (k, variant) in header.iter().enumerate().skip(2) {
+        let v = apply_variant(&text, variant);
+        let s = fll_with(&v, sampled).unwrap_or_else(|e| panic!("{variant}: {e}")).0;
+        let e = fll(&v);
+        // Written back as FLL, read again: the same model.
+        let again = fll(&export(&e, Format::Fll).unwrap());
+        assert_eq!(again.systems[0].ops, e.systems[0].ops, "{variant}");
+        assert_eq!(again.systems[0].rules.len(), e.systems[0].rules.len(), "{variant}");
+        let (s, e) = (&s.systems[0], &e.systems[0]);
+        let range = s.outputs[0].var.universe.hi - s.outputs[0].var.universe.lo;
+        let tol = if loose.iter().any(|l| variant.contains(l)) {
+            loose_tol
+        } else {
+            exact_tol
+        };
+        for row in &rows {
+            let got = evaluate(s, &row[..2]).unwrap()[0];
+            assert!(
+                (got - row[k]).abs() <= sampled_tol * range,
+                "{variant} at {:?}: fz {got}, pyfuzzylite {}",
+                &row[..2],
+                row[k]
+            );
+            let exact = evaluate(e, &row[..2]).unwrap()[0];
+            assert!(
+                (exact - got).abs() <= tol * range,
+                "{variant} at {:?}: exact {exact}, sampled {got}",
+                &row[..2]
+            );
+            compared += 1;
+        }
+    }
+    compared
+}
+
+/// Every T-norm (as conjunction and implication) and S-norm (as disjunction and
+/// aggregation) of fuzzylite on `tests/data/fuzzylite/norms.fll`: 16 variants × 281 points,
+/// measured within 5.6e-15 of the output range of pyfuzzylite 8.0.6 with the same sampling
+/// (1000 midpoints); the exact centroid within 5.0e-6 of that (the midpoint rule's error),
+/// 5.3e-4 where the nilpotent norms make the aggregate jump.
+#[test]
+fn norms_match_pyfuzzylite() {
+    assert_eq!(
+        variants_match_pyfuzzylite("norms", 1e-14, 1e-5, &["Nilpotent"], 1e-3),
+        16 * 281
+    );
 }

@@ -31,7 +31,7 @@ mod smooth;
 
 pub use float::Float;
 pub use mf::{triangle, Mf};
-pub use ops::{aggregate_at, finish, imply, Agg, Grid, Imp, ImpliedSet, Kind, MAX_TOLERANCE};
+pub use ops::{aggregate_at, finish, imply, Agg, Grid, Imp, ImpliedSet, Kind, SNorm, TNorm, MAX_TOLERANCE};
 pub use pwl::Seg;
 pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 
@@ -45,8 +45,9 @@ pub mod defuzzify {
 /// How a Mamdani output is defuzzified.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
-    /// Exact: closed form when every term is piecewise linear and the aggregation is not
-    /// `ProbSum`, else numeric.
+    /// Exact: closed form when every term is piecewise linear and so are the implication
+    /// and the aggregation ([`TNorm::is_piecewise_linear`], [`SNorm::is_piecewise_linear`]),
+    /// else numeric.
     Exact,
     /// Sampled (no scratch space needed).
     Sampled,

@@ -4,26 +4,165 @@
 use crate::float::Float;
 use crate::mf::Mf;
 
-/// Implication: how a rule's firing strength shapes its consequent's set.
+/// A T-norm (fuzzy AND): the conjunction of a rule's antecedent, and the implication of
+/// its consequent (`apply(w, μ)`). fuzzylite's names are in brackets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Imp {
-    /// `min(w, μ)` (clip).
+pub enum TNorm {
+    /// `min(a, b)` (`Minimum`).
     Min,
-    /// `w μ` (scale).
+    /// `a b` (`AlgebraicProduct`).
     Product,
+    /// `max(0, a + b - 1)` (`BoundedDifference`, the Łukasiewicz T-norm).
+    BoundedDifference,
+    /// `min(a, b)` if `max(a, b) == 1`, else 0 (`DrasticProduct`).
+    DrasticProduct,
+    /// `a b / (2 - (a + b - a b))` (`EinsteinProduct`).
+    EinsteinProduct,
+    /// `a b / (a + b - a b)`, 0 when `a + b == 0` (`HamacherProduct`).
+    HamacherProduct,
+    /// `min(a, b)` if `a + b > 1`, else 0 (`NilpotentMinimum`).
+    NilpotentMin,
 }
 
-/// Aggregation of the implied sets of one output, pointwise.
+/// An S-norm (fuzzy OR): the disjunction of a rule's antecedent, and the aggregation of
+/// the implied sets of an output (folded from 0 in rule order). fuzzylite's names are in
+/// brackets.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Agg {
-    /// `max`.
+pub enum SNorm {
+    /// `max(a, b)` (`Maximum`).
     Max,
-    /// The sum, in order.
-    Sum,
-    /// `min(1, sum)`.
-    BoundedSum,
-    /// `acc + v - acc v`, folded from 0 in order.
+    /// `a + b - a b` (`AlgebraicSum`, MATLAB's `probor`).
     ProbSum,
+    /// `min(1, a + b)` (`BoundedSum`).
+    BoundedSum,
+    /// `max(a, b)` if `min(a, b) == 0`, else 1 (`DrasticSum`).
+    DrasticSum,
+    /// `(a + b) / (1 + a b)` (`EinsteinSum`).
+    EinsteinSum,
+    /// `(a + b - 2 a b) / (1 - a b)`, 1 when `a b == 1` (`HamacherSum`).
+    HamacherSum,
+    /// `max(a, b)` if `a + b < 1`, else 1 (`NilpotentMaximum`).
+    NilpotentMax,
+    /// `(a + b) / max(1, a + b)` (`NormalizedSum`; for values in `[0, 1]` the same as
+    /// `BoundedSum`).
+    NormalizedSum,
+    /// `a + b`, which may exceed 1 (`UnboundedSum`; MATLAB's `sum`).
+    Sum,
+}
+
+/// Implication: how a rule's firing strength `w` shapes its consequent's set, `T(w, μ)`.
+pub type Imp = TNorm;
+
+/// Aggregation of the implied sets of one output, pointwise: `S` folded from 0 in order.
+pub type Agg = SNorm;
+
+impl TNorm {
+    /// `a ⊗ b`, exactly pyfuzzylite's formula, operation for operation.
+    #[inline(always)]
+    pub fn apply<F: Float>(self, a: F, b: F) -> F {
+        match self {
+            TNorm::Min => {
+                if b < a {
+                    b
+                } else {
+                    a
+                }
+            }
+            TNorm::Product => a * b,
+            TNorm::BoundedDifference => F::ZERO.max(a + b - F::ONE),
+            TNorm::DrasticProduct => {
+                if a.max(b) == F::ONE {
+                    a.min(b)
+                } else {
+                    F::ZERO
+                }
+            }
+            TNorm::EinsteinProduct => (a * b) / (F::TWO - (a + b - a * b)),
+            TNorm::HamacherProduct => {
+                if a + b != F::ZERO {
+                    (a * b) / (a + b - a * b)
+                } else {
+                    F::ZERO
+                }
+            }
+            TNorm::NilpotentMin => {
+                if a + b > F::ONE {
+                    a.min(b)
+                } else {
+                    F::ZERO
+                }
+            }
+        }
+    }
+
+    /// `a_0 ⊗ a_1 ⊗ ...` folded left from the first value (as fuzzylite's left-associative
+    /// tree computes `a and b and c`); 1 for no values.
+    #[inline]
+    pub fn fold<F: Float>(self, values: impl IntoIterator<Item = F>) -> F {
+        let mut it = values.into_iter();
+        match it.next() {
+            Some(first) => it.fold(first, |acc, v| self.apply(acc, v)),
+            None => F::ONE,
+        }
+    }
+
+    /// Whether `T(w, μ)` of a piecewise-linear `μ` is piecewise linear with no kinks but the
+    /// clip crossings the kernel knows (`Min`, `Product`): the closed-form path applies.
+    pub const fn is_piecewise_linear(self) -> bool {
+        matches!(self, TNorm::Min | TNorm::Product)
+    }
+}
+
+impl SNorm {
+    /// `a ⊕ b`, exactly pyfuzzylite's formula, operation for operation.
+    #[inline(always)]
+    pub fn apply<F: Float>(self, a: F, b: F) -> F {
+        match self {
+            SNorm::Max => a.max(b),
+            SNorm::ProbSum => a + b - a * b,
+            SNorm::BoundedSum => F::ONE.min(a + b),
+            SNorm::DrasticSum => {
+                if a.min(b) == F::ZERO {
+                    a.max(b)
+                } else {
+                    F::ONE
+                }
+            }
+            SNorm::EinsteinSum => (a + b) / (F::ONE + a * b),
+            SNorm::HamacherSum => {
+                if a * b != F::ONE {
+                    (a + b - F::TWO * a * b) / (F::ONE - a * b)
+                } else {
+                    F::ONE
+                }
+            }
+            SNorm::NilpotentMax => {
+                if a + b < F::ONE {
+                    a.max(b)
+                } else {
+                    F::ONE
+                }
+            }
+            SNorm::NormalizedSum => (a + b) / F::ONE.max(a + b),
+            SNorm::Sum => a + b,
+        }
+    }
+
+    /// `a_0 ⊕ a_1 ⊕ ...` folded left from the first value; 0 for no values.
+    #[inline]
+    pub fn fold<F: Float>(self, values: impl IntoIterator<Item = F>) -> F {
+        let mut it = values.into_iter();
+        match it.next() {
+            Some(first) => it.fold(first, |acc, v| self.apply(acc, v)),
+            None => F::ZERO,
+        }
+    }
+
+    /// Whether the aggregate of piecewise-linear implied sets is piecewise linear and the
+    /// closed-form path knows its kinks (`Max`, `Sum`, `BoundedSum`, `NormalizedSum`).
+    pub const fn is_piecewise_linear(self) -> bool {
+        matches!(self, SNorm::Max | SNorm::Sum | SNorm::BoundedSum | SNorm::NormalizedSum)
+    }
 }
 
 /// What a defuzzifier looks for.
@@ -97,19 +236,10 @@ pub(crate) fn positive<F: Float>(x: F) -> bool {
     x > F::ZERO
 }
 
-/// The implied membership of one rule: `min(w, mu)` or `w mu`.
+/// The implied membership of one rule: `T(w, μ)` ([`TNorm::apply`]).
 #[inline(always)]
 pub fn imply<F: Float>(imp: Imp, w: F, mu: F) -> F {
-    match imp {
-        Imp::Min => {
-            if mu < w {
-                mu
-            } else {
-                w
-            }
-        }
-        Imp::Product => w * mu,
-    }
+    imp.apply(w, mu)
 }
 
 /// The aggregated membership at `y` of `sets` on `terms` (sets on a missing term are
@@ -123,17 +253,9 @@ pub fn aggregate_at<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: 
         }
         let Some(t) = terms.get(s.term) else { continue };
         let v = imply(imp, s.strength, t.at(y));
-        acc = match agg {
-            Agg::Max => acc.max(v),
-            Agg::ProbSum => acc + v - acc * v,
-            Agg::Sum | Agg::BoundedSum => acc + v,
-        };
+        acc = agg.apply(acc, v);
     }
-    if agg == Agg::BoundedSum {
-        acc.min(F::ONE)
-    } else {
-        acc
-    }
+    acc
 }
 
 /// The term of the largest implied set at `y` (`usize::MAX` where none is positive): the

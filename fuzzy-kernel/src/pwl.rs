@@ -37,8 +37,13 @@ pub struct PwlScratch<'b, F> {
 ///
 /// The breakpoints are `lo`, `hi` and the special points of every set; on each interval
 /// between them every implied set is a line, and the aggregate is one segment (`Sum`),
-/// one or two split where the sum crosses 1 (`BoundedSum`), or the upper envelope split at
-/// every pairwise crossing (`Max`). `ProbSum` is not piecewise linear and gives nothing.
+/// one or two split where the sum crosses 1 (`BoundedSum`, `NormalizedSum`), or the upper
+/// envelope split at every pairwise crossing (`Max`). The other aggregations are not
+/// piecewise linear and give nothing; so do implications other than `Min` and `Product`
+/// (see [`SNorm::is_piecewise_linear`], [`TNorm::is_piecewise_linear`]).
+///
+/// [`SNorm::is_piecewise_linear`]: crate::SNorm::is_piecewise_linear
+/// [`TNorm::is_piecewise_linear`]: crate::TNorm::is_piecewise_linear
 #[allow(clippy::too_many_arguments)]
 pub fn segments<F: Float>(
     terms: &[Mf<'_, F>],
@@ -79,12 +84,13 @@ pub fn segments<F: Float>(
             1 => {
                 let (g0, g1) = vals[0];
                 match agg {
-                    Agg::BoundedSum => push(p, q, g0.min(F::ONE), g1.min(F::ONE)),
-                    _ => push(p, q, g0, g1),
+                    Agg::BoundedSum | Agg::NormalizedSum => push(p, q, g0.min(F::ONE), g1.min(F::ONE)),
+                    Agg::Max | Agg::Sum => push(p, q, g0, g1),
+                    _ => {}
                 }
             }
             _ => match agg {
-                Agg::Sum | Agg::BoundedSum => {
+                Agg::Sum | Agg::BoundedSum | Agg::NormalizedSum => {
                     let (mut s0, mut s1) = (F::ZERO, F::ZERO);
                     for &(g0, g1) in vals {
                         s0 += g0;
@@ -105,8 +111,8 @@ pub fn segments<F: Float>(
                         push(p, q, s0.min(one), s1.min(one));
                     }
                 }
-                Agg::ProbSum => {}
                 Agg::Max => envelope(vals, p, q, &mut *scratch.splits, &mut push),
+                _ => {}
             },
         }
     }

@@ -111,8 +111,11 @@ pub fn defuzzify<F: Float>(
     special_points(terms, sets, imp, lo, hi, &mut pts);
     match agg {
         Agg::Max => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
-        Agg::BoundedSum => add_crossings(&|y: F| usize::from(f(y) >= F::ONE), &mut pts),
-        Agg::Sum | Agg::ProbSum => {}
+        // The aggregations that saturate at 1 have a kink or a jump where they reach it.
+        Agg::BoundedSum | Agg::NormalizedSum | Agg::NilpotentMax | Agg::DrasticSum => {
+            add_crossings(&|y: F| usize::from(f(y) >= F::ONE), &mut pts)
+        }
+        Agg::Sum | Agg::ProbSum | Agg::EinsteinSum | Agg::HamacherSum => {}
     }
     let pts = pts.as_slice();
     match kind {
@@ -260,10 +263,22 @@ fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>])
     (n, t0, t1)
 }
 
-/// Centroid by adaptive quadrature; `None` when the area is not positive.
+/// Whether a computed `area` over `[pts[0], pts[last]]` is an area at all: above
+/// `1e-13 (hi - lo)`, the quadrature's relative floor times the universe width (so a set
+/// that is non-zero only at isolated points, which the quadrature may sample exactly, e.g.
+/// a drastic product implied set at a triangle's peak, has none).
+fn has_area<F: Float>(area: F, pts: &[F]) -> bool {
+    let width = match (pts.first(), pts.last()) {
+        (Some(&lo), Some(&hi)) => hi - lo,
+        _ => F::ZERO,
+    };
+    positive(area) && area > F::of(REL_TOL) * width
+}
+
+/// Centroid by adaptive quadrature; `None` when there is no area ([`has_area`]).
 fn centroid<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> Option<F> {
     let (_, area, moment) = integrate(f, pts, pieces);
-    if positive(area) {
+    if has_area(area, pts) {
         Some(moment / area)
     } else {
         None
@@ -275,7 +290,7 @@ fn centroid<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) 
 /// start, y]`, at most 200) until the bracket cannot shrink; the upper end of the bracket.
 fn bisector<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> Option<F> {
     let (n, area, _) = integrate(f, pts, pieces);
-    if !positive(area) {
+    if !has_area(area, pts) {
         return None;
     }
     let target = F::HALF * area;

@@ -40,7 +40,7 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
     }
 }
 
-/// The antecedent as an expression, folding from the identity as the interpreter does.
+/// The antecedent as an expression, folding as the interpreter does.
 fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
     match a {
         Antecedent::Is { input, term } => {
@@ -56,26 +56,35 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
             quote!((1.0 - #a))
         }
         Antecedent::And(list) => {
-            let parts = list.iter().map(|p| antecedent(sys, p));
-            match sys.ops.and {
-                AndOp::Min => quote!(1.0f64 #(.min(#parts))*),
-                AndOp::Product => quote!((1.0f64 #(* #parts)*)),
-            }
+            let t = format_ident!("{}", format!("{:?}", sys.ops.and));
+            fold(
+                list.iter().map(|p| antecedent(sys, p)),
+                quote!(kernel::TNorm::#t),
+                quote!(1.0f64),
+            )
         }
         Antecedent::Or(list) => {
-            let parts: Vec<TokenStream> = list.iter().map(|p| antecedent(sys, p)).collect();
-            match sys.ops.or {
-                OrOp::Max => quote!(0.0f64 #(.max(#parts))*),
-                OrOp::ProbSum => {
-                    let mut acc = quote!(0.0f64);
-                    for p in parts {
-                        acc = quote!({ let p: f64 = #acc; let q: f64 = #p; p + q - p * q });
-                    }
-                    acc
-                }
-            }
+            let s = format_ident!("{}", format!("{:?}", sys.ops.or));
+            fold(
+                list.iter().map(|p| antecedent(sys, p)),
+                quote!(kernel::SNorm::#s),
+                quote!(0.0f64),
+            )
         }
     }
+}
+
+/// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
+/// `fold` (and fuzzylite) computes it; `empty` when there are no parts.
+fn fold(parts: impl Iterator<Item = TokenStream>, norm: TokenStream, empty: TokenStream) -> TokenStream {
+    let mut acc: Option<TokenStream> = None;
+    for p in parts {
+        acc = Some(match acc {
+            None => p,
+            Some(a) => quote!(#norm.apply(#a, #p)),
+        });
+    }
+    acc.unwrap_or(empty)
 }
 
 /// Emit the code of the system.
@@ -281,14 +290,14 @@ pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize) -> (TokenStream,
     let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
     let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
     let default = f64_lit(out.default);
-    let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let imp = format_ident!("{}", format!("{:?}", ops.implication));
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
     let kind = format_ident!(
         "{}",
         format!("{:?}", ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean))
     );
     let args = quote!(&#tab, &sets, kernel::Imp::#imp, kernel::Agg::#agg);
-    let pwl = ops.aggregation != Aggregation::ProbSum && terms.iter().all(|t| t.shape.is_piecewise_linear());
+    let pwl = crate::interpret::closed_form(out, ops.implication, ops.aggregation);
     let sizes = crate::interpret::scratch_sizes(out, ops, k);
     let scratch = format_ident!("OUT_{}_SCRATCH", name);
     let fuzzy_kernel::Sizes {

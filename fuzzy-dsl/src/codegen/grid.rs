@@ -93,7 +93,7 @@ impl Grid {
                 let rest = &terms[1..];
                 match sys.ops.and {
                     AndOp::Min => rest.iter().fold(quote!(#first), |acc, r| quote!(__min(#acc, #r))),
-                    AndOp::Product => quote!(#first #(* #rest)*),
+                    _ => quote!(#first #(* #rest)*),
                 }
             })
             .collect();
@@ -414,7 +414,7 @@ fn max_centroid(
                     let #c = #c - #c * #c;
                 });
             }
-            Implication::Product => {
+            _ => {
                 // The minimum of two scaled neighbours is a triangle over the segment
                 // with its apex where a (1 - t) = b t.
                 let m = format_ident!("cm{}", k);
@@ -507,7 +507,7 @@ fn sum_centroid(
                 area += #ta[t] * a;
                 moment += #tm[t] * a + #ts[t] * (w * (0.5 - w * w * (1.0 / 6.0)));
             },
-            Implication::Product => quote! {
+            _ => quote! {
                 let t = #t;
                 let w = #s;
                 area += #ta[t] * w;

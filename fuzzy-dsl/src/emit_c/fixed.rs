@@ -206,7 +206,7 @@ fn bound(sys: &System, grid: &Grid, o: usize, fx: Fx, e_a_m: impl Fn(f64) -> (f6
     let n = sys.inputs.len() as i32;
     let l_min = match sys.ops.and {
         AndOp::Min => w_min / 2.0,
-        AndOp::Product => w_min / 2f64.powi(n),
+        _ => w_min / 2f64.powi(n),
     };
     let (e_a, e_m, a_min) = e_a_m(l_min);
     if a_min.is_nan() || a_min <= e_a {
@@ -223,7 +223,7 @@ fn strength_error(sys: &System, inputs: &[InputPlan], weighted: bool, fx: Fx) ->
     let e: Vec<f64> = inputs.iter().map(|p| p.e_mu * lsb).collect();
     let mut s = match sys.ops.and {
         AndOp::Min => e.iter().copied().fold(0.0, f64::max),
-        AndOp::Product => e.iter().sum::<f64>() + (e.len() as f64 - 1.0) * 0.5 * lsb,
+        _ => e.iter().sum::<f64>() + (e.len() as f64 - 1.0) * 0.5 * lsb,
     };
     if weighted {
         s += lsb; // the weight's rounding and the product's
@@ -327,7 +327,7 @@ fn out_fixed(
                         cm.push((hl * ql + hr * q[j] + hr * hr) / 2.0);
                         cs.push((hl * hl - hr * hr) / 6.0);
                     }
-                    Implication::Product => {
+                    _ => {
                         ca.push(0.5 * (hl + hr));
                         cm.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
                         cs.push(0.0);
@@ -349,7 +349,7 @@ fn out_fixed(
             let quant = 2f64.powi(-(c as i32)) + 0.5 * 2f64.powi(-((c + fx.f - pre) as i32)) / nc as f64;
             let (pa, ps) = match imp {
                 Implication::Min => (2.0 * e_s + 0.5 * lsb, 3.0 * e_s + lsb),
-                Implication::Product => (e_s, 0.0),
+                _ => (e_s, 0.0),
             };
             let ma = ca.iter().map(|x| x.abs()).fold(0.0, f64::max);
             let mm = cm.iter().map(|x| x.abs()).fold(0.0, f64::max);
@@ -359,7 +359,7 @@ fn out_fixed(
             let bound = bound(sys, grid, o, fx, |l| {
                 let piece = match imp {
                     Implication::Min => l * (2.0 - l),
-                    Implication::Product => l,
+                    _ => l,
                 };
                 let a_min = ca.iter().map(|x| x * piece).fold(f64::INFINITY, f64::min);
                 (e_a, e_m, a_min)
@@ -545,7 +545,7 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             AndOp::Min => terms[1..]
                 .iter()
                 .fold(terms[0].clone(), |acc, t| format!("fz_min({acc}, {t})")),
-            AndOp::Product => terms[1..].iter().fold(terms[0].clone(), |acc, t| mul(&acc, t)),
+            _ => terms[1..].iter().fold(terms[0].clone(), |acc, t| mul(&acc, t)),
         };
         let _ = writeln!(fire, "    fz_f.s[{j}] = {s};");
     }

@@ -88,7 +88,7 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             AndOp::Min => terms[1..]
                 .iter()
                 .fold(terms[0].clone(), |acc, t| format!("fz_min({acc}, {t})")),
-            AndOp::Product => terms.join(" * "),
+            _ => terms.join(" * "),
         };
         let _ = writeln!(fire, "    fz_f.s[{j}] = {s};");
     }
@@ -274,7 +274,7 @@ fn output(
                             );
                         }
                     }
-                    Implication::Product => {
+                    _ => {
                         let _ = writeln!(body, "    const {ty} a{j} = l{j};");
                     }
                 }
@@ -289,7 +289,7 @@ fn output(
                             "    {ty} c{k} = fz_min(fz_min({a}, {b}), {half});\n    c{k} = c{k} - c{k} * c{k};"
                         );
                     }
-                    Implication::Product => {
+                    _ => {
                         let hk = l(q[k + 1] - q[k]);
                         let qk = l(q[k]);
                         let zero = l(0.0);
@@ -355,7 +355,7 @@ fn output(
                             six = l(6.0)
                         );
                     }
-                    Implication::Product => {
+                    _ => {
                         let _ = writeln!(
                             body,
                             "    t = {t};\n    w = {s};\n    area += OUT_{name}_AREA[t] * w;\n    moment += OUT_{name}_MOMENT[t] * w;"

@@ -120,6 +120,18 @@ pub enum EmitCError {
         /// The system.
         system: String,
     },
+    /// The system's operators are not the classic ones the C emitter is written for.
+    #[error(
+        "system `{system}` uses `{setting} = {name}`; the C emitter supports only `and` and `implication` min or product and `aggregation` max, sum, bounded_sum or probor so far"
+    )]
+    Operators {
+        /// The system.
+        system: String,
+        /// The setting (`and`, `implication`, `aggregation`).
+        setting: &'static str,
+        /// The operator's `.fz` name.
+        name: &'static str,
+    },
     /// One output needs a defuzzifier the C emitter does not have in closed form.
     #[error("output `{output}` of system `{system}` cannot be emitted as {number}: {why}")]
     Output {
@@ -185,6 +197,14 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
                 name: n.to_string(),
             });
         }
+    }
+    if !crate::plan::classic_operators(&sys.ops) {
+        let (setting, name) = crate::norms::unusual_operator(&sys.ops);
+        return Err(EmitCError::Operators {
+            system: sys.name.clone(),
+            setting,
+            name,
+        });
     }
     let grid = Grid::detect(sys).ok_or_else(|| EmitCError::NotGrid {
         system: sys.name.clone(),
@@ -379,7 +399,7 @@ fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, Em
                         c2.push(hl * ql + hr * q[j] + hr * hr);
                         c3.push(hl * hl - hr * hr);
                     }
-                    Implication::Product => {
+                    _ => {
                         c1.push(0.5 * (hl + hr));
                         c2.push(hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0));
                         c3.push(0.0);
@@ -423,7 +443,7 @@ fn max_plan(out: &Output, imp: Implication, q: &[f64], h: &[f64]) -> OutPlan {
                     moment.push((cs - cg, Piece::Sm(j)));
                 }
             }
-            Implication::Product => {
+            _ => {
                 area.push((0.5 * (hl + hr), Piece::A(j)));
                 moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), Piece::A(j)));
             }
@@ -435,7 +455,7 @@ fn max_plan(out: &Output, imp: Implication, q: &[f64], h: &[f64]) -> OutPlan {
                 area.push((-h[k], Piece::C(k)));
                 moment.push((-h[k] * (q[k] + 0.5 * h[k]), Piece::C(k)));
             }
-            Implication::Product => {
+            _ => {
                 area.push((-1.0, Piece::C(k)));
                 moment.push((-1.0, Piece::Cm(k)));
             }

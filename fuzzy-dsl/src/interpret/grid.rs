@@ -148,8 +148,8 @@ impl<'s> FastGrid<'s> {
             bits: (0..nc).map(|j| (0..n).map(|i| g.bit(j, i)).collect()).collect(),
             and_order: g.and_order.clone(),
             outputs,
-            imp: sys.ops.implication.kernel(),
-            agg: sys.ops.aggregation.kernel(),
+            imp: sys.ops.implication,
+            agg: sys.ops.aggregation,
             kind: sys.ops.defuzzifier.kind(),
             sampling: sys.ops.defuzzifier.resolution(),
             x: vec![0.0; n],
@@ -205,7 +205,7 @@ impl<'s> FastGrid<'s> {
             let first = it.next().unwrap_or(0.0);
             *s = match self.and {
                 AndOp::Min => it.fold(first, min),
-                AndOp::Product => it.fold(first, |a, b| a * b),
+                _ => it.fold(first, |a, b| a * b),
             };
         }
         base
@@ -295,7 +295,7 @@ impl<'s> FastGrid<'s> {
                             q[j] = l * (1.0 - 0.5 * l);
                             q[nt + j] = l * (0.5 - l * l * (1.0 / 6.0));
                         }
-                        Implication::Product => q[j] = l,
+                        _ => q[j] = l,
                     }
                 }
                 for k in 0..nt.saturating_sub(1) {
@@ -305,7 +305,7 @@ impl<'s> FastGrid<'s> {
                             let c = min(min(a, b), 0.5);
                             q[2 * nt + k] = c - c * c;
                         }
-                        Implication::Product => {
+                        _ => {
                             let h = hs[k + 1] - hs[k];
                             let s = a + b;
                             let (c, m) = if s > 0.0 {
@@ -349,7 +349,7 @@ impl<'s> FastGrid<'s> {
                             a += area[t] * aw;
                             m += moment[t] * aw + skew[t] * (w * (0.5 - w * w * (1.0 / 6.0)));
                         }
-                        Implication::Product => {
+                        _ => {
                             a += area[t] * w;
                             m += moment[t] * w;
                         }

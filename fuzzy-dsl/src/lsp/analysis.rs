@@ -102,10 +102,10 @@ pub struct Outline {
 
 /// The values each operator setting accepts (tested against the checker).
 pub const OPERATORS: &[(&str, &[&str])] = &[
-    ("and", &["min", "product"]),
-    ("or", &["max", "probor"]),
-    ("implication", &["min", "product"]),
-    ("aggregation", &["max", "sum", "bounded_sum", "probor"]),
+    ("and", &crate::norms::TNORM_NAMES),
+    ("or", &crate::norms::SNORM_NAMES),
+    ("implication", &crate::norms::TNORM_NAMES),
+    ("aggregation", &crate::norms::SNORM_NAMES),
     (
         "defuzzifier",
         &[
@@ -827,7 +827,7 @@ mod tests {
         assert!(a.tree.is_none(), "{:?}", a.diagnostics);
         let labels = |at: usize| -> Vec<String> { a.completions(at).into_iter().map(|c| c.label).collect() };
         assert!(labels(at(src, " b = ", 0) + 5).contains(&"gaussian".to_string()));
-        assert_eq!(labels(at(src, "and = ", 0) + 6), ["min", "product"]);
+        assert_eq!(labels(at(src, "and = ", 0) + 6), crate::norms::TNORM_NAMES);
         assert_eq!(labels(at(src, "if e is ", 0) + 8), ["lo", "hi"]);
         assert_eq!(labels(at(src, "if e", 0) + 3), ["e"]);
         assert_eq!(labels(at(src, "| a ", 0) + 4), ["a", "b"]);

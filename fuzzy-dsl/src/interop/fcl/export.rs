@@ -106,10 +106,9 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         // COGS with MAX/BSUM equals the weighted average only when no singleton is
         // concluded twice; NSUM always does (see the module docs).
         _ if sugeno && (ops.aggregation == Aggregation::Sum || concludes_twice(s)) => "NSUM",
-        Aggregation::Max => "MAX",
-        Aggregation::BoundedSum => "BSUM",
         Aggregation::Sum => "NSUM",
         Aggregation::ProbSum => "PROBOR",
+        other => super::snorm_word(other).unwrap_or("BSUM"),
     };
     for o in &s.outputs {
         let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
@@ -118,18 +117,14 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
         out.push_str("END_DEFUZZIFY\n");
     }
-    let and = match ops.and {
-        AndOp::Min => "MIN",
-        AndOp::Product => "PROD",
-    };
-    let or = match ops.or {
-        OrOp::Max => "MAX",
-        OrOp::ProbSum => "ASUM",
-    };
-    let act = match ops.implication {
-        Implication::Min => "MIN",
-        Implication::Product => "PROD",
-    };
+    let and = super::tnorm_word(ops.and);
+    let or = super::snorm_word(ops.or).ok_or_else(|| {
+        refuse(format!(
+            "`or = {}` (FCL's OR has no unbounded sum)",
+            crate::norms::snorm(ops.or).fz
+        ))
+    })?;
+    let act = super::tnorm_word(ops.implication);
     let _ = write!(
         out,
         "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};\n\n"

@@ -626,15 +626,12 @@ impl Block {
             let or = rb.or.as_ref().and_then(|v| self.op(OpKind::Or, v));
             let act = rb.act.as_ref().and_then(|v| self.op(OpKind::Act, v));
             let accu = rb.accu.as_ref().and_then(|v| self.op(OpKind::Accu, v));
-            let dual = |v: &str| match v {
-                "min" => "max",
-                "max" => "min",
-                "product" => "probor",
-                _ => "product",
-            };
+            use crate::norms::{dual_snorm, dual_tnorm, snorm, snorm_named, tnorm, tnorm_named};
             let sp = |o: &Option<Ident>| o.as_ref().map_or(here, |i| i.span);
-            let eff_and = and.or_else(|| or.map(dual)).unwrap_or("min");
-            let eff_or = or.or_else(|| and.map(dual)).unwrap_or("max");
+            let and_of_or = |v: &str| snorm_named(v).and_then(dual_tnorm).map(|t| tnorm(t).fz);
+            let or_of_and = |v: &str| tnorm_named(v).map(|t| snorm(dual_snorm(t)).fz);
+            let eff_and = and.or_else(|| or.and_then(and_of_or)).unwrap_or("min");
+            let eff_or = or.or_else(|| and.and_then(or_of_and)).unwrap_or("max");
             let entries = [
                 (
                     "and",
@@ -776,58 +773,36 @@ impl Block {
 
     fn op(&mut self, kind: OpKind, v: &Ident) -> Option<&'static str> {
         let upper = v.name.to_ascii_uppercase();
-        let (key, found, known, supported) = match kind {
-            OpKind::And => (
-                "AND",
-                match upper.as_str() {
-                    "MIN" => Some("min"),
-                    "PROD" => Some("product"),
-                    _ => None,
-                },
-                &[("BDIF", "the bounded difference")][..],
-                "MIN or PROD",
+        let (key, found, supported) = match kind {
+            OpKind::And | OpKind::Act => (
+                if matches!(kind, OpKind::And) { "AND" } else { "ACT" },
+                super::tnorm_of_word(&upper),
+                "MIN, PROD, BDIF (or fuzzylite's DPROD, EPROD, HPROD, NMIN)",
             ),
             OpKind::Or => (
                 "OR",
                 match upper.as_str() {
-                    "MAX" => Some("max"),
-                    "ASUM" => Some("probor"),
-                    _ => None,
+                    // fuzzylite's NormalizedSum: the bounded sum, pairwise.
+                    "NSUM" => Some("normalized_sum"),
+                    _ => super::snorm_of_word(&upper),
                 },
-                &[("BSUM", "the bounded sum")][..],
-                "MAX or ASUM",
-            ),
-            OpKind::Act => (
-                "ACT",
-                match upper.as_str() {
-                    "MIN" => Some("min"),
-                    "PROD" => Some("product"),
-                    _ => None,
-                },
-                &[][..],
-                "MIN or PROD",
+                "MAX, ASUM, BSUM (or fuzzylite's DSUM, ESUM, HSUM, NMAX, NSUM)",
             ),
             OpKind::Accu => (
                 "ACCU",
                 match upper.as_str() {
-                    "MAX" => Some("max"),
-                    "BSUM" => Some("bounded_sum"),
                     "NSUM" | "SUM" => Some("sum"),
                     // ASUM: the algebraic sum (fuzzylite's FclExporter writes it for AlgebraicSum).
                     "PROBOR" | "ASUM" => Some("probor"),
-                    _ => None,
+                    _ => super::snorm_of_word(&upper),
                 },
-                &[][..],
-                "MAX, BSUM, NSUM, ASUM (or jFuzzyLogic's SUM, PROBOR)",
+                "MAX, BSUM, NSUM, ASUM (or jFuzzyLogic's SUM, PROBOR, or fuzzylite's DSUM, ESUM, HSUM, NMAX)",
             ),
         };
         if found.is_some() {
             return found;
         }
-        let msg = match known.iter().find(|(k, _)| *k == upper) {
-            Some((k, what)) => format!("`{key} : {k}` ({what}) is not supported"),
-            None => format!("the {key} operator `{}` is not supported", v.name),
-        };
+        let msg = format!("the {key} operator `{}` is not supported", v.name);
         self.error(msg, v.span, "not supported", format!("`{key}` takes {supported}"));
         None
     }

@@ -21,9 +21,10 @@
 //! | `TERM t := value;` | `singleton(value)` (for outputs: Sugeno singletons) |
 //! | `METHOD : COG / COGS / COA / LM / RM / MM;` | `centroid` / `weighted_average` / `bisector` / `som` / `lom` / `mom` |
 //! | `DEFAULT := x;` | `default x`; without it, the `.fz` default (middle of the universe) |
-//! | `AND : MIN / PROD;` `OR : MAX / ASUM;` | `and = min / product`, `or = max / probor`; one given alone implies its De Morgan dual (MIN–MAX, PROD–ASUM), as in jFuzzyLogic |
+//! | `AND : MIN / PROD / BDIF;` `OR : MAX / ASUM / BSUM;` | `and = min / product / bounded_difference`, `or = max / probor / bounded_sum`; one given alone implies its De Morgan dual (MIN–MAX, PROD–ASUM, BDIF–BSUM, ...), as in jFuzzyLogic |
+//! | fuzzylite's `AND`/`ACT : DPROD / EPROD / HPROD / NMIN;` `OR`/`ACCU : DSUM / ESUM / HSUM / NMAX;`, `OR : NSUM;` | `drastic_product`, `einstein_product`, `hamacher_product`, `nilpotent_minimum`; `drastic_sum`, `einstein_sum`, `hamacher_sum`, `nilpotent_maximum`; `or = normalized_sum` (fuzzylite's `NormalizedSum`, pairwise the bounded sum) |
 //! | `ACT : MIN / PROD;` | `implication = min / product` |
-//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY`) | `aggregation = max / bounded_sum / sum`; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`) |
+//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY`) | `aggregation = max / bounded_sum / sum`; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`). Written back the same; `aggregation = normalized_sum` is written `BSUM` (the same values), `or = sum` is refused (FCL's OR has no unbounded sum) |
 //! | `WITH w` after the last conclusion | the rule's weight (jFuzzyLogic's and fuzzylite's reading; the same `WITH` on every conclusion is accepted too) |
 //! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; several rule blocks are merged when their operators agree; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
 //!
@@ -79,3 +80,52 @@ use super::{ExportError, ImportOptions};
 pub use export::export;
 pub use import::parse;
 pub(super) use import::parse_warned;
+
+/// The FCL word of a T-norm (`AND`, `ACT`): IEC 61131-7's `MIN`, `PROD`, `BDIF`, and
+/// fuzzylite's `DPROD`, `EPROD`, `HPROD`, `NMIN`.
+pub(crate) fn tnorm_word(t: fuzzy_kernel::TNorm) -> &'static str {
+    use fuzzy_kernel::TNorm::*;
+    match t {
+        Min => "MIN",
+        Product => "PROD",
+        BoundedDifference => "BDIF",
+        DrasticProduct => "DPROD",
+        EinsteinProduct => "EPROD",
+        HamacherProduct => "HPROD",
+        NilpotentMin => "NMIN",
+    }
+}
+
+/// The FCL word of an S-norm as an `OR` (and, but for the sum, as an `ACCU`): IEC's `MAX`,
+/// `ASUM`, `BSUM` and fuzzylite's `DSUM`, `ESUM`, `HSUM`, `NMAX`. The normalized sum is
+/// written `BSUM` (the same values on memberships in `[0, 1]`: fuzzylite's `NSUM` is not
+/// IEC's, which this crate reads as the sum); the unbounded sum has no `OR` word.
+pub(crate) fn snorm_word(s: fuzzy_kernel::SNorm) -> Option<&'static str> {
+    use fuzzy_kernel::SNorm::*;
+    Some(match s {
+        Max => "MAX",
+        ProbSum => "ASUM",
+        BoundedSum | NormalizedSum => "BSUM",
+        DrasticSum => "DSUM",
+        EinsteinSum => "ESUM",
+        HamacherSum => "HSUM",
+        NilpotentMax => "NMAX",
+        Sum => return None,
+    })
+}
+
+/// The `.fz` name of the T-norm FCL calls `word` (upper case).
+pub(crate) fn tnorm_of_word(word: &str) -> Option<&'static str> {
+    crate::norms::TNORMS
+        .iter()
+        .find(|n| tnorm_word(n.norm) == word)
+        .map(|n| n.fz)
+}
+
+/// The `.fz` name of the S-norm FCL calls `word` (upper case) as an `OR`.
+pub(crate) fn snorm_of_word(word: &str) -> Option<&'static str> {
+    crate::norms::SNORMS
+        .iter()
+        .find(|n| n.norm != fuzzy_kernel::SNorm::NormalizedSum && snorm_word(n.norm) == Some(word))
+        .map(|n| n.fz)
+}

@@ -14,33 +14,34 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     };
     let sugeno = s.is_sugeno();
     let ops = s.ops;
-    let and = match ops.and {
-        AndOp::Min => "min",
-        AndOp::Product => "prod",
+    // MATLAB's names; the norms MATLAB lacks are refused (fuzzylite's `.fis` exporter
+    // writes their `.fz` names, which MATLAB would take for custom functions; the importer
+    // reads them).
+    let matlab = |setting: &str, fz: &str, name: Option<&'static str>, has: &str| {
+        name.ok_or_else(|| refuse(format!("{fz} {setting} (MATLAB's {setting} is {has}; .fll has it)")))
     };
-    let or = match ops.or {
-        OrOp::Max => "max",
-        OrOp::ProbSum => "probor",
-    };
+    let and = matlab(
+        "and",
+        crate::norms::tnorm(ops.and).fz,
+        crate::norms::tnorm(ops.and).matlab,
+        "min or prod",
+    )?;
+    let or = matlab(
+        "or",
+        crate::norms::snorm(ops.or).fz,
+        crate::norms::snorm(ops.or).matlab,
+        "max or probor",
+    )?;
     let (imp, agg) = if sugeno {
         // MATLAB's Sugeno systems always use prod and sum; neither affects the result.
         ("prod", "sum")
     } else {
-        let imp = match ops.implication {
-            Implication::Min => "min",
-            Implication::Product => "prod",
-        };
-        let agg = match ops.aggregation {
-            Aggregation::Max => "max",
-            Aggregation::Sum => "sum",
-            Aggregation::ProbSum => "probor",
-            Aggregation::BoundedSum => {
-                return Err(refuse(
-                    "bounded_sum aggregation (MATLAB aggregates with max, sum or probor)".into(),
-                ))
-            }
-        };
-        (imp, agg)
+        let t = crate::norms::tnorm(ops.implication);
+        let a = crate::norms::snorm(ops.aggregation);
+        (
+            matlab("implication", t.fz, t.matlab, "min or prod")?,
+            matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?,
+        )
     };
     let defuzz = defuzzifier(ops.defuzzifier).map_err(refuse)?;
 

@@ -411,15 +411,13 @@ impl<'t> Importer<'t> {
         let agg = required(self, "aggmethod", "AggMethod");
         let defuzz = required(self, "defuzzmethod", "DefuzzMethod");
         let mut settings = Vec::new();
-        settings.push(self.method(and, "and", "AndMethod", &[("min", "min"), ("prod", "product")]));
-        settings.push(self.method(or, "or", "OrMethod", &[("max", "max"), ("probor", "probor")]));
-        let imp = self.method(imp, "implication", "ImpMethod", &[("min", "min"), ("prod", "product")]);
-        let agg = self.method(
-            agg,
-            "aggregation",
-            "AggMethod",
-            &[("max", "max"), ("sum", "sum"), ("probor", "probor")],
-        );
+        // MATLAB's names, and fuzzylite's `.fis` names for the norms MATLAB lacks.
+        let tnorms = crate::norms::fis_choices(&crate::norms::TNORMS);
+        let snorms = crate::norms::fis_choices(&crate::norms::SNORMS);
+        settings.push(self.method(and, "and", "AndMethod", &tnorms));
+        settings.push(self.method(or, "or", "OrMethod", &snorms));
+        let imp = self.method(imp, "implication", "ImpMethod", &tnorms);
+        let agg = self.method(agg, "aggregation", "AggMethod", &snorms);
         // A Sugeno system's implication and aggregation have no effect (the model ignores
         // them, as MATLAB does): they are checked but not carried over.
         if sugeno != Some(true) {

@@ -29,16 +29,8 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     let (aggregation, implication) = if sugeno {
         ("none", "none")
     } else {
-        let agg = match ops.aggregation {
-            Aggregation::Max => "Maximum",
-            Aggregation::Sum => "UnboundedSum",
-            Aggregation::BoundedSum => "BoundedSum",
-            Aggregation::ProbSum => "AlgebraicSum",
-        };
-        let imp = match ops.implication {
-            Implication::Min => "Minimum",
-            Implication::Product => "AlgebraicProduct",
-        };
+        let agg = crate::norms::snorm(ops.aggregation).fuzzylite;
+        let imp = crate::norms::tnorm(ops.implication).fuzzylite;
         (agg, imp)
     };
     let defuzzifier = defuzzifier(ops.defuzzifier).map_err(refuse)?;
@@ -58,14 +50,8 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "  lock-previous: false");
         terms(&mut out, &o.var, sugeno).map_err(refuse)?;
     }
-    let and = match ops.and {
-        AndOp::Min => "Minimum",
-        AndOp::Product => "AlgebraicProduct",
-    };
-    let or = match ops.or {
-        OrOp::Max => "Maximum",
-        OrOp::ProbSum => "AlgebraicSum",
-    };
+    let and = crate::norms::tnorm(ops.and).fuzzylite;
+    let or = crate::norms::snorm(ops.or).fuzzylite;
     let _ = writeln!(out, "RuleBlock: rules");
     let _ = writeln!(out, "  enabled: true");
     let _ = writeln!(out, "  conjunction: {and}");

@@ -1,8 +1,6 @@
 //! FLL text → `.fz` parse tree. See the parent module for the mapping.
 
-use super::{
-    activation_supported, aggregation_name, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS,
-};
+use super::{activation_supported, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS};
 use crate::ast::{self, Condition, Ident, Item, Number};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::interop::fis::sanitize_name;
@@ -582,11 +580,7 @@ impl<'t> Importer<'t> {
         if name.text == "none" {
             return None;
         }
-        let mapped = match key {
-            "and" | "implication" => and_name(name.text),
-            "or" => or_name(name.text),
-            _ => aggregation_name(name.text),
-        };
+        let mapped = if tnorm { and_name(name.text) } else { or_name(name.text) };
         let family = if tnorm { TNORMS } else { SNORMS };
         match mapped {
             Some(v) if words.len() == 1 => Some(self.setting(key, l, v, name.span())),
@@ -595,16 +589,31 @@ impl<'t> Importer<'t> {
                 self.unsupported(
                     format!("the {kind} `{}` as {}", l.value.text, l.key.text),
                     l.value.span(),
-                    format!("supported as {}: {}", l.key.text, supported_norms(key)),
+                    format!("supported as {}: {}", l.key.text, supported_norms(tnorm)),
                 );
                 None
             }
             _ => {
                 let kind = if tnorm { "T-norm" } else { "S-norm" };
+                let other = if tnorm { SNORMS } else { TNORMS };
+                let (msg, label) = if other.contains(&name.text) {
+                    let other_kind = if tnorm { "an S-norm" } else { "a T-norm" };
+                    (
+                        format!(
+                            "`{}` is {other_kind}, but {} takes {}",
+                            name.text,
+                            l.key.text,
+                            if tnorm { "a T-norm" } else { "an S-norm" }
+                        ),
+                        other_kind,
+                    )
+                } else {
+                    (format!("`{}` is not a {kind}", name.text), "unknown norm")
+                };
                 self.error(
-                    format!("`{}` is not a {kind}", name.text),
+                    msg,
                     name.span(),
-                    "unknown norm",
+                    label,
                     format!("fuzzylite's {kind}s are {}", family.join(", ")),
                 );
                 None
@@ -1096,10 +1105,10 @@ pub(super) fn parse_number(s: &str) -> Option<f64> {
     }
 }
 
-fn supported_norms(key: &str) -> &'static str {
-    match key {
-        "and" | "implication" => "Minimum, AlgebraicProduct",
-        "or" => "Maximum, AlgebraicSum",
-        _ => "Maximum, AlgebraicSum, BoundedSum, NormalizedSum, UnboundedSum",
+fn supported_norms(tnorm: bool) -> String {
+    if tnorm {
+        TNORMS.join(", ")
+    } else {
+        SNORMS.join(", ")
     }
 }

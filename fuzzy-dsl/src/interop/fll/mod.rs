@@ -19,9 +19,8 @@
 //! | `Discrete x1 y1 x2 y2 ...` | `points(x1, y1, x2, y2, ...)` |
 //! | `Constant c`, `Linear c1 ... cn c0` | `constant(c)`, `linear(c1, ..., cn, c0)` |
 //! | a term's last extra parameter (its height) | accepted when it is 1 |
-//! | `conjunction:` / `implication: Minimum`, `AlgebraicProduct` | `and` / `implication = min`, `product` |
-//! | `disjunction: Maximum`, `AlgebraicSum` | `or = max`, `probor` |
-//! | `aggregation: Maximum`, `AlgebraicSum`, `BoundedSum`, `UnboundedSum`, `NormalizedSum` | `aggregation = max`, `probor`, `bounded_sum`, `sum`, `bounded_sum` — fuzzylite folds the S-norm pairwise over the implied sets, and its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum |
+//! | `conjunction:` / `implication:` a T-norm: `Minimum`, `AlgebraicProduct`, `BoundedDifference`, `DrasticProduct`, `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` | `and` / `implication = min`, `product`, `bounded_difference`, `drastic_product`, `einstein_product`, `hamacher_product`, `nilpotent_minimum` |
+//! | `disjunction:` / `aggregation:` an S-norm: `Maximum`, `AlgebraicSum`, `BoundedSum`, `DrasticSum`, `EinsteinSum`, `HamacherSum`, `NilpotentMaximum`, `NormalizedSum`, `UnboundedSum` | `or` / `aggregation = max`, `probor`, `bounded_sum`, `drastic_sum`, `einstein_sum`, `hamacher_sum`, `nilpotent_maximum`, `normalized_sum`, `sum` — fuzzylite folds the aggregation pairwise over the implied sets from 0, as the model does (its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum) |
 //! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples (no `N` written: 1000, pyfuzzylite 8's default, whose exporter leaves it out; C++ fuzzylite's is 100) |
 //! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
@@ -36,10 +35,7 @@
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
 //! them to the language): the terms `Binary`, `Function` (its formula is parsed with
 //! [`crate::expr`] first, so a typo is located); heights other than 1; the hedges `very`, `somewhat`, `extremely`,
-//! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
-//! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
-//! `EinsteinSum`, `HamacherSum`, `NilpotentMaximum` (and `AlgebraicSum` anywhere it has no
-//! model counterpart), norm functions; activation methods other than `General`; Tsukamoto;
+//! `seldom`, `any` (`not` is read); norm functions; activation methods other than `General`; Tsukamoto;
 //! `lock-previous: true`; `lock-range: true` on outputs; `enabled: false`; different
 //! aggregations or defuzzifiers for the outputs of one engine; rule blocks whose operators
 //! differ. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
@@ -166,31 +162,12 @@ const HEDGES: &[&str] = &["any", "extremely", "not", "seldom", "somewhat", "very
 
 /// The `.fz` value of a conjunction or implication T-norm.
 fn and_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Minimum" => Some("min"),
-        "AlgebraicProduct" => Some("product"),
-        _ => None,
-    }
+    crate::norms::tnorm_fuzzylite(norm).map(|t| crate::norms::tnorm(t).fz)
 }
 
-/// The `.fz` value of a disjunction S-norm.
+/// The `.fz` value of a disjunction or aggregation S-norm.
 fn or_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Maximum" => Some("max"),
-        "AlgebraicSum" => Some("probor"),
-        _ => None,
-    }
-}
-
-/// The `.fz` value of an aggregation S-norm.
-fn aggregation_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Maximum" => Some("max"),
-        "AlgebraicSum" => Some("probor"),
-        "BoundedSum" | "NormalizedSum" => Some("bounded_sum"),
-        "UnboundedSum" => Some("sum"),
-        _ => None,
-    }
+    crate::norms::snorm_fuzzylite(norm).map(|t| crate::norms::snorm(t).fz)
 }
 
 /// The `.fz` defuzzifier of a fuzzylite one, and whether it integrates (has a resolution).
