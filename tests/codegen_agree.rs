@@ -12,7 +12,8 @@
 //! a non-partition output through the general defuzzifier, Sugeno), 3- and 4-input grids,
 //! and the general strategy with every shape, operator and defuzzifier (`shapes.fz`: the
 //! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling; `norms.fz`: every
-//! T-norm and S-norm of fuzzylite as AND, OR, implication and aggregation).
+//! T-norm and S-norm of fuzzylite as AND, OR, implication and aggregation; `hedges.fz`:
+//! every hedge in conditions and conclusions).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -31,6 +32,9 @@ mod shapes {
 }
 mod norms {
     fuzzy::fuzzy!("fixtures/norms.fz");
+}
+mod hedges {
+    fuzzy::fuzzy!("fixtures/hedges.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -54,6 +58,7 @@ fn points(system: &str) -> usize {
         "shapes_smooth" if cfg!(debug_assertions) => 20_000,
         "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
         "einstein_hamacher" if cfg!(debug_assertions) => 10_000,
+        "hedged_smooth" if cfg!(debug_assertions) => 10_000,
         _ => 100_000,
     }
 }
@@ -371,4 +376,28 @@ agree!(
     "table_einstein",
     [0, 1],
     [u]
+);
+agree!(
+    hedged_pwl,
+    "fixtures/hedges.fz",
+    hedges::hedged_pwl,
+    "hedged_pwl",
+    [0, 1],
+    [y]
+);
+agree!(
+    hedged_smooth,
+    "fixtures/hedges.fz",
+    hedges::hedged_smooth,
+    "hedged_smooth",
+    [0, 1],
+    [y]
+);
+agree!(
+    hedged_sampled,
+    "fixtures/hedges.fz",
+    hedges::hedged_sampled,
+    "hedged_sampled",
+    [0, 1],
+    [y]
 );

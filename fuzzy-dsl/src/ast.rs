@@ -165,23 +165,48 @@ pub struct Cell {
 pub struct RuleDecl {
     /// The condition.
     pub condition: Condition,
-    /// What it concludes: `(output, term)` pairs.
-    pub consequents: Vec<(Ident, Ident)>,
+    /// What it concludes.
+    pub consequents: Vec<Conclusion>,
     /// `with W`.
     pub weight: Option<Number>,
     /// The whole rule.
     pub span: Span,
 }
 
+/// One conclusion `OUT is [HEDGES] TERM`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Conclusion {
+    /// The output.
+    pub output: Ident,
+    /// The hedges between `is` and the term, as written (`not` included).
+    pub hedges: Vec<Ident>,
+    /// The term.
+    pub term: Ident,
+}
+
+impl Conclusion {
+    /// `output is term`, no hedges.
+    pub fn new(output: Ident, term: Ident) -> Self {
+        Conclusion {
+            output,
+            hedges: Vec::new(),
+            term,
+        }
+    }
+}
+
 /// A rule's condition as written.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Condition {
-    /// `VAR is [not] TERM`.
+    /// `VAR is [not] [HEDGES] TERM`.
     Is {
         /// The variable.
         var: Ident,
-        /// Whether `not` was written after `is`.
+        /// Whether `not` was written right after `is`.
         negated: bool,
+        /// The hedges after that, as written (a later `not` included); the term may be
+        /// `any`.
+        hedges: Vec<Ident>,
         /// The term.
         term: Ident,
         /// The whole test.

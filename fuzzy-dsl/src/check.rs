@@ -827,7 +827,7 @@ impl Checker<'_> {
                             term: col_terms[c],
                         },
                     ]),
-                    consequents: vec![Consequent { output: oi, term }],
+                    consequents: vec![Consequent::new(oi, term)],
                     weight: 1.0,
                     origin: RuleOrigin::Table {
                         table: table_index,
@@ -878,7 +878,8 @@ impl Checker<'_> {
         let antecedent = self.condition(&r.condition, ctx);
         let mut consequents = Vec::new();
         let mut seen_outputs: HashMap<usize, Span> = HashMap::new();
-        for (v, t) in &r.consequents {
+        for c in &r.consequents {
+            let (v, t) = (&c.output, &c.term);
             let Some((oi, ov)) = self.resolve_var(v, ctx.outputs, ctx.inputs, "output") else {
                 continue;
             };
@@ -893,7 +894,23 @@ impl Checker<'_> {
                     "a rule concludes at most one term per output",
                 );
             }
-            consequents.push(Consequent { output: oi, term: ti });
+            let Some(hedges) = self.hedges(&c.hedges) else { continue };
+            let Some(hedges) = Hedges::of(&hedges) else {
+                let first = c.hedges[0].span;
+                let last = c.hedges[c.hedges.len() - 1].span;
+                self.error(
+                    format!("{} hedges on one conclusion", c.hedges.len()),
+                    Span::new(first.start, last.end),
+                    "too many hedges",
+                    format!("a conclusion takes at most {} hedges", Hedges::MAX),
+                );
+                continue;
+            };
+            consequents.push(Consequent {
+                output: oi,
+                term: ti,
+                hedges,
+            });
         }
         let weight = match r.weight {
             None => 1.0,
@@ -924,11 +941,33 @@ impl Checker<'_> {
 
     fn condition(&mut self, c: &Condition, ctx: &RuleCtx) -> Option<Antecedent> {
         match c {
-            Condition::Is { var, negated, term, .. } => {
+            Condition::Is {
+                var,
+                negated,
+                hedges,
+                term,
+                ..
+            } => {
                 let (vi, v) = self.resolve_var(var, ctx.inputs, ctx.outputs, "input")?;
-                let ti = self.resolve_term(&term.name, term.span, v, "input")?;
-                let is = Antecedent::Is { input: vi, term: ti };
-                Some(if *negated { Antecedent::Not(Box::new(is)) } else { is })
+                let hedges = self.hedges(hedges);
+                // `any` in place of the term (fuzzylite's hedge), unless a term is so named.
+                let any = term.name == "any" && v.var.term_index("any").is_none();
+                let ti = if any {
+                    None
+                } else {
+                    Some(self.resolve_term(&term.name, term.span, v, "input")?)
+                };
+                let mut a = match ti {
+                    Some(ti) => Antecedent::Is { input: vi, term: ti },
+                    None => Antecedent::Any { input: vi },
+                };
+                for h in hedges?.into_iter().rev() {
+                    a = match h {
+                        Hedge::Not => Antecedent::Not(Box::new(a)),
+                        h => Antecedent::Hedge(h, Box::new(a)),
+                    };
+                }
+                Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
             Condition::Not(inner) => Some(Antecedent::Not(Box::new(self.condition(inner, ctx)?))),
             Condition::And(parts) | Condition::Or(parts) => {
@@ -943,21 +982,45 @@ impl Checker<'_> {
         }
     }
 
+    /// The hedges named by `words` (reported when one is not a hedge).
+    fn hedges(&mut self, words: &[Ident]) -> Option<Vec<Hedge>> {
+        let mut out = Vec::with_capacity(words.len());
+        let mut ok = true;
+        for w in words {
+            match crate::norms::hedge_named(&w.name) {
+                Some(h) => out.push(h),
+                None => {
+                    ok = false;
+                    let hint = if w.name == "any" {
+                        "`any` takes the place of the term (`x is any`, `x is not any`)".to_string()
+                    } else {
+                        format!(
+                            "the hedges are {} (and `any` in place of the term)",
+                            crate::norms::hedge_list()
+                        )
+                    };
+                    self.error(format!("unknown hedge `{}`", w.name), w.span, "not a hedge", hint);
+                }
+            }
+        }
+        ok.then_some(out)
+    }
+
     /// Two rules with the same condition must not conclude different terms for the same
     /// output (conflict), nor the same term (duplicate).
     fn conflicts(&mut self, rules: &[Rule], inputs: &[VarInfo], outputs: &[VarInfo]) {
-        let mut seen: HashMap<(String, usize), (usize, &Rule)> = HashMap::new();
+        let mut seen: HashMap<(String, usize), (usize, Hedges, &Rule)> = HashMap::new();
         for rule in rules {
             let key = rule.antecedent.canonical();
             for c in &rule.consequents {
-                let Some(&(term, first)) = seen.get(&(key.clone(), c.output)) else {
-                    seen.insert((key.clone(), c.output), (c.term, rule));
+                let Some(&(term, hedges, first)) = seen.get(&(key.clone(), c.output)) else {
+                    seen.insert((key.clone(), c.output), (c.term, c.hedges, rule));
                     continue;
                 };
                 let out = &outputs[c.output].var;
                 let line = self.line_of(first.span);
                 let cond = crate::show::antecedent_text(&rule.antecedent, &inputs_vars(inputs));
-                if term == c.term {
+                if term == c.term && hedges == c.hedges {
                     self.error(
                         format!(
                             "duplicate rule: `if {cond} then {} is {}`",
@@ -1088,7 +1151,8 @@ fn plural(n: usize, word: &str) -> String {
 fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
     match a {
         Antecedent::Is { input, term } => used[*input][*term] = true,
-        Antecedent::Not(inner) => mark_used(inner, used),
+        Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => mark_used(inner, used),
+        Antecedent::Any { .. } => {}
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
     }
 }

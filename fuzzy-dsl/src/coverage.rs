@@ -167,8 +167,8 @@ fn used_terms(a: &Antecedent, input: usize) -> Vec<usize> {
     fn go(a: &Antecedent, input: usize, out: &mut Vec<usize>) {
         match a {
             Antecedent::Is { input: i, term } if *i == input => out.push(*term),
-            Antecedent::Is { .. } => {}
-            Antecedent::Not(x) => go(x, input, out),
+            Antecedent::Is { .. } | Antecedent::Any { .. } => {}
+            Antecedent::Not(x) | Antecedent::Hedge(_, x) => go(x, input, out),
             Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, input, out)),
         }
     }
@@ -369,6 +369,16 @@ impl Literals<'_> {
                 }
             }
             Antecedent::Not(inner) => self.dnf(inner, !negated)?,
+            // Every hedge but `not` keeps 0 and 1 and nothing else there: the same boxes.
+            Antecedent::Hedge(_, inner) => self.dnf(inner, negated)?,
+            // `any` is 1 everywhere: positive on the whole box, below one nowhere.
+            Antecedent::Any { .. } => {
+                if negated {
+                    vec![]
+                } else {
+                    vec![Cube::new()]
+                }
+            }
             Antecedent::And(ps) | Antecedent::Or(ps) => {
                 let parts: Vec<Vec<Cube>> = ps.iter().map(|p| self.dnf(p, negated)).collect::<Option<_>>()?;
                 // `and` (or a negated `or`) intersects; `or` (or a negated `and`) unites.

@@ -254,6 +254,8 @@ fn canonical_text(a: &Antecedent, s: &System) -> String {
             format!("{} is {}", v.name, v.terms[*term].name)
         }
         Antecedent::Not(x) => format!("not ({})", canonical_text(x, s)),
+        Antecedent::Hedge(h, x) => format!("{} ({})", crate::norms::hedge_name(*h), canonical_text(x, s)),
+        Antecedent::Any { input } => format!("{} is any", s.inputs[*input].name),
         Antecedent::And(ps) | Antecedent::Or(ps) => {
             let mut parts: Vec<String> = ps.iter().map(|p| canonical_text(p, s)).collect();
             parts.sort();

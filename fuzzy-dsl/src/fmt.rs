@@ -383,7 +383,10 @@ impl<'s> Printer<'s> {
         let cons: Vec<String> = r
             .consequents
             .iter()
-            .map(|(v, t)| format!("{} is {}", v.name, t.name))
+            .map(|c| {
+                let hedges: String = c.hedges.iter().map(|h| format!("{} ", h.name)).collect();
+                format!("{} is {hedges}{}", c.output.name, c.term.name)
+            })
             .collect();
         let mut text = format!("if {cond:width$} then {}", cons.join(", "));
         if let Some(w) = &r.weight {
@@ -458,9 +461,16 @@ impl<'s> Printer<'s> {
 /// than `or`; a nested `and` in `and` (or `or` in `or`) keeps its parentheses.
 fn condition(c: &Condition, top: bool) -> String {
     match c {
-        Condition::Is { var, negated, term, .. } => {
+        Condition::Is {
+            var,
+            negated,
+            hedges,
+            term,
+            ..
+        } => {
             let not = if *negated { "not " } else { "" };
-            format!("{} is {not}{}", var.name, term.name)
+            let hedges: String = hedges.iter().map(|h| format!("{} ", h.name)).collect();
+            format!("{} is {not}{hedges}{}", var.name, term.name)
         }
         Condition::Not(inner) => match &**inner {
             Condition::And(_) | Condition::Or(_) => format!("not ({})", condition(inner, true)),

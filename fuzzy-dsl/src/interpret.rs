@@ -22,7 +22,7 @@
 //! }
 //! let rule = |i: usize| Rule {
 //!     antecedent: Antecedent::Is { input: 0, term: i },
-//!     consequents: vec![Consequent { output: 0, term: i }],
+//!     consequents: vec![Consequent::new(0, i)],
 //!     weight: 1.0,
 //!     origin: RuleOrigin::Single,
 //!     span: Span::default(),
@@ -263,7 +263,9 @@ mod membership_tests;
 mod tests;
 
 use crate::model::Aggregation;
-use crate::model::{AndOp, Antecedent, Defuzzifier, Implication, OrOp, Output, Shape, System, Term, Universe};
+use crate::model::{
+    AndOp, Antecedent, Defuzzifier, Hedge, Hedges, Implication, OrOp, Output, Shape, System, Term, Universe,
+};
 use fuzzy_kernel::defuzzify::{self, PwlScratch, SmoothScratch};
 use fuzzy_kernel::{Method, Mf, Piece, Sizes};
 
@@ -367,7 +369,7 @@ pub struct Evaluator<'s> {
     system: &'s System,
     modes: Vec<Mode>,
     /// Per output: `(rule index, term index)` of every consequent on it, in rule order.
-    by_output: Vec<Vec<(usize, usize)>>,
+    by_output: Vec<Vec<(usize, usize, Hedges)>>,
     /// Every rule's antecedent compiled to postfix operations, concatenated.
     program: Vec<Op>,
     /// Per rule: how to compute its antecedent, and its weight.
@@ -442,7 +444,7 @@ impl<'s> Evaluator<'s> {
             for c in &rule.consequents {
                 if let Some(list) = by_output.get_mut(c.output) {
                     if c.term < system.outputs[c.output].var.terms.len() {
-                        list.push((r, c.term));
+                        list.push((r, c.term, c.hedges));
                     }
                 }
             }
@@ -660,8 +662,8 @@ impl<'s> Evaluator<'s> {
             let n_terms = self.system.outputs[o].var.terms.len();
             let act = &mut self.act[..n_terms];
             act.iter_mut().for_each(|a| *a = 0.0);
-            for &(r, t) in list {
-                let w = self.strengths[r];
+            for &(r, t, ref h) in list {
+                let w = hedged(self.strengths[r], h);
                 if w > act[t] {
                     act[t] = w;
                 }
@@ -672,8 +674,8 @@ impl<'s> Evaluator<'s> {
                 }
             }
         } else {
-            for &(r, term) in list {
-                let strength = self.strengths[r];
+            for &(r, term, ref h) in list {
+                let strength = hedged(self.strengths[r], h);
                 if strength > 0.0 {
                     self.sets.push(ImpliedSet { term, strength });
                 }
@@ -702,8 +704,8 @@ impl<'s> Evaluator<'s> {
     fn sugeno(&self, o: usize) -> Option<f64> {
         let terms = &self.system.outputs[o].var.terms;
         let (mut sw, mut swz) = (0.0, 0.0);
-        for &(r, t) in &self.by_output[o] {
-            let w = self.strengths[r];
+        for &(r, t, ref h) in &self.by_output[o] {
+            let w = hedged(self.strengths[r], h);
             if !positive(w) {
                 continue;
             }
@@ -771,6 +773,10 @@ enum Op {
     Zero,
     /// Replace the top `a` by `1 - a`.
     Not,
+    /// Replace the top by its hedge.
+    Hedge(Hedge),
+    /// Push 1 (`any`).
+    One,
     /// Replace the top `n` values by their AND, folded left from the first.
     And(usize),
     /// Replace the top `n` values by their OR, folded left from the first.
@@ -791,6 +797,11 @@ fn compile(a: &Antecedent, mu_start: &[usize], program: &mut Vec<Op>) {
             compile(a, mu_start, program);
             program.push(Op::Not);
         }
+        Antecedent::Hedge(h, a) => {
+            compile(a, mu_start, program);
+            program.push(Op::Hedge(*h));
+        }
+        Antecedent::Any { .. } => program.push(Op::One),
         Antecedent::And(list) => {
             list.iter().for_each(|a| compile(a, mu_start, program));
             program.push(Op::And(list.len()));
@@ -810,6 +821,12 @@ fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -
         match *op {
             Op::Mu(i) => stack.push(mu[i]),
             Op::Zero => stack.push(0.0),
+            Op::One => stack.push(1.0),
+            Op::Hedge(h) => {
+                if let Some(top) = stack.last_mut() {
+                    *top = h.apply(*top);
+                }
+            }
             Op::Not => {
                 if let Some(top) = stack.last_mut() {
                     *top = 1.0 - *top;
@@ -830,6 +847,16 @@ fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -
         }
     }
     stack.last().copied().unwrap_or(0.0)
+}
+
+/// A rule's strength `w` under a consequent's hedges (unchanged without).
+#[inline]
+fn hedged(w: f64, hedges: &Hedges) -> f64 {
+    if hedges.is_empty() {
+        w
+    } else {
+        hedges.apply(w)
+    }
 }
 
 /// `x > 0`, false for NaN (the test that decides "nothing fired").

@@ -358,6 +358,13 @@ pub enum Antecedent {
     },
     /// `not a`: `1 - μ`.
     Not(Box<Antecedent>),
+    /// A hedge other than `not` on a test, `input is very term`: the hedge of the value.
+    Hedge(Hedge, Box<Antecedent>),
+    /// `input is any`: 1 whatever the input (fuzzylite's `any`).
+    Any {
+        /// Input index.
+        input: usize,
+    },
     /// `a and b and ...` with the system's AND.
     And(Vec<Antecedent>),
     /// `a or b or ...` with the system's OR.
@@ -365,6 +372,16 @@ pub enum Antecedent {
 }
 
 impl Antecedent {
+    /// Whether a hedge other than `not`, or `any`, occurs in the condition.
+    pub fn has_hedges(&self) -> bool {
+        match self {
+            Antecedent::Is { .. } => false,
+            Antecedent::Hedge(..) | Antecedent::Any { .. } => true,
+            Antecedent::Not(x) => x.has_hedges(),
+            Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().any(Antecedent::has_hedges),
+        }
+    }
+
     /// A canonical text for the condition: nested connectives of the same kind flattened and
     /// operands sorted and deduplicated, so `a and b` and `b and a` compare equal (the
     /// checker's duplicate-rule test; matching rules across formats).
@@ -379,6 +396,8 @@ impl Antecedent {
         match self {
             Antecedent::Is { input, term } => format!("{input}:{term}"),
             Antecedent::Not(inner) => format!("!({})", inner.canonical()),
+            Antecedent::Hedge(h, inner) => format!("{h:?}({})", inner.canonical()),
+            Antecedent::Any { input } => format!("{input}:*"),
             Antecedent::And(_) | Antecedent::Or(_) => {
                 let and = matches!(self, Antecedent::And(_));
                 let mut parts = Vec::new();
@@ -395,13 +414,73 @@ impl Antecedent {
     }
 }
 
-/// One consequent `output is term`.
+/// One consequent `output is [hedges] term`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Consequent {
     /// Output index.
     pub output: usize,
     /// Term index within that output.
     pub term: usize,
+    /// The hedges written before the term (`then u is very PB`), which fuzzylite applies to
+    /// the rule's firing strength for this consequent (innermost, the last written, first).
+    pub hedges: Hedges,
+}
+
+impl Consequent {
+    /// `output is term`, no hedges.
+    pub fn new(output: usize, term: usize) -> Self {
+        Consequent {
+            output,
+            term,
+            hedges: Hedges::NONE,
+        }
+    }
+}
+
+pub use fuzzy_kernel::Hedge;
+
+/// At most [`Hedges::MAX`] hedges, as written left to right (outermost first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Hedges {
+    list: [Hedge; Hedges::MAX],
+    len: u8,
+}
+
+impl Hedges {
+    /// The most hedges one consequent may have.
+    pub const MAX: usize = 4;
+    /// No hedges.
+    pub const NONE: Hedges = Hedges {
+        list: [Hedge::Not; Hedges::MAX],
+        len: 0,
+    };
+
+    /// The hedges of `list` (as written, outermost first); `None` when there are more than
+    /// [`Hedges::MAX`].
+    pub fn of(list: &[Hedge]) -> Option<Hedges> {
+        let mut h = Hedges::NONE;
+        if list.len() > Hedges::MAX {
+            return None;
+        }
+        h.list[..list.len()].copy_from_slice(list);
+        h.len = list.len() as u8;
+        Some(h)
+    }
+
+    /// The hedges as written, outermost first.
+    pub fn as_slice(&self) -> &[Hedge] {
+        &self.list[..usize::from(self.len)]
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// `x` hedged: the last written hedge first, as fuzzylite applies them.
+    pub fn apply(&self, x: f64) -> f64 {
+        self.as_slice().iter().rev().fold(x, |v, h| h.apply(v))
+    }
 }
 
 /// Where a rule was written.
@@ -433,6 +512,14 @@ pub struct Rule {
     pub origin: RuleOrigin,
     /// The source text it came from (the whole rule, or the table cell).
     pub span: Span,
+}
+
+impl Rule {
+    /// Whether the rule has a hedge (other than `not` in its condition), or `any`: what
+    /// `.fis` and `.fcl` cannot write.
+    pub fn has_hedges(&self) -> bool {
+        self.antecedent.has_hedges() || self.consequents.iter().any(|c| !c.hedges.is_empty())
+    }
 }
 
 /// A rule table as written: `output` as a function of `row_input` (rows) and `col_input`

@@ -2,7 +2,7 @@
 //! checker, the printer and the importers and exporters read.
 
 use crate::model::{Aggregation, AndOp, Operators};
-use fuzzy_kernel::{SNorm, TNorm};
+use fuzzy_kernel::{Hedge, SNorm, TNorm};
 
 /// One norm's names.
 #[derive(Debug, Clone, Copy)]
@@ -190,6 +190,30 @@ pub fn dual_snorm(t: TNorm) -> SNorm {
 /// which are not duals of a T-norm).
 pub fn dual_tnorm(s: SNorm) -> Option<TNorm> {
     TNORMS.iter().map(|n| n.norm).find(|&t| dual_snorm(t) == s)
+}
+
+/// Every hedge with its `.fz` name (fuzzylite's, lower case).
+pub const HEDGES: [(Hedge, &str); 5] = [
+    (Hedge::Not, "not"),
+    (Hedge::Very, "very"),
+    (Hedge::Somewhat, "somewhat"),
+    (Hedge::Extremely, "extremely"),
+    (Hedge::Seldom, "seldom"),
+];
+
+/// The hedge called `name`.
+pub fn hedge_named(name: &str) -> Option<Hedge> {
+    HEDGES.iter().find(|(_, n)| *n == name).map(|(h, _)| *h)
+}
+
+/// The name of `h`.
+pub fn hedge_name(h: Hedge) -> &'static str {
+    HEDGES.iter().find(|(g, _)| *g == h).map_or("not", |(_, n)| n)
+}
+
+/// Every hedge's name, comma-separated, for messages.
+pub fn hedge_list() -> String {
+    HEDGES.iter().map(|(_, n)| *n).collect::<Vec<_>>().join(", ")
 }
 
 /// The first setting of `ops` outside the classic operators (`min`/`product` AND and

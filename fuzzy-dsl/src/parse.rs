@@ -328,9 +328,16 @@ fn rule(p: P) -> ast::RuleDecl {
         match c.as_rule() {
             Rule::disjunction => condition = disjunction(c),
             Rule::consequent => {
-                let mut ids = children(c).map(ident);
-                if let (Some(v), Some(t)) = (ids.next(), ids.next()) {
-                    consequents.push((v, t));
+                let (v, negated, mut hedges, t) = crate::parse::condition::test_parts(c);
+                if let (Some(output), Some(term)) = (v, t) {
+                    if let Some(span) = negated {
+                        let not = Ident {
+                            name: "not".to_string(),
+                            span,
+                        };
+                        hedges.insert(0, not);
+                    }
+                    consequents.push(ast::Conclusion { output, hedges, term });
                 }
             }
             Rule::weight => weight = children(c).next().map(number),
@@ -436,7 +443,7 @@ pub(crate) fn comment_spans(text: &str) -> Option<Vec<Span>> {
         // comments too.
         if matches!(
             p.as_rule(),
-            Rule::number | Rule::ident | Rule::word | Rule::op_key | Rule::kw_not
+            Rule::number | Rule::ident | Rule::hedge_word | Rule::word | Rule::op_key | Rule::kw_not
         ) || is_keyword(p.as_rule())
         {
             out.push((p.as_span().start(), p.as_span().end()));
@@ -541,6 +548,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::kw_then => "`then`",
         Rule::kw_is => "`is`",
         Rule::kw_not => "`not`",
+        Rule::hedge | Rule::hedge_word => "a hedge (`very`, `somewhat`, `extremely`, `seldom`)",
         Rule::kw_and => "`and`",
         Rule::kw_or => "`or`",
         Rule::number | Rule::signed | Rule::unsigned => "a number",

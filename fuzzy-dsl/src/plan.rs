@@ -104,6 +104,9 @@ impl Grid {
                 Some(_) if sys.ops.and == AndOp::Min || n <= 2 => {}
                 Some(_) => return None,
             }
+            if rule.consequents.iter().any(|c| !c.hedges.is_empty()) {
+                return None;
+            }
             for c in &rule.consequents {
                 let slot = by_output.get_mut(c.output)?.get_mut(cell)?;
                 if slot.is_some() || c.term >= sys.outputs[c.output].var.terms.len() {

@@ -645,6 +645,8 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
                 term: maps[*input][*term],
             },
             Antecedent::Not(x) => Antecedent::Not(Box::new(reflect(x, maps))),
+            Antecedent::Hedge(h, x) => Antecedent::Hedge(*h, Box::new(reflect(x, maps))),
+            Antecedent::Any { input } => Antecedent::Any { input: *input },
             Antecedent::And(ps) => Antecedent::And(ps.iter().map(|p| reflect(p, maps)).collect()),
             Antecedent::Or(ps) => Antecedent::Or(ps.iter().map(|p| reflect(p, maps)).collect()),
         }

@@ -15,9 +15,54 @@ pub fn number(x: f64) -> String {
     format!("{x}")
 }
 
+/// `(input, term, hedges)` of a test under hedges other than only `not`s: `e is very NB`
+/// gives `(e, Some(NB), [very])`, `e is not any` gives `(e, None, [not])`; the hedges as
+/// written, outermost first. `None` for anything else, and for a test under `not`s only
+/// (which prints as before: `e is not NB`, `not e is not NB`).
+pub fn hedged_test(a: &Antecedent) -> Option<(usize, Option<usize>, Vec<Hedge>)> {
+    let mut hedges = Vec::new();
+    let mut at = a;
+    loop {
+        match at {
+            Antecedent::Not(x) => {
+                hedges.push(Hedge::Not);
+                at = x;
+            }
+            Antecedent::Hedge(h, x) => {
+                hedges.push(*h);
+                at = x;
+            }
+            Antecedent::Is { input, term } if hedges.iter().any(|h| *h != Hedge::Not) => {
+                return Some((*input, Some(*term), hedges))
+            }
+            Antecedent::Any { input } => return Some((*input, None, hedges)),
+            _ => return None,
+        }
+    }
+}
+
+/// `VAR is HEDGES TERM` (`any` for no term).
+pub fn hedged_text(var: &Variable, term: Option<usize>, hedges: &[Hedge]) -> String {
+    let words: String = hedges
+        .iter()
+        .map(|h| format!("{} ", crate::norms::hedge_name(*h)))
+        .collect();
+    let term = term.map_or("any", |t| var.terms[t].name.as_str());
+    format!("{} is {words}{term}", var.name)
+}
+
+/// A conclusion as text: `u is very PB`.
+pub fn consequent_text(sys: &System, c: &Consequent) -> String {
+    let o = &sys.outputs[c.output].var;
+    hedged_text(o, Some(c.term), c.hedges.as_slice())
+}
+
 /// A condition as text, e.g. `de is PB and e is NB`.
 pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
     fn go(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
+        if let Some((input, term, hedges)) = hedged_test(a) {
+            return hedged_text(&inputs[input], term, &hedges);
+        }
         match a {
             Antecedent::Is { input, term } => {
                 let v = &inputs[*input];
@@ -33,6 +78,10 @@ pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
                 inner @ Antecedent::Not(_) => format!("not {}", go(inner, inputs, true)),
                 other => format!("not ({})", go(other, inputs, true)),
             },
+            // Reached only for a hedge over a compound condition, which the language cannot
+            // write; printed as a call for display.
+            Antecedent::Hedge(h, inner) => format!("{} ({})", crate::norms::hedge_name(*h), go(inner, inputs, true)),
+            Antecedent::Any { input } => format!("{} is any", inputs[*input].name),
             Antecedent::And(ps) => ps
                 .iter()
                 .map(|p| go(p, inputs, false))
@@ -53,14 +102,7 @@ pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
 
 /// A rule as one line of text: `if de is PB and e is NB then u is Z`.
 pub fn rule_text(sys: &System, r: &Rule) -> String {
-    let cons: Vec<String> = r
-        .consequents
-        .iter()
-        .map(|c| {
-            let o = &sys.outputs[c.output].var;
-            format!("{} is {}", o.name, o.terms[c.term].name)
-        })
-        .collect();
+    let cons: Vec<String> = r.consequents.iter().map(|c| consequent_text(sys, c)).collect();
     let mut s = format!(
         "if {} then {}",
         antecedent_text(&r.antecedent, &sys.inputs),

@@ -69,8 +69,8 @@ fn normalise(m: &Model) -> String {
                 ps.iter_mut().for_each(sort);
                 ps.sort_by_key(key);
             }
-            Antecedent::Not(inner) => sort(inner),
-            Antecedent::Is { .. } => {}
+            Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => sort(inner),
+            Antecedent::Is { .. } | Antecedent::Any { .. } => {}
         }
     }
     let mut m = strip(m);

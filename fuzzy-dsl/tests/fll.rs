@@ -298,11 +298,6 @@ fn first_error(from: &str, to: &str) -> String {
 fn constructs_not_in_the_language_are_named_and_located() {
     for (from, to, want) in [
         (
-            "x is lo then",
-            "x is very lo then",
-            "the hedge `very` is not supported yet (t.fll:14:17)",
-        ),
-        (
             "lo Triangle 0 0 1",
             "lo Binary 0 1",
             "the term `Binary` is not supported yet (t.fll:4:12)",
@@ -632,4 +627,57 @@ fn norms_match_pyfuzzylite() {
         variants_match_pyfuzzylite("norms", 1e-14, 1e-5, &["Nilpotent"], 1e-3),
         16 * 281
     );
+}
+
+/// Every hedge of fuzzylite (`not`, `very`, `somewhat`, `extremely`, `seldom`, `any`), in
+/// conditions and conclusions, on `tests/data/fuzzylite/hedges.fll` under 3 operator
+/// variants × 281 points: within 1e-14 of the output range of pyfuzzylite 8.0.6 with the same
+/// sampling; the exact centroid within 1e-5 of that.
+#[test]
+fn hedges_match_pyfuzzylite() {
+    assert_eq!(variants_match_pyfuzzylite("hedges", 1e-14, 1e-5, &[], 0.0), 3 * 281);
+}
+
+/// A term may be called `very` or `any` (a hedge word followed by `then`, `and`, ... is the
+/// term), and `x is any` means fuzzylite's `any` only when `x` has no term so named.
+#[test]
+fn hedge_words_stay_usable_as_term_names() {
+    let m = fz("system s {
+    input x in [0, 1] { very = triangle(0, 0, 1)  any = triangle(0, 1, 1) }
+    input z in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] default 0.5 = triangles(a, b)
+    if x is very very and z is any then y is a
+    if x is any or z is very lo then y is b
+}");
+    let s = &m.systems[0];
+    assert_eq!(
+        fuzzy_dsl::show::rule_text(s, &s.rules[0]),
+        "if x is very very and z is any then y is a"
+    );
+    assert_eq!(
+        s.rules[0].antecedent,
+        Antecedent::And(vec![
+            Antecedent::Hedge(Hedge::Very, Box::new(Antecedent::Is { input: 0, term: 0 })),
+            Antecedent::Any { input: 1 },
+        ])
+    );
+    // `x is any` is x's term `any` here.
+    assert!(matches!(&s.rules[1].antecedent, Antecedent::Or(ps) if ps[0] == Antecedent::Is { input: 0, term: 1 }));
+}
+
+/// A `not` on a conclusion applies to the firing strength, as in fuzzylite: a rule that does
+/// not fire concludes `not` its term with strength 1.
+#[test]
+fn a_negated_conclusion_fires_where_its_rule_does_not() {
+    let m = fz("system s {
+    input x in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] default 0.5 { a = triangle(0, 0, 0.5)  b = triangle(0.5, 1, 1) }
+    if x is lo then y is not a
+}");
+    let s = &m.systems[0];
+    // At x = 1 the rule's strength is 0: `not a` at 1, the centroid of `a`, 1/6.
+    let y = evaluate(s, &[1.0]).unwrap()[0];
+    assert!((y - 1.0 / 6.0).abs() < 1e-12, "{y}");
+    // At x = 0 the strength is 1: `not a` at 0, nothing fires, the default.
+    assert_eq!(evaluate(s, &[0.0]).unwrap()[0], 0.5);
 }

@@ -31,7 +31,7 @@ mod smooth;
 
 pub use float::Float;
 pub use mf::{triangle, Mf};
-pub use ops::{aggregate_at, finish, imply, Agg, Grid, Imp, ImpliedSet, Kind, SNorm, TNorm, MAX_TOLERANCE};
+pub use ops::{aggregate_at, finish, imply, Agg, Grid, Hedge, Imp, ImpliedSet, Kind, SNorm, TNorm, MAX_TOLERANCE};
 pub use pwl::Seg;
 pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 

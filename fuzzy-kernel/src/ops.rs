@@ -50,6 +50,49 @@ pub enum SNorm {
     Sum,
 }
 
+/// A hedge: a function applied to a membership (in an antecedent) or to a firing strength
+/// (on a consequent), fuzzylite's `Hedge`s (`any` is not one here: it is the constant 1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Hedge {
+    /// `1 - x` (`Not`).
+    Not,
+    /// `x²` (`Very`).
+    Very,
+    /// `sqrt(x)` (`Somewhat`).
+    Somewhat,
+    /// `2 x²` if `x <= 0.5`, else `1 - 2 (1 - x)²` (`Extremely`).
+    Extremely,
+    /// `sqrt(x / 2)` if `x <= 0.5`, else `1 - sqrt((1 - x) / 2)` (`Seldom`).
+    Seldom,
+}
+
+impl Hedge {
+    /// The hedged value, exactly pyfuzzylite's formula, operation for operation.
+    #[inline]
+    pub fn apply<F: Float>(self, x: F) -> F {
+        match self {
+            Hedge::Not => F::ONE - x,
+            Hedge::Very => x * x,
+            Hedge::Somewhat => x.sqrt(),
+            Hedge::Extremely => {
+                if x <= F::HALF {
+                    F::TWO * (x * x)
+                } else {
+                    let y = F::ONE - x;
+                    F::ONE - F::TWO * (y * y)
+                }
+            }
+            Hedge::Seldom => {
+                if x <= F::HALF {
+                    (F::HALF * x).sqrt()
+                } else {
+                    F::ONE - (F::HALF * (F::ONE - x)).sqrt()
+                }
+            }
+        }
+    }
+}
+
 /// Implication: how a rule's firing strength `w` shapes its consequent's set, `T(w, μ)`.
 pub type Imp = TNorm;
 

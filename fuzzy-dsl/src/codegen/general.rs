@@ -35,7 +35,8 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
         Antecedent::Is { input, term } => {
             out.insert((*input, *term));
         }
-        Antecedent::Not(a) => collect_tests(a, out),
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::Any { .. } => {}
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
     }
 }
@@ -55,6 +56,11 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
             let a = antecedent(sys, a);
             quote!((1.0 - #a))
         }
+        Antecedent::Hedge(h, a) => {
+            let a = antecedent(sys, a);
+            hedge(*h, a)
+        }
+        Antecedent::Any { .. } => quote!(1.0f64),
         Antecedent::And(list) => {
             let t = format_ident!("{}", format!("{:?}", sys.ops.and));
             fold(
@@ -72,6 +78,23 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
             )
         }
     }
+}
+
+/// `kernel::Hedge::H.apply(x)`.
+fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
+    let h = format_ident!("{}", format!("{h:?}"));
+    quote!(kernel::Hedge::#h.apply(#x))
+}
+
+/// The firing strength of rule `r` under the hedges of one of its consequents (the last
+/// written first), as [`Hedges::apply`] computes it.
+pub(crate) fn hedged_strength(r: usize, hedges: &Hedges) -> TokenStream {
+    let rl = usize_lit(r);
+    hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x))
 }
 
 /// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
@@ -168,14 +191,14 @@ pub(crate) fn emit(sys: &System) -> Parts {
     }
 }
 
-/// `(rule, term)` of every consequent on output `o`, in rule order.
-fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
+/// `(rule, term, hedges)` of every consequent on output `o`, in rule order.
+fn consequents(sys: &System, o: usize) -> Vec<(usize, usize, Hedges)> {
     let nt = sys.outputs[o].var.terms.len();
     let mut v = Vec::new();
     for (r, rule) in sys.rules.iter().enumerate() {
         for c in &rule.consequents {
             if c.output == o && c.term < nt {
-                v.push((r, c.term));
+                v.push((r, c.term, c.hedges));
             }
         }
     }
@@ -203,8 +226,8 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     if ops.defuzzifier.is_sugeno() {
         let n_in = sys.inputs.len();
         let mut steps = TokenStream::new();
-        for &(r, t) in &cons {
-            let rl = usize_lit(r);
+        for &(r, t, ref h) in &cons {
+            let w = hedged_strength(r, h);
             let z = match &terms[t].shape {
                 Shape::Singleton { x } => f64_lit(*x),
                 Shape::Constant { c } => f64_lit(*c),
@@ -220,7 +243,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
                 _ => quote!(f64::NAN),
             };
             steps.extend(quote! {
-                let w = f.w[#rl];
+                let w = #w;
                 if w > 0.0 {
                     sw += w;
                     swz += w * #z;
@@ -249,9 +272,14 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     let nt = terms.len();
     let (sets, k) = if ops.aggregation == Aggregation::Max {
         let mut s = quote!(let mut l = [0.0f64; #nt];);
-        for &(r, t) in &cons {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            s.extend(quote!(if f.w[#rl] > l[#tl] { l[#tl] = f.w[#rl]; }));
+        for &(r, t, ref h) in &cons {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h);
+            if h.is_empty() {
+                s.extend(quote!(if #w > l[#tl] { l[#tl] = #w; }));
+            } else {
+                s.extend(quote!({ let w: f64 = #w; if w > l[#tl] { l[#tl] = w; } }));
+            }
         }
         let items = (0..nt).map(|t| {
             let tl = usize_lit(t);
@@ -260,9 +288,10 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         s.extend(quote!(let sets = [#(#items),*];));
         (s, nt)
     } else {
-        let items = cons.iter().map(|&(r, t)| {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            quote!(kernel::ImpliedSet::new(#tl, f.w[#rl]))
+        let items = cons.iter().map(|&(r, t, ref h)| {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h);
+            quote!(kernel::ImpliedSet::new(#tl, #w))
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };

@@ -60,7 +60,7 @@ pub fn and_rule(a: (usize, usize), b: (usize, usize), output: usize, term: usize
             Antecedent::Is { input: a.0, term: a.1 },
             Antecedent::Is { input: b.0, term: b.1 },
         ]),
-        consequents: vec![Consequent { output, term }],
+        consequents: vec![Consequent::new(output, term)],
         weight: 1.0,
         origin: RuleOrigin::Single,
         span: Span::default(),
@@ -165,7 +165,7 @@ pub fn paper_system_with(ops: Operators) -> System {
 pub fn tipper() -> System {
     let rule = |i: usize| Rule {
         antecedent: Antecedent::Is { input: 0, term: i },
-        consequents: vec![Consequent { output: 0, term: i }],
+        consequents: vec![Consequent::new(0, i)],
         weight: 1.0,
         origin: RuleOrigin::Single,
         span: Span::default(),

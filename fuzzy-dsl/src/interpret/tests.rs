@@ -86,7 +86,7 @@ fn fixed(lo: f64, hi: f64, shapes: &[Shape], strengths: &[(usize, f64)], ops: Op
             .iter()
             .map(|&(t, w)| Rule {
                 antecedent: Antecedent::Is { input: 0, term: 0 },
-                consequents: vec![Consequent { output: 0, term: t }],
+                consequents: vec![Consequent::new(0, t)],
                 weight: w,
                 origin: RuleOrigin::Single,
                 span: Span::default(),
@@ -580,7 +580,7 @@ fn connectives(and: AndOp, or: OrOp) -> System {
     let is = |input, term| Antecedent::Is { input, term };
     let rule = |antecedent, weight| Rule {
         antecedent,
-        consequents: vec![Consequent { output: 0, term: 0 }],
+        consequents: vec![Consequent::new(0, 0)],
         weight,
         origin: RuleOrigin::Single,
         span: Span::default(),
@@ -866,10 +866,7 @@ fn sugeno(defuzzifier: Defuzzifier) -> System {
             input: 0,
             term: term_in,
         },
-        consequents: vec![Consequent {
-            output: 0,
-            term: term_out,
-        }],
+        consequents: vec![Consequent::new(0, term_out)],
         weight,
         origin: RuleOrigin::Single,
         span: Span::default(),

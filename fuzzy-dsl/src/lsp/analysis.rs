@@ -669,7 +669,8 @@ fn peak(v: &crate::model::Variable, ti: usize) -> Option<String> {
 fn mentions(a: &Antecedent, input: usize, term: usize) -> bool {
     match a {
         Antecedent::Is { input: i, term: t } => *i == input && *t == term,
-        Antecedent::Not(x) => mentions(x, input, term),
+        Antecedent::Not(x) | Antecedent::Hedge(_, x) => mentions(x, input, term),
+        Antecedent::Any { .. } => false,
         Antecedent::And(xs) | Antecedent::Or(xs) => xs.iter().any(|x| mentions(x, input, term)),
     }
 }
@@ -738,7 +739,7 @@ fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     });
-                    for (v, t) in &r.consequents {
+                    for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     }

@@ -5,7 +5,8 @@
 //! disjunction = conjunction (OR conjunction)*
 //! conjunction = negation (AND negation)*
 //! negation    = NOT negation | "(" disjunction ")" | is_test
-//! is_test     = ident IS NOT? ident
+//! is_test     = ident IS (NOT | hedge)* ident
+//! hedge       = ("very" | "somewhat" | "extremely" | "seldom") &(NOT | ident)
 //! ```
 //!
 //! A grammar takes part by saying which of its rules are which ([`ConditionGrammar`]).
@@ -27,6 +28,8 @@ pub(crate) enum Node {
     IsTest,
     /// The `not` keyword.
     Not,
+    /// A hedge word.
+    Hedge,
     /// A name.
     Ident,
     /// Anything else (other keywords, parentheses): skipped.
@@ -94,6 +97,7 @@ fn negation<R: ConditionGrammar>(p: Pair<R>) -> Condition {
         _ => Condition::Is {
             var: empty(sp),
             negated: false,
+            hedges: Vec::new(),
             term: empty(sp),
             span: sp,
         },
@@ -102,27 +106,45 @@ fn negation<R: ConditionGrammar>(p: Pair<R>) -> Condition {
 
 fn is_test<R: ConditionGrammar>(p: Pair<R>) -> Condition {
     let sp = span(&p);
-    let mut negated = false;
+    let (var, negated, hedges, term) = test_parts(p);
+    Condition::Is {
+        var: var.unwrap_or_else(|| empty(sp)),
+        negated: negated.is_some(),
+        hedges,
+        term: term.unwrap_or_else(|| empty(sp)),
+        span: sp,
+    }
+}
+
+/// The parts of `VAR is [not] [HEDGES] TERM` (a test or a conclusion): the variable,
+/// whether `not` comes right after `is`, the hedges after that (a later `not` as the word
+/// `not`), the term.
+pub(crate) fn test_parts<R: ConditionGrammar>(p: Pair<R>) -> (Option<Ident>, Option<Span>, Vec<Ident>, Option<Ident>) {
+    let mut negated = None;
+    let mut hedges = Vec::new();
     let mut ids = Vec::new();
+    let word = |c: &Pair<R>| Ident {
+        name: c.as_str().to_string(),
+        span: span(c),
+    };
     for c in p.into_inner() {
         match node(&c) {
-            Node::Not => negated = true,
-            Node::Ident => ids.push(Ident {
-                name: c.as_str().to_string(),
+            Node::Not if negated.is_none() && hedges.is_empty() => negated = Some(span(&c)),
+            Node::Not => hedges.push(Ident {
+                name: "not".to_string(),
                 span: span(&c),
             }),
+            // The hedge's own word (the rule also spans the space before the next word).
+            Node::Hedge => match c.clone().into_inner().next() {
+                Some(w) => hedges.push(word(&w)),
+                None => hedges.push(word(&c)),
+            },
+            Node::Ident => ids.push(word(&c)),
             _ => {}
         }
     }
     let mut ids = ids.into_iter();
-    let var = ids.next().unwrap_or_else(|| empty(sp));
-    let term = ids.next().unwrap_or_else(|| empty(sp));
-    Condition::Is {
-        var,
-        negated,
-        term,
-        span: sp,
-    }
+    (ids.next(), negated, hedges, ids.next())
 }
 
 /// Implements [`ConditionGrammar`] for the pest `Rule` enum `$rule` of a grammar whose
@@ -139,6 +161,7 @@ macro_rules! condition_grammar {
                     $rule::negation => Node::Negation,
                     $rule::is_test => Node::IsTest,
                     $rule::kw_not => Node::Not,
+                    $rule::hedge => Node::Hedge,
                     $rule::ident => Node::Ident,
                     _ => Node::Other,
                 }

@@ -70,6 +70,12 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
         }
     }
+    if let Some(r) = s.rules.iter().find(|r| r.has_hedges()) {
+        return Err(refuse(format!(
+            "the hedges of `{}` (IEC 61131-7 has none; .fll has them)",
+            crate::show::rule_text(s, r)
+        )));
+    }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
     let method = match ops.defuzzifier {
@@ -228,6 +234,13 @@ fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
             inner @ Antecedent::Not(_) => format!("NOT {}", condition_fcl(inner, inputs, true)),
             other => format!("NOT ({})", condition_fcl(other, inputs, true)),
         },
+        // Refused before (`has_hedges`); written as fuzzylite's FCL exporter would.
+        Antecedent::Hedge(h, inner) => format!(
+            "{} {}",
+            crate::norms::hedge_name(*h),
+            condition_fcl(inner, inputs, false)
+        ),
+        Antecedent::Any { input } => format!("{} IS any", inputs[*input].name),
         Antecedent::And(ps) => {
             let s = ps
                 .iter()

@@ -400,7 +400,7 @@ impl Block {
                         }
                     }
                     if let (Some(v), Some(t)) = (var, term) {
-                        consequents.push((v, t));
+                        consequents.push(ast::Conclusion::new(v, t));
                         weights.push(weight);
                     }
                 }
@@ -750,7 +750,7 @@ impl Block {
         let mut seen: HashMap<(String, String), Span> = HashMap::new();
         let mut errors = Vec::new();
         for r in blocks.iter().flat_map(|b| &b.rules) {
-            for (v, t) in &r.consequents {
+            for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
                 if !singleton_outputs.contains(&v.name.as_str()) {
                     continue;
                 }

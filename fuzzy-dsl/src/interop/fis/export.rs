@@ -69,10 +69,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     out.push_str("\n[Rules]\n");
     for r in &s.rules {
         let line = rule(s, r).ok_or_else(|| {
-            refuse(format!(
-                "the rule `{}` (a .fis rule is a flat `and` or `or` of at most one test per input)",
-                rule_text(s, r)
-            ))
+            let why = if r.has_hedges() {
+                "MATLAB has no hedges; .fll has them"
+            } else {
+                "a .fis rule is a flat `and` or `or` of at most one test per input"
+            };
+            refuse(format!("the rule `{}` ({why})", rule_text(s, r)))
         })?;
         let _ = writeln!(out, "{line}");
     }
@@ -155,11 +157,15 @@ fn mf(shape: &Shape, sugeno_output: bool) -> Option<(&'static str, Vec<f64>)> {
 
 /// The rule in index notation, if it can be written so.
 fn rule(s: &System, r: &Rule) -> Option<String> {
+    if r.has_hedges() {
+        return None;
+    }
     let mut ants = vec![0i64; s.inputs.len()];
     let (tests, connective): (Vec<&Antecedent>, u8) = match &r.antecedent {
         a @ (Antecedent::Is { .. } | Antecedent::Not(_)) => (vec![a], 1),
         Antecedent::And(ps) => (ps.iter().collect(), 1),
         Antecedent::Or(ps) => (ps.iter().collect(), 2),
+        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
     };
     if tests.is_empty() {
         return None;

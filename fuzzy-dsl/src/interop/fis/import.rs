@@ -1024,6 +1024,7 @@ impl<'t> Importer<'t> {
                     span: tok.span(),
                 },
                 negated: k < 0,
+                hedges: Vec::new(),
                 term: Ident {
                     name: term.clone(),
                     span: tok.span(),
@@ -1051,7 +1052,7 @@ impl<'t> Importer<'t> {
             let (Some(var), Some(term)) = (ctx.outputs[o].as_ref(), ctx.out_terms[o].get(k as usize - 1)) else {
                 continue;
             };
-            consequents.push((
+            consequents.push(ast::Conclusion::new(
                 Ident {
                     name: var.name.clone(),
                     span: tok.span(),

@@ -136,10 +136,7 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
     let consequents: Vec<String> = r
         .consequents
         .iter()
-        .map(|c| {
-            let o = &s.outputs[c.output].var;
-            format!("{} is {}", o.name, o.terms[c.term].name)
-        })
+        .map(|c| crate::show::consequent_text(s, c))
         .collect();
     let mut line = format!("if {condition} then {}", consequents.join(" and "));
     if r.weight != 1.0 {
@@ -149,6 +146,10 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
 }
 
 fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
+    // fuzzylite writes hedges as `.fz` does: `x is not very A`, `x is any`.
+    if let Some((input, term, hedges)) = crate::show::hedged_test(a) {
+        return Some(crate::show::hedged_text(&s.inputs[input], term, &hedges));
+    }
     Some(match a {
         Antecedent::Is { input, term } => {
             let v = &s.inputs[*input];
@@ -161,6 +162,7 @@ fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
             }
             _ => return None,
         },
+        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
         Antecedent::And(ps) => ps
             .iter()
             .map(|p| antecedent(s, p, true))

@@ -381,7 +381,7 @@ impl<'t> Importer<'t> {
         let mut seen: Vec<(&str, &str)> = Vec::new();
         for item in items {
             let Item::Rule(r) = item else { continue };
-            for (o, t) in &r.consequents {
+            for ast::Conclusion { output: o, term: t, .. } in &r.consequents {
                 let key = (o.name.as_str(), t.name.as_str());
                 if seen.contains(&key) {
                     let norm = self.text.get(agg.value.span.start..agg.value.span.end).unwrap_or("");
@@ -920,7 +920,7 @@ struct RuleParser<'a, 't, 'i> {
     imp: &'i mut Importer<'t>,
 }
 
-type Parsed = (Condition, Vec<(Ident, Ident)>, Option<Number>);
+type Parsed = (Condition, Vec<ast::Conclusion>, Option<Number>);
 
 impl<'t> RuleParser<'_, 't, '_> {
     fn peek(&self) -> Option<Piece<'t>> {
@@ -1025,19 +1025,20 @@ impl<'t> RuleParser<'_, 't, '_> {
             }
             return Some(inner);
         }
-        let (var, negations, term) = self.proposition()?;
+        let (var, hedges, term) = self.proposition()?;
         let span = Span::new(var.span.start, term.span.end);
         let is = Condition::Is {
             var,
-            negated: negations % 2 == 1,
+            negated: false,
+            hedges,
             term,
             span,
         };
         Some(is)
     }
 
-    /// `VAR is [hedges] TERM`: the names and how many `not`s.
-    fn proposition(&mut self) -> Option<(Ident, usize, Ident)> {
+    /// `VAR is [hedges] TERM` (or `VAR is [hedges] any`): the names, the hedges as written.
+    fn proposition(&mut self) -> Option<(Ident, Vec<Ident>, Ident)> {
         let Some(var) = self.peek().filter(|t| is_name(t.text)) else {
             return self.expected("a variable");
         };
@@ -1045,40 +1046,25 @@ impl<'t> RuleParser<'_, 't, '_> {
         if !self.eat("is") {
             return self.expected("`is`");
         }
-        let mut negations = 0;
+        let mut hedges = Vec::new();
         while let Some(h) = self.peek().filter(|t| HEDGES.contains(&t.text)) {
             self.pos += 1;
-            if h.text == "not" {
-                negations += 1;
-            } else {
-                self.imp.unsupported(
-                    format!("the hedge `{}`", h.text),
-                    h.span(),
-                    "only `not` is supported as a hedge for now",
-                );
-                return None;
+            if h.text == "any" {
+                // fuzzylite: `any` ends the proposition, in place of the term.
+                return Some((self.imp.ident(var), hedges, self.imp.ident(h)));
             }
+            hedges.push(self.imp.ident(h));
         }
         let Some(term) = self.peek().filter(|t| is_name(t.text)) else {
             return self.expected("a term");
         };
         self.pos += 1;
-        Some((self.imp.ident(var), negations, self.imp.ident(term)))
+        Some((self.imp.ident(var), hedges, self.imp.ident(term)))
     }
 
-    fn consequent(&mut self) -> Option<(Ident, Ident)> {
-        let start = self.here();
-        let (var, negations, term) = self.proposition()?;
-        if negations > 0 {
-            self.imp.error(
-                "a negated conclusion is not supported",
-                Span::new(start.start, term.span.end),
-                "`not` in a conclusion",
-                "a rule can conclude `OUT is TERM`, not `OUT is not TERM`",
-            );
-            return None;
-        }
-        Some((var, term))
+    fn consequent(&mut self) -> Option<ast::Conclusion> {
+        let (output, hedges, term) = self.proposition()?;
+        Some(ast::Conclusion { output, hedges, term })
     }
 }
 

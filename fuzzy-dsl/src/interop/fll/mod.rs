@@ -25,6 +25,7 @@
 //! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
 //! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their operators agree |
+//! | hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any` in propositions and conclusions (`x is not very A`, `x is any`, `then y is somewhat B`) | the same words in `.fz` |
 //! | `enabled: true`, `lock-previous: false`, `lock-range: false` on outputs, `none` operators | the `.fz` behaviour (nothing to write) |
 //!
 //! The aggregation of a weighted (Sugeno) output is not used by the model: pyfuzzylite 8
@@ -34,8 +35,7 @@
 //!
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
 //! them to the language): the terms `Binary`, `Function` (its formula is parsed with
-//! [`crate::expr`] first, so a typo is located); heights other than 1; the hedges `very`, `somewhat`, `extremely`,
-//! `seldom`, `any` (`not` is read); norm functions; activation methods other than `General`; Tsukamoto;
+//! [`crate::expr`] first, so a typo is located); heights other than 1; norm and hedge functions; activation methods other than `General`; Tsukamoto;
 //! `lock-previous: true`; `lock-range: true` on outputs; `enabled: false`; different
 //! aggregations or defuzzifiers for the outputs of one engine; rule blocks whose operators
 //! differ. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
