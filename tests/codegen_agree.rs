@@ -13,7 +13,7 @@
 //! and the general strategy with every shape, operator and defuzzifier (`shapes.fz`: the
 //! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling; `norms.fz`: every
 //! T-norm and S-norm of fuzzylite as AND, OR, implication and aggregation; `hedges.fz`:
-//! every hedge in conditions and conclusions).
+//! every hedge in conditions and conclusions; `activation.fz`: every activation method).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -35,6 +35,9 @@ mod norms {
 }
 mod hedges {
     fuzzy::fuzzy!("fixtures/hedges.fz");
+}
+mod activation {
+    fuzzy::fuzzy!("fixtures/activation.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -398,6 +401,46 @@ agree!(
     "fixtures/hedges.fz",
     hedges::hedged_sampled,
     "hedged_sampled",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_highest,
+    "fixtures/activation.fz",
+    activation::act_highest,
+    "act_highest",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_first,
+    "fixtures/activation.fz",
+    activation::act_first,
+    "act_first",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_last_lowest,
+    "fixtures/activation.fz",
+    activation::act_last_lowest,
+    "act_last_lowest",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_proportional,
+    "fixtures/activation.fz",
+    activation::act_proportional,
+    "act_proportional",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_threshold,
+    "fixtures/activation.fz",
+    activation::act_threshold,
+    "act_threshold",
     [0, 1],
     [y]
 );

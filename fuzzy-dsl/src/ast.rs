@@ -117,6 +117,10 @@ pub struct Setting {
     /// The optional second argument, after the sample count: the sample grid
     /// (`midpoint` or `linspace`).
     pub grid: Option<Ident>,
+    /// `activation = threshold(>= 0.5)`: the comparison before the argument.
+    pub comparator: Option<Ident>,
+    /// `activation = first(2, 0.5)`: a second number.
+    pub arg2: Option<Number>,
     /// The whole setting.
     pub span: Span,
 }

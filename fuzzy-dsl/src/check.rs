@@ -556,6 +556,12 @@ impl Checker<'_> {
     }
 
     fn setting(&mut self, s: &ast::Setting, ops: &mut Operators, sugeno: bool) {
+        if s.key.name == "activation" {
+            if let Some(a) = self.activation(s) {
+                ops.activation = a;
+            }
+            return;
+        }
         let v = s.value.name.as_str();
         let choices = match s.key.name.as_str() {
             "and" => crate::norms::tnorm_named(v)
@@ -603,6 +609,125 @@ impl Checker<'_> {
                     "unexpected argument",
                     "only the defuzzifier takes an argument (a sample count)",
                 );
+            }
+        }
+    }
+
+    /// `activation = general | proportional | first(N, T) | last(N, T) | highest(N) |
+    /// lowest(N) | threshold(OP T)` (fuzzylite's defaults for what is left out: `N = 1`,
+    /// `T = 0`, `OP` `>`).
+    fn activation(&mut self, s: &ast::Setting) -> Option<Activation> {
+        let v = s.value.name.as_str();
+        let Some(&(_, fuzzylite, takes)) = crate::norms::ACTIVATIONS.iter().find(|(n, _, _)| *n == v) else {
+            self.error(
+                format!("unknown activation method `{v}`"),
+                s.value.span,
+                "not an activation method",
+                format!(
+                    "`activation` takes {}",
+                    crate::norms::ACTIVATIONS
+                        .iter()
+                        .map(|(n, _, t)| format!("{n}{t}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+            return None;
+        };
+        let bad = |me: &mut Self, span: Span, what: &str| {
+            me.error(
+                format!("`{v}` {what}"),
+                span,
+                "unexpected",
+                format!("write `activation = {v}{takes}` (fuzzylite's `{fuzzylite}`)"),
+            );
+        };
+        if let Some(c) = &s.comparator {
+            if v != "threshold" {
+                {
+                    bad(self, c.span, "takes no comparison (only `threshold` does)");
+                    return None;
+                }
+            }
+        }
+        let count = |me: &mut Self, n: Option<Number>| -> Option<u32> {
+            match n {
+                None => Some(1),
+                Some(n) if n.value.fract() == 0.0 && n.value >= 1.0 && n.value <= 1e9 => Some(n.value as u32),
+                Some(n) => {
+                    bad(me, n.span, "takes a whole number of rules, at least 1");
+                    None
+                }
+            }
+        };
+        let level = |me: &mut Self, t: Option<Number>| -> Option<f64> {
+            match t {
+                None => Some(0.0),
+                Some(t) if t.value.is_finite() => Some(t.value),
+                Some(t) => {
+                    bad(me, t.span, "takes a finite threshold");
+                    None
+                }
+            }
+        };
+        match v {
+            "general" | "proportional" => {
+                if let Some(a) = s.arg {
+                    {
+                        bad(self, a.span, "takes no argument");
+                        return None;
+                    }
+                }
+                Some(if v == "general" {
+                    Activation::General
+                } else {
+                    Activation::Proportional
+                })
+            }
+            "first" | "last" => {
+                let n = count(self, s.arg)?;
+                let threshold = level(self, s.arg2)?;
+                Some(if v == "first" {
+                    Activation::First { n, threshold }
+                } else {
+                    Activation::Last { n, threshold }
+                })
+            }
+            "highest" | "lowest" => {
+                if let Some(t) = s.arg2 {
+                    {
+                        bad(self, t.span, "takes one argument, the number of rules");
+                        return None;
+                    }
+                }
+                let n = count(self, s.arg)?;
+                Some(if v == "highest" {
+                    Activation::Highest { n }
+                } else {
+                    Activation::Lowest { n }
+                })
+            }
+            _ => {
+                if let Some(t) = s.arg2 {
+                    {
+                        bad(self, t.span, "takes one threshold");
+                        return None;
+                    }
+                }
+                let op = match s.comparator.as_ref().map(|c| (c.name.as_str(), c.span)) {
+                    None | Some((">", _)) => Comparator::Greater,
+                    Some((">=", _)) => Comparator::GreaterEqual,
+                    Some(("<", _)) => Comparator::Less,
+                    Some(("<=", _)) => Comparator::LessEqual,
+                    Some(("==", _)) => Comparator::Equal,
+                    Some(("!=", _)) => Comparator::NotEqual,
+                    Some((_, span)) => {
+                        bad(self, span, "takes a comparison: >=, >, <=, <, == or !=");
+                        return None;
+                    }
+                };
+                let threshold = level(self, s.arg)?;
+                Some(Activation::Threshold { op, threshold })
             }
         }
     }

@@ -371,9 +371,11 @@ impl<'s> Printer<'s> {
 
     fn setting(&mut self, s: &ast::Setting, width: usize) {
         let mut text = format!("{:width$} = {}", s.key.name, s.value.name);
-        match (&s.arg, &s.grid) {
-            (Some(n), Some(g)) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
-            (Some(n), None) => text.push_str(&format!("({})", self.num(n))),
+        let comparator = s.comparator.as_ref().map_or(String::new(), |c| format!("{} ", c.name));
+        match (&s.arg, &s.grid, &s.arg2) {
+            (Some(n), Some(g), _) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
+            (Some(n), None, Some(t)) => text.push_str(&format!("({comparator}{}, {})", self.num(n), self.num(t))),
+            (Some(n), None, None) => text.push_str(&format!("({comparator}{})", self.num(n))),
             _ => {}
         }
         self.line(1, &text, s.span);

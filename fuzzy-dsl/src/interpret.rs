@@ -125,6 +125,18 @@
 //! strength is that value times the rule's `weight`. A rule contributes to an output once
 //! for each of its consequents on that output.
 //!
+//! ## Activation
+//!
+//! The system's activation method ([`fuzzy_kernel::activate`], fuzzylite's `Activation`s
+//! on the whole rule list) then decides which rules fire: `general` every rule with its
+//! strength; `first(n, t)` / `last(n, t)` the first / last `n` rules in rule order with a
+//! strength `> 0` and `>= t`; `highest(n)` / `lowest(n)` the `n` rules with the largest /
+//! smallest positive strengths (ties to the earlier rule); `proportional` every rule with a
+//! positive strength, divided by their sum; `threshold(OP t)` every rule whose strength
+//! satisfies `w OP t`. A rule not chosen has strength 0 and concludes nothing, whatever the
+//! hedges of its conclusions; a chosen rule's conclusion `OUT is H... T` has the strength
+//! under those hedges (the last written first).
+//!
 //! ## Mamdani outputs
 //!
 //! Each rule `r` with a consequent `o is t` and strength `w_r > 0` gives an *implied set*
@@ -264,7 +276,7 @@ mod tests;
 
 use crate::model::Aggregation;
 use crate::model::{
-    AndOp, Antecedent, Defuzzifier, Hedge, Hedges, Implication, OrOp, Output, Shape, System, Term, Universe,
+    Activation, AndOp, Antecedent, Defuzzifier, Hedge, Hedges, Implication, OrOp, Output, Shape, System, Term, Universe,
 };
 use fuzzy_kernel::defuzzify::{self, PwlScratch, SmoothScratch};
 use fuzzy_kernel::{Method, Mf, Piece, Sizes};
@@ -380,6 +392,8 @@ pub struct Evaluator<'s> {
     x: Vec<f64>,
     nan: bool,
     strengths: Vec<f64>,
+    /// Per rule: whether it fires (the activation method's choice; all with `general`).
+    on: Vec<bool>,
     act: Vec<f64>,
     sets: Vec<ImpliedSet>,
     /// Every input's terms as the kernel evaluates them, in the order of `mu`.
@@ -508,6 +522,7 @@ impl<'s> Evaluator<'s> {
             x: vec![0.0; system.inputs.len()],
             nan: false,
             strengths: vec![0.0; system.rules.len()],
+            on: vec![true; system.rules.len()],
             act: vec![0.0; max_terms],
             sets: Vec::with_capacity(system.rules.len()),
             in_mf,
@@ -591,7 +606,8 @@ impl<'s> Evaluator<'s> {
         Ok(())
     }
 
-    /// Firing strength of every rule (weight included) at `inputs`, in rule order.
+    /// Firing strength of every rule (weight included, after the activation method: 0 for a
+    /// rule it does not choose) at `inputs`, in rule order.
     pub fn firing_strengths(&mut self, inputs: &[f64]) -> Result<&[f64], EvalError> {
         self.load(inputs)?;
         Ok(&self.strengths)
@@ -648,6 +664,9 @@ impl<'s> Evaluator<'s> {
             };
             *w = value * weight;
         }
+        if sys.ops.activation != Activation::General {
+            fuzzy_kernel::activate(sys.ops.activation, &mut self.strengths, &mut self.on);
+        }
         Ok(())
     }
 
@@ -663,7 +682,7 @@ impl<'s> Evaluator<'s> {
             let act = &mut self.act[..n_terms];
             act.iter_mut().for_each(|a| *a = 0.0);
             for &(r, t, ref h) in list {
-                let w = hedged(self.strengths[r], h);
+                let w = hedged(self.strengths[r], self.on[r], h);
                 if w > act[t] {
                     act[t] = w;
                 }
@@ -675,7 +694,7 @@ impl<'s> Evaluator<'s> {
             }
         } else {
             for &(r, term, ref h) in list {
-                let strength = hedged(self.strengths[r], h);
+                let strength = hedged(self.strengths[r], self.on[r], h);
                 if strength > 0.0 {
                     self.sets.push(ImpliedSet { term, strength });
                 }
@@ -705,7 +724,7 @@ impl<'s> Evaluator<'s> {
         let terms = &self.system.outputs[o].var.terms;
         let (mut sw, mut swz) = (0.0, 0.0);
         for &(r, t, ref h) in &self.by_output[o] {
-            let w = hedged(self.strengths[r], h);
+            let w = hedged(self.strengths[r], self.on[r], h);
             if !positive(w) {
                 continue;
             }
@@ -849,13 +868,16 @@ fn run(program: &[Op], mu: &[f64], and: AndOp, or: OrOp, stack: &mut Vec<f64>) -
     stack.last().copied().unwrap_or(0.0)
 }
 
-/// A rule's strength `w` under a consequent's hedges (unchanged without).
+/// A rule's strength `w` under a consequent's hedges (unchanged without); 0 for a rule the
+/// activation method did not choose (`on` false), whatever its hedges.
 #[inline]
-fn hedged(w: f64, hedges: &Hedges) -> f64 {
+fn hedged(w: f64, on: bool, hedges: &Hedges) -> f64 {
     if hedges.is_empty() {
         w
-    } else {
+    } else if on {
         hedges.apply(w)
+    } else {
+        0.0
     }
 }
 

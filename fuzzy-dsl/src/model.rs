@@ -318,8 +318,10 @@ impl Defuzzifier {
     }
 }
 
+pub use fuzzy_kernel::{Activation, Comparator};
+
 /// The inference operators of a system.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operators {
     /// AND connective.
     pub and: AndOp,
@@ -331,6 +333,9 @@ pub struct Operators {
     pub aggregation: Aggregation,
     /// Defuzzification.
     pub defuzzifier: Defuzzifier,
+    /// Which rules fire, and with what strength (fuzzylite's activation methods;
+    /// `general`, the default: every rule, with its strength).
+    pub activation: Activation,
 }
 
 impl Default for Operators {
@@ -342,6 +347,7 @@ impl Default for Operators {
             implication: Implication::Min,
             aggregation: Aggregation::Max,
             defuzzifier: Defuzzifier::Centroid(None),
+            activation: Activation::General,
         }
     }
 }

@@ -1,7 +1,7 @@
 //! The names of the T-norms and S-norms, in `.fz`, fuzzylite and MATLAB: the one table the
 //! checker, the printer and the importers and exporters read.
 
-use crate::model::{Aggregation, AndOp, Operators};
+use crate::model::{Activation, Aggregation, AndOp, Comparator, Operators};
 use fuzzy_kernel::{Hedge, SNorm, TNorm};
 
 /// One norm's names.
@@ -192,6 +192,57 @@ pub fn dual_tnorm(s: SNorm) -> Option<TNorm> {
     TNORMS.iter().map(|n| n.norm).find(|&t| dual_snorm(t) == s)
 }
 
+/// Every activation method: `.fz` name, fuzzylite's class name, and how the arguments are
+/// written (for messages).
+pub const ACTIVATIONS: [(&str, &str, &str); 7] = [
+    ("general", "General", ""),
+    ("first", "First", "(N, T)"),
+    ("last", "Last", "(N, T)"),
+    ("highest", "Highest", "(N)"),
+    ("lowest", "Lowest", "(N)"),
+    ("proportional", "Proportional", ""),
+    ("threshold", "Threshold", "(>= T)"),
+];
+
+/// The `.fz` name of a comparator.
+pub fn comparator_text(c: Comparator) -> &'static str {
+    match c {
+        Comparator::Less => "<",
+        Comparator::LessEqual => "<=",
+        Comparator::Equal => "==",
+        Comparator::NotEqual => "!=",
+        Comparator::GreaterEqual => ">=",
+        Comparator::Greater => ">",
+    }
+}
+
+/// The activation as `.fz` writes it (`highest(2)`, `threshold(>= 0.5)`), and as fuzzylite
+/// writes it (`Highest 2`, `Threshold >= 0.5`).
+pub fn activation_text(a: Activation) -> (String, String) {
+    let n = crate::show::number;
+    match a {
+        Activation::General => ("general".into(), "General".into()),
+        Activation::Proportional => ("proportional".into(), "Proportional".into()),
+        Activation::First { n: k, threshold } => (
+            format!("first({k}, {})", n(threshold)),
+            format!("First {k} {}", n(threshold)),
+        ),
+        Activation::Last { n: k, threshold } => (
+            format!("last({k}, {})", n(threshold)),
+            format!("Last {k} {}", n(threshold)),
+        ),
+        Activation::Highest { n: k } => (format!("highest({k})"), format!("Highest {k}")),
+        Activation::Lowest { n: k } => (format!("lowest({k})"), format!("Lowest {k}")),
+        Activation::Threshold { op, threshold } => {
+            let c = comparator_text(op);
+            (
+                format!("threshold({c} {})", n(threshold)),
+                format!("Threshold {c} {}", n(threshold)),
+            )
+        }
+    }
+}
+
 /// Every hedge with its `.fz` name (fuzzylite's, lower case).
 pub const HEDGES: [(Hedge, &str); 5] = [
     (Hedge::Not, "not"),
@@ -232,6 +283,13 @@ pub fn unusual_operator(ops: &Operators) -> (&'static str, &'static str) {
         Aggregation::Max | Aggregation::Sum | Aggregation::BoundedSum | Aggregation::ProbSum
     ) {
         return ("aggregation", snorm(ops.aggregation).fz);
+    }
+    if ops.activation != Activation::General {
+        let name = ACTIVATIONS
+            .iter()
+            .find(|(n, _, _)| activation_text(ops.activation).0.starts_with(n))
+            .map_or("general", |(n, _, _)| n);
+        return ("activation", name);
     }
     ("and", "min")
 }

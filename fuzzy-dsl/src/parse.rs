@@ -91,6 +91,7 @@ fn item(p: P) -> Option<Item> {
         Rule::input_decl => Item::Input(var_decl(p)),
         Rule::output_decl => Item::Output(var_decl(p)),
         Rule::op_setting => Item::Setting(setting(p)),
+        Rule::activation_setting => Item::Setting(activation_setting(p)),
         Rule::table => Item::Table(table(p)),
         Rule::rule => Item::Rule(rule(p)),
         Rule::properties => {
@@ -213,6 +214,46 @@ fn setting(p: P) -> ast::Setting {
         value,
         arg,
         grid,
+        comparator: None,
+        arg2: None,
+        span: sp,
+    }
+}
+
+/// `activation = NAME`, `NAME(N)`, `NAME(N, T)`, `NAME(OP T)` as a setting keyed `activation`.
+fn activation_setting(p: P) -> ast::Setting {
+    let sp = span(&p);
+    let mut key = Ident {
+        name: "activation".to_string(),
+        span: sp,
+    };
+    let mut value = Ident {
+        name: String::new(),
+        span: sp,
+    };
+    let (mut comparator, mut numbers) = (None, Vec::new());
+    for c in children(p) {
+        match c.as_rule() {
+            Rule::kw_activation => key.span = span(&c),
+            Rule::ident => value = ident(c),
+            Rule::comparator => {
+                comparator = Some(Ident {
+                    name: c.as_str().to_string(),
+                    span: span(&c),
+                })
+            }
+            Rule::number => numbers.push(number(c)),
+            _ => {}
+        }
+    }
+    let mut numbers = numbers.into_iter();
+    ast::Setting {
+        key,
+        value,
+        arg: numbers.next(),
+        grid: None,
+        comparator,
+        arg2: numbers.next(),
         span: sp,
     }
 }
@@ -443,7 +484,14 @@ pub(crate) fn comment_spans(text: &str) -> Option<Vec<Span>> {
         // comments too.
         if matches!(
             p.as_rule(),
-            Rule::number | Rule::ident | Rule::hedge_word | Rule::word | Rule::op_key | Rule::kw_not
+            Rule::number
+                | Rule::ident
+                | Rule::hedge_word
+                | Rule::word
+                | Rule::op_key
+                | Rule::kw_not
+                | Rule::kw_activation
+                | Rule::comparator
         ) || is_keyword(p.as_rule())
         {
             out.push((p.as_span().start(), p.as_span().end()));
@@ -529,7 +577,10 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::system | Rule::kw_system => "`system`",
         Rule::input_decl | Rule::kw_input => "`input`",
         Rule::output_decl | Rule::kw_output => "`output`",
-        Rule::op_setting | Rule::op_key => "an operator setting (`and = min`, `defuzzifier = centroid`, ...)",
+        Rule::op_setting | Rule::op_key | Rule::activation_setting | Rule::kw_activation => {
+            "an operator setting (`and = min`, `defuzzifier = centroid`, ...)"
+        }
+        Rule::comparator => "a comparison (`>=`, `>`, `<=`, `<`, `==`, `!=`)",
         Rule::table | Rule::kw_table => "`table`",
         Rule::rule | Rule::kw_if => "a rule (`if ... then ...`)",
         Rule::universe | Rule::kw_in => "a universe `in [lo, hi]`",

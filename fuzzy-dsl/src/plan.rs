@@ -29,7 +29,8 @@ pub(crate) struct Grid {
 /// Whether `ops` are among the operators the grid strategy is written for (see
 /// [`Grid::detect`]).
 pub(crate) fn classic_operators(ops: &Operators) -> bool {
-    matches!(ops.and, AndOp::Min | AndOp::Product)
+    ops.activation == Activation::General
+        && matches!(ops.and, AndOp::Min | AndOp::Product)
         && matches!(ops.implication, Implication::Min | Implication::Product)
         && matches!(
             ops.aggregation,
@@ -51,7 +52,7 @@ pub(crate) fn peaks(v: &Variable) -> Vec<f64> {
 impl Grid {
     /// The grid of `sys`, if it has one. Only systems with the classic operators have one
     /// (AND and implication `min` or `product`, aggregation `max`, `sum`, `bounded_sum` or
-    /// `probor`): the specialised code of both the generator and the interpreter (and the C
+    /// `probor`, `general` activation): the specialised code of both the generator and the interpreter (and the C
     /// emitter) is written for those.
     pub(crate) fn detect(sys: &System) -> Option<Grid> {
         let n = sys.inputs.len();

@@ -36,7 +36,7 @@
 use crate::ast::{self, PropertyKind};
 use crate::diagnostic::{Diagnostic, Diagnostics, SourceFile};
 use crate::interpret::Evaluator;
-use crate::model::{Defuzzifier, Model, Shape, Span, System};
+use crate::model::{Activation, Defuzzifier, Hedges, Model, Shape, Span, System};
 use std::collections::HashSet;
 
 /// Grid points per searched property at build time (`fuzzy!`).
@@ -619,7 +619,10 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
             | Defuzzifier::WeightedAverage
             | Defuzzifier::WeightedSum
     );
-    if !defuzz_ok || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
+    // The methods that choose rules by their order (first, last, ties of highest and
+    // lowest) or by a threshold may break a mirror argument: only these two keep it.
+    let activation_ok = matches!(sys.ops.activation, Activation::General | Activation::Proportional);
+    if !defuzz_ok || !activation_ok || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
         return false;
     }
     let Some(in_maps) = sys
@@ -651,22 +654,23 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
             Antecedent::Or(ps) => Antecedent::Or(ps.iter().map(|p| reflect(p, maps)).collect()),
         }
     }
-    let rules: Vec<(String, usize, u64)> = sys
+    let rules: Vec<(String, usize, Hedges, u64)> = sys
         .rules
         .iter()
         .flat_map(|r| {
             r.consequents
                 .iter()
                 .filter(|c| c.output == o)
-                .map(move |c| (format!("{:?}", r.antecedent), c.term, r.weight.to_bits()))
+                .map(move |c| (format!("{:?}", r.antecedent), c.term, c.hedges, r.weight.to_bits()))
         })
         .collect();
-    let set: HashSet<&(String, usize, u64)> = rules.iter().collect();
+    let set: HashSet<&(String, usize, Hedges, u64)> = rules.iter().collect();
     sys.rules.iter().all(|r| {
         r.consequents.iter().filter(|c| c.output == o).all(|c| {
             let key = (
                 format!("{:?}", reflect(&r.antecedent, &in_maps)),
                 out_map[c.term],
+                c.hedges,
                 r.weight.to_bits(),
             );
             set.contains(&key)

@@ -178,10 +178,18 @@ fn variable_text(kind: &str, v: &Variable, default: Option<f64>) -> String {
 }
 
 fn operators_text(ops: &Operators) -> String {
-    operator_settings(ops)
+    let mut text: String = operator_settings(ops)
         .iter()
         .map(|(key, value)| format!("    {key} = {value}\n"))
-        .collect()
+        .collect();
+    if ops.activation != Activation::General {
+        let _ = writeln!(
+            text,
+            "    activation = {}",
+            crate::norms::activation_text(ops.activation).0
+        );
+    }
+    text
 }
 
 /// The five operator settings as the language writes them: `("and", "min")`, ...,

@@ -745,6 +745,16 @@ fn export_refuses_what_fis_cannot_say() {
             "drastic_product implication",
         ),
         (
+            "if x is lo then y is lo",
+            "activation = highest(2)",
+            "`activation = highest(2)` (MATLAB fires every rule; .fll has it)",
+        ),
+        (
+            "if x is very lo then y is lo",
+            "",
+            "the rule `if x is very lo then y is lo` (MATLAB has no hedges; .fll has them)",
+        ),
+        (
             "if x is lo and (x is mid or z is hi) then y is lo",
             "",
             "the rule `if x is lo and (x is mid or z is hi) then y is lo`",

@@ -314,8 +314,8 @@ fn constructs_not_in_the_language_are_named_and_located() {
         ),
         (
             "implication: Minimum",
-            "activation: Highest",
-            "the activation method `Highest` is not supported yet (t.fll:13:15)",
+            "activation: Strongest",
+            "`Strongest` is not an activation method (t.fll:13:15)",
         ),
         (
             "default: 0",
@@ -631,8 +631,8 @@ fn norms_match_pyfuzzylite() {
 
 /// Every hedge of fuzzylite (`not`, `very`, `somewhat`, `extremely`, `seldom`, `any`), in
 /// conditions and conclusions, on `tests/data/fuzzylite/hedges.fll` under 3 operator
-/// variants × 281 points: within 1e-14 of the output range of pyfuzzylite 8.0.6 with the same
-/// sampling; the exact centroid within 1e-5 of that.
+/// variants × 281 points: measured within 2.5e-15 of the output range of pyfuzzylite 8.0.6
+/// with the same sampling; the exact centroid within 1.3e-6 of that.
 #[test]
 fn hedges_match_pyfuzzylite() {
     assert_eq!(variants_match_pyfuzzylite("hedges", 1e-14, 1e-5, &[], 0.0), 3 * 281);
@@ -680,4 +680,46 @@ fn a_negated_conclusion_fires_where_its_rule_does_not() {
     assert!((y - 1.0 / 6.0).abs() < 1e-12, "{y}");
     // At x = 0 the strength is 1: `not a` at 0, nothing fires, the default.
     assert_eq!(evaluate(s, &[0.0]).unwrap()[0], 0.5);
+}
+
+/// Every activation method of fuzzylite (General, First, Last, Highest, Lowest,
+/// Proportional, Threshold with `>=` and `<`) on `tests/data/fuzzylite/activation.fll`
+/// (including a `not` conclusion, which a zero-strength rule chosen by `Threshold < 0.5`
+/// fires at 1): 8 variants × 281 points, measured within 1.0e-14 of the output range of
+/// pyfuzzylite 8.0.6 with the same sampling; the exact centroid within 3.1e-6 of that
+/// (9.2e-5 for `Lowest`, whose weakest rules clip thin sets: the midpoint rule's error).
+#[test]
+fn activation_methods_match_pyfuzzylite() {
+    assert_eq!(
+        variants_match_pyfuzzylite("activation", 1e-13, 1e-5, &["Lowest"], 1e-3),
+        8 * 281
+    );
+}
+
+/// fuzzylite applies a conclusion's hedges to the strength the previous conclusion left
+/// (`then y is very a and z is b`: `z` gets the `very` too, in C++ and pyfuzzylite alike);
+/// the importer writes that out, and the exporter writes only what each conclusion adds.
+#[test]
+fn conclusion_hedges_carry_on_as_in_fuzzylite() {
+    let text = MINI
+        .replace("RuleBlock:", "OutputVariable: z\n  range: 0 1\n  defuzzifier: Centroid 100\n  default: 0\n  term: lo Triangle 0 0 1\nRuleBlock:")
+        .replace("if x is hi then y is b", "if x is hi then y is very b and z is somewhat lo");
+    let m = fll(&text);
+    let s = &m.systems[0];
+    let r = s.rules.iter().find(|r| r.consequents.len() == 2).unwrap();
+    assert_eq!(
+        fuzzy_dsl::show::rule_text(s, r),
+        "if x is hi then y is very b, z is somewhat very lo"
+    );
+    let back = export(&m, Format::Fll).unwrap();
+    assert!(back.contains("then y is very b and z is somewhat lo"), "{back}");
+    // A later conclusion whose hedges do not end with the earlier one's cannot be written.
+    let fz_text = "system s {
+    input x in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] = triangles(a, b)
+    output z in [0, 1] = triangles(a, b)
+    if x is hi then y is very b, z is somewhat a
+}";
+    let e = export(&fz(fz_text), Format::Fll).unwrap_err().to_string();
+    assert!(e.contains("on top of the previous conclusion's"), "{e}");
 }

@@ -22,6 +22,7 @@
 #![no_std]
 #![warn(missing_docs)]
 
+mod activation;
 mod float;
 mod mf;
 mod ops;
@@ -29,6 +30,7 @@ mod pwl;
 mod sampled;
 mod smooth;
 
+pub use activation::{activate, Activation, Comparator};
 pub use float::Float;
 pub use mf::{triangle, Mf};
 pub use ops::{aggregate_at, finish, imply, Agg, Grid, Hedge, Imp, ImpliedSet, Kind, SNorm, TNorm, MAX_TOLERANCE};

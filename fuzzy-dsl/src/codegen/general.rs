@@ -80,6 +80,44 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
     }
 }
 
+/// The activation method as a `kernel::Activation` expression.
+fn activation(a: Activation) -> TokenStream {
+    let n = |k: u32| proc_macro2::Literal::u32_unsuffixed(k);
+    match a {
+        Activation::General => quote!(kernel::Activation::General),
+        Activation::Proportional => quote!(kernel::Activation::Proportional),
+        Activation::First { n: k, threshold } | Activation::Last { n: k, threshold } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::First { .. }) {
+                    "First"
+                } else {
+                    "Last"
+                }
+            );
+            let (k, t) = (n(k), f64_lit(threshold));
+            quote!(kernel::Activation::#v { n: #k, threshold: #t })
+        }
+        Activation::Highest { n: k } | Activation::Lowest { n: k } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::Highest { .. }) {
+                    "Highest"
+                } else {
+                    "Lowest"
+                }
+            );
+            let k = n(k);
+            quote!(kernel::Activation::#v { n: #k })
+        }
+        Activation::Threshold { op, threshold } => {
+            let op = format_ident!("{}", format!("{op:?}"));
+            let t = f64_lit(threshold);
+            quote!(kernel::Activation::Threshold { op: kernel::Comparator::#op, threshold: #t })
+        }
+    }
+}
+
 /// `kernel::Hedge::H.apply(x)`.
 fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
     let h = format_ident!("{}", format!("{h:?}"));
@@ -87,14 +125,20 @@ fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
 }
 
 /// The firing strength of rule `r` under the hedges of one of its consequents (the last
-/// written first), as [`Hedges::apply`] computes it.
-pub(crate) fn hedged_strength(r: usize, hedges: &Hedges) -> TokenStream {
+/// written first), as [`Hedges::apply`] computes it; with `gated` (an activation method
+/// other than `general`), 0 when the method did not choose the rule, as the interpreter.
+pub(crate) fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> TokenStream {
     let rl = usize_lit(r);
-    hedges
+    let h = hedges
         .as_slice()
         .iter()
         .rev()
-        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x))
+        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x));
+    if gated && !hedges.is_empty() {
+        quote!((if f.on[#rl] { #h } else { 0.0f64 }))
+    } else {
+        h
+    }
 }
 
 /// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
@@ -167,14 +211,32 @@ pub(crate) fn emit(sys: &System) -> Parts {
     } else {
         (TokenStream::new(), TokenStream::new())
     };
-    body.extend(quote! {
-        __Fired { #xinit w: [#(#strengths),*] }
-    });
-    let fired = quote!({
-        #xfield
-        /// The firing strength of every rule, weight included, in rule order.
-        w: [f64; #nr],
-    });
+    let fired = if sys.ops.activation == Activation::General {
+        body.extend(quote! {
+            __Fired { #xinit w: [#(#strengths),*] }
+        });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, in rule order.
+            w: [f64; #nr],
+        })
+    } else {
+        let act = activation(sys.ops.activation);
+        body.extend(quote! {
+            let mut w = [#(#strengths),*];
+            let mut on = [false; #nr];
+            kernel::activate(#act, &mut w, &mut on);
+            __Fired { #xinit w, on }
+        });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, after the activation
+            /// method (0 for a rule it does not choose), in rule order.
+            w: [f64; #nr],
+            /// Whether the activation method chose each rule.
+            on: [bool; #nr],
+        })
+    };
     let mut outputs = Vec::new();
     for (o, out) in sys.outputs.iter().enumerate() {
         let (p, f) = output(sys, o, out);
@@ -206,6 +268,7 @@ fn consequents(sys: &System, o: usize) -> Vec<(usize, usize, Hedges)> {
 }
 
 fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
+    let gated = sys.ops.activation != Activation::General;
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
     let default = f64_lit(out.default);
@@ -227,7 +290,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         let n_in = sys.inputs.len();
         let mut steps = TokenStream::new();
         for &(r, t, ref h) in &cons {
-            let w = hedged_strength(r, h);
+            let w = hedged_strength(r, h, gated);
             let z = match &terms[t].shape {
                 Shape::Singleton { x } => f64_lit(*x),
                 Shape::Constant { c } => f64_lit(*c),
@@ -274,7 +337,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         let mut s = quote!(let mut l = [0.0f64; #nt];);
         for &(r, t, ref h) in &cons {
             let tl = usize_lit(t);
-            let w = hedged_strength(r, h);
+            let w = hedged_strength(r, h, gated);
             if h.is_empty() {
                 s.extend(quote!(if #w > l[#tl] { l[#tl] = #w; }));
             } else {
@@ -290,7 +353,7 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     } else {
         let items = cons.iter().map(|&(r, t, ref h)| {
             let tl = usize_lit(t);
-            let w = hedged_strength(r, h);
+            let w = hedged_strength(r, h, gated);
             quote!(kernel::ImpliedSet::new(#tl, #w))
         });
         (quote!(let sets = [#(#items),*];), cons.len())

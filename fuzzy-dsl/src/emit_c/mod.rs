@@ -122,7 +122,7 @@ pub enum EmitCError {
     },
     /// The system's operators are not the classic ones the C emitter is written for.
     #[error(
-        "system `{system}` uses `{setting} = {name}`; the C emitter supports only `and` and `implication` min or product and `aggregation` max, sum, bounded_sum or probor so far"
+        "system `{system}` uses `{setting} = {name}`; the C emitter supports only `and` and `implication` min or product, `aggregation` max, sum, bounded_sum or probor and `activation = general` so far"
     )]
     Operators {
         /// The system.

@@ -56,6 +56,7 @@ fn ops(implication: Implication, aggregation: Aggregation, defuzzifier: Defuzzif
         implication,
         aggregation,
         defuzzifier,
+        activation: Activation::General,
     }
 }
 
@@ -1256,7 +1257,7 @@ proptest! {
     ) {
         let o = [
             Operators::default(),
-            Operators { and: AndOp::Product, or: OrOp::ProbSum, implication: Implication::Product, aggregation: Aggregation::Sum, defuzzifier: Defuzzifier::Centroid(None) },
+            Operators { and: AndOp::Product, or: OrOp::ProbSum, implication: Implication::Product, aggregation: Aggregation::Sum, defuzzifier: Defuzzifier::Centroid(None), activation: Activation::General },
             Operators { implication: Implication::Product, aggregation: Aggregation::BoundedSum, ..Operators::default() },
             Operators { aggregation: Aggregation::Sum, ..Operators::default() },
         ][which];

@@ -107,6 +107,18 @@ pub const OPERATORS: &[(&str, &[&str])] = &[
     ("implication", &crate::norms::TNORM_NAMES),
     ("aggregation", &crate::norms::SNORM_NAMES),
     (
+        "activation",
+        &[
+            "general",
+            "first",
+            "last",
+            "highest",
+            "lowest",
+            "proportional",
+            "threshold",
+        ],
+    ),
+    (
         "defuzzifier",
         &[
             "centroid",

@@ -78,6 +78,12 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
     }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
+    if ops.activation != Activation::General {
+        return Err(refuse(format!(
+            "`activation = {}` (IEC 61131-7 fires every rule; .fll has it)",
+            crate::norms::activation_text(ops.activation).0
+        )));
+    }
     let method = match ops.defuzzifier {
         Defuzzifier::Centroid(None) => "COG",
         Defuzzifier::Bisector(None) => "COA",

@@ -860,6 +860,8 @@ fn setting(key: &str, value: &str, span: Span) -> Item {
         },
         arg: None,
         grid: None,
+        comparator: None,
+        arg2: None,
         span,
     })
 }

@@ -43,6 +43,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
             matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?,
         )
     };
+    if ops.activation != Activation::General {
+        return Err(refuse(format!(
+            "`activation = {}` (MATLAB fires every rule; .fll has it)",
+            crate::norms::activation_text(ops.activation).0
+        )));
+    }
     let defuzz = defuzzifier(ops.defuzzifier).map_err(refuse)?;
 
     let mut out = String::new();

@@ -611,6 +611,8 @@ impl<'t> Importer<'t> {
             },
             arg: None,
             grid: None,
+            comparator: None,
+            arg2: None,
             span: e.line,
         })
     }

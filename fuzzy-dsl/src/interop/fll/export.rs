@@ -57,7 +57,7 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     let _ = writeln!(out, "  conjunction: {and}");
     let _ = writeln!(out, "  disjunction: {or}");
     let _ = writeln!(out, "  implication: {implication}");
-    let _ = writeln!(out, "  activation: General");
+    let _ = writeln!(out, "  activation: {}", crate::norms::activation_text(ops.activation).1);
     for r in &s.rules {
         let line = rule(s, r).map_err(refuse)?;
         let _ = writeln!(out, "  rule: {line}");
@@ -133,11 +133,23 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
             crate::show::rule_text(s, r)
         )
     })?;
-    let consequents: Vec<String> = r
-        .consequents
-        .iter()
-        .map(|c| crate::show::consequent_text(s, c))
-        .collect();
+    // fuzzylite applies a conclusion's hedges on top of the previous conclusions' (the
+    // hedged strength carries on): each conclusion writes only what it adds, which needs
+    // every conclusion's hedges to end with the previous one's.
+    let mut consequents = Vec::with_capacity(r.consequents.len());
+    let mut before: &[Hedge] = &[];
+    for c in &r.consequents {
+        let own = c.hedges.as_slice();
+        let Some(added) = own.strip_suffix(before) else {
+            return Err(format!(
+                "the rule `{}` (fuzzylite applies each conclusion's hedges on top of the previous conclusion's: write the hedges of a later conclusion ending with the earlier one's, or split the rule)",
+                crate::show::rule_text(s, r)
+            ));
+        };
+        let o = &s.outputs[c.output].var;
+        consequents.push(crate::show::hedged_text(o, Some(c.term), added));
+        before = own;
+    }
     let mut line = format!("if {condition} then {}", consequents.join(" and "));
     if r.weight != 1.0 {
         let _ = write!(line, " with {}", number(r.weight));

@@ -1,6 +1,6 @@
 //! FLL text → `.fz` parse tree. See the parent module for the mapping.
 
-use super::{activation_supported, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS};
+use super::{activation_is_general, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS};
 use crate::ast::{self, Condition, Ident, Item, Number};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::interop::fis::sanitize_name;
@@ -569,6 +569,8 @@ impl<'t> Importer<'t> {
             },
             arg: None,
             grid: None,
+            comparator: None,
+            arg2: None,
             span: l.line.span(),
         }
     }
@@ -831,16 +833,7 @@ impl<'t> Importer<'t> {
                 "conjunction" => ops.extend(self.norm(l, "and", true)),
                 "disjunction" => ops.extend(self.norm(l, "or", false)),
                 "implication" => ops.extend(self.norm(l, "implication", true)),
-                "activation" => {
-                    let name = l.value.words().first().map_or("", |w| w.text);
-                    if !activation_supported(name) {
-                        self.unsupported(
-                            format!("the activation method `{}`", l.value.text),
-                            l.value.span(),
-                            "supported: General (every rule fires with its strength), or none",
-                        );
-                    }
-                }
+                "activation" => ops.extend(self.activation(l)),
                 "rule" => {
                     if let Some(r) = self.rule(l) {
                         rules.push(r);
@@ -862,6 +855,68 @@ impl<'t> Importer<'t> {
             }
         }
         (ops, rules)
+    }
+
+    /// `activation: Highest 2`, `First 1 0.5`, `Threshold >= 0.5`, ... as the setting
+    /// `activation = highest(2)`, ...; `General` and `none` give none (the `.fz` default).
+    fn activation(&mut self, l: &Line<'t>) -> Option<ast::Setting> {
+        let words = l.value.words();
+        let name = words.first().copied()?;
+        if activation_is_general(name.text) {
+            return None;
+        }
+        let Some(&(fz, _, _)) = crate::norms::ACTIVATIONS.iter().find(|(_, f, _)| *f == name.text) else {
+            self.error(
+                format!("`{}` is not an activation method", name.text),
+                name.span(),
+                "unknown activation method",
+                format!(
+                    "fuzzylite's activation methods are {}",
+                    crate::norms::ACTIVATIONS
+                        .iter()
+                        .map(|a| a.1)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+            return None;
+        };
+        let mut setting = self.setting("activation", l, fz, name.span());
+        let mut rest = words[1..].iter().copied();
+        if fz == "threshold" {
+            if let Some(c) = rest.next() {
+                if !matches!(c.text, ">=" | ">" | "<=" | "<" | "==" | "!=") {
+                    self.error(
+                        format!("`{}` is not a comparison", c.text),
+                        c.span(),
+                        "not a comparison",
+                        "Threshold takes one of >=, >, <=, <, ==, != and a threshold: `Threshold >= 0.5`",
+                    );
+                    return None;
+                }
+                setting.comparator = Some(Ident {
+                    name: c.text.to_string(),
+                    span: c.span(),
+                });
+            }
+        }
+        let mut numbers = Vec::new();
+        for w in rest {
+            numbers.push(self.number(w)?);
+        }
+        let mut numbers = numbers.into_iter();
+        setting.arg = numbers.next();
+        setting.arg2 = numbers.next();
+        if let Some(extra) = numbers.next() {
+            self.error(
+                format!("too many parameters for `{}`", name.text),
+                extra.span,
+                "unexpected",
+                "First and Last take a rule count and a threshold, Highest and Lowest a rule count, Threshold a comparison and a threshold",
+            );
+            return None;
+        }
+        Some(setting)
     }
 
     fn rule(&mut self, l: &Line<'t>) -> Option<ast::RuleDecl> {
@@ -966,6 +1021,14 @@ impl<'t> RuleParser<'_, 't, '_> {
         let mut consequents = vec![self.consequent()?];
         while self.eat("and") {
             consequents.push(self.consequent()?);
+        }
+        // fuzzylite applies a conclusion's hedges to the strength the previous conclusion
+        // left (C++ and pyfuzzylite alike): in `.fz`, where each conclusion's hedges apply to
+        // the rule's strength, a conclusion carries the earlier ones' hedges after its own.
+        let mut before: Vec<Ident> = Vec::new();
+        for c in &mut consequents {
+            c.hedges.extend(before.iter().cloned());
+            before = c.hedges.clone();
         }
         let weight = if self.eat("with") {
             let Some(w) = self.peek() else {

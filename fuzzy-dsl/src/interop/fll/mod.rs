@@ -24,8 +24,9 @@
 //! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples (no `N` written: 1000, pyfuzzylite 8's default, whose exporter leaves it out; C++ fuzzylite's is 100) |
 //! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno]`, `WeightedSum` | `weighted_average`, `weighted_sum` |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
+//! | `activation: First N T`, `Last N T`, `Highest N`, `Lowest N`, `Proportional`, `Threshold OP T` | `activation = first(N, T)`, `last(N, T)`, `highest(N)`, `lowest(N)`, `proportional`, `threshold(OP T)` |
 //! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their operators agree |
-//! | hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any` in propositions and conclusions (`x is not very A`, `x is any`, `then y is somewhat B`) | the same words in `.fz` |
+//! | hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any` in propositions and conclusions (`x is not very A`, `x is any`, `then y is somewhat B`) | the same words in `.fz`; fuzzylite applies a conclusion's hedges to the strength the previous conclusion of the rule left, so `then a is very A and b is B` reads as `then a is very A, b is very B` (and is written back so; a rule whose later conclusion does not end with the earlier one's hedges is refused on export) |
 //! | `enabled: true`, `lock-previous: false`, `lock-range: false` on outputs, `none` operators | the `.fz` behaviour (nothing to write) |
 //!
 //! The aggregation of a weighted (Sugeno) output is not used by the model: pyfuzzylite 8
@@ -35,7 +36,7 @@
 //!
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
 //! them to the language): the terms `Binary`, `Function` (its formula is parsed with
-//! [`crate::expr`] first, so a typo is located); heights other than 1; norm and hedge functions; activation methods other than `General`; Tsukamoto;
+//! [`crate::expr`] first, so a typo is located); heights other than 1; norm and hedge functions; Tsukamoto;
 //! `lock-previous: true`; `lock-range: true` on outputs; `enabled: false`; different
 //! aggregations or defuzzifiers for the outputs of one engine; rule blocks whose operators
 //! differ. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
@@ -184,8 +185,9 @@ fn defuzzifier_name(name: &str) -> Option<(&'static str, bool)> {
     })
 }
 
-/// Whether the activation method is the model's (every rule fires with its strength).
-fn activation_supported(name: &str) -> bool {
+/// Whether the activation method is `General` (every rule fires with its strength, the
+/// `.fz` default).
+fn activation_is_general(name: &str) -> bool {
     matches!(name, "General" | "none" | "")
 }
 
