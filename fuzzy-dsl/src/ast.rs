@@ -188,6 +188,18 @@ pub struct Conclusion {
     pub term: Ident,
 }
 
+/// fuzzylite's reading of a rule's conclusions (C++ and pyfuzzylite alike): a conclusion's
+/// hedges apply to the strength the previous conclusion left. In `.fz` each conclusion's
+/// hedges apply to the rule's strength, so each conclusion gets the earlier ones' hedges
+/// after its own (`then a is very A and b is B` → `a is very A, b is very B`).
+pub fn carry_conclusion_hedges(conclusions: &mut [Conclusion]) {
+    let mut before: Vec<Ident> = Vec::new();
+    for c in conclusions {
+        c.hedges.extend(before.iter().cloned());
+        before = c.hedges.clone();
+    }
+}
+
 impl Conclusion {
     /// `output is term`, no hedges.
     pub fn new(output: Ident, term: Ident) -> Self {

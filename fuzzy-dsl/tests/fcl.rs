@@ -698,3 +698,23 @@ END_FUNCTION_BLOCK
     // rule 2 max(0.2, 0.25) = 0.25 with 4: (0.75·6 + 0.25·4) / (0.75 + 0.25) = 5.5.
     assert!((evaluate(got, &[2.0, -0.5]).unwrap()[0] - 5.5).abs() < 1e-12);
 }
+
+/// fuzzylite's FclExporter writes hedges in conditions and conclusions; they are read
+/// (IEC 61131-7 has none, so they are written to `.fll` only).
+#[test]
+fn fuzzylite_hedges_are_read() {
+    let text = data("tipper.fcl").replace(
+        "IF service IS poor OR food IS rancid THEN tip IS cheap;",
+        "IF service IS very poor OR food IS NOT somewhat rancid THEN tip IS extremely cheap;",
+    );
+    let m = load_as(Format::Fcl, "t.fcl", text.as_bytes(), Default::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let shown = fuzzy_dsl::show::model_text(&m);
+    assert!(
+        shown.contains("if service is very poor or food is not somewhat rancid then tip is extremely cheap"),
+        "{shown}"
+    );
+    let e = export(&m, Format::Fcl).unwrap_err().to_string();
+    assert!(e.contains("IEC 61131-7 has none"), "{e}");
+}

@@ -840,3 +840,36 @@ fn fuzzylite_norm_names_are_read() {
         assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
     }
 }
+
+/// fuzzylite's `.fis` exporter writes hedges as the fraction of a term index (`.2` very,
+/// `.3` extremely, `.05` somewhat, `.01` seldom, `.4` very very, `.99` any; the sign is
+/// `not`); they are read, and a conclusion's hedges carry on to the next as fuzzylite reads
+/// them.
+#[test]
+fn fuzzylite_hedge_codes_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "1 1, 1 (1) : 2",
+            "-1.3 1.2, 1 (1) : 2",
+            "if service is not extremely poor or food is very rancid then tip is cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.05 1.4, 1.01 (1) : 2",
+            "if service is somewhat poor or food is very very rancid then tip is seldom cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.99 1, 1 (1) : 2",
+            "if service is any or food is rancid then tip is cheap",
+        ),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
+}

@@ -52,9 +52,16 @@
 //! Refused with a located error, never approximated: other `Type`s (type-2 systems and
 //! the like), custom AND/OR/implication/aggregation/defuzzification functions, custom
 //! or unknown MF types, keys the format above does not have (e.g. `DisN`, `DisT`), a
-//! negated consequent (`.fz` cannot conclude `output is not term`), a rule with every
-//! input index 0 (no condition) or every output index 0 (no conclusion), fractional
-//! indices (old hedge encodings), count mismatches, and numbering gaps.
+//! negated consequent (MATLAB's `output is not term` complements the set, which `.fz`
+//! cannot say), a rule with every input index 0 (no condition) or every output index 0 (no
+//! conclusion), fractional indices other than fuzzylite's hedge codes, count mismatches, and
+//! numbering gaps.
+//!
+//! fuzzylite's exporter writes hedges as the fraction of a term index (`.01` seldom, `.05`
+//! somewhat, `.2` very, `.3` extremely, `.4` very very, `.99` any; the sign is `not`): they
+//! are read as those hedges, a conclusion's carried on to the next as fuzzylite reads them
+//! ([`crate::ast::carry_conclusion_hedges`]). The AND/OR/implication/aggregation names
+//! fuzzylite writes for the norms MATLAB lacks (`einstein_product`, ...) are read too.
 //!
 //! # Export
 //!

@@ -391,22 +391,30 @@ impl Block {
                     let mut var = None;
                     let mut term = None;
                     let mut weight = None;
+                    let mut hedges = Vec::new();
                     for x in children(c) {
                         match x.as_rule() {
                             Rule::ident if var.is_none() => var = Some(ident(&x)),
                             Rule::ident => term = Some(ident(&x)),
+                            Rule::hedge => hedges.extend(children(x).next().map(|w| ident(&w))),
                             Rule::weight => weight = children(x).next().map(|n| number(&n)),
                             _ => {}
                         }
                     }
                     if let (Some(v), Some(t)) = (var, term) {
-                        consequents.push(ast::Conclusion::new(v, t));
+                        consequents.push(ast::Conclusion {
+                            output: v,
+                            hedges,
+                            term: t,
+                        });
                         weights.push(weight);
                     }
                 }
                 _ => {}
             }
         }
+        // fuzzylite reads `THEN a IS very x AND b IS y` with the hedges carried on.
+        ast::carry_conclusion_hedges(&mut consequents);
         // The model has one weight per rule. A single `WITH` after the last conclusion is
         // the rule's weight (as jFuzzyLogic and fuzzylite read it); otherwise every
         // conclusion must carry the same one.

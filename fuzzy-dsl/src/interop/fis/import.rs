@@ -1008,12 +1008,17 @@ impl<'t> Importer<'t> {
         });
         let mut tests = Vec::new();
         for (i, tok) in ants.iter().enumerate() {
-            let Some(k) = self.index(*tok, ctx.inputs[i].as_ref(), ctx.in_counts[i], "input", i) else {
+            let Some((k, hedges)) = self.index(*tok, ctx.inputs[i].as_ref(), ctx.in_counts[i], "input", i) else {
                 continue;
             };
             if k == 0 {
                 continue;
             }
+            let word = |w: &str| Ident {
+                name: w.to_string(),
+                span: tok.span(),
+            };
+            let any = hedges == ["any"];
             let (Some(var), Some(term)) = (
                 ctx.inputs[i].as_ref(),
                 ctx.in_terms[i].get(k.unsigned_abs() as usize - 1),
@@ -1026,17 +1031,18 @@ impl<'t> Importer<'t> {
                     span: tok.span(),
                 },
                 negated: k < 0,
-                hedges: Vec::new(),
-                term: Ident {
-                    name: term.clone(),
-                    span: tok.span(),
+                hedges: if any {
+                    Vec::new()
+                } else {
+                    hedges.iter().map(|h| word(h)).collect()
                 },
+                term: word(if any { "any" } else { term }),
                 span: tok.span(),
             });
         }
         let mut consequents = Vec::new();
         for (o, tok) in cons.iter().enumerate() {
-            let Some(k) = self.index(*tok, ctx.outputs[o].as_ref(), ctx.out_counts[o], "output", o) else {
+            let Some((k, hedges)) = self.index(*tok, ctx.outputs[o].as_ref(), ctx.out_counts[o], "output", o) else {
                 continue;
             };
             if k < 0 {
@@ -1054,17 +1060,19 @@ impl<'t> Importer<'t> {
             let (Some(var), Some(term)) = (ctx.outputs[o].as_ref(), ctx.out_terms[o].get(k as usize - 1)) else {
                 continue;
             };
-            consequents.push(ast::Conclusion::new(
-                Ident {
-                    name: var.name.clone(),
-                    span: tok.span(),
-                },
-                Ident {
-                    name: term.clone(),
-                    span: tok.span(),
-                },
-            ));
+            let word = |w: &str| Ident {
+                name: w.to_string(),
+                span: tok.span(),
+            };
+            consequents.push(ast::Conclusion {
+                output: word(&var.name),
+                // `any` is no hedge of a conclusion: the checker reports the unknown term.
+                hedges: hedges.iter().filter(|h| **h != "any").map(|h| word(h)).collect(),
+                term: word(if hedges == ["any"] { "any" } else { term }),
+            });
         }
+        // fuzzylite's FisImporter makes the rule `then a is very A and b is B`, read as fuzzylite does.
+        ast::carry_conclusion_hedges(&mut consequents);
         if self.error_count() > before {
             return None;
         }
@@ -1105,32 +1113,55 @@ impl<'t> Importer<'t> {
     }
 
     /// A term index (0, k or -k) for variable `v` with `count` terms.
-    fn index(&mut self, tok: Piece<'t>, v: Option<&Ident>, count: Option<usize>, role: &str, i: usize) -> Option<i64> {
+    /// A term index with fuzzylite's hedge code in its fraction (`2.2` = term 2 `very`;
+    /// the sign is `not`): the signed whole index and the hedges, as written (outermost
+    /// first; `any` alone for `.99`).
+    fn index(
+        &mut self,
+        tok: Piece<'t>,
+        v: Option<&Ident>,
+        count: Option<usize>,
+        role: &str,
+        i: usize,
+    ) -> Option<(i64, &'static [&'static str])> {
         let n = self.number(tok)?;
-        if n.value.fract() != 0.0 {
+        let frac = n.value.abs().fract();
+        let Some(&(_, hedges)) = FIS_HEDGES.iter().find(|(code, _)| (frac - code).abs() < 1e-6) else {
             self.error(
                 format!("`{}` is not a whole term index", tok.text),
                 n.span,
                 "not a term index",
-                "term indices are whole numbers (hedges written as fractions are not supported)",
+                "term indices are whole numbers, or fuzzylite's hedge codes: .01 seldom, .05 somewhat, .2 very, .3 extremely, .4 very very, .99 any",
             );
             return None;
-        }
+        };
         let (Some(v), Some(count)) = (v, count) else {
             return None;
         };
-        if n.value.abs() > count as f64 {
+        if n.value.abs().trunc() > count as f64 {
             self.error(
-                format!("{role} {} (`{}`) has no term {}", i + 1, v.name, n.value.abs()),
+                format!("{role} {} (`{}`) has no term {}", i + 1, v.name, n.value.abs().trunc()),
                 n.span,
                 "no such term",
                 format!("`{}` has {}", v.name, plural(count, "membership function")),
             );
             return None;
         }
-        Some(n.value as i64)
+        Some((n.value.trunc() as i64, hedges))
     }
 }
+
+/// fuzzylite's `.fis` hedge codes (the fraction of a term index, as its FisExporter writes
+/// them and its FisImporter reads them) and the hedges they stand for.
+const FIS_HEDGES: [(f64, &[&str]); 7] = [
+    (0.0, &[]),
+    (0.01, &["seldom"]),
+    (0.05, &["somewhat"]),
+    (0.2, &["very"]),
+    (0.3, &["extremely"]),
+    (0.4, &["very", "very"]),
+    (0.99, &["any"]),
+];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum SysType {

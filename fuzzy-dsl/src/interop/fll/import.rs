@@ -1022,14 +1022,7 @@ impl<'t> RuleParser<'_, 't, '_> {
         while self.eat("and") {
             consequents.push(self.consequent()?);
         }
-        // fuzzylite applies a conclusion's hedges to the strength the previous conclusion
-        // left (C++ and pyfuzzylite alike): in `.fz`, where each conclusion's hedges apply to
-        // the rule's strength, a conclusion carries the earlier ones' hedges after its own.
-        let mut before: Vec<Ident> = Vec::new();
-        for c in &mut consequents {
-            c.hedges.extend(before.iter().cloned());
-            before = c.hedges.clone();
-        }
+        ast::carry_conclusion_hedges(&mut consequents);
         let weight = if self.eat("with") {
             let Some(w) = self.peek() else {
                 return self.expected("a weight");
