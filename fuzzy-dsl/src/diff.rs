@@ -180,6 +180,7 @@ fn structure(o: &System, n: &System, r: &mut Report) {
     let ops = |s: &System| -> BTreeMap<String, String> {
         show::operator_settings(&s.ops)
             .into_iter()
+            .chain([("activation", crate::norms::activation_text(s.ops.activation).0)])
             .map(|(k, v)| (format!("`{k}`"), v))
             .collect()
     };

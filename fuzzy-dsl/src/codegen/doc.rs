@@ -31,10 +31,16 @@ pub(crate) fn system_doc(sys: &System) -> String {
     for o in &sys.outputs {
         s.push_str(&format!(" - {}; default {}\n", var_line(&o.var), number(o.default)));
     }
-    let ops: Vec<String> = crate::show::operator_settings(&sys.ops)
+    let mut ops: Vec<String> = crate::show::operator_settings(&sys.ops)
         .iter()
         .map(|(key, value)| format!("{key} = {value}"))
         .collect();
+    if sys.ops.activation != Activation::General {
+        ops.push(format!(
+            "activation = {}",
+            crate::norms::activation_text(sys.ops.activation).0
+        ));
+    }
     s.push_str(&format!("\n Operators: {}.\n", ops.join(", ")));
     let strategy = if super::grid::Grid::detect(sys).is_some() {
         format!(
