@@ -11,7 +11,9 @@
 //! output specialisation (max/min and max/product closed-form centroids, sum aggregation,
 //! a non-partition output through the general defuzzifier, Sugeno), 3- and 4-input grids,
 //! and the general strategy with every shape, operator and defuzzifier (`shapes.fz`: the
-//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling).
+//! MATLAB / IEC 61131-7 shapes, probor aggregation and linspace sampling; `norms.fz`: every
+//! T-norm and S-norm of fuzzylite as AND, OR, implication and aggregation; `hedges.fz`:
+//! every hedge in conditions and conclusions; `activation.fz`: every activation method).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -27,6 +29,15 @@ mod general {
 }
 mod shapes {
     fuzzy::fuzzy!("fixtures/shapes.fz");
+}
+mod norms {
+    fuzzy::fuzzy!("fixtures/norms.fz");
+}
+mod hedges {
+    fuzzy::fuzzy!("fixtures/hedges.fz");
+}
+mod activation {
+    fuzzy::fuzzy!("fixtures/activation.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -49,6 +60,8 @@ fn points(system: &str) -> usize {
         "smooth_som" if cfg!(debug_assertions) => 5_000,
         "shapes_smooth" if cfg!(debug_assertions) => 20_000,
         "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
+        "einstein_hamacher" if cfg!(debug_assertions) => 10_000,
+        "hedged_smooth" if cfg!(debug_assertions) => 10_000,
         _ => 100_000,
     }
 }
@@ -332,5 +345,102 @@ agree!(
     shapes::fuzzylite_smooth,
     "fuzzylite_smooth",
     [0],
+    [y]
+);
+
+agree!(
+    einstein_hamacher,
+    "fixtures/norms.fz",
+    norms::einstein_hamacher,
+    "einstein_hamacher",
+    [0, 1],
+    [y]
+);
+agree!(
+    drastic_nilpotent,
+    "fixtures/norms.fz",
+    norms::drastic_nilpotent,
+    "drastic_nilpotent",
+    [0, 1],
+    [y]
+);
+agree!(
+    sampled_norms,
+    "fixtures/norms.fz",
+    norms::sampled_norms,
+    "sampled_norms",
+    [0, 1],
+    [y]
+);
+agree!(
+    table_einstein,
+    "fixtures/norms.fz",
+    norms::table_einstein,
+    "table_einstein",
+    [0, 1],
+    [u]
+);
+agree!(
+    hedged_pwl,
+    "fixtures/hedges.fz",
+    hedges::hedged_pwl,
+    "hedged_pwl",
+    [0, 1],
+    [y]
+);
+agree!(
+    hedged_smooth,
+    "fixtures/hedges.fz",
+    hedges::hedged_smooth,
+    "hedged_smooth",
+    [0, 1],
+    [y]
+);
+agree!(
+    hedged_sampled,
+    "fixtures/hedges.fz",
+    hedges::hedged_sampled,
+    "hedged_sampled",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_highest,
+    "fixtures/activation.fz",
+    activation::act_highest,
+    "act_highest",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_first,
+    "fixtures/activation.fz",
+    activation::act_first,
+    "act_first",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_last_lowest,
+    "fixtures/activation.fz",
+    activation::act_last_lowest,
+    "act_last_lowest",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_proportional,
+    "fixtures/activation.fz",
+    activation::act_proportional,
+    "act_proportional",
+    [0, 1],
+    [y]
+);
+agree!(
+    act_threshold,
+    "fixtures/activation.fz",
+    activation::act_threshold,
+    "act_threshold",
+    [0, 1],
     [y]
 );

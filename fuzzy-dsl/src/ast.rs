@@ -117,6 +117,10 @@ pub struct Setting {
     /// The optional second argument, after the sample count: the sample grid
     /// (`midpoint` or `linspace`).
     pub grid: Option<Ident>,
+    /// `activation = threshold(>= 0.5)`: the comparison before the argument.
+    pub comparator: Option<Ident>,
+    /// `activation = first(2, 0.5)`: a second number.
+    pub arg2: Option<Number>,
     /// The whole setting.
     pub span: Span,
 }
@@ -165,23 +169,60 @@ pub struct Cell {
 pub struct RuleDecl {
     /// The condition.
     pub condition: Condition,
-    /// What it concludes: `(output, term)` pairs.
-    pub consequents: Vec<(Ident, Ident)>,
+    /// What it concludes.
+    pub consequents: Vec<Conclusion>,
     /// `with W`.
     pub weight: Option<Number>,
     /// The whole rule.
     pub span: Span,
 }
 
+/// One conclusion `OUT is [HEDGES] TERM`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Conclusion {
+    /// The output.
+    pub output: Ident,
+    /// The hedges between `is` and the term, as written (`not` included).
+    pub hedges: Vec<Ident>,
+    /// The term.
+    pub term: Ident,
+}
+
+/// fuzzylite's reading of a rule's conclusions (C++ and pyfuzzylite alike): a conclusion's
+/// hedges apply to the strength the previous conclusion left. In `.fz` each conclusion's
+/// hedges apply to the rule's strength, so each conclusion gets the earlier ones' hedges
+/// after its own (`then a is very A and b is B` → `a is very A, b is very B`).
+pub fn carry_conclusion_hedges(conclusions: &mut [Conclusion]) {
+    let mut before: Vec<Ident> = Vec::new();
+    for c in conclusions {
+        c.hedges.extend(before.iter().cloned());
+        before = c.hedges.clone();
+    }
+}
+
+impl Conclusion {
+    /// `output is term`, no hedges.
+    pub fn new(output: Ident, term: Ident) -> Self {
+        Conclusion {
+            output,
+            hedges: Vec::new(),
+            term,
+        }
+    }
+}
+
 /// A rule's condition as written.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Condition {
-    /// `VAR is [not] TERM`.
+    /// `VAR is [not] [HEDGES] TERM`.
     Is {
         /// The variable.
         var: Ident,
-        /// Whether `not` was written after `is`.
+        /// Whether `not` was written right after `is`.
         negated: bool,
+        /// The hedges after that, as written (a later `not` included); the term may be
+        /// `any`.
+        hedges: Vec<Ident>,
         /// The term.
         term: Ident,
         /// The whole test.

@@ -604,56 +604,49 @@ impl Checker<'_> {
     }
 
     fn setting(&mut self, s: &ast::Setting, ops: &mut Operators, sugeno: bool) {
+        if s.key.name == "activation" {
+            if let Some(a) = self.activation(s) {
+                ops.activation = a;
+            }
+            return;
+        }
         let v = s.value.name.as_str();
-        let set = |found: Option<()>, expected: &'static str| found.ok_or(expected);
         let choices = match s.key.name.as_str() {
-            "and" => set(
-                match v {
-                    "min" => Some(AndOp::Min),
-                    "product" | "prod" => Some(AndOp::Product),
-                    _ => None,
-                }
-                .map(|op| ops.and = op),
-                "min or product",
-            ),
-            "or" => set(
-                match v {
-                    "max" => Some(OrOp::Max),
-                    "probor" | "probsum" | "prob_sum" => Some(OrOp::ProbSum),
-                    _ => None,
-                }
-                .map(|op| ops.or = op),
-                "max or probor",
-            ),
-            "implication" => set(
-                match v {
-                    "min" => Some(Implication::Min),
-                    "product" | "prod" => Some(Implication::Product),
-                    _ => None,
-                }
-                .map(|op| ops.implication = op),
-                "min or product",
-            ),
-            "aggregation" => set(
-                match v {
-                    "max" => Some(Aggregation::Max),
-                    "sum" => Some(Aggregation::Sum),
-                    "bounded_sum" => Some(Aggregation::BoundedSum),
-                    "probor" | "probsum" | "prob_sum" => Some(Aggregation::ProbSum),
-                    _ => None,
-                }
-                .map(|op| ops.aggregation = op),
-                "max, sum, bounded_sum or probor",
-            ),
-            _ => self.defuzzifier(s, ops, sugeno),
+            "and" => crate::norms::tnorm_named(v)
+                .map(|t| ops.and = t)
+                .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
+            "or" => crate::norms::snorm_named(v)
+                .map(|t| ops.or = t)
+                .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
+            "implication" => crate::norms::tnorm_named(v)
+                .map(|t| ops.implication = t)
+                .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
+            "aggregation" => crate::norms::snorm_named(v)
+                .map(|t| ops.aggregation = t)
+                .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
+            _ => self.defuzzifier(s, ops, sugeno).map_err(str::to_string),
         };
         if let Err(expected) = choices {
-            self.error(
-                format!("unknown {} operator `{v}`", s.key.name),
-                s.value.span,
-                "not an operator",
-                format!("`{}` takes {expected}", s.key.name),
-            );
+            let key = s.key.name.as_str();
+            let wrong_family = match key {
+                "and" | "implication" => crate::norms::snorm_named(v).map(|_| ("an S-norm", "`or` and `aggregation`")),
+                "or" | "aggregation" => crate::norms::tnorm_named(v).map(|_| ("a T-norm", "`and` and `implication`")),
+                _ => None,
+            };
+            match wrong_family {
+                Some((family, keys)) => self.error(
+                    format!("`{v}` is {family}, which {keys} take, not `{key}`"),
+                    s.value.span,
+                    family,
+                    format!("`{key}` takes {expected}"),
+                ),
+                None => self.error(
+                    format!("unknown {key} operator `{v}`"),
+                    s.value.span,
+                    "not an operator",
+                    format!("`{key}` takes {expected}"),
+                ),
+            }
             return;
         }
         if s.key.name != "defuzzifier" {
@@ -664,6 +657,125 @@ impl Checker<'_> {
                     "unexpected argument",
                     "only the defuzzifier takes an argument (a sample count)",
                 );
+            }
+        }
+    }
+
+    /// `activation = general | proportional | first(N, T) | last(N, T) | highest(N) |
+    /// lowest(N) | threshold(OP T)` (fuzzylite's defaults for what is left out: `N = 1`,
+    /// `T = 0`, `OP` `>`).
+    fn activation(&mut self, s: &ast::Setting) -> Option<Activation> {
+        let v = s.value.name.as_str();
+        let Some(&(_, fuzzylite, takes)) = crate::norms::ACTIVATIONS.iter().find(|(n, _, _)| *n == v) else {
+            self.error(
+                format!("unknown activation method `{v}`"),
+                s.value.span,
+                "not an activation method",
+                format!(
+                    "`activation` takes {}",
+                    crate::norms::ACTIVATIONS
+                        .iter()
+                        .map(|(n, _, t)| format!("{n}{t}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+            return None;
+        };
+        let bad = |me: &mut Self, span: Span, what: &str| {
+            me.error(
+                format!("`{v}` {what}"),
+                span,
+                "unexpected",
+                format!("write `activation = {v}{takes}` (fuzzylite's `{fuzzylite}`)"),
+            );
+        };
+        if let Some(c) = &s.comparator {
+            if v != "threshold" {
+                {
+                    bad(self, c.span, "takes no comparison (only `threshold` does)");
+                    return None;
+                }
+            }
+        }
+        let count = |me: &mut Self, n: Option<Number>| -> Option<u32> {
+            match n {
+                None => Some(1),
+                Some(n) if n.value.fract() == 0.0 && n.value >= 1.0 && n.value <= 1e9 => Some(n.value as u32),
+                Some(n) => {
+                    bad(me, n.span, "takes a whole number of rules, at least 1");
+                    None
+                }
+            }
+        };
+        let level = |me: &mut Self, t: Option<Number>| -> Option<f64> {
+            match t {
+                None => Some(0.0),
+                Some(t) if t.value.is_finite() => Some(t.value),
+                Some(t) => {
+                    bad(me, t.span, "takes a finite threshold");
+                    None
+                }
+            }
+        };
+        match v {
+            "general" | "proportional" => {
+                if let Some(a) = s.arg {
+                    {
+                        bad(self, a.span, "takes no argument");
+                        return None;
+                    }
+                }
+                Some(if v == "general" {
+                    Activation::General
+                } else {
+                    Activation::Proportional
+                })
+            }
+            "first" | "last" => {
+                let n = count(self, s.arg)?;
+                let threshold = level(self, s.arg2)?;
+                Some(if v == "first" {
+                    Activation::First { n, threshold }
+                } else {
+                    Activation::Last { n, threshold }
+                })
+            }
+            "highest" | "lowest" => {
+                if let Some(t) = s.arg2 {
+                    {
+                        bad(self, t.span, "takes one argument, the number of rules");
+                        return None;
+                    }
+                }
+                let n = count(self, s.arg)?;
+                Some(if v == "highest" {
+                    Activation::Highest { n }
+                } else {
+                    Activation::Lowest { n }
+                })
+            }
+            _ => {
+                if let Some(t) = s.arg2 {
+                    {
+                        bad(self, t.span, "takes one threshold");
+                        return None;
+                    }
+                }
+                let op = match s.comparator.as_ref().map(|c| (c.name.as_str(), c.span)) {
+                    None | Some((">", _)) => Comparator::Greater,
+                    Some((">=", _)) => Comparator::GreaterEqual,
+                    Some(("<", _)) => Comparator::Less,
+                    Some(("<=", _)) => Comparator::LessEqual,
+                    Some(("==", _)) => Comparator::Equal,
+                    Some(("!=", _)) => Comparator::NotEqual,
+                    Some((_, span)) => {
+                        bad(self, span, "takes a comparison: >=, >, <=, <, == or !=");
+                        return None;
+                    }
+                };
+                let threshold = level(self, s.arg)?;
+                Some(Activation::Threshold { op, threshold })
             }
         }
     }
@@ -888,7 +1000,7 @@ impl Checker<'_> {
                             term: col_terms[c],
                         },
                     ]),
-                    consequents: vec![Consequent { output: oi, term }],
+                    consequents: vec![Consequent::new(oi, term)],
                     weight: 1.0,
                     origin: RuleOrigin::Table {
                         table: table_index,
@@ -939,7 +1051,8 @@ impl Checker<'_> {
         let antecedent = self.condition(&r.condition, ctx);
         let mut consequents = Vec::new();
         let mut seen_outputs: HashMap<usize, Span> = HashMap::new();
-        for (v, t) in &r.consequents {
+        for c in &r.consequents {
+            let (v, t) = (&c.output, &c.term);
             let Some((oi, ov)) = self.resolve_var(v, ctx.outputs, ctx.inputs, "output") else {
                 continue;
             };
@@ -954,7 +1067,23 @@ impl Checker<'_> {
                     "a rule concludes at most one term per output",
                 );
             }
-            consequents.push(Consequent { output: oi, term: ti });
+            let Some(hedges) = self.hedges(&c.hedges) else { continue };
+            let Some(hedges) = Hedges::of(&hedges) else {
+                let first = c.hedges[0].span;
+                let last = c.hedges[c.hedges.len() - 1].span;
+                self.error(
+                    format!("{} hedges on one conclusion", c.hedges.len()),
+                    Span::new(first.start, last.end),
+                    "too many hedges",
+                    format!("a conclusion takes at most {} hedges", Hedges::MAX),
+                );
+                continue;
+            };
+            consequents.push(Consequent {
+                output: oi,
+                term: ti,
+                hedges,
+            });
         }
         let weight = match r.weight {
             None => 1.0,
@@ -985,11 +1114,33 @@ impl Checker<'_> {
 
     fn condition(&mut self, c: &Condition, ctx: &RuleCtx) -> Option<Antecedent> {
         match c {
-            Condition::Is { var, negated, term, .. } => {
+            Condition::Is {
+                var,
+                negated,
+                hedges,
+                term,
+                ..
+            } => {
                 let (vi, v) = self.resolve_var(var, ctx.inputs, ctx.outputs, "input")?;
-                let ti = self.resolve_term(&term.name, term.span, v, "input")?;
-                let is = Antecedent::Is { input: vi, term: ti };
-                Some(if *negated { Antecedent::Not(Box::new(is)) } else { is })
+                let hedges = self.hedges(hedges);
+                // `any` in place of the term (fuzzylite's hedge), unless a term is so named.
+                let any = term.name == "any" && v.var.term_index("any").is_none();
+                let ti = if any {
+                    None
+                } else {
+                    Some(self.resolve_term(&term.name, term.span, v, "input")?)
+                };
+                let mut a = match ti {
+                    Some(ti) => Antecedent::Is { input: vi, term: ti },
+                    None => Antecedent::Any { input: vi },
+                };
+                for h in hedges?.into_iter().rev() {
+                    a = match h {
+                        Hedge::Not => Antecedent::Not(Box::new(a)),
+                        h => Antecedent::Hedge(h, Box::new(a)),
+                    };
+                }
+                Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
             Condition::Not(inner) => Some(Antecedent::Not(Box::new(self.condition(inner, ctx)?))),
             Condition::And(parts) | Condition::Or(parts) => {
@@ -1004,21 +1155,45 @@ impl Checker<'_> {
         }
     }
 
+    /// The hedges named by `words` (reported when one is not a hedge).
+    fn hedges(&mut self, words: &[Ident]) -> Option<Vec<Hedge>> {
+        let mut out = Vec::with_capacity(words.len());
+        let mut ok = true;
+        for w in words {
+            match crate::norms::hedge_named(&w.name) {
+                Some(h) => out.push(h),
+                None => {
+                    ok = false;
+                    let hint = if w.name == "any" {
+                        "`any` takes the place of the term (`x is any`, `x is not any`)".to_string()
+                    } else {
+                        format!(
+                            "the hedges are {} (and `any` in place of the term)",
+                            crate::norms::hedge_list()
+                        )
+                    };
+                    self.error(format!("unknown hedge `{}`", w.name), w.span, "not a hedge", hint);
+                }
+            }
+        }
+        ok.then_some(out)
+    }
+
     /// Two rules with the same condition must not conclude different terms for the same
     /// output (conflict), nor the same term (duplicate).
     fn conflicts(&mut self, rules: &[Rule], inputs: &[VarInfo], outputs: &[VarInfo]) {
-        let mut seen: HashMap<(String, usize), (usize, &Rule)> = HashMap::new();
+        let mut seen: HashMap<(String, usize), (usize, Hedges, &Rule)> = HashMap::new();
         for rule in rules {
             let key = rule.antecedent.canonical();
             for c in &rule.consequents {
-                let Some(&(term, first)) = seen.get(&(key.clone(), c.output)) else {
-                    seen.insert((key.clone(), c.output), (c.term, rule));
+                let Some(&(term, hedges, first)) = seen.get(&(key.clone(), c.output)) else {
+                    seen.insert((key.clone(), c.output), (c.term, c.hedges, rule));
                     continue;
                 };
                 let out = &outputs[c.output].var;
                 let line = self.line_of(first.span);
                 let cond = crate::show::antecedent_text(&rule.antecedent, &inputs_vars(inputs));
-                if term == c.term {
+                if term == c.term && hedges == c.hedges {
                     self.error(
                         format!(
                             "duplicate rule: `if {cond} then {} is {}`",
@@ -1149,7 +1324,8 @@ fn plural(n: usize, word: &str) -> String {
 fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
     match a {
         Antecedent::Is { input, term } => used[*input][*term] = true,
-        Antecedent::Not(inner) => mark_used(inner, used),
+        Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => mark_used(inner, used),
+        Antecedent::Any { .. } => {}
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
     }
 }

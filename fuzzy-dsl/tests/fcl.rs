@@ -277,18 +277,43 @@ fn syntax_error_is_located_and_worded() {
     assert!(r.contains("`END_FUZZIFY`"), "{r}");
 }
 
+/// IEC 61131-7's bounded difference and bounded sum, and fuzzylite's names of its other
+/// norms, are read (and written back the same).
+#[test]
+fn every_norm_of_fuzzylite_is_read_and_written() {
+    for (from, to, setting) in [
+        ("AND : MIN;", "AND : BDIF;", "and = bounded_difference"),
+        ("AND : MIN;", "AND : EPROD;", "and = einstein_product"),
+        ("AND : MIN;", "AND : HPROD;", "and = hamacher_product"),
+        ("AND : MIN;", "AND : DPROD;", "and = drastic_product"),
+        ("AND : MIN;", "AND : NMIN;", "and = nilpotent_minimum"),
+        ("ACT : MIN;", "ACT : EPROD;", "implication = einstein_product"),
+        ("ACCU : MAX;", "OR : BSUM;\n    ACCU : MAX;", "or = bounded_sum"),
+        ("ACCU : MAX;", "OR : NMAX;\n    ACCU : MAX;", "or = nilpotent_maximum"),
+        ("ACCU : MAX;", "ACCU : ESUM;", "aggregation = einstein_sum"),
+        ("ACCU : MAX;", "ACCU : HSUM;", "aggregation = hamacher_sum"),
+        ("ACCU : MAX;", "ACCU : DSUM;", "aggregation = drastic_sum"),
+    ] {
+        let text = data("tipper.fcl").replace(from, to);
+        assert_ne!(text, data("tipper.fcl"), "{from}");
+        let m = load_as(Format::Fcl, "t.fcl", text.as_bytes(), Default::default())
+            .unwrap_or_else(|e| panic!("{to}: {e}"))
+            .0;
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(setting), "{to}: want {setting} in\n{shown}");
+        let back = export(&m, Format::Fcl).unwrap();
+        let word = to.rsplit(": ").next().unwrap();
+        assert!(back.contains(word), "{to}: want {word} in\n{back}");
+    }
+}
+
 #[test]
 fn unsupported_operators_are_located() {
-    let text = data("tipper.fcl").replace("AND : MIN;", "AND : BDIF;");
+    let text = data("tipper.fcl").replace("AND : MIN;", "AND : XPROD;");
     let r = rendered(&fcl_err(&text));
-    assert!(
-        r.contains("`AND : BDIF` (the bounded difference) is not supported"),
-        "{r}"
-    );
+    assert!(r.contains("the AND operator `XPROD` is not supported"), "{r}");
+    assert!(r.contains("BDIF (or fuzzylite's DPROD"), "{r}");
     assert!(r.contains("bad.fcl:40:11"), "{r}");
-    let text = data("tipper.fcl").replace("ACCU : MAX;", "OR : BSUM;\n    ACCU : MAX;");
-    let r = rendered(&fcl_err(&text));
-    assert!(r.contains("`OR : BSUM` (the bounded sum) is not supported"), "{r}");
     let text = data("tipper.fcl").replace("METHOD : COG;", "METHOD : COGF;");
     let r = rendered(&fcl_err(&text));
     assert!(r.contains("method `COGF` is not supported"), "{r}");
@@ -673,4 +698,24 @@ END_FUNCTION_BLOCK
     // At a = 2, b = -0.5: rule 1 fires min(0.8, 0.75) = 0.75 with 2·2 - 3·(-0.5) + 0.5 = 6,
     // rule 2 max(0.2, 0.25) = 0.25 with 4: (0.75·6 + 0.25·4) / (0.75 + 0.25) = 5.5.
     assert!((evaluate(got, &[2.0, -0.5]).unwrap()[0] - 5.5).abs() < 1e-12);
+}
+
+/// fuzzylite's FclExporter writes hedges in conditions and conclusions; they are read
+/// (IEC 61131-7 has none, so they are written to `.fll` only).
+#[test]
+fn fuzzylite_hedges_are_read() {
+    let text = data("tipper.fcl").replace(
+        "IF service IS poor OR food IS rancid THEN tip IS cheap;",
+        "IF service IS very poor OR food IS NOT somewhat rancid THEN tip IS extremely cheap;",
+    );
+    let m = load_as(Format::Fcl, "t.fcl", text.as_bytes(), Default::default())
+        .unwrap_or_else(|e| panic!("{e}"))
+        .0;
+    let shown = fuzzy_dsl::show::model_text(&m);
+    assert!(
+        shown.contains("if service is very poor or food is not somewhat rancid then tip is extremely cheap"),
+        "{shown}"
+    );
+    let e = export(&m, Format::Fcl).unwrap_err().to_string();
+    assert!(e.contains("IEC 61131-7 has none"), "{e}");
 }

@@ -69,8 +69,8 @@ fn normalise(m: &Model) -> String {
                 ps.iter_mut().for_each(sort);
                 ps.sort_by_key(key);
             }
-            Antecedent::Not(inner) => sort(inner),
-            Antecedent::Is { .. } => {}
+            Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => sort(inner),
+            Antecedent::Is { .. } | Antecedent::Any { .. } => {}
         }
     }
     let mut m = strip(m);
@@ -730,6 +730,31 @@ fn export_refuses_what_fis_cannot_say() {
             "the defuzzifier `centroid(100)`",
         ),
         (
+            "if x is lo and z is hi then y is lo",
+            "and = einstein_product",
+            "einstein_product and (MATLAB's and is min or prod; .fll has it)",
+        ),
+        (
+            "if x is lo or z is hi then y is lo",
+            "or = hamacher_sum",
+            "hamacher_sum or",
+        ),
+        (
+            "if x is lo then y is lo",
+            "implication = drastic_product",
+            "drastic_product implication",
+        ),
+        (
+            "if x is lo then y is lo",
+            "activation = highest(2)",
+            "`activation = highest(2)` (MATLAB fires every rule; .fll has it)",
+        ),
+        (
+            "if x is very lo then y is lo",
+            "",
+            "the rule `if x is very lo then y is lo` (MATLAB has no hedges; .fll has them)",
+        ),
+        (
             "if x is lo and (x is mid or z is hi) then y is lo",
             "",
             "the rule `if x is lo and (x is mid or z is hi) then y is lo`",
@@ -813,4 +838,72 @@ fn fuzzylites_binarymf_lines_and_duplicate_names_are_read_with_warnings() {
     );
     // At the step both hold (x <= 0.5 and x >= 0.5).
     assert_eq!(evaluate(s, &[0.5]).unwrap(), vec![5.0]);
+/// fuzzylite's `.fis` exporter names the norms MATLAB lacks by their `.fz` names
+/// (`AndMethod='einstein_product'`); they are read.
+#[test]
+fn fuzzylite_norm_names_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "AndMethod='min'",
+            "AndMethod='einstein_product'",
+            "and = einstein_product",
+        ),
+        (
+            "OrMethod='max'",
+            "OrMethod='nilpotent_maximum'",
+            "or = nilpotent_maximum",
+        ),
+        (
+            "ImpMethod='min'",
+            "ImpMethod='hamacher_product'",
+            "implication = hamacher_product",
+        ),
+        (
+            "AggMethod='max'",
+            "AggMethod='normalized_sum'",
+            "aggregation = normalized_sum",
+        ),
+        ("AggMethod='max'", "AggMethod='sum'", "aggregation = sum"),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
+}
+
+/// fuzzylite's `.fis` exporter writes hedges as the fraction of a term index (`.2` very,
+/// `.3` extremely, `.05` somewhat, `.01` seldom, `.4` very very, `.99` any; the sign is
+/// `not`); they are read, and a conclusion's hedges carry on to the next as fuzzylite reads
+/// them.
+#[test]
+fn fuzzylite_hedge_codes_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "1 1, 1 (1) : 2",
+            "-1.3 1.2, 1 (1) : 2",
+            "if service is not extremely poor or food is very rancid then tip is cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.05 1.4, 1.01 (1) : 2",
+            "if service is somewhat poor or food is very very rancid then tip is seldom cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.99 1, 1 (1) : 2",
+            "if service is any or food is rancid then tip is cheap",
+        ),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
 }

@@ -298,24 +298,19 @@ fn first_error(from: &str, to: &str) -> String {
 fn constructs_not_in_the_language_are_named_and_located() {
     for (from, to, want) in [
         (
-            "x is lo then",
-            "x is very lo then",
-            "the hedge `very` is not supported yet (t.fll:14:17)",
-        ),
-        (
             "lo Triangle 0 0 1",
             "lo Triangle 0 0 1 0.5",
             "a term height other than 1 (`0.5`) is not supported yet (t.fll:4:27)",
         ),
         (
             "implication: Minimum",
-            "implication: EinsteinProduct",
-            "the T-norm `EinsteinProduct` as implication is not supported yet (t.fll:13:16)",
+            "implication: NormFunction",
+            "the T-norm `NormFunction` as implication is not supported yet (t.fll:13:16)",
         ),
         (
             "implication: Minimum",
-            "activation: Highest",
-            "the activation method `Highest` is not supported yet (t.fll:13:15)",
+            "activation: Strongest",
+            "`Strongest` is not an activation method (t.fll:13:15)",
         ),
         (
             "default: 0",
@@ -546,4 +541,198 @@ fn assert_matches_pyfuzzylite(name: &str, rows: usize, tol: f64) {
     }
     assert_eq!(seen, rows);
     eprintln!("{name}: worst difference {worst:.1e} of the range");
+}
+
+/// `text` with the settings of one `tools/fuzzylite_variants.py` variant replaced (the
+/// script's `apply`): `key: value` replaces every line with that key, `rule N: text` the N-th
+/// rule.
+fn apply_variant(text: &str, variant: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for setting in variant.split(';').map(str::trim).filter(|s| !s.is_empty()) {
+        let (key, value) = setting.split_once(':').unwrap();
+        let (key, value) = (key.trim(), value.trim());
+        if let Some(n) = key.strip_prefix("rule ") {
+            let n: usize = n.trim().parse().unwrap();
+            let i = lines
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.trim_start().starts_with("rule:"))
+                .nth(n - 1)
+                .unwrap()
+                .0;
+            lines[i] = format!("  rule: {value}");
+            continue;
+        }
+        let mut hit = false;
+        for l in lines.iter_mut() {
+            if l.trim_start().starts_with(&format!("{key}:")) {
+                *l = format!("  {key}: {value}");
+                hit = true;
+            }
+        }
+        assert!(hit, "variant `{variant}`: no `{key}:` line");
+    }
+    lines.join("\n") + "\n"
+}
+
+/// Every variant of `tests/data/fuzzylite/NAME.fll` (its `.variants` file) against
+/// pyfuzzylite 8.0.6's outputs in `NAME.expected.csv` (`python3 tools/fuzzylite_variants.py
+/// ...`): imported with fuzzylite's sampling (`centroid(1000, midpoint)`), every point within
+/// `sampled_tol` of the output range; imported exact, within `exact_tol` of the sampled
+/// result for the variants not listed in `loose`; exported to FLL and read back with the same
+/// operators (whose aggregates jump, so the midpoint rule
+/// on 1000 samples is only within about a sample width of the exact centroid), and within
+/// `loose_tol` for those. Returns the number of (variant, point) pairs compared.
+fn variants_match_pyfuzzylite(name: &str, sampled_tol: f64, exact_tol: f64, loose: &[&str], loose_tol: f64) -> usize {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let text = std::fs::read_to_string(dir.join(format!("{name}.fll"))).unwrap();
+    let csv = std::fs::read_to_string(dir.join(format!("{name}.expected.csv"))).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|s| s.parse().unwrap()).collect())
+        .collect();
+    let sampled = ImportOptions { native_sampling: true };
+    let mut compared = 0;
+    for (k, variant) in header.iter().enumerate().skip(2) {
+        let v = apply_variant(&text, variant);
+        let s = fll_with(&v, sampled).unwrap_or_else(|e| panic!("{variant}: {e}")).0;
+        let e = fll(&v);
+        // Written back as FLL, read again: the same model.
+        let again = fll(&export(&e, Format::Fll).unwrap());
+        assert_eq!(again.systems[0].ops, e.systems[0].ops, "{variant}");
+        assert_eq!(again.systems[0].rules.len(), e.systems[0].rules.len(), "{variant}");
+        let (s, e) = (&s.systems[0], &e.systems[0]);
+        let range = s.outputs[0].var.universe.hi - s.outputs[0].var.universe.lo;
+        let tol = if loose.iter().any(|l| variant.contains(l)) {
+            loose_tol
+        } else {
+            exact_tol
+        };
+        for row in &rows {
+            let got = evaluate(s, &row[..2]).unwrap()[0];
+            assert!(
+                (got - row[k]).abs() <= sampled_tol * range,
+                "{variant} at {:?}: fz {got}, pyfuzzylite {}",
+                &row[..2],
+                row[k]
+            );
+            let exact = evaluate(e, &row[..2]).unwrap()[0];
+            assert!(
+                (exact - got).abs() <= tol * range,
+                "{variant} at {:?}: exact {exact}, sampled {got}",
+                &row[..2]
+            );
+            compared += 1;
+        }
+    }
+    compared
+}
+
+/// Every T-norm (as conjunction and implication) and S-norm (as disjunction and
+/// aggregation) of fuzzylite on `tests/data/fuzzylite/norms.fll`: 16 variants × 281 points,
+/// measured within 5.6e-15 of the output range of pyfuzzylite 8.0.6 with the same sampling
+/// (1000 midpoints); the exact centroid within 5.0e-6 of that (the midpoint rule's error),
+/// 5.3e-4 where the nilpotent norms make the aggregate jump.
+#[test]
+fn norms_match_pyfuzzylite() {
+    assert_eq!(
+        variants_match_pyfuzzylite("norms", 1e-14, 1e-5, &["Nilpotent"], 1e-3),
+        16 * 281
+    );
+}
+
+/// Every hedge of fuzzylite (`not`, `very`, `somewhat`, `extremely`, `seldom`, `any`), in
+/// conditions and conclusions, on `tests/data/fuzzylite/hedges.fll` under 3 operator
+/// variants × 281 points: measured within 2.5e-15 of the output range of pyfuzzylite 8.0.6
+/// with the same sampling; the exact centroid within 1.3e-6 of that.
+#[test]
+fn hedges_match_pyfuzzylite() {
+    assert_eq!(variants_match_pyfuzzylite("hedges", 1e-14, 1e-5, &[], 0.0), 3 * 281);
+}
+
+/// A term may be called `very` or `any` (a hedge word followed by `then`, `and`, ... is the
+/// term), and `x is any` means fuzzylite's `any` only when `x` has no term so named.
+#[test]
+fn hedge_words_stay_usable_as_term_names() {
+    let m = fz("system s {
+    input x in [0, 1] { very = triangle(0, 0, 1)  any = triangle(0, 1, 1) }
+    input z in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] default 0.5 = triangles(a, b)
+    if x is very very and z is any then y is a
+    if x is any or z is very lo then y is b
+}");
+    let s = &m.systems[0];
+    assert_eq!(
+        fuzzy_dsl::show::rule_text(s, &s.rules[0]),
+        "if x is very very and z is any then y is a"
+    );
+    assert_eq!(
+        s.rules[0].antecedent,
+        Antecedent::And(vec![
+            Antecedent::Hedge(Hedge::Very, Box::new(Antecedent::Is { input: 0, term: 0 })),
+            Antecedent::Any { input: 1 },
+        ])
+    );
+    // `x is any` is x's term `any` here.
+    assert!(matches!(&s.rules[1].antecedent, Antecedent::Or(ps) if ps[0] == Antecedent::Is { input: 0, term: 1 }));
+}
+
+/// A `not` on a conclusion applies to the firing strength, as in fuzzylite: a rule that does
+/// not fire concludes `not` its term with strength 1.
+#[test]
+fn a_negated_conclusion_fires_where_its_rule_does_not() {
+    let m = fz("system s {
+    input x in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] default 0.5 { a = triangle(0, 0, 0.5)  b = triangle(0.5, 1, 1) }
+    if x is lo then y is not a
+}");
+    let s = &m.systems[0];
+    // At x = 1 the rule's strength is 0: `not a` at 1, the centroid of `a`, 1/6.
+    let y = evaluate(s, &[1.0]).unwrap()[0];
+    assert!((y - 1.0 / 6.0).abs() < 1e-12, "{y}");
+    // At x = 0 the strength is 1: `not a` at 0, nothing fires, the default.
+    assert_eq!(evaluate(s, &[0.0]).unwrap()[0], 0.5);
+}
+
+/// Every activation method of fuzzylite (General, First, Last, Highest, Lowest,
+/// Proportional, Threshold with `>=` and `<`) on `tests/data/fuzzylite/activation.fll`
+/// (including a `not` conclusion, which a zero-strength rule chosen by `Threshold < 0.5`
+/// fires at 1): 8 variants × 281 points, measured within 1.0e-14 of the output range of
+/// pyfuzzylite 8.0.6 with the same sampling; the exact centroid within 3.1e-6 of that
+/// (9.2e-5 for `Lowest`, whose weakest rules clip thin sets: the midpoint rule's error).
+#[test]
+fn activation_methods_match_pyfuzzylite() {
+    assert_eq!(
+        variants_match_pyfuzzylite("activation", 1e-13, 1e-5, &["Lowest"], 1e-3),
+        8 * 281
+    );
+}
+
+/// fuzzylite applies a conclusion's hedges to the strength the previous conclusion left
+/// (`then y is very a and z is b`: `z` gets the `very` too, in C++ and pyfuzzylite alike);
+/// the importer writes that out, and the exporter writes only what each conclusion adds.
+#[test]
+fn conclusion_hedges_carry_on_as_in_fuzzylite() {
+    let text = MINI
+        .replace("RuleBlock:", "OutputVariable: z\n  range: 0 1\n  defuzzifier: Centroid 100\n  default: 0\n  term: lo Triangle 0 0 1\nRuleBlock:")
+        .replace("if x is hi then y is b", "if x is hi then y is very b and z is somewhat lo");
+    let m = fll(&text);
+    let s = &m.systems[0];
+    let r = s.rules.iter().find(|r| r.consequents.len() == 2).unwrap();
+    assert_eq!(
+        fuzzy_dsl::show::rule_text(s, r),
+        "if x is hi then y is very b, z is somewhat very lo"
+    );
+    let back = export(&m, Format::Fll).unwrap();
+    assert!(back.contains("then y is very b and z is somewhat lo"), "{back}");
+    // A later conclusion whose hedges do not end with the earlier one's cannot be written.
+    let fz_text = "system s {
+    input x in [0, 1] = triangles(lo, hi)
+    output y in [0, 1] = triangles(a, b)
+    output z in [0, 1] = triangles(a, b)
+    if x is hi then y is very b, z is somewhat a
+}";
+    let e = export(&fz(fz_text), Format::Fll).unwrap_err().to_string();
+    assert!(e.contains("on top of the previous conclusion's"), "{e}");
 }

@@ -22,6 +22,7 @@
 #![no_std]
 #![warn(missing_docs)]
 
+mod activation;
 mod float;
 mod mf;
 mod ops;
@@ -29,9 +30,10 @@ mod pwl;
 mod sampled;
 mod smooth;
 
+pub use activation::{activate, Activation, Comparator};
 pub use float::Float;
 pub use mf::{triangle, Mf};
-pub use ops::{aggregate_at, finish, imply, Agg, Grid, Imp, ImpliedSet, Kind, MAX_TOLERANCE};
+pub use ops::{aggregate_at, finish, imply, Agg, Grid, Hedge, Imp, ImpliedSet, Kind, SNorm, TNorm, MAX_TOLERANCE};
 pub use pwl::Seg;
 pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 
@@ -45,8 +47,9 @@ pub mod defuzzify {
 /// How a Mamdani output is defuzzified.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Method {
-    /// Exact: closed form when every term is piecewise linear and the aggregation is not
-    /// `ProbSum`, else numeric.
+    /// Exact: closed form when every term is piecewise linear and so are the implication
+    /// and the aggregation ([`TNorm::is_piecewise_linear`], [`SNorm::is_piecewise_linear`]),
+    /// else numeric.
     Exact,
     /// Sampled (no scratch space needed).
     Sampled,

@@ -1,7 +1,7 @@
 //! The general strategy: every membership and every rule's firing strength in straight-line
 //! code, then the kernel's defuzzifiers (`::fuzzy::kernel`, the interpreter's too).
 
-use super::{usize_lit, FloatType, Parts};
+use super::{f64_lit, usize_lit, FloatType, Parts};
 use crate::model::*;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
@@ -35,14 +35,15 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
         Antecedent::Is { input, term } => {
             out.insert((*input, *term));
         }
-        Antecedent::Not(a) => collect_tests(a, out),
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::Any { .. } => {}
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
     }
 }
 
-/// The antecedent as an expression, folding from the identity as the interpreter does.
+/// The antecedent as an expression, folding as the interpreter does.
 fn antecedent(sys: &System, a: &Antecedent, ft: FloatType) -> TokenStream {
-    let (zero, one, t) = (ft.zero(), ft.one(), ft.ty());
+    let (zero, one) = (ft.zero(), ft.one());
     match a {
         Antecedent::Is { input, term } => {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
@@ -54,29 +55,104 @@ fn antecedent(sys: &System, a: &Antecedent, ft: FloatType) -> TokenStream {
         }
         Antecedent::Not(a) => {
             let a = antecedent(sys, a, ft);
-            quote!((1.0 - #a))
+            quote!((#one - #a))
         }
+        Antecedent::Hedge(h, a) => {
+            let a = antecedent(sys, a, ft);
+            hedge(*h, a)
+        }
+        Antecedent::Any { .. } => quote!(#one),
         Antecedent::And(list) => {
-            let parts = list.iter().map(|p| antecedent(sys, p, ft));
-            match sys.ops.and {
-                AndOp::Min => quote!(#one #(.min(#parts))*),
-                AndOp::Product => quote!((#one #(* #parts)*)),
-            }
+            let t = format_ident!("{}", format!("{:?}", sys.ops.and));
+            fold(
+                list.iter().map(|p| antecedent(sys, p, ft)),
+                quote!(kernel::TNorm::#t),
+                quote!(#one),
+            )
         }
         Antecedent::Or(list) => {
-            let parts: Vec<TokenStream> = list.iter().map(|p| antecedent(sys, p, ft)).collect();
-            match sys.ops.or {
-                OrOp::Max => quote!(#zero #(.max(#parts))*),
-                OrOp::ProbSum => {
-                    let mut acc = quote!(#zero);
-                    for p in parts {
-                        acc = quote!({ let p: #t = #acc; let q: #t = #p; p + q - p * q });
-                    }
-                    acc
-                }
-            }
+            let s = format_ident!("{}", format!("{:?}", sys.ops.or));
+            fold(
+                list.iter().map(|p| antecedent(sys, p, ft)),
+                quote!(kernel::SNorm::#s),
+                quote!(#zero),
+            )
         }
     }
+}
+
+/// The activation method as a `kernel::Activation` expression.
+fn activation(a: Activation) -> TokenStream {
+    let n = |k: u32| proc_macro2::Literal::u32_unsuffixed(k);
+    match a {
+        Activation::General => quote!(kernel::Activation::General),
+        Activation::Proportional => quote!(kernel::Activation::Proportional),
+        Activation::First { n: k, threshold } | Activation::Last { n: k, threshold } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::First { .. }) {
+                    "First"
+                } else {
+                    "Last"
+                }
+            );
+            let (k, t) = (n(k), f64_lit(threshold));
+            quote!(kernel::Activation::#v { n: #k, threshold: #t })
+        }
+        Activation::Highest { n: k } | Activation::Lowest { n: k } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::Highest { .. }) {
+                    "Highest"
+                } else {
+                    "Lowest"
+                }
+            );
+            let k = n(k);
+            quote!(kernel::Activation::#v { n: #k })
+        }
+        Activation::Threshold { op, threshold } => {
+            let op = format_ident!("{}", format!("{op:?}"));
+            let t = f64_lit(threshold);
+            quote!(kernel::Activation::Threshold { op: kernel::Comparator::#op, threshold: #t })
+        }
+    }
+}
+
+/// `kernel::Hedge::H.apply(x)`.
+fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
+    let h = format_ident!("{}", format!("{h:?}"));
+    quote!(kernel::Hedge::#h.apply(#x))
+}
+
+/// The firing strength of rule `r` under the hedges of one of its consequents (the last
+/// written first), as [`Hedges::apply`] computes it; with `gated` (an activation method
+/// other than `general`), 0 when the method did not choose the rule, as the interpreter.
+pub(crate) fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> TokenStream {
+    let rl = usize_lit(r);
+    let h = hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x));
+    if gated && !hedges.is_empty() {
+        quote!((if f.on[#rl] { #h } else { 0.0 }))
+    } else {
+        h
+    }
+}
+
+/// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
+/// `fold` (and fuzzylite) computes it; `empty` when there are no parts.
+fn fold(parts: impl Iterator<Item = TokenStream>, norm: TokenStream, empty: TokenStream) -> TokenStream {
+    let mut acc: Option<TokenStream> = None;
+    for p in parts {
+        acc = Some(match acc {
+            None => p,
+            Some(a) => quote!(#norm.apply(#a, #p)),
+        });
+    }
+    acc.unwrap_or(empty)
 }
 
 /// Emit the code of the system.
@@ -137,14 +213,32 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
     } else {
         (TokenStream::new(), TokenStream::new())
     };
-    body.extend(quote! {
-        __Fired { #xinit w: [#(#strengths),*] }
-    });
-    let fired = quote!({
-        #xfield
-        /// The firing strength of every rule, weight included, in rule order.
-        w: [#t; #nr],
-    });
+    let fired = if sys.ops.activation == Activation::General {
+        body.extend(quote! {
+            __Fired { #xinit w: [#(#strengths),*] }
+        });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, in rule order.
+            w: [#t; #nr],
+        })
+    } else {
+        let act = activation(sys.ops.activation);
+        body.extend(quote! {
+            let mut w = [#(#strengths),*];
+            let mut on = [false; #nr];
+            kernel::activate(#act, &mut w, &mut on);
+            __Fired { #xinit w, on }
+        });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, after the activation
+            /// method (0 for a rule it does not choose), in rule order.
+            w: [#t; #nr],
+            /// Whether the activation method chose each rule.
+            on: [bool; #nr],
+        })
+    };
     let mut outputs = Vec::new();
     for (o, out) in sys.outputs.iter().enumerate() {
         let (p, f) = output(sys, o, out, ft);
@@ -161,14 +255,14 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
     }
 }
 
-/// `(rule, term)` of every consequent on output `o`, in rule order.
-fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
+/// `(rule, term, hedges)` of every consequent on output `o`, in rule order.
+fn consequents(sys: &System, o: usize) -> Vec<(usize, usize, Hedges)> {
     let nt = sys.outputs[o].var.terms.len();
     let mut v = Vec::new();
     for (r, rule) in sys.rules.iter().enumerate() {
         for c in &rule.consequents {
             if c.output == o && c.term < nt {
-                v.push((r, c.term));
+                v.push((r, c.term, c.hedges));
             }
         }
     }
@@ -177,6 +271,7 @@ fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
 
 fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, TokenStream) {
     let (t, zero) = (ft.ty(), ft.zero());
+    let gated = sys.ops.activation != Activation::General;
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
     let default = ft.lit(out.default);
@@ -197,8 +292,8 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
     if ops.defuzzifier.is_sugeno() {
         let n_in = sys.inputs.len();
         let mut steps = TokenStream::new();
-        for &(r, t) in &cons {
-            let rl = usize_lit(r);
+        for &(r, t, ref h) in &cons {
+            let w = hedged_strength(r, h, gated);
             let z = match &terms[t].shape {
                 Shape::Singleton { x } => ft.lit(*x),
                 Shape::Constant { c } => ft.lit(*c),
@@ -211,10 +306,13 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
                     let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
                     quote!((0.0 #(#parts)* + #k))
                 }
-                _ => quote!(#t::NAN),
+                _ => {
+                    let ty = ft.ty();
+                    quote!(#ty::NAN)
+                }
             };
             steps.extend(quote! {
-                let w = f.w[#rl];
+                let w = #w;
                 if w > 0.0 {
                     sw += w;
                     swz += w * #z;
@@ -243,9 +341,15 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
     let nt = terms.len();
     let (sets, k) = if ops.aggregation == Aggregation::Max {
         let mut s = quote!(let mut l = [#zero; #nt];);
-        for &(r, t) in &cons {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            s.extend(quote!(if f.w[#rl] > l[#tl] { l[#tl] = f.w[#rl]; }));
+        for &(r, t, ref h) in &cons {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h, gated);
+            if h.is_empty() {
+                s.extend(quote!(if #w > l[#tl] { l[#tl] = #w; }));
+            } else {
+                let ty = ft.ty();
+                s.extend(quote!({ let w: #ty = #w; if w > l[#tl] { l[#tl] = w; } }));
+            }
         }
         let items = (0..nt).map(|t| {
             let tl = usize_lit(t);
@@ -254,9 +358,10 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
         s.extend(quote!(let sets = [#(#items),*];));
         (s, nt)
     } else {
-        let items = cons.iter().map(|&(r, t)| {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            quote!(kernel::ImpliedSet::new(#tl, f.w[#rl]))
+        let items = cons.iter().map(|&(r, t, ref h)| {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h, gated);
+            quote!(kernel::ImpliedSet::new(#tl, #w))
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
@@ -285,14 +390,14 @@ pub(crate) fn defuzz_call(sys: &System, out: &Output, k: usize, ft: FloatType) -
     let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];);
     let (lo, hi) = (ft.lit(out.var.universe.lo), ft.lit(out.var.universe.hi));
     let default = ft.lit(out.default);
-    let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let imp = format_ident!("{}", format!("{:?}", ops.implication));
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
     let kind = format_ident!(
         "{}",
         format!("{:?}", ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean))
     );
     let args = quote!(&#tab, &sets, kernel::Imp::#imp, kernel::Agg::#agg);
-    let pwl = ops.aggregation != Aggregation::ProbSum && terms.iter().all(|t| t.shape.is_piecewise_linear());
+    let pwl = crate::interpret::closed_form(out, ops.implication, ops.aggregation);
     let sizes = crate::interpret::scratch_sizes(out, ops, k);
     let scratch = format_ident!("OUT_{}_SCRATCH", name);
     let fuzzy_kernel::Sizes {

@@ -56,6 +56,7 @@ fn ops(implication: Implication, aggregation: Aggregation, defuzzifier: Defuzzif
         implication,
         aggregation,
         defuzzifier,
+        activation: Activation::General,
     }
 }
 
@@ -86,7 +87,7 @@ fn fixed(lo: f64, hi: f64, shapes: &[Shape], strengths: &[(usize, f64)], ops: Op
             .iter()
             .map(|&(t, w)| Rule {
                 antecedent: Antecedent::Is { input: 0, term: 0 },
-                consequents: vec![Consequent { output: 0, term: t }],
+                consequents: vec![Consequent::new(0, t)],
                 weight: w,
                 origin: RuleOrigin::Single,
                 span: Span::default(),
@@ -577,7 +578,7 @@ fn connectives(and: AndOp, or: OrOp) -> System {
     let is = |input, term| Antecedent::Is { input, term };
     let rule = |antecedent, weight| Rule {
         antecedent,
-        consequents: vec![Consequent { output: 0, term: 0 }],
+        consequents: vec![Consequent::new(0, 0)],
         weight,
         origin: RuleOrigin::Single,
         span: Span::default(),
@@ -863,10 +864,7 @@ fn sugeno(defuzzifier: Defuzzifier) -> System {
             input: 0,
             term: term_in,
         },
-        consequents: vec![Consequent {
-            output: 0,
-            term: term_out,
-        }],
+        consequents: vec![Consequent::new(0, term_out)],
         weight,
         origin: RuleOrigin::Single,
         span: Span::default(),
@@ -1256,7 +1254,7 @@ proptest! {
     ) {
         let o = [
             Operators::default(),
-            Operators { and: AndOp::Product, or: OrOp::ProbSum, implication: Implication::Product, aggregation: Aggregation::Sum, defuzzifier: Defuzzifier::Centroid(None) },
+            Operators { and: AndOp::Product, or: OrOp::ProbSum, implication: Implication::Product, aggregation: Aggregation::Sum, defuzzifier: Defuzzifier::Centroid(None), activation: Activation::General },
             Operators { implication: Implication::Product, aggregation: Aggregation::BoundedSum, ..Operators::default() },
             Operators { aggregation: Aggregation::Sum, ..Operators::default() },
         ][which];

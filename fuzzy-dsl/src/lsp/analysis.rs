@@ -102,10 +102,22 @@ pub struct Outline {
 
 /// The values each operator setting accepts (tested against the checker).
 pub const OPERATORS: &[(&str, &[&str])] = &[
-    ("and", &["min", "product"]),
-    ("or", &["max", "probor"]),
-    ("implication", &["min", "product"]),
-    ("aggregation", &["max", "sum", "bounded_sum", "probor"]),
+    ("and", &crate::norms::TNORM_NAMES),
+    ("or", &crate::norms::SNORM_NAMES),
+    ("implication", &crate::norms::TNORM_NAMES),
+    ("aggregation", &crate::norms::SNORM_NAMES),
+    (
+        "activation",
+        &[
+            "general",
+            "first",
+            "last",
+            "highest",
+            "lowest",
+            "proportional",
+            "threshold",
+        ],
+    ),
     (
         "defuzzifier",
         &[
@@ -669,7 +681,8 @@ fn peak(v: &crate::model::Variable, ti: usize) -> Option<String> {
 fn mentions(a: &Antecedent, input: usize, term: usize) -> bool {
     match a {
         Antecedent::Is { input: i, term: t } => *i == input && *t == term,
-        Antecedent::Not(x) => mentions(x, input, term),
+        Antecedent::Not(x) | Antecedent::Hedge(_, x) => mentions(x, input, term),
+        Antecedent::Any { .. } => false,
         Antecedent::And(xs) | Antecedent::Or(xs) => xs.iter().any(|x| mentions(x, input, term)),
     }
 }
@@ -738,7 +751,7 @@ fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     });
-                    for (v, t) in &r.consequents {
+                    for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     }
@@ -827,7 +840,7 @@ mod tests {
         assert!(a.tree.is_none(), "{:?}", a.diagnostics);
         let labels = |at: usize| -> Vec<String> { a.completions(at).into_iter().map(|c| c.label).collect() };
         assert!(labels(at(src, " b = ", 0) + 5).contains(&"gaussian".to_string()));
-        assert_eq!(labels(at(src, "and = ", 0) + 6), ["min", "product"]);
+        assert_eq!(labels(at(src, "and = ", 0) + 6), crate::norms::TNORM_NAMES);
         assert_eq!(labels(at(src, "if e is ", 0) + 8), ["lo", "hi"]);
         assert_eq!(labels(at(src, "if e", 0) + 3), ["e"]);
         assert_eq!(labels(at(src, "| a ", 0) + 4), ["a", "b"]);

@@ -70,8 +70,20 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
         }
     }
+    if let Some(r) = s.rules.iter().find(|r| r.has_hedges()) {
+        return Err(refuse(format!(
+            "the hedges of `{}` (IEC 61131-7 has none; .fll has them)",
+            crate::show::rule_text(s, r)
+        )));
+    }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
+    if ops.activation != Activation::General {
+        return Err(refuse(format!(
+            "`activation = {}` (IEC 61131-7 fires every rule; .fll has it)",
+            crate::norms::activation_text(ops.activation).0
+        )));
+    }
     let method = match ops.defuzzifier {
         Defuzzifier::Centroid(None) => "COG",
         Defuzzifier::Bisector(None) => "COA",
@@ -106,10 +118,9 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         // COGS with MAX/BSUM equals the weighted average only when no singleton is
         // concluded twice; NSUM always does (see the module docs).
         _ if sugeno && (ops.aggregation == Aggregation::Sum || concludes_twice(s)) => "NSUM",
-        Aggregation::Max => "MAX",
-        Aggregation::BoundedSum => "BSUM",
         Aggregation::Sum => "NSUM",
         Aggregation::ProbSum => "PROBOR",
+        other => super::snorm_word(other).unwrap_or("BSUM"),
     };
     for o in &s.outputs {
         let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
@@ -118,18 +129,14 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
         out.push_str("END_DEFUZZIFY\n");
     }
-    let and = match ops.and {
-        AndOp::Min => "MIN",
-        AndOp::Product => "PROD",
-    };
-    let or = match ops.or {
-        OrOp::Max => "MAX",
-        OrOp::ProbSum => "ASUM",
-    };
-    let act = match ops.implication {
-        Implication::Min => "MIN",
-        Implication::Product => "PROD",
-    };
+    let and = super::tnorm_word(ops.and);
+    let or = super::snorm_word(ops.or).ok_or_else(|| {
+        refuse(format!(
+            "`or = {}` (FCL's OR has no unbounded sum)",
+            crate::norms::snorm(ops.or).fz
+        ))
+    })?;
+    let act = super::tnorm_word(ops.implication);
     let _ = write!(
         out,
         "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};\n\n"
@@ -233,6 +240,13 @@ fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
             inner @ Antecedent::Not(_) => format!("NOT {}", condition_fcl(inner, inputs, true)),
             other => format!("NOT ({})", condition_fcl(other, inputs, true)),
         },
+        // Refused before (`has_hedges`); written as fuzzylite's FCL exporter would.
+        Antecedent::Hedge(h, inner) => format!(
+            "{} {}",
+            crate::norms::hedge_name(*h),
+            condition_fcl(inner, inputs, false)
+        ),
+        Antecedent::Any { input } => format!("{} IS any", inputs[*input].name),
         Antecedent::And(ps) => {
             let s = ps
                 .iter()

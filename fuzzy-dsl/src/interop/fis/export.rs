@@ -14,34 +14,41 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     };
     let sugeno = s.is_sugeno();
     let ops = s.ops;
-    let and = match ops.and {
-        AndOp::Min => "min",
-        AndOp::Product => "prod",
+    // MATLAB's names; the norms MATLAB lacks are refused (fuzzylite's `.fis` exporter
+    // writes their `.fz` names, which MATLAB would take for custom functions; the importer
+    // reads them).
+    let matlab = |setting: &str, fz: &str, name: Option<&'static str>, has: &str| {
+        name.ok_or_else(|| refuse(format!("{fz} {setting} (MATLAB's {setting} is {has}; .fll has it)")))
     };
-    let or = match ops.or {
-        OrOp::Max => "max",
-        OrOp::ProbSum => "probor",
-    };
+    let and = matlab(
+        "and",
+        crate::norms::tnorm(ops.and).fz,
+        crate::norms::tnorm(ops.and).matlab,
+        "min or prod",
+    )?;
+    let or = matlab(
+        "or",
+        crate::norms::snorm(ops.or).fz,
+        crate::norms::snorm(ops.or).matlab,
+        "max or probor",
+    )?;
     let (imp, agg) = if sugeno {
         // MATLAB's Sugeno systems always use prod and sum; neither affects the result.
         ("prod", "sum")
     } else {
-        let imp = match ops.implication {
-            Implication::Min => "min",
-            Implication::Product => "prod",
-        };
-        let agg = match ops.aggregation {
-            Aggregation::Max => "max",
-            Aggregation::Sum => "sum",
-            Aggregation::ProbSum => "probor",
-            Aggregation::BoundedSum => {
-                return Err(refuse(
-                    "bounded_sum aggregation (MATLAB aggregates with max, sum or probor)".into(),
-                ))
-            }
-        };
-        (imp, agg)
+        let t = crate::norms::tnorm(ops.implication);
+        let a = crate::norms::snorm(ops.aggregation);
+        (
+            matlab("implication", t.fz, t.matlab, "min or prod")?,
+            matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?,
+        )
     };
+    if ops.activation != Activation::General {
+        return Err(refuse(format!(
+            "`activation = {}` (MATLAB fires every rule; .fll has it)",
+            crate::norms::activation_text(ops.activation).0
+        )));
+    }
     let defuzz = defuzzifier(ops.defuzzifier).map_err(refuse)?;
 
     let mut out = String::new();
@@ -68,10 +75,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     out.push_str("\n[Rules]\n");
     for r in &s.rules {
         let line = rule(s, r).ok_or_else(|| {
-            refuse(format!(
-                "the rule `{}` (a .fis rule is a flat `and` or `or` of at most one test per input)",
-                rule_text(s, r)
-            ))
+            let why = if r.has_hedges() {
+                "MATLAB has no hedges; .fll has them"
+            } else {
+                "a .fis rule is a flat `and` or `or` of at most one test per input"
+            };
+            refuse(format!("the rule `{}` ({why})", rule_text(s, r)))
         })?;
         let _ = writeln!(out, "{line}");
     }
@@ -157,11 +166,15 @@ fn table(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
 
 /// The rule in index notation, if it can be written so.
 fn rule(s: &System, r: &Rule) -> Option<String> {
+    if r.has_hedges() {
+        return None;
+    }
     let mut ants = vec![0i64; s.inputs.len()];
     let (tests, connective): (Vec<&Antecedent>, u8) = match &r.antecedent {
         a @ (Antecedent::Is { .. } | Antecedent::Not(_)) => (vec![a], 1),
         Antecedent::And(ps) => (ps.iter().collect(), 1),
         Antecedent::Or(ps) => (ps.iter().collect(), 2),
+        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
     };
     if tests.is_empty() {
         return None;

@@ -29,16 +29,8 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     let (aggregation, implication) = if sugeno {
         ("none", "none")
     } else {
-        let agg = match ops.aggregation {
-            Aggregation::Max => "Maximum",
-            Aggregation::Sum => "UnboundedSum",
-            Aggregation::BoundedSum => "BoundedSum",
-            Aggregation::ProbSum => "AlgebraicSum",
-        };
-        let imp = match ops.implication {
-            Implication::Min => "Minimum",
-            Implication::Product => "AlgebraicProduct",
-        };
+        let agg = crate::norms::snorm(ops.aggregation).fuzzylite;
+        let imp = crate::norms::tnorm(ops.implication).fuzzylite;
         (agg, imp)
     };
     let defuzzifier = defuzzifier(ops.defuzzifier).map_err(refuse)?;
@@ -58,20 +50,14 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "  lock-previous: false");
         terms(&mut out, &o.var, sugeno).map_err(refuse)?;
     }
-    let and = match ops.and {
-        AndOp::Min => "Minimum",
-        AndOp::Product => "AlgebraicProduct",
-    };
-    let or = match ops.or {
-        OrOp::Max => "Maximum",
-        OrOp::ProbSum => "AlgebraicSum",
-    };
+    let and = crate::norms::tnorm(ops.and).fuzzylite;
+    let or = crate::norms::snorm(ops.or).fuzzylite;
     let _ = writeln!(out, "RuleBlock: rules");
     let _ = writeln!(out, "  enabled: true");
     let _ = writeln!(out, "  conjunction: {and}");
     let _ = writeln!(out, "  disjunction: {or}");
     let _ = writeln!(out, "  implication: {implication}");
-    let _ = writeln!(out, "  activation: General");
+    let _ = writeln!(out, "  activation: {}", crate::norms::activation_text(ops.activation).1);
     for r in &s.rules {
         let line = rule(s, r).map_err(refuse)?;
         let _ = writeln!(out, "  rule: {line}");
@@ -147,14 +133,23 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
             crate::show::rule_text(s, r)
         )
     })?;
-    let consequents: Vec<String> = r
-        .consequents
-        .iter()
-        .map(|c| {
-            let o = &s.outputs[c.output].var;
-            format!("{} is {}", o.name, o.terms[c.term].name)
-        })
-        .collect();
+    // fuzzylite applies a conclusion's hedges on top of the previous conclusions' (the
+    // hedged strength carries on): each conclusion writes only what it adds, which needs
+    // every conclusion's hedges to end with the previous one's.
+    let mut consequents = Vec::with_capacity(r.consequents.len());
+    let mut before: &[Hedge] = &[];
+    for c in &r.consequents {
+        let own = c.hedges.as_slice();
+        let Some(added) = own.strip_suffix(before) else {
+            return Err(format!(
+                "the rule `{}` (fuzzylite applies each conclusion's hedges on top of the previous conclusion's: write the hedges of a later conclusion ending with the earlier one's, or split the rule)",
+                crate::show::rule_text(s, r)
+            ));
+        };
+        let o = &s.outputs[c.output].var;
+        consequents.push(crate::show::hedged_text(o, Some(c.term), added));
+        before = own;
+    }
     let mut line = format!("if {condition} then {}", consequents.join(" and "));
     if r.weight != 1.0 {
         let _ = write!(line, " with {}", number(r.weight));
@@ -163,6 +158,10 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
 }
 
 fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
+    // fuzzylite writes hedges as `.fz` does: `x is not very A`, `x is any`.
+    if let Some((input, term, hedges)) = crate::show::hedged_test(a) {
+        return Some(crate::show::hedged_text(&s.inputs[input], term, &hedges));
+    }
     Some(match a {
         Antecedent::Is { input, term } => {
             let v = &s.inputs[*input];
@@ -175,6 +174,7 @@ fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
             }
             _ => return None,
         },
+        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
         Antecedent::And(ps) => ps
             .iter()
             .map(|p| antecedent(s, p, true))

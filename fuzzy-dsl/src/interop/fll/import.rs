@@ -1,8 +1,6 @@
 //! FLL text → `.fz` parse tree. See the parent module for the mapping.
 
-use super::{
-    activation_supported, aggregation_name, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS,
-};
+use super::{activation_is_general, and_name, defuzzifier_name, or_name, term_spec, HEDGES, SNORMS, TNORMS};
 use crate::ast::{self, Condition, Ident, Item, Number};
 use crate::diagnostic::{Diagnostic, SourceFile};
 use crate::interop::fis::sanitize_name;
@@ -383,7 +381,7 @@ impl<'t> Importer<'t> {
         let mut seen: Vec<(&str, &str)> = Vec::new();
         for item in items {
             let Item::Rule(r) = item else { continue };
-            for (o, t) in &r.consequents {
+            for ast::Conclusion { output: o, term: t, .. } in &r.consequents {
                 let key = (o.name.as_str(), t.name.as_str());
                 if seen.contains(&key) {
                     let norm = self.text.get(agg.value.span.start..agg.value.span.end).unwrap_or("");
@@ -576,6 +574,8 @@ impl<'t> Importer<'t> {
             },
             arg: None,
             grid: None,
+            comparator: None,
+            arg2: None,
             span: l.line.span(),
         }
     }
@@ -587,11 +587,7 @@ impl<'t> Importer<'t> {
         if name.text == "none" {
             return None;
         }
-        let mapped = match key {
-            "and" | "implication" => and_name(name.text),
-            "or" => or_name(name.text),
-            _ => aggregation_name(name.text),
-        };
+        let mapped = if tnorm { and_name(name.text) } else { or_name(name.text) };
         let family = if tnorm { TNORMS } else { SNORMS };
         match mapped {
             Some(v) if words.len() == 1 => Some(self.setting(key, l, v, name.span())),
@@ -600,16 +596,31 @@ impl<'t> Importer<'t> {
                 self.unsupported(
                     format!("the {kind} `{}` as {}", l.value.text, l.key.text),
                     l.value.span(),
-                    format!("supported as {}: {}", l.key.text, supported_norms(key)),
+                    format!("supported as {}: {}", l.key.text, supported_norms(tnorm)),
                 );
                 None
             }
             _ => {
                 let kind = if tnorm { "T-norm" } else { "S-norm" };
+                let other = if tnorm { SNORMS } else { TNORMS };
+                let (msg, label) = if other.contains(&name.text) {
+                    let other_kind = if tnorm { "an S-norm" } else { "a T-norm" };
+                    (
+                        format!(
+                            "`{}` is {other_kind}, but {} takes {}",
+                            name.text,
+                            l.key.text,
+                            if tnorm { "a T-norm" } else { "an S-norm" }
+                        ),
+                        other_kind,
+                    )
+                } else {
+                    (format!("`{}` is not a {kind}", name.text), "unknown norm")
+                };
                 self.error(
-                    format!("`{}` is not a {kind}", name.text),
+                    msg,
                     name.span(),
-                    "unknown norm",
+                    label,
                     format!("fuzzylite's {kind}s are {}", family.join(", ")),
                 );
                 None
@@ -827,16 +838,7 @@ impl<'t> Importer<'t> {
                 "conjunction" => ops.extend(self.norm(l, "and", true)),
                 "disjunction" => ops.extend(self.norm(l, "or", false)),
                 "implication" => ops.extend(self.norm(l, "implication", true)),
-                "activation" => {
-                    let name = l.value.words().first().map_or("", |w| w.text);
-                    if !activation_supported(name) {
-                        self.unsupported(
-                            format!("the activation method `{}`", l.value.text),
-                            l.value.span(),
-                            "supported: General (every rule fires with its strength), or none",
-                        );
-                    }
-                }
+                "activation" => ops.extend(self.activation(l)),
                 "rule" => {
                     if let Some(r) = self.rule(l) {
                         rules.push(r);
@@ -858,6 +860,68 @@ impl<'t> Importer<'t> {
             }
         }
         (ops, rules)
+    }
+
+    /// `activation: Highest 2`, `First 1 0.5`, `Threshold >= 0.5`, ... as the setting
+    /// `activation = highest(2)`, ...; `General` and `none` give none (the `.fz` default).
+    fn activation(&mut self, l: &Line<'t>) -> Option<ast::Setting> {
+        let words = l.value.words();
+        let name = words.first().copied()?;
+        if activation_is_general(name.text) {
+            return None;
+        }
+        let Some(&(fz, _, _)) = crate::norms::ACTIVATIONS.iter().find(|(_, f, _)| *f == name.text) else {
+            self.error(
+                format!("`{}` is not an activation method", name.text),
+                name.span(),
+                "unknown activation method",
+                format!(
+                    "fuzzylite's activation methods are {}",
+                    crate::norms::ACTIVATIONS
+                        .iter()
+                        .map(|a| a.1)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            );
+            return None;
+        };
+        let mut setting = self.setting("activation", l, fz, name.span());
+        let mut rest = words[1..].iter().copied();
+        if fz == "threshold" {
+            if let Some(c) = rest.next() {
+                if !matches!(c.text, ">=" | ">" | "<=" | "<" | "==" | "!=") {
+                    self.error(
+                        format!("`{}` is not a comparison", c.text),
+                        c.span(),
+                        "not a comparison",
+                        "Threshold takes one of >=, >, <=, <, ==, != and a threshold: `Threshold >= 0.5`",
+                    );
+                    return None;
+                }
+                setting.comparator = Some(Ident {
+                    name: c.text.to_string(),
+                    span: c.span(),
+                });
+            }
+        }
+        let mut numbers = Vec::new();
+        for w in rest {
+            numbers.push(self.number(w)?);
+        }
+        let mut numbers = numbers.into_iter();
+        setting.arg = numbers.next();
+        setting.arg2 = numbers.next();
+        if let Some(extra) = numbers.next() {
+            self.error(
+                format!("too many parameters for `{}`", name.text),
+                extra.span,
+                "unexpected",
+                "First and Last take a rule count and a threshold, Highest and Lowest a rule count, Threshold a comparison and a threshold",
+            );
+            return None;
+        }
+        Some(setting)
     }
 
     fn rule(&mut self, l: &Line<'t>) -> Option<ast::RuleDecl> {
@@ -916,7 +980,7 @@ struct RuleParser<'a, 't, 'i> {
     imp: &'i mut Importer<'t>,
 }
 
-type Parsed = (Condition, Vec<(Ident, Ident)>, Option<Number>);
+type Parsed = (Condition, Vec<ast::Conclusion>, Option<Number>);
 
 impl<'t> RuleParser<'_, 't, '_> {
     fn peek(&self) -> Option<Piece<'t>> {
@@ -963,6 +1027,7 @@ impl<'t> RuleParser<'_, 't, '_> {
         while self.eat("and") {
             consequents.push(self.consequent()?);
         }
+        ast::carry_conclusion_hedges(&mut consequents);
         let weight = if self.eat("with") {
             let Some(w) = self.peek() else {
                 return self.expected("a weight");
@@ -1021,19 +1086,20 @@ impl<'t> RuleParser<'_, 't, '_> {
             }
             return Some(inner);
         }
-        let (var, negations, term) = self.proposition()?;
+        let (var, hedges, term) = self.proposition()?;
         let span = Span::new(var.span.start, term.span.end);
         let is = Condition::Is {
             var,
-            negated: negations % 2 == 1,
+            negated: false,
+            hedges,
             term,
             span,
         };
         Some(is)
     }
 
-    /// `VAR is [hedges] TERM`: the names and how many `not`s.
-    fn proposition(&mut self) -> Option<(Ident, usize, Ident)> {
+    /// `VAR is [hedges] TERM` (or `VAR is [hedges] any`): the names, the hedges as written.
+    fn proposition(&mut self) -> Option<(Ident, Vec<Ident>, Ident)> {
         let Some(var) = self.peek().filter(|t| is_name(t.text)) else {
             return self.expected("a variable");
         };
@@ -1041,40 +1107,25 @@ impl<'t> RuleParser<'_, 't, '_> {
         if !self.eat("is") {
             return self.expected("`is`");
         }
-        let mut negations = 0;
+        let mut hedges = Vec::new();
         while let Some(h) = self.peek().filter(|t| HEDGES.contains(&t.text)) {
             self.pos += 1;
-            if h.text == "not" {
-                negations += 1;
-            } else {
-                self.imp.unsupported(
-                    format!("the hedge `{}`", h.text),
-                    h.span(),
-                    "only `not` is supported as a hedge for now",
-                );
-                return None;
+            if h.text == "any" {
+                // fuzzylite: `any` ends the proposition, in place of the term.
+                return Some((self.imp.ident(var), hedges, self.imp.ident(h)));
             }
+            hedges.push(self.imp.ident(h));
         }
         let Some(term) = self.peek().filter(|t| is_name(t.text)) else {
             return self.expected("a term");
         };
         self.pos += 1;
-        Some((self.imp.ident(var), negations, self.imp.ident(term)))
+        Some((self.imp.ident(var), hedges, self.imp.ident(term)))
     }
 
-    fn consequent(&mut self) -> Option<(Ident, Ident)> {
-        let start = self.here();
-        let (var, negations, term) = self.proposition()?;
-        if negations > 0 {
-            self.imp.error(
-                "a negated conclusion is not supported",
-                Span::new(start.start, term.span.end),
-                "`not` in a conclusion",
-                "a rule can conclude `OUT is TERM`, not `OUT is not TERM`",
-            );
-            return None;
-        }
-        Some((var, term))
+    fn consequent(&mut self) -> Option<ast::Conclusion> {
+        let (output, hedges, term) = self.proposition()?;
+        Some(ast::Conclusion { output, hedges, term })
     }
 }
 
@@ -1101,10 +1152,10 @@ pub(super) fn parse_number(s: &str) -> Option<f64> {
     }
 }
 
-fn supported_norms(key: &str) -> &'static str {
-    match key {
-        "and" | "implication" => "Minimum, AlgebraicProduct",
-        "or" => "Maximum, AlgebraicSum",
-        _ => "Maximum, AlgebraicSum, BoundedSum, NormalizedSum, UnboundedSum",
+fn supported_norms(tnorm: bool) -> String {
+    if tnorm {
+        TNORMS.join(", ")
+    } else {
+        SNORMS.join(", ")
     }
 }
