@@ -29,7 +29,7 @@ For every example engine the script
    `fz eval` has a native-sampling flag, once more with it on the .fis — against MATLAB's
    101-point centroid — and on the .fll — against pyfuzzylite at the resolution the file
    states) and compares each output over the points where fuzzylite's value is finite, as
-   max |Δ| / (output range).
+   max |Δ| / (output range); an output whose range is a single point is compared absolutely.
 
 Semantic differences, and how they are handled:
 
@@ -175,6 +175,11 @@ def survey(engine) -> dict:
         for t in v.terms:
             if getattr(t, "height", 1.0) != 1.0:
                 dropped.append(f"term `{v.name}.{t.name}` height {t.height}")
+        names = [t.name for t in v.terms]
+        for n in sorted({n for n in names if names.count(n) > 1}):
+            # Not an exporter's loss but an ambiguity: rules name the term, and pyfuzzylite
+            # takes the last term of that name where C++ fuzzylite (and fz) take the first.
+            dropped.append(f"`{v.name}` has {names.count(n)} terms named `{n}` (pyfuzzylite reads the last, C++ fuzzylite and fz the first)")
     for v in engine.input_variables:
         if not v.enabled:
             dropped.append(f"input `{v.name}` disabled")
@@ -496,7 +501,8 @@ def main() -> int:
         n_in, n_out = len(engine.input_variables), len(engine.output_variables)
         in_names = [v.name for v in engine.input_variables]
         out_names = [v.name for v in engine.output_variables]
-        widths = [v.maximum - v.minimum for v in engine.output_variables]
+        # A single-point output range (juggler's theta, [0, 0]) is compared absolutely.
+        widths = [(v.maximum - v.minimum) or 1.0 for v in engine.output_variables]
         integral = [isinstance(v.defuzzifier, fl.IntegralDefuzzifier) for v in engine.output_variables]
         defz = [cls(v.defuzzifier) for v in engine.output_variables]
         jump = has_inner_jump(engine)
@@ -530,6 +536,7 @@ def main() -> int:
                          if np.isfinite(cpp[:, j]).any()), default=float("nan"))
         no_fire = int((~np.isfinite(hi)).any(axis=1).sum())
 
+        export_failed: dict[str, str] = {}
         for fmt_name in EXPORTER_FORMATS:
             target = out / (f"{name}.fcl" if fmt_name == "fcl*" else f"{name}.{fmt_name}")
             row = {"engine": name, "format": fmt_name, "type": info["type"], "inputs": n_in, "outputs": n_out,
@@ -541,13 +548,15 @@ def main() -> int:
                 err = None  # written above by pyfuzzylite's FllExporter
             elif fmt_name == "fcl*":
                 plain = out / f"{name}.fcl"
-                err = None if plain.exists() else "see the fcl row"
+                # fuzzylite may leave a file behind when it fails: go by the fcl row.
+                err = export_failed.get("fcl") or (None if plain.exists() else "see the fcl row")
                 if err is None:
                     target = out / f"{name}.iec.fcl"
                     target.write_text(normalize_fcl(plain.read_text()))
             else:
                 err = cpp_export(args.fuzzylite_bin, fll, fmt_name, target, args.decimals)
             if err is not None:
+                export_failed[fmt_name] = err
                 row["status"] = f"fuzzylite export failed: {err}"
                 rows.append(row)
                 continue

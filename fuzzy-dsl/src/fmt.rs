@@ -385,9 +385,11 @@ impl<'s> Printer<'s> {
             return s.key.name.clone();
         }
         let mut text = format!("{:width$} = {}", s.key.name, s.value.name);
-        match (&s.arg, &s.grid) {
-            (Some(n), Some(g)) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
-            (Some(n), None) => text.push_str(&format!("({})", self.num(n))),
+        let comparator = s.comparator.as_ref().map_or(String::new(), |c| format!("{} ", c.name));
+        match (&s.arg, &s.grid, &s.arg2) {
+            (Some(n), Some(g), _) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
+            (Some(n), None, Some(t)) => text.push_str(&format!("({comparator}{}, {})", self.num(n), self.num(t))),
+            (Some(n), None, None) => text.push_str(&format!("({comparator}{})", self.num(n))),
             _ => {}
         }
         text
@@ -397,7 +399,10 @@ impl<'s> Printer<'s> {
         let cons: Vec<String> = r
             .consequents
             .iter()
-            .map(|(v, t)| format!("{} is {}", v.name, t.name))
+            .map(|c| {
+                let hedges: String = c.hedges.iter().map(|h| format!("{} ", h.name)).collect();
+                format!("{} is {hedges}{}", c.output.name, c.term.name)
+            })
             .collect();
         let mut text = format!("if {cond:width$} then {}", cons.join(", "));
         if let Some(w) = &r.weight {
@@ -472,9 +477,16 @@ impl<'s> Printer<'s> {
 /// than `or`; a nested `and` in `and` (or `or` in `or`) keeps its parentheses.
 fn condition(c: &Condition, top: bool) -> String {
     match c {
-        Condition::Is { var, negated, term, .. } => {
+        Condition::Is {
+            var,
+            negated,
+            hedges,
+            term,
+            ..
+        } => {
             let not = if *negated { "not " } else { "" };
-            format!("{} is {not}{}", var.name, term.name)
+            let hedges: String = hedges.iter().map(|h| format!("{} ", h.name)).collect();
+            format!("{} is {not}{hedges}{}", var.name, term.name)
         }
         Condition::Not(inner) => match &**inner {
             Condition::And(_) | Condition::Or(_) => format!("not ({})", condition(inner, true)),

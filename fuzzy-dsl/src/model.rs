@@ -102,7 +102,7 @@ impl System {
     /// `(term, degree)` of every term of output `o` some rule concludes, in order of first
     /// conclusion, given every rule's strength: what [`fuzzy_kernel::tsukamoto`] weighs.
     pub fn term_degrees(&self, o: usize, strengths: &[f64]) -> Vec<(usize, f64)> {
-        let agg = self.output_ops(o).aggregation.kernel();
+        let agg = self.output_ops(o).aggregation;
         let mut out: Vec<(usize, f64)> = Vec::new();
         for (r, rule) in self.rules.iter().enumerate() {
             for c in rule.consequents.iter().filter(|c| c.output == o) {
@@ -340,47 +340,25 @@ impl OutputOps {
     }
 }
 
-/// Fuzzy AND (t-norm).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum AndOp {
-    /// `min(a, b)`.
-    Min,
-    /// `a * b`.
-    Product,
-}
+/// Fuzzy AND (a T-norm: `min`, `product`, `einstein_product`, ...; see
+/// [`fuzzy_kernel::TNorm`]). `a and b and c` folds left from `a`.
+pub type AndOp = fuzzy_kernel::TNorm;
 
-/// Fuzzy OR (s-norm).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum OrOp {
-    /// `max(a, b)`.
-    Max,
-    /// Probabilistic sum `a + b - a b`.
-    ProbSum,
-}
+/// Fuzzy OR (an S-norm: `max`, `probor`, `einstein_sum`, ...; see [`fuzzy_kernel::SNorm`]).
+/// `a or b or c` folds left from `a`.
+pub type OrOp = fuzzy_kernel::SNorm;
 
-/// How a rule's firing strength shapes its consequent set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Implication {
-    /// Clip the consequent at the firing strength.
-    Min,
-    /// Scale the consequent by the firing strength.
-    Product,
-}
+/// How a rule's firing strength `w` shapes its consequent set: `T(w, μ(y))` with a T-norm
+/// ([`fuzzy_kernel::TNorm`]): `min` clips, `product` scales.
+pub type Implication = fuzzy_kernel::TNorm;
 
-/// How the implied sets of all rules are combined into one output set.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Aggregation {
-    /// Pointwise maximum.
-    Max,
-    /// Pointwise sum, capped at 1.
-    BoundedSum,
-    /// Pointwise sum (may exceed 1).
-    Sum,
-    /// Probabilistic sum (MATLAB `probor`): the implied sets folded in rule order from 0
-    /// with `a + b - a b`. Not piecewise linear even on piecewise-linear terms, so the exact
-    /// defuzzifiers integrate it numerically (adaptive quadrature, as for smooth terms).
-    ProbSum,
-}
+/// How the implied sets of all rules are combined into one output set: an S-norm
+/// ([`fuzzy_kernel::SNorm`]) folded pointwise from 0 in rule order. `max`, `sum`,
+/// `bounded_sum` and `normalized_sum` of piecewise-linear sets are piecewise linear (the
+/// exact defuzzifiers work in closed form); the others (`probor`, `einstein_sum`, ...) are
+/// not, and the exact defuzzifiers integrate them numerically (adaptive quadrature, as for
+/// smooth terms).
+pub type Aggregation = fuzzy_kernel::SNorm;
 
 /// Where a discretised defuzzifier samples the output universe `[lo, hi]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -439,28 +417,6 @@ impl Grid {
     }
 }
 
-impl Implication {
-    /// The kernel's implication.
-    pub fn kernel(self) -> fuzzy_kernel::Imp {
-        match self {
-            Implication::Min => fuzzy_kernel::Imp::Min,
-            Implication::Product => fuzzy_kernel::Imp::Product,
-        }
-    }
-}
-
-impl Aggregation {
-    /// The kernel's aggregation.
-    pub fn kernel(self) -> fuzzy_kernel::Agg {
-        match self {
-            Aggregation::Max => fuzzy_kernel::Agg::Max,
-            Aggregation::BoundedSum => fuzzy_kernel::Agg::BoundedSum,
-            Aggregation::Sum => fuzzy_kernel::Agg::Sum,
-            Aggregation::ProbSum => fuzzy_kernel::Agg::ProbSum,
-        }
-    }
-}
-
 /// How the aggregated output set becomes one crisp number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Defuzzifier {
@@ -514,8 +470,10 @@ impl Defuzzifier {
     }
 }
 
+pub use fuzzy_kernel::{Activation, Comparator};
+
 /// The inference operators of a system.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Operators {
     /// AND connective.
     pub and: AndOp,
@@ -527,6 +485,9 @@ pub struct Operators {
     pub aggregation: Aggregation,
     /// Defuzzification.
     pub defuzzifier: Defuzzifier,
+    /// Which rules fire, and with what strength (fuzzylite's activation methods;
+    /// `general`, the default: every rule, with its strength).
+    pub activation: Activation,
 }
 
 impl Default for Operators {
@@ -538,6 +499,7 @@ impl Default for Operators {
             implication: Implication::Min,
             aggregation: Aggregation::Max,
             defuzzifier: Defuzzifier::Centroid(None),
+            activation: Activation::General,
         }
     }
 }
@@ -566,6 +528,13 @@ pub enum Antecedent {
     },
     /// `not a`: `1 - μ`.
     Not(Box<Antecedent>),
+    /// A hedge other than `not` on a test, `input is very term`: the hedge of the value.
+    Hedge(Hedge, Box<Antecedent>),
+    /// `input is any`: 1 whatever the input (fuzzylite's `any`).
+    Any {
+        /// Input index.
+        input: usize,
+    },
     /// `a and b and ...` with the system's AND.
     And(Vec<Antecedent>),
     /// `a or b or ...` with the system's OR.
@@ -579,13 +548,24 @@ impl Antecedent {
             match a {
                 Antecedent::Is { .. } => {}
                 Antecedent::Output { output, term } => out.push((*output, *term)),
-                Antecedent::Not(x) => go(x, out),
+                Antecedent::Hedge(_, x) | Antecedent::Not(x) => go(x, out),
+                Antecedent::Any { .. } => {}
                 Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, out)),
             }
         }
         let mut out = Vec::new();
         go(self, &mut out);
         out
+    }
+
+    /// Whether a hedge other than `not`, or `any`, occurs in the condition.
+    pub fn has_hedges(&self) -> bool {
+        match self {
+            Antecedent::Is { .. } | Antecedent::Output { .. } => false,
+            Antecedent::Hedge(..) | Antecedent::Any { .. } => true,
+            Antecedent::Not(x) => x.has_hedges(),
+            Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().any(Antecedent::has_hedges),
+        }
     }
 
     /// A canonical text for the condition: nested connectives of the same kind flattened and
@@ -603,6 +583,8 @@ impl Antecedent {
             Antecedent::Is { input, term } => format!("{input}:{term}"),
             Antecedent::Output { output, term } => format!("o{output}:{term}"),
             Antecedent::Not(inner) => format!("!({})", inner.canonical()),
+            Antecedent::Hedge(h, inner) => format!("{h:?}({})", inner.canonical()),
+            Antecedent::Any { input } => format!("{input}:*"),
             Antecedent::And(_) | Antecedent::Or(_) => {
                 let and = matches!(self, Antecedent::And(_));
                 let mut parts = Vec::new();
@@ -619,13 +601,73 @@ impl Antecedent {
     }
 }
 
-/// One consequent `output is term`.
+/// One consequent `output is [hedges] term`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Consequent {
     /// Output index.
     pub output: usize,
     /// Term index within that output.
     pub term: usize,
+    /// The hedges written before the term (`then u is very PB`), which fuzzylite applies to
+    /// the rule's firing strength for this consequent (innermost, the last written, first).
+    pub hedges: Hedges,
+}
+
+impl Consequent {
+    /// `output is term`, no hedges.
+    pub fn new(output: usize, term: usize) -> Self {
+        Consequent {
+            output,
+            term,
+            hedges: Hedges::NONE,
+        }
+    }
+}
+
+pub use fuzzy_kernel::Hedge;
+
+/// At most [`Hedges::MAX`] hedges, as written left to right (outermost first).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Hedges {
+    list: [Hedge; Hedges::MAX],
+    len: u8,
+}
+
+impl Hedges {
+    /// The most hedges one consequent may have.
+    pub const MAX: usize = 4;
+    /// No hedges.
+    pub const NONE: Hedges = Hedges {
+        list: [Hedge::Not; Hedges::MAX],
+        len: 0,
+    };
+
+    /// The hedges of `list` (as written, outermost first); `None` when there are more than
+    /// [`Hedges::MAX`].
+    pub fn of(list: &[Hedge]) -> Option<Hedges> {
+        let mut h = Hedges::NONE;
+        if list.len() > Hedges::MAX {
+            return None;
+        }
+        h.list[..list.len()].copy_from_slice(list);
+        h.len = list.len() as u8;
+        Some(h)
+    }
+
+    /// The hedges as written, outermost first.
+    pub fn as_slice(&self) -> &[Hedge] {
+        &self.list[..usize::from(self.len)]
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// `x` hedged: the last written hedge first, as fuzzylite applies them.
+    pub fn apply(&self, x: f64) -> f64 {
+        self.as_slice().iter().rev().fold(x, |v, h| h.apply(v))
+    }
 }
 
 /// Where a rule was written.
@@ -657,6 +699,14 @@ pub struct Rule {
     pub origin: RuleOrigin,
     /// The source text it came from (the whole rule, or the table cell).
     pub span: Span,
+}
+
+impl Rule {
+    /// Whether the rule has a hedge (other than `not` in its condition), or `any`: what
+    /// `.fis` and `.fcl` cannot write.
+    pub fn has_hedges(&self) -> bool {
+        self.antecedent.has_hedges() || self.consequents.iter().any(|c| !c.hedges.is_empty())
+    }
 }
 
 /// A rule table as written: `output` as a function of `row_input` (rows) and `col_input`

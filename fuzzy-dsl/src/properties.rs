@@ -36,7 +36,7 @@
 use crate::ast::{self, PropertyKind};
 use crate::diagnostic::{Diagnostic, Diagnostics, SourceFile};
 use crate::interpret::Evaluator;
-use crate::model::{Defuzzifier, Model, Shape, Span, System};
+use crate::model::{Activation, Defuzzifier, Hedges, Model, Shape, Span, System};
 use std::collections::HashSet;
 
 /// Grid points per searched property at build time (`fuzzy!`).
@@ -549,6 +549,10 @@ fn mirror(shape: &Shape) -> Option<Shape> {
             start: -start,
             end: -end,
         },
+        Shape::Binary { start, direction } => Shape::Binary {
+            start: -start,
+            direction: -direction,
+        },
         Shape::Rectangle { start, end } => Shape::Rectangle {
             start: -end,
             end: -start,
@@ -619,7 +623,10 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
             | Defuzzifier::WeightedAverage
             | Defuzzifier::WeightedSum
     );
-    if !defuzz_ok || sys.reads_outputs() || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
+    // The methods that choose rules by their order (first, last, ties of highest and
+    // lowest) or by a threshold may break a mirror argument: only these two keep it.
+    let activation_ok = matches!(sys.ops.activation, Activation::General | Activation::Proportional);
+    if !defuzz_ok || !activation_ok || sys.reads_outputs() || (odd && (ou.lo != -ou.hi || out.default != 0.0)) {
         return false;
     }
     let Some(in_maps) = sys
@@ -650,26 +657,29 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
                 term: *term,
             },
             Antecedent::Not(x) => Antecedent::Not(Box::new(reflect(x, maps))),
+            Antecedent::Hedge(h, x) => Antecedent::Hedge(*h, Box::new(reflect(x, maps))),
+            Antecedent::Any { input } => Antecedent::Any { input: *input },
             Antecedent::And(ps) => Antecedent::And(ps.iter().map(|p| reflect(p, maps)).collect()),
             Antecedent::Or(ps) => Antecedent::Or(ps.iter().map(|p| reflect(p, maps)).collect()),
         }
     }
-    let rules: Vec<(String, usize, u64)> = sys
+    let rules: Vec<(String, usize, Hedges, u64)> = sys
         .rules
         .iter()
         .flat_map(|r| {
             r.consequents
                 .iter()
                 .filter(|c| c.output == o)
-                .map(move |c| (format!("{:?}", r.antecedent), c.term, r.weight.to_bits()))
+                .map(move |c| (format!("{:?}", r.antecedent), c.term, c.hedges, r.weight.to_bits()))
         })
         .collect();
-    let set: HashSet<&(String, usize, u64)> = rules.iter().collect();
+    let set: HashSet<&(String, usize, Hedges, u64)> = rules.iter().collect();
     sys.rules.iter().all(|r| {
         r.consequents.iter().filter(|c| c.output == o).all(|c| {
             let key = (
                 format!("{:?}", reflect(&r.antecedent, &in_maps)),
                 out_map[c.term],
+                c.hedges,
                 r.weight.to_bits(),
             );
             set.contains(&key)

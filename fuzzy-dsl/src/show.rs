@@ -15,6 +15,71 @@ pub fn number(x: f64) -> String {
     format!("{x}")
 }
 
+/// `(input, term, hedges)` of a test under hedges other than only `not`s: `e is very NB`
+/// gives `(e, Some(NB), [very])`, `e is not any` gives `(e, None, [not])`; the hedges as
+/// written, outermost first. `None` for anything else, and for a test under `not`s only
+/// (which prints as before: `e is not NB`, `not e is not NB`).
+pub fn hedged_test(a: &Antecedent) -> Option<(usize, Option<usize>, Vec<Hedge>)> {
+    let mut hedges = Vec::new();
+    let mut at = a;
+    loop {
+        match at {
+            Antecedent::Not(x) => {
+                hedges.push(Hedge::Not);
+                at = x;
+            }
+            Antecedent::Hedge(h, x) => {
+                hedges.push(*h);
+                at = x;
+            }
+            Antecedent::Is { input, term } if hedges.iter().any(|h| *h != Hedge::Not) => {
+                return Some((*input, Some(*term), hedges))
+            }
+            Antecedent::Any { input } => return Some((*input, None, hedges)),
+            _ => return None,
+        }
+    }
+}
+
+/// `VAR is HEDGES TERM` (`any` for no term).
+pub fn hedged_text(var: &Variable, term: Option<usize>, hedges: &[Hedge]) -> String {
+    let words: String = hedges
+        .iter()
+        .map(|h| format!("{} ", crate::norms::hedge_name(*h)))
+        .collect();
+    let term = term.map_or("any", |t| var.terms[t].name.as_str());
+    format!("{} is {words}{term}", var.name)
+}
+
+/// A conclusion as text: `u is very PB`.
+pub fn consequent_text(sys: &System, c: &Consequent) -> String {
+    let o = &sys.outputs[c.output].var;
+    hedged_text(o, Some(c.term), c.hedges.as_slice())
+}
+
+/// `(output, term, hedges)` of a read of an output under hedges other than only `not`s
+/// (`y is very HIGH`), as [`hedged_test`] for inputs.
+fn hedged_output(a: &Antecedent) -> Option<(usize, usize, Vec<Hedge>)> {
+    let mut hedges = Vec::new();
+    let mut at = a;
+    loop {
+        match at {
+            Antecedent::Not(x) => {
+                hedges.push(Hedge::Not);
+                at = x;
+            }
+            Antecedent::Hedge(h, x) => {
+                hedges.push(*h);
+                at = x;
+            }
+            Antecedent::Output { output, term } if hedges.iter().any(|h| *h != Hedge::Not) => {
+                return Some((*output, *term, hedges))
+            }
+            _ => return None,
+        }
+    }
+}
+
 /// A condition as text, e.g. `de is PB and e is NB` (a condition on inputs only; see
 /// [`condition_text`] for one that reads outputs).
 pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
@@ -35,6 +100,18 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
         }
     }
     fn go(a: &Antecedent, vars: (&[Variable], &[Variable]), top: bool) -> String {
+        if let Some((input, term, hedges)) = hedged_test(a) {
+            return match vars.0.get(input) {
+                Some(v) => hedged_text(v, term, &hedges),
+                None => "? is ?".to_string(),
+            };
+        }
+        if let Some((output, term, hedges)) = hedged_output(a) {
+            return match vars.1.get(output) {
+                Some(v) => hedged_text(v, Some(term), &hedges),
+                None => "? is ?".to_string(),
+            };
+        }
         match a {
             Antecedent::Is { input, term } => is(vars.0.get(*input), *term, ""),
             Antecedent::Output { output, term } => is(vars.1.get(*output), *term, ""),
@@ -46,6 +123,10 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
                 inner @ Antecedent::Not(_) => format!("not {}", go(inner, vars, true)),
                 other => format!("not ({})", go(other, vars, true)),
             },
+            // Reached only for a hedge over a compound condition, which the language cannot
+            // write; printed as a call for display.
+            Antecedent::Hedge(h, inner) => format!("{} ({})", crate::norms::hedge_name(*h), go(inner, vars, true)),
+            Antecedent::Any { input } => format!("{} is any", vars.0.get(*input).map_or("?", |v| v.name.as_str())),
             Antecedent::And(ps) => ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" and "),
             Antecedent::Or(ps) => {
                 let s = ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" or ");
@@ -62,14 +143,7 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
 
 /// A rule as one line of text: `if de is PB and e is NB then u is Z`.
 pub fn rule_text(sys: &System, r: &Rule) -> String {
-    let cons: Vec<String> = r
-        .consequents
-        .iter()
-        .map(|c| {
-            let o = &sys.outputs[c.output].var;
-            format!("{} is {}", o.name, o.terms[c.term].name)
-        })
-        .collect();
+    let cons: Vec<String> = r.consequents.iter().map(|c| consequent_text(sys, c)).collect();
     let mut s = format!(
         "if {} then {}",
         condition_text(&r.antecedent, &sys.inputs, &output_vars(sys)),
@@ -185,33 +259,27 @@ fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> Str
 }
 
 fn operators_text(ops: &Operators) -> String {
-    operator_settings(ops)
+    let mut text: String = operator_settings(ops)
         .iter()
         .map(|(key, value)| format!("    {key} = {value}\n"))
-        .collect()
+        .collect();
+    if ops.activation != Activation::General {
+        let _ = writeln!(
+            text,
+            "    activation = {}",
+            crate::norms::activation_text(ops.activation).0
+        );
+    }
+    text
 }
 
 /// The five operator settings as the language writes them: `("and", "min")`, ...,
 /// `("defuzzifier", "centroid")`.
 pub fn operator_settings(ops: &Operators) -> [(&'static str, String); 5] {
-    let and = match ops.and {
-        AndOp::Min => "min",
-        AndOp::Product => "product",
-    };
-    let or = match ops.or {
-        OrOp::Max => "max",
-        OrOp::ProbSum => "probor",
-    };
-    let imp = match ops.implication {
-        Implication::Min => "min",
-        Implication::Product => "product",
-    };
-    let agg = match ops.aggregation {
-        Aggregation::Max => "max",
-        Aggregation::Sum => "sum",
-        Aggregation::BoundedSum => "bounded_sum",
-        Aggregation::ProbSum => "probor",
-    };
+    let and = crate::norms::tnorm(ops.and).fz;
+    let or = crate::norms::snorm(ops.or).fz;
+    let imp = crate::norms::tnorm(ops.implication).fz;
+    let agg = crate::norms::snorm(ops.aggregation).fz;
     [
         ("and", and.to_string()),
         ("or", or.to_string()),

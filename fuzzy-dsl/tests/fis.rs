@@ -69,8 +69,8 @@ fn normalise(m: &Model) -> String {
                 ps.iter_mut().for_each(sort);
                 ps.sort_by_key(key);
             }
-            Antecedent::Not(inner) => sort(inner),
-            Antecedent::Is { .. } | Antecedent::Output { .. } => {}
+            Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => sort(inner),
+            Antecedent::Is { .. } | Antecedent::Output { .. } | Antecedent::Any { .. } => {}
         }
     }
     let mut m = strip(m);
@@ -730,6 +730,31 @@ fn export_refuses_what_fis_cannot_say() {
             "the defuzzifier `centroid(100)`",
         ),
         (
+            "if x is lo and z is hi then y is lo",
+            "and = einstein_product",
+            "einstein_product and (MATLAB's and is min or prod; .fll has it)",
+        ),
+        (
+            "if x is lo or z is hi then y is lo",
+            "or = hamacher_sum",
+            "hamacher_sum or",
+        ),
+        (
+            "if x is lo then y is lo",
+            "implication = drastic_product",
+            "drastic_product implication",
+        ),
+        (
+            "if x is lo then y is lo",
+            "activation = highest(2)",
+            "`activation = highest(2)` (MATLAB fires every rule; .fll has it)",
+        ),
+        (
+            "if x is very lo then y is lo",
+            "",
+            "the rule `if x is very lo then y is lo` (MATLAB has no hedges; .fll has them)",
+        ),
+        (
             "if x is lo and (x is mid or z is hi) then y is lo",
             "",
             "the rule `if x is lo and (x is mid or z is hi) then y is lo`",
@@ -757,17 +782,22 @@ fn export_refuses_what_fis_cannot_say() {
             }
         }
     }
-    // Points that are not linsmf/linzmf, and two systems in one file.
+    // Points that are not linsmf/linzmf go out as fuzzylite's `discretemf` and come back.
     let m = fz("system s {
     input x in [0, 10] { a = points(0, 0, 5, 1, 10, 0) }
     output y in [0, 1] = triangles(lo, hi)
     if x is a then y is hi
 }");
-    let e = export(&m, Format::Fis).unwrap_err().to_string();
-    assert!(
-        e.contains("the term `a` of `x`: `points(0, 0, 5, 1, 10, 0)` has no MATLAB membership function"),
-        "{e}"
+    let text = export(&m, Format::Fis).expect("points export as discretemf");
+    assert!(text.contains("'a':'discretemf',[0 0 5 1 10 0]"), "{text}");
+    let back = fuzzy_dsl::interop::load_as(Format::Fis, "s.fis", text.as_bytes(), Default::default())
+        .expect("reads back")
+        .0;
+    assert_eq!(
+        back.systems[0].inputs[0].terms[0].shape,
+        m.systems[0].inputs[0].terms[0].shape
     );
+    // Two systems in one file.
     let two = fz(&format!(
         "{}\n{}",
         base.replace("RULES", "if x is lo then y is lo"),
@@ -777,4 +807,105 @@ fn export_refuses_what_fis_cannot_say() {
     let e = export(&two, Format::Fis).unwrap_err().to_string();
     assert!(e.contains("2 systems in one file"), "{e}");
     assert!(fuzzy_dsl::interop::fis::export_system(&two.systems[1]).is_ok());
+}
+
+/// fuzzylite 6.0's `.fis` dialect: `binarymf` lines without the type's closing quote and with
+/// an infinite direction, and two terms with one name (MATLAB's juggler). Both are read with
+/// a located warning; the rules keep referring to terms by number, so the renamed duplicate
+/// keeps its own conclusion.
+#[test]
+fn fuzzylites_binarymf_lines_and_duplicate_names_are_read_with_warnings() {
+    let text = "[System]\nName='b'\nType='sugeno'\nNumInputs=1\nNumOutputs=1\nNumRules=2\nAndMethod='min'\nOrMethod='max'\nImpMethod='prod'\nAggMethod='sum'\nDefuzzMethod='wtaver'\n\n[Input1]\nName='x'\nRange=[0 1]\nNumMFs=2\nMF1='low':'binarymf,[0.5 -inf]\nMF2='high':'binarymf,[0.5 inf]\n\n[Output1]\nName='y'\nRange=[0 10]\nNumMFs=2\nMF1='z':'constant',[2]\nMF2='z':'constant',[8]\n\n[Rules]\n1, 1 (1) : 1\n2, 2 (1) : 1\n";
+    let (m, warnings) = load_as(Format::Fis, "t.fis", text.as_bytes(), exact()).expect("imports");
+    let w = warnings.render();
+    assert!(w.contains("the type `binarymf` has no closing quote"), "{w}");
+    assert!(w.contains("t.fis:17:"), "located on the first binarymf line: {w}");
+    assert!(w.contains("a second term named `z`, read as `z_2`"), "{w}");
+    let s = &m.systems[0];
+    assert_eq!(
+        s.inputs[0].terms[0].shape,
+        Shape::Binary {
+            start: 0.5,
+            direction: -0.5
+        },
+        "-inf read as start - 1"
+    );
+    assert_eq!(evaluate(s, &[0.25]).unwrap(), vec![2.0]);
+    assert_eq!(
+        evaluate(s, &[0.75]).unwrap(),
+        vec![8.0],
+        "rule 2 concludes the second `z`"
+    );
+    // At the step both hold (x <= 0.5 and x >= 0.5).
+    assert_eq!(evaluate(s, &[0.5]).unwrap(), vec![5.0]);
+}
+
+/// fuzzylite's `.fis` exporter names the norms MATLAB lacks by their `.fz` names
+/// (`AndMethod='einstein_product'`); they are read.
+#[test]
+fn fuzzylite_norm_names_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "AndMethod='min'",
+            "AndMethod='einstein_product'",
+            "and = einstein_product",
+        ),
+        (
+            "OrMethod='max'",
+            "OrMethod='nilpotent_maximum'",
+            "or = nilpotent_maximum",
+        ),
+        (
+            "ImpMethod='min'",
+            "ImpMethod='hamacher_product'",
+            "implication = hamacher_product",
+        ),
+        (
+            "AggMethod='max'",
+            "AggMethod='normalized_sum'",
+            "aggregation = normalized_sum",
+        ),
+        ("AggMethod='max'", "AggMethod='sum'", "aggregation = sum"),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
+}
+
+/// fuzzylite's `.fis` exporter writes hedges as the fraction of a term index (`.2` very,
+/// `.3` extremely, `.05` somewhat, `.01` seldom, `.4` very very, `.99` any; the sign is
+/// `not`); they are read, and a conclusion's hedges carry on to the next as fuzzylite reads
+/// them.
+#[test]
+fn fuzzylite_hedge_codes_are_read() {
+    let (_, bytes) = data("tipper.fis");
+    let text = String::from_utf8(bytes).unwrap();
+    for (from, to, want) in [
+        (
+            "1 1, 1 (1) : 2",
+            "-1.3 1.2, 1 (1) : 2",
+            "if service is not extremely poor or food is very rancid then tip is cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.05 1.4, 1.01 (1) : 2",
+            "if service is somewhat poor or food is very very rancid then tip is seldom cheap",
+        ),
+        (
+            "1 1, 1 (1) : 2",
+            "1.99 1, 1 (1) : 2",
+            "if service is any or food is rancid then tip is cheap",
+        ),
+    ] {
+        let changed = text.replace(from, to);
+        assert_ne!(changed, text, "{from}");
+        let m = fis(&changed).unwrap_or_else(|e| panic!("{to}: {e}"));
+        let shown = fuzzy_dsl::show::model_text(&m);
+        assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
+    }
 }

@@ -49,6 +49,9 @@ pub enum Mf<'a, F> {
     SemiEllipse(F, F),
     /// `arc(start, end)`: a quarter circle from 0 at `start` to 1 at `end`, 1 beyond.
     Arc(F, F),
+    /// `binary(start, direction)`: 1 from `start` on towards `direction` (`start`
+    /// included), 0 on the other side.
+    Binary(F, F),
     /// `points(x1, m1, ...)`: the `(x, membership)` points, `x` non-decreasing.
     Pts(&'a [(F, F)]),
     /// `singleton(x)`.
@@ -146,6 +149,13 @@ impl<F: Float> Mf<'_, F> {
                     F::ZERO
                 }
             }
+            Mf::Binary(start, direction) => {
+                if (direction > start && x >= start) || (direction < start && x <= start) {
+                    F::ONE
+                } else {
+                    F::ZERO
+                }
+            }
             Mf::Cos(center, width) => {
                 if (x - center).abs() <= F::HALF * width {
                     F::HALF * (F::ONE + (F::TWO * F::PI * (x - center) / width).cos())
@@ -220,6 +230,7 @@ impl<F: Float> Mf<'_, F> {
             Mf::Pi(a, b, c, d) => ("Pi", [a, b, c, d], 4),
             Mf::Ramp(a, b) => ("Ramp", [a, b, z, z], 2),
             Mf::Rect(a, b) => ("Rect", [a, b, z, z], 2),
+            Mf::Binary(a, b) => ("Binary", [a, b, z, z], 2),
             Mf::Cos(a, b) => ("Cos", [a, b, z, z], 2),
             Mf::Spike(a, b) => ("Spike", [a, b, z, z], 2),
             Mf::Concave(a, b) => ("Concave", [a, b, z, z], 2),
@@ -237,7 +248,7 @@ impl<F: Float> Mf<'_, F> {
     pub fn is_piecewise_linear(&self) -> bool {
         matches!(
             self,
-            Mf::Tri(..) | Mf::Trap(..) | Mf::Ramp(..) | Mf::Rect(..) | Mf::Pts(..)
+            Mf::Tri(..) | Mf::Trap(..) | Mf::Ramp(..) | Mf::Rect(..) | Mf::Binary(..) | Mf::Pts(..)
         )
     }
 
@@ -294,6 +305,9 @@ impl<F: Float> Mf<'_, F> {
                 }
             }
             Mf::Rect(start, end) if start < m && m < end => return (F::ONE, F::ONE),
+            Mf::Binary(start, direction) if (direction > start && m > start) || (direction < start && m < start) => {
+                return (F::ONE, F::ONE)
+            }
             Mf::Pts(points) => points_piece(points, p, q),
             _ => return (F::ZERO, F::ZERO),
         };
@@ -414,6 +428,7 @@ impl<F: Float> Mf<'_, F> {
                 push(start);
                 push(end);
             }
+            Mf::Binary(start, _) => push(start),
             Mf::Cos(center, width) => {
                 push(center);
                 push(center - F::HALF * width);

@@ -10,8 +10,13 @@ use crate::ops::{
 
 /// Absolute tolerance on both `∫ μ` and `∫ y μ`.
 const ABS_TOL: f64 = 1e-10;
-/// Relative floor of the tolerance, so huge universes still converge.
+/// Relative floor of the tolerance, so huge universes still converge. Never below
+/// [`REL_TOL_ULPS`] machine epsilons of the number type, which its rounding can reach
+/// (`f64`: 1e-13 = 450 ε; `f32`: 16 ε ≈ 1.9e-6, since 1e-13 is below `f32`'s rounding
+/// and the quadrature would bisect to its limit on every call).
 const REL_TOL: f64 = 1e-13;
+/// The relative tolerance in machine epsilons at least (see [`REL_TOL`]).
+const REL_TOL_ULPS: f64 = 16.0;
 /// Samples (intervals) of the maximum search: `MAX_SAMPLES + 1` equally spaced points.
 pub const MAX_SAMPLES: usize = 10_000;
 /// At most this many local maxima are refined by golden-section search.
@@ -111,8 +116,11 @@ pub fn defuzzify<F: Float>(
     special_points(terms, sets, imp, lo, hi, &mut pts);
     match agg {
         Agg::Max => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
-        Agg::BoundedSum => add_crossings(&|y: F| usize::from(f(y) >= F::ONE), &mut pts),
-        Agg::Sum | Agg::ProbSum => {}
+        // The aggregations that saturate at 1 have a kink or a jump where they reach it.
+        Agg::BoundedSum | Agg::NormalizedSum | Agg::NilpotentMax | Agg::DrasticSum => {
+            add_crossings(&|y: F| usize::from(f(y) >= F::ONE), &mut pts)
+        }
+        Agg::Sum | Agg::ProbSum | Agg::EinsteinSum | Agg::HamacherSum => {}
     }
     let pts = pts.as_slice();
     match kind {
@@ -205,7 +213,8 @@ fn gk15<F: Float, G: Fn(F) -> F>(f: &G, a: F, b: F) -> Piece<F> {
 
 /// Globally adaptive quadrature of `∫ f` and `∫ y f` over `[pts[0], pts[last]]`, first
 /// split at every point of `pts`. Repeatedly bisects the subinterval with the largest error
-/// relative to the tolerance until both total errors are within `max(1e-10, 1e-13 |I|)` or
+/// relative to the tolerance until both total errors are within `max(1e-10, 1e-13 |I|)`
+/// (`f32`: `max(1e-10, 16 ε |I|)`, see [`REL_TOL`]) or
 /// `pieces` is full. Returns the number of subintervals (left in `pieces`, sorted) and
 /// `(∫ f, ∫ y f)`.
 fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> (usize, F, F) {
@@ -217,7 +226,7 @@ fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>])
             n += 1;
         }
     }
-    let (abs_tol, rel_tol) = (F::of(ABS_TOL), F::of(REL_TOL));
+    let (abs_tol, rel_tol) = (F::of(ABS_TOL), F::of(REL_TOL).max(F::of(REL_TOL_ULPS) * F::EPSILON));
     loop {
         let (mut t0, mut t1, mut e0, mut e1) = (F::ZERO, F::ZERO, F::ZERO, F::ZERO);
         for p in &pieces[..n] {
@@ -260,10 +269,22 @@ fn integrate<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>])
     (n, t0, t1)
 }
 
-/// Centroid by adaptive quadrature; `None` when the area is not positive.
+/// Whether a computed `area` over `[pts[0], pts[last]]` is an area at all: above
+/// `1e-13 (hi - lo)`, the quadrature's relative floor times the universe width (so a set
+/// that is non-zero only at isolated points, which the quadrature may sample exactly, e.g.
+/// a drastic product implied set at a triangle's peak, has none).
+fn has_area<F: Float>(area: F, pts: &[F]) -> bool {
+    let width = match (pts.first(), pts.last()) {
+        (Some(&lo), Some(&hi)) => hi - lo,
+        _ => F::ZERO,
+    };
+    positive(area) && area > F::of(REL_TOL) * width
+}
+
+/// Centroid by adaptive quadrature; `None` when there is no area ([`has_area`]).
 fn centroid<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> Option<F> {
     let (_, area, moment) = integrate(f, pts, pieces);
-    if positive(area) {
+    if has_area(area, pts) {
         Some(moment / area)
     } else {
         None
@@ -275,7 +296,7 @@ fn centroid<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) 
 /// start, y]`, at most 200) until the bracket cannot shrink; the upper end of the bracket.
 fn bisector<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], pieces: &mut [Piece<F>]) -> Option<F> {
     let (n, area, _) = integrate(f, pts, pieces);
-    if !positive(area) {
+    if !has_area(area, pts) {
         return None;
     }
     let target = F::HALF * area;

@@ -337,7 +337,7 @@ impl Default for ControllerSection {
 /// loop and by the normal loop before contact; the force set by the normal loop after
 /// contact. Inputs are normalised as `clip(−G_e e)`, `clip(−G_ė ė)` (see
 /// [`crate::control::fuzzy`] for the sign convention) and `u = G_u α u_f`.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FuzzySection {
     /// `G_ep`: error scaling of the position loops (1/m). Default 100.
@@ -638,6 +638,42 @@ pub struct ContactMode {
     pub lambda: f64,
     /// `lambda · dt`.
     pub lambda_dt: f64,
+}
+
+/// The scenario text `text` with its name, description, `[fuzzy]` factors and
+/// `controller.fuzzy_force_inv_ke` replaced, every other field and comment kept, and
+/// `header` (comment lines, without `#`) put first. `text` must be a valid scenario.
+pub fn with_fuzzy_factors(
+    text: &str,
+    header: &str,
+    name: &str,
+    description: &str,
+    factors: &FuzzySection,
+    inv_ke: bool,
+) -> Result<String, ScenarioError> {
+    Scenario::from_toml_str(text)?;
+    let mut doc: toml_edit::DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| ScenarioError::Invalid {
+        field: "(scenario text)",
+        reason: e.to_string(),
+    })?;
+    doc["name"] = toml_edit::value(name);
+    doc["description"] = toml_edit::value(description);
+    doc["controller"]["fuzzy_force_inv_ke"] = toml_edit::value(inv_ke);
+    let f = &mut doc["fuzzy"];
+    for (key, v) in [
+        ("g_ep", factors.g_ep),
+        ("g_dep", factors.g_dep),
+        ("g_up", factors.g_up),
+        ("g_ef", factors.g_ef),
+        ("g_def", factors.g_def),
+        ("g_uf", factors.g_uf),
+    ] {
+        f[key] = toml_edit::value(v);
+    }
+    let mut out: String = header.lines().map(|l| format!("# {l}\n")).collect();
+    out.push('\n');
+    out.push_str(&doc.to_string());
+    Ok(out)
 }
 
 impl Scenario {
@@ -968,6 +1004,29 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fuzzy_factors_are_written_into_any_valid_scenario_text() {
+        let f = FuzzySection {
+            g_ep: 123.5,
+            g_uf: 4.25e5,
+            ..FuzzySection::default()
+        };
+        for text in [
+            "",
+            "name = \"x\"\n[fuzzy]\ng_ep = 50.0\n",
+            "fuzzy = { g_dep = 2.0 }\ncontroller = { kp = 90.0 }\n",
+            include_str!("../scenarios/uncertain.toml"),
+        ] {
+            let out = with_fuzzy_factors(text, "made by a test", "t", "d", &f, false).unwrap();
+            assert!(out.starts_with("# made by a test\n"), "{out}");
+            let s = Scenario::from_toml_str(&out).unwrap();
+            assert_eq!(s.fuzzy, f, "{out}");
+            assert!(!s.controller.fuzzy_force_inv_ke);
+            assert_eq!((s.name.as_str(), s.description.as_str()), ("t", "d"));
+        }
+        assert!(with_fuzzy_factors("[wall]\nk_ee = 1.0\n", "", "t", "d", &f, true).is_err());
+    }
 
     #[test]
     fn empty_file_gives_defaults() {

@@ -1,20 +1,20 @@
 //! The general strategy: every membership and every rule's firing strength in straight-line
 //! code, then the kernel's defuzzifiers (`::fuzzy::kernel`, the interpreter's too).
 
-use super::{f64_lit, usize_lit, Parts};
+use super::{f64_lit, usize_lit, FloatType, Parts};
 use crate::model::*;
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 use std::collections::BTreeSet;
 
 /// A term as a `kernel::Mf` constant expression.
-fn mf(shape: &Shape) -> TokenStream {
+fn mf(shape: &Shape, ft: FloatType) -> TokenStream {
     let m = shape.to_mf();
     let (name, params, n) = m.parts();
     let name = format_ident!("{}", name);
     if let fuzzy_kernel::Mf::Pts(points) = m {
         let pairs = points.iter().map(|&(x, m)| {
-            let (x, m) = (f64_lit(x), f64_lit(m));
+            let (x, m) = (ft.lit(x), ft.lit(m));
             quote!((#x, #m))
         });
         return quote!(kernel::Mf::Pts(&[#(#pairs),*]));
@@ -22,7 +22,7 @@ fn mf(shape: &Shape) -> TokenStream {
     if n == 0 {
         return quote!(kernel::Mf::#name);
     }
-    let p = params[..n].iter().map(|&x| f64_lit(x));
+    let p = params[..n].iter().map(|&x| ft.lit(x));
     quote!(kernel::Mf::#name(#(#p),*))
 }
 
@@ -39,7 +39,8 @@ fn degree_ident(output: usize, term: usize) -> Ident {
 /// [`System::rule_order`], each preceded by the activation degrees it reads, folded with
 /// `kernel::accumulate` from 0 over the concluding rules in source order (as the
 /// interpreter folds them); then the strengths in rule order.
-fn chained_strengths(sys: &System, strengths: &[TokenStream]) -> (TokenStream, Vec<Ident>) {
+fn chained_strengths(sys: &System, strengths: &[TokenStream], ft: FloatType) -> (TokenStream, Vec<Ident>) {
+    let (ty, zero) = (ft.ty(), ft.zero());
     let ws: Vec<Ident> = (0..sys.rules.len()).map(|r| format_ident!("__w{}", r)).collect();
     let mut body = TokenStream::new();
     let mut done = BTreeSet::new();
@@ -48,17 +49,17 @@ fn chained_strengths(sys: &System, strengths: &[TokenStream]) -> (TokenStream, V
             if t >= sys.outputs.get(o).map_or(0, |out| out.var.terms.len()) || !done.insert((o, t)) {
                 continue;
             }
-            let agg = format_ident!("{}", format!("{:?}", sys.output_ops(o).aggregation.kernel()));
-            let mut acc = quote!(0.0f64);
+            let agg = format_ident!("{}", format!("{:?}", sys.output_ops(o).aggregation));
+            let mut acc = quote!(#zero);
             for q in sys.concluding(o, t) {
                 let w = &ws[q];
-                acc = quote!(kernel::accumulate(kernel::Agg::#agg, #acc, #w));
+                acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, #w));
             }
             let d = degree_ident(o, t);
-            body.extend(quote!(let #d: f64 = #acc;));
+            body.extend(quote!(let #d: #ty = #acc;));
         }
         let (w, s) = (&ws[r], &strengths[r]);
-        body.extend(quote!(let #w: f64 = #s;));
+        body.extend(quote!(let #w: #ty = #s;));
     }
     (body, ws)
 }
@@ -69,20 +70,22 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
             out.insert((*input, *term));
         }
         Antecedent::Output { .. } => {}
-        Antecedent::Not(a) => collect_tests(a, out),
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::Any { .. } => {}
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
     }
 }
 
-/// The antecedent as an expression, folding from the identity as the interpreter does.
-fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
+/// The antecedent as an expression, folding as the interpreter does.
+fn antecedent(sys: &System, a: &Antecedent, ft: FloatType) -> TokenStream {
+    let (zero, one) = (ft.zero(), ft.one());
     match a {
         Antecedent::Is { input, term } => {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
                 let m = mu_ident(*input, *term);
                 quote!(#m)
             } else {
-                quote!(0.0f64)
+                quote!(#zero)
             }
         }
         Antecedent::Output { output, term } => {
@@ -90,32 +93,33 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
                 let d = degree_ident(*output, *term);
                 quote!(#d)
             } else {
-                quote!(0.0f64)
+                quote!(#zero)
             }
         }
         Antecedent::Not(a) => {
-            let a = antecedent(sys, a);
-            quote!((1.0 - #a))
+            let a = antecedent(sys, a, ft);
+            quote!((#one - #a))
         }
+        Antecedent::Hedge(h, a) => {
+            let a = antecedent(sys, a, ft);
+            hedge(*h, a)
+        }
+        Antecedent::Any { .. } => quote!(#one),
         Antecedent::And(list) => {
-            let parts = list.iter().map(|p| antecedent(sys, p));
-            match sys.ops.and {
-                AndOp::Min => quote!(1.0f64 #(.min(#parts))*),
-                AndOp::Product => quote!((1.0f64 #(* #parts)*)),
-            }
+            let t = format_ident!("{}", format!("{:?}", sys.ops.and));
+            fold(
+                list.iter().map(|p| antecedent(sys, p, ft)),
+                quote!(kernel::TNorm::#t),
+                quote!(#one),
+            )
         }
         Antecedent::Or(list) => {
-            let parts: Vec<TokenStream> = list.iter().map(|p| antecedent(sys, p)).collect();
-            match sys.ops.or {
-                OrOp::Max => quote!(0.0f64 #(.max(#parts))*),
-                OrOp::ProbSum => {
-                    let mut acc = quote!(0.0f64);
-                    for p in parts {
-                        acc = quote!({ let p: f64 = #acc; let q: f64 = #p; p + q - p * q });
-                    }
-                    acc
-                }
-            }
+            let s = format_ident!("{}", format!("{:?}", sys.ops.or));
+            fold(
+                list.iter().map(|p| antecedent(sys, p, ft)),
+                quote!(kernel::SNorm::#s),
+                quote!(#zero),
+            )
         }
     }
 }
@@ -123,16 +127,92 @@ fn antecedent(sys: &System, a: &Antecedent) -> TokenStream {
 /// What an output's core function returns when the output takes its default: the default,
 /// or NaN for an output with `lock_previous` or `lock_range`, whose value is settled after
 /// (see `settle` in `codegen.rs`, the interpreter's `settle`).
-pub(crate) fn core_default(out: &Output) -> TokenStream {
+pub(crate) fn core_default(out: &Output, ft: FloatType) -> TokenStream {
     if out.ops.lock_previous || out.ops.lock_range {
-        quote!(f64::NAN)
+        let t = ft.ty();
+        quote!(#t::NAN)
     } else {
-        f64_lit(out.default)
+        ft.lit(out.default)
     }
 }
 
+/// The activation method as a `kernel::Activation` expression.
+fn activation(a: Activation) -> TokenStream {
+    let n = |k: u32| proc_macro2::Literal::u32_unsuffixed(k);
+    match a {
+        Activation::General => quote!(kernel::Activation::General),
+        Activation::Proportional => quote!(kernel::Activation::Proportional),
+        Activation::First { n: k, threshold } | Activation::Last { n: k, threshold } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::First { .. }) {
+                    "First"
+                } else {
+                    "Last"
+                }
+            );
+            let (k, t) = (n(k), f64_lit(threshold));
+            quote!(kernel::Activation::#v { n: #k, threshold: #t })
+        }
+        Activation::Highest { n: k } | Activation::Lowest { n: k } => {
+            let v = format_ident!(
+                "{}",
+                if matches!(a, Activation::Highest { .. }) {
+                    "Highest"
+                } else {
+                    "Lowest"
+                }
+            );
+            let k = n(k);
+            quote!(kernel::Activation::#v { n: #k })
+        }
+        Activation::Threshold { op, threshold } => {
+            let op = format_ident!("{}", format!("{op:?}"));
+            let t = f64_lit(threshold);
+            quote!(kernel::Activation::Threshold { op: kernel::Comparator::#op, threshold: #t })
+        }
+    }
+}
+
+/// `kernel::Hedge::H.apply(x)`.
+fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
+    let h = format_ident!("{}", format!("{h:?}"));
+    quote!(kernel::Hedge::#h.apply(#x))
+}
+
+/// The firing strength of rule `r` under the hedges of one of its consequents (the last
+/// written first), as [`Hedges::apply`] computes it; with `gated` (an activation method
+/// other than `general`), 0 when the method did not choose the rule, as the interpreter.
+pub(crate) fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> TokenStream {
+    let rl = usize_lit(r);
+    let h = hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x));
+    if gated && !hedges.is_empty() {
+        quote!((if f.on[#rl] { #h } else { 0.0 }))
+    } else {
+        h
+    }
+}
+
+/// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
+/// `fold` (and fuzzylite) computes it; `empty` when there are no parts.
+fn fold(parts: impl Iterator<Item = TokenStream>, norm: TokenStream, empty: TokenStream) -> TokenStream {
+    let mut acc: Option<TokenStream> = None;
+    for p in parts {
+        acc = Some(match acc {
+            None => p,
+            Some(a) => quote!(#norm.apply(#a, #p)),
+        });
+    }
+    acc.unwrap_or(empty)
+}
+
 /// Emit the code of the system.
-pub(crate) fn emit(sys: &System) -> Parts {
+pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
+    let t = ft.ty();
     let n = sys.inputs.len();
     let nr = sys.rules.len();
     let mut prelude = TokenStream::new();
@@ -143,15 +223,15 @@ pub(crate) fn emit(sys: &System) -> Parts {
     for v in &sys.inputs {
         let c = format_ident!("IN_{}_TERMS", v.name);
         let nt = v.terms.len();
-        let ts = v.terms.iter().map(|t| mf(&t.shape));
+        let ts = v.terms.iter().map(|t| mf(&t.shape, ft));
         let d = format!(" The terms of `{}`.", v.name);
-        prelude.extend(quote!(#[doc = #d] const #c: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];));
+        prelude.extend(quote!(#[doc = #d] const #c: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];));
     }
     let xs: Vec<Ident> = (0..n).map(|i| format_ident!("__x{}", i)).collect();
     let mut body = TokenStream::new();
     for (i, v) in sys.inputs.iter().enumerate() {
         let x = &xs[i];
-        let (lo, hi) = (f64_lit(v.universe.lo), f64_lit(v.universe.hi));
+        let (lo, hi) = (ft.lit(v.universe.lo), ft.lit(v.universe.hi));
         body.extend(quote!(let #x = if #x < #lo { #lo } else if #x > #hi { #hi } else { #x };));
     }
     for &(i, t) in &used {
@@ -169,15 +249,15 @@ pub(crate) fn emit(sys: &System) -> Parts {
         .rules
         .iter()
         .map(|r| {
-            let a = antecedent(sys, &r.antecedent);
+            let a = antecedent(sys, &r.antecedent, ft);
             if r.weight == 1.0 {
                 a
             } else {
-                let w = f64_lit(r.weight);
+                let w = ft.lit(r.weight);
                 quote!(#a * #w)
             }
         })
-        .collect();
+        .collect::<Vec<_>>();
     let uses_x = sys.outputs.iter().enumerate().any(|(o, out)| {
         sys.output_ops(o).defuzzifier.is_sugeno()
             && out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }))
@@ -185,31 +265,48 @@ pub(crate) fn emit(sys: &System) -> Parts {
     let (xfield, xinit) = if uses_x {
         (
             quote!(/// The clipped inputs.
-            x: [f64; #n],),
+            x: [#t; #n],),
             quote!(x: [#(#xs),*],),
         )
     } else {
         (TokenStream::new(), TokenStream::new())
     };
-    if sys.reads_outputs() {
-        let (lets, ws) = chained_strengths(sys, &strengths);
-        body.extend(quote! {
-            #lets
-            __Fired { #xinit w: [#(#ws),*] }
-        });
+    let strengths: Vec<TokenStream> = if sys.reads_outputs() {
+        let (lets, ws) = chained_strengths(sys, &strengths, ft);
+        body.extend(lets);
+        ws.iter().map(|w| quote!(#w)).collect()
     } else {
+        strengths
+    };
+    let fired = if sys.ops.activation == Activation::General {
         body.extend(quote! {
             __Fired { #xinit w: [#(#strengths),*] }
         });
-    }
-    let fired = quote!({
-        #xfield
-        /// The firing strength of every rule, weight included, in rule order.
-        w: [f64; #nr],
-    });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, in rule order.
+            w: [#t; #nr],
+        })
+    } else {
+        let act = activation(sys.ops.activation);
+        body.extend(quote! {
+            let mut w = [#(#strengths),*];
+            let mut on = [false; #nr];
+            kernel::activate(#act, &mut w, &mut on);
+            __Fired { #xinit w, on }
+        });
+        quote!({
+            #xfield
+            /// The firing strength of every rule, weight included, after the activation
+            /// method (0 for a rule it does not choose), in rule order.
+            w: [#t; #nr],
+            /// Whether the activation method chose each rule.
+            on: [bool; #nr],
+        })
+    };
     let mut outputs = Vec::new();
     for (o, out) in sys.outputs.iter().enumerate() {
-        let (p, f) = output(sys, o, out);
+        let (p, f) = output(sys, o, out, ft);
         prelude.extend(p);
         outputs.push(f);
     }
@@ -223,31 +320,33 @@ pub(crate) fn emit(sys: &System) -> Parts {
     }
 }
 
-/// `(rule, term)` of every consequent on output `o`, in rule order.
-fn consequents(sys: &System, o: usize) -> Vec<(usize, usize)> {
+/// `(rule, term, hedges)` of every consequent on output `o`, in rule order.
+fn consequents(sys: &System, o: usize) -> Vec<(usize, usize, Hedges)> {
     let nt = sys.outputs[o].var.terms.len();
     let mut v = Vec::new();
     for (r, rule) in sys.rules.iter().enumerate() {
         for c in &rule.consequents {
             if c.output == o && c.term < nt {
-                v.push((r, c.term));
+                v.push((r, c.term, c.hedges));
             }
         }
     }
     v
 }
 
-fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
+fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, TokenStream) {
+    let (t, zero) = (ft.ty(), ft.zero());
+    let gated = sys.ops.activation != Activation::General;
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
-    let default = core_default(out);
+    let default = core_default(out, ft);
     let cons = consequents(sys, o);
     let ops = sys.output_ops(o);
     let terms = &out.var.terms;
     let all_sugeno = terms.iter().all(|t| t.shape.is_sugeno());
     let any_sugeno = terms.iter().any(|t| t.shape.is_sugeno());
     if sys.is_tsukamoto(o) && !cons.is_empty() {
-        return tsukamoto_output(sys, o, out, &cons);
+        return tsukamoto_output(sys, o, out, &cons, ft);
     }
     let invalid = if ops.defuzzifier.is_sugeno() {
         !all_sugeno
@@ -255,30 +354,33 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         any_sugeno
     };
     if invalid || cons.is_empty() {
-        let f = quote!(#[inline(always)] fn #fname(_f: &__Fired) -> f64 { #default });
+        let f = quote!(#[inline(always)] fn #fname(_f: &__Fired) -> #t { #default });
         return (TokenStream::new(), f);
     }
     if ops.defuzzifier.is_sugeno() {
         let n_in = sys.inputs.len();
         let mut steps = TokenStream::new();
-        for &(r, t) in &cons {
-            let rl = usize_lit(r);
+        for &(r, t, ref h) in &cons {
+            let w = hedged_strength(r, h, gated);
             let z = match &terms[t].shape {
-                Shape::Singleton { x } => f64_lit(*x),
-                Shape::Constant { c } => f64_lit(*c),
+                Shape::Singleton { x } => ft.lit(*x),
+                Shape::Constant { c } => ft.lit(*c),
                 Shape::Linear { coeffs } => {
                     let parts = (0..n_in.min(coeffs.len())).map(|i| {
-                        let c = f64_lit(coeffs[i]);
+                        let c = ft.lit(coeffs[i]);
                         let il = usize_lit(i);
                         quote!(+ #c * f.x[#il])
                     });
-                    let k = f64_lit(coeffs.get(n_in).copied().unwrap_or(0.0));
+                    let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
                     quote!((0.0 #(#parts)* + #k))
                 }
-                _ => quote!(f64::NAN),
+                _ => {
+                    let ty = ft.ty();
+                    quote!(#ty::NAN)
+                }
             };
             steps.extend(quote! {
-                let w = f.w[#rl];
+                let w = #w;
                 if w > 0.0 {
                     sw += w;
                     swz += w * #z;
@@ -292,8 +394,8 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         };
         let f = quote! {
             #[inline(always)]
-            fn #fname(f: &__Fired) -> f64 {
-                let (mut sw, mut swz) = (0.0f64, 0.0f64);
+            fn #fname(f: &__Fired) -> #t {
+                let (mut sw, mut swz) = (#zero, #zero);
                 #steps
                 if !(sw > 0.0) {
                     return #default;
@@ -306,10 +408,16 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
     }
     let nt = terms.len();
     let (sets, k) = if ops.aggregation == Aggregation::Max {
-        let mut s = quote!(let mut l = [0.0f64; #nt];);
-        for &(r, t) in &cons {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            s.extend(quote!(if f.w[#rl] > l[#tl] { l[#tl] = f.w[#rl]; }));
+        let mut s = quote!(let mut l = [#zero; #nt];);
+        for &(r, t, ref h) in &cons {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h, gated);
+            if h.is_empty() {
+                s.extend(quote!(if #w > l[#tl] { l[#tl] = #w; }));
+            } else {
+                let ty = ft.ty();
+                s.extend(quote!({ let w: #ty = #w; if w > l[#tl] { l[#tl] = w; } }));
+            }
         }
         let items = (0..nt).map(|t| {
             let tl = usize_lit(t);
@@ -318,16 +426,17 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
         s.extend(quote!(let sets = [#(#items),*];));
         (s, nt)
     } else {
-        let items = cons.iter().map(|&(r, t)| {
-            let (rl, tl) = (usize_lit(r), usize_lit(t));
-            quote!(kernel::ImpliedSet::new(#tl, f.w[#rl]))
+        let items = cons.iter().map(|&(r, t, ref h)| {
+            let tl = usize_lit(t);
+            let w = hedged_strength(r, h, gated);
+            quote!(kernel::ImpliedSet::new(#tl, #w))
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
-    let (p, call) = defuzz_call(ops, out, k);
+    let (p, call) = defuzz_call(ops, out, k, ft);
     let f = quote! {
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
+        fn #fname(f: &__Fired) -> #t {
             #sets
             #call
         }
@@ -338,28 +447,35 @@ fn output(sys: &System, o: usize, out: &Output) -> (TokenStream, TokenStream) {
 /// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree folded with
 /// `kernel::accumulate` over its rules in rule order, in order of first conclusion (as
 /// [`System::term_degrees`]), then `kernel::tsukamoto`; no value gives the default.
-fn tsukamoto_output(sys: &System, o: usize, out: &Output, cons: &[(usize, usize)]) -> (TokenStream, TokenStream) {
+fn tsukamoto_output(
+    sys: &System,
+    o: usize,
+    out: &Output,
+    cons: &[(usize, usize, Hedges)],
+    ft: FloatType,
+) -> (TokenStream, TokenStream) {
+    let (t, zero) = (ft.ty(), ft.zero());
     let name = &out.var.name;
     let fname = format_ident!("__out_{}", name);
-    let default = core_default(out);
+    let default = core_default(out, ft);
     let tab = format_ident!("OUT_{}_TERMS", name);
     let nt = out.var.terms.len();
-    let ts = out.var.terms.iter().map(|t| mf(&t.shape));
+    let ts = out.var.terms.iter().map(|t| mf(&t.shape, ft));
     let d = format!(" The terms of `{name}`.");
-    let prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
+    let prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];);
     let ops = sys.output_ops(o);
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
     let mut order: Vec<usize> = Vec::new();
-    for &(_, t) in cons {
+    for &(_, t, _) in cons {
         if !order.contains(&t) {
             order.push(t);
         }
     }
     let degrees = order.iter().map(|&t| {
-        let mut acc = quote!(0.0f64);
-        for &(r, _) in cons.iter().filter(|&&(_, u)| u == t) {
+        let mut acc = quote!(#zero);
+        for &(r, _, _) in cons.iter().filter(|&&(_, u, _)| u == t) {
             let rl = usize_lit(r);
-            acc = quote!(kernel::accumulate(kernel::Agg::#agg, #acc, f.w[#rl]));
+            acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, f.w[#rl]));
         }
         let tl = usize_lit(t);
         quote!((#tl, #acc))
@@ -367,7 +483,7 @@ fn tsukamoto_output(sys: &System, o: usize, out: &Output, cons: &[(usize, usize)
     let average = ops.defuzzifier == Defuzzifier::WeightedAverage;
     let f = quote! {
         #[inline(always)]
-        fn #fname(f: &__Fired) -> f64 {
+        fn #fname(f: &__Fired) -> #t {
             let degrees = [#(#degrees),*];
             let v = kernel::tsukamoto(&#tab, &degrees, #average);
             if v.is_finite() { v } else { #default }
@@ -379,24 +495,25 @@ fn tsukamoto_output(sys: &System, o: usize, out: &Output, cons: &[(usize, usize)
 /// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;
 /// k]` (zero strengths are ignored) with the output's operators `ops`, and the constant
 /// term table it uses.
-pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize) -> (TokenStream, TokenStream) {
+pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize, ft: FloatType) -> (TokenStream, TokenStream) {
+    let (t, zero) = (ft.ty(), ft.zero());
     let name = &out.var.name;
     let terms = &out.var.terms;
     let tab = format_ident!("OUT_{}_TERMS", name);
     let nt = terms.len();
-    let ts = terms.iter().map(|t| mf(&t.shape));
+    let ts = terms.iter().map(|t| mf(&t.shape, ft));
     let d = format!(" The terms of `{name}`.");
-    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, f64>; #nt] = [#(#ts),*];);
-    let (lo, hi) = (f64_lit(out.var.universe.lo), f64_lit(out.var.universe.hi));
-    let default = core_default(out);
-    let imp = format_ident!("{}", format!("{:?}", ops.implication.kernel()));
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation.kernel()));
+    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];);
+    let (lo, hi) = (ft.lit(out.var.universe.lo), ft.lit(out.var.universe.hi));
+    let default = core_default(out, ft);
+    let imp = format_ident!("{}", format!("{:?}", ops.implication));
+    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
     let kind = format_ident!(
         "{}",
         format!("{:?}", ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean))
     );
     let args = quote!(&#tab, &sets, kernel::Imp::#imp, kernel::Agg::#agg);
-    let pwl = ops.aggregation != Aggregation::ProbSum && terms.iter().all(|t| t.shape.is_piecewise_linear());
+    let pwl = crate::interpret::closed_form(out, ops.implication, ops.aggregation);
     let sizes = crate::interpret::scratch_sizes(out, ops, k);
     let scratch = format_ident!("OUT_{}_SCRATCH", name);
     let fuzzy_kernel::Sizes {
@@ -424,16 +541,16 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize) -> (TokenStrea
             let grid = format_ident!("{}", format!("{:?}", grid.kernel()));
             quote! {
                 let v = kernel::defuzzify::sampled(
-                    &|y: f64| kernel::aggregate_at(#args, y), #lo, #hi, #n, kernel::Grid::#grid, kernel::Kind::#kind
+                    &|y: #t| kernel::aggregate_at(#args, y), #lo, #hi, #n, kernel::Grid::#grid, kernel::Kind::#kind
                 );
             }
         }
         None if pwl => {
             prelude.extend(sizes_item);
             quote! {
-                let mut points = [0.0f64; #scratch.points];
-                let mut lines = [(0.0f64, 0.0f64); #scratch.lines];
-                let mut splits = [0.0f64; #scratch.splits];
+                let mut points = [#zero; #scratch.points];
+                let mut lines = [(#zero, #zero); #scratch.lines];
+                let mut splits = [#zero; #scratch.splits];
                 let mut scratch = kernel::defuzzify::PwlScratch { points: &mut points, lines: &mut lines, splits: &mut splits };
                 let v = kernel::defuzzify::pwl(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);
             }
@@ -441,7 +558,7 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize) -> (TokenStrea
         None => {
             prelude.extend(sizes_item);
             quote! {
-                let mut points = [0.0f64; #scratch.points];
+                let mut points = [#zero; #scratch.points];
                 let mut pieces = [kernel::Piece::ZERO; #scratch.pieces];
                 let mut scratch = kernel::defuzzify::SmoothScratch { points: &mut points, pieces: &mut pieces };
                 let v = kernel::defuzzify::smooth(#args, #lo, #hi, kernel::Kind::#kind, &mut scratch);

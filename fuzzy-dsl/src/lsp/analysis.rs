@@ -102,10 +102,22 @@ pub struct Outline {
 
 /// The values each operator setting accepts (tested against the checker).
 pub const OPERATORS: &[(&str, &[&str])] = &[
-    ("and", &["min", "product"]),
-    ("or", &["max", "probor"]),
-    ("implication", &["min", "product"]),
-    ("aggregation", &["max", "sum", "bounded_sum", "probor"]),
+    ("and", &crate::norms::TNORM_NAMES),
+    ("or", &crate::norms::SNORM_NAMES),
+    ("implication", &crate::norms::TNORM_NAMES),
+    ("aggregation", &crate::norms::SNORM_NAMES),
+    (
+        "activation",
+        &[
+            "general",
+            "first",
+            "last",
+            "highest",
+            "lowest",
+            "proportional",
+            "threshold",
+        ],
+    ),
     (
         "defuzzifier",
         &[
@@ -669,8 +681,8 @@ fn peak(v: &crate::model::Variable, ti: usize) -> Option<String> {
 fn mentions(a: &Antecedent, input: usize, term: usize) -> bool {
     match a {
         Antecedent::Is { input: i, term: t } => *i == input && *t == term,
-        Antecedent::Output { .. } => false,
-        Antecedent::Not(x) => mentions(x, input, term),
+        Antecedent::Output { .. } | Antecedent::Any { .. } => false,
+        Antecedent::Not(x) | Antecedent::Hedge(_, x) => mentions(x, input, term),
         Antecedent::And(xs) | Antecedent::Or(xs) => xs.iter().any(|x| mentions(x, input, term)),
     }
 }
@@ -739,7 +751,7 @@ fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     });
-                    for (v, t) in &r.consequents {
+                    for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
                         out.push(var(v, false));
                         out.push(term(&v.name, &t.name, t.span, false));
                     }
@@ -777,7 +789,7 @@ fn condition_occurrences(c: &Condition, f: &mut impl FnMut(&ast::Ident, &ast::Id
 mod tests {
     use super::*;
 
-    const SRC: &str = include_str!("../../../rules/self_tuning.fz");
+    const SRC: &str = include_str!("../../rules/self_tuning.fz");
 
     fn at(text: &str, needle: &str, nth: usize) -> usize {
         text.match_indices(needle).nth(nth).map(|(i, _)| i).unwrap()
@@ -828,7 +840,7 @@ mod tests {
         assert!(a.tree.is_none(), "{:?}", a.diagnostics);
         let labels = |at: usize| -> Vec<String> { a.completions(at).into_iter().map(|c| c.label).collect() };
         assert!(labels(at(src, " b = ", 0) + 5).contains(&"gaussian".to_string()));
-        assert_eq!(labels(at(src, "and = ", 0) + 6), ["min", "product"]);
+        assert_eq!(labels(at(src, "and = ", 0) + 6), crate::norms::TNORM_NAMES);
         assert_eq!(labels(at(src, "if e is ", 0) + 8), ["lo", "hi"]);
         assert_eq!(labels(at(src, "if e", 0) + 3), ["e"]);
         assert_eq!(labels(at(src, "| a ", 0) + 4), ["a", "b"]);

@@ -26,34 +26,41 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
-    let and = match ops.and {
-        AndOp::Min => "min",
-        AndOp::Product => "prod",
+    // MATLAB's names; the norms MATLAB lacks are refused (fuzzylite's `.fis` exporter
+    // writes their `.fz` names, which MATLAB would take for custom functions; the importer
+    // reads them).
+    let matlab = |setting: &str, fz: &str, name: Option<&'static str>, has: &str| {
+        name.ok_or_else(|| refuse(format!("{fz} {setting} (MATLAB's {setting} is {has}; .fll has it)")))
     };
-    let or = match ops.or {
-        OrOp::Max => "max",
-        OrOp::ProbSum => "probor",
-    };
+    let and = matlab(
+        "and",
+        crate::norms::tnorm(ops.and).fz,
+        crate::norms::tnorm(ops.and).matlab,
+        "min or prod",
+    )?;
+    let or = matlab(
+        "or",
+        crate::norms::snorm(ops.or).fz,
+        crate::norms::snorm(ops.or).matlab,
+        "max or probor",
+    )?;
     let (imp, agg) = if sugeno {
         // MATLAB's Sugeno systems always use prod and sum; neither affects the result.
         ("prod", "sum")
     } else {
-        let imp = match ops.implication {
-            Implication::Min => "min",
-            Implication::Product => "prod",
-        };
-        let agg = match ops.aggregation {
-            Aggregation::Max => "max",
-            Aggregation::Sum => "sum",
-            Aggregation::ProbSum => "probor",
-            Aggregation::BoundedSum => {
-                return Err(refuse(
-                    "bounded_sum aggregation (MATLAB aggregates with max, sum or probor)".into(),
-                ))
-            }
-        };
-        (imp, agg)
+        let t = crate::norms::tnorm(ops.implication);
+        let a = crate::norms::snorm(ops.aggregation);
+        (
+            matlab("implication", t.fz, t.matlab, "min or prod")?,
+            matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?,
+        )
     };
+    if ops.activation != Activation::General {
+        return Err(refuse(format!(
+            "`activation = {}` (MATLAB fires every rule; .fll has it)",
+            crate::norms::activation_text(ops.activation).0
+        )));
+    }
     let defuzz = defuzzifier(ops.defuzzifier).map_err(refuse)?;
 
     let mut out = String::new();
@@ -80,10 +87,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     out.push_str("\n[Rules]\n");
     for r in &s.rules {
         let line = rule(s, r).ok_or_else(|| {
-            refuse(format!(
-                "the rule `{}` (a .fis rule is a flat `and` or `or` of at most one test per input)",
-                rule_text(s, r)
-            ))
+            let why = if r.has_hedges() {
+                "MATLAB has no hedges; .fll has them"
+            } else {
+                "a .fis rule is a flat `and` or `or` of at most one test per input"
+            };
+            refuse(format!("the rule `{}` ({why})", rule_text(s, r)))
         })?;
         let _ = writeln!(out, "{line}");
     }
@@ -153,19 +162,25 @@ fn mf(shape: &Shape, sugeno_output: bool) -> Option<(&'static str, Vec<f64>)> {
         Shape::Points { points } => match points.as_slice() {
             [(a, y0), (b, y1)] if *y0 == 0.0 && *y1 == 1.0 && a < b => Some(("linsmf", vec![*a, *b])),
             [(a, y0), (b, y1)] if *y0 == 1.0 && *y1 == 0.0 && a < b => Some(("linzmf", vec![*a, *b])),
-            _ => None,
+            _ => table(shape),
         },
         // A Sugeno singleton is MATLAB's constant output.
         Shape::Singleton { x } if sugeno_output => mf(&Shape::Constant { c: *x }, true),
-        _ => {
-            let fis = shape.info().fis?;
-            Some((fis.name, fis.from_fz(&shape.params())))
-        }
+        _ => table(shape),
     }
+}
+
+/// The shape as the table's MATLAB type.
+fn table(shape: &Shape) -> Option<(&'static str, Vec<f64>)> {
+    let fis = shape.info().fis?;
+    Some((fis.name, fis.from_fz(&shape.params())))
 }
 
 /// The rule in index notation, if it can be written so.
 fn rule(s: &System, r: &Rule) -> Option<String> {
+    if r.has_hedges() {
+        return None;
+    }
     let mut ants = vec![0i64; s.inputs.len()];
     let (tests, connective): (Vec<&Antecedent>, u8) = match &r.antecedent {
         a @ (Antecedent::Is { .. } | Antecedent::Not(_)) => (vec![a], 1),
@@ -173,6 +188,7 @@ fn rule(s: &System, r: &Rule) -> Option<String> {
         Antecedent::Output { .. } => return None,
         Antecedent::And(ps) => (ps.iter().collect(), 1),
         Antecedent::Or(ps) => (ps.iter().collect(), 2),
+        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
     };
     if tests.is_empty() {
         return None;

@@ -13,6 +13,14 @@ pub const MATLAB_SAMPLES: u32 = 101;
 
 /// Parse `file` as a `.fis` file.
 pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec<Diagnostic>> {
+    parse_warned(file, options).map(|(tree, _)| tree)
+}
+
+/// [`parse`], with the warnings about what was read leniently.
+pub(crate) fn parse_warned(
+    file: &SourceFile,
+    options: ImportOptions,
+) -> Result<(ast::File, Vec<Diagnostic>), Vec<Diagnostic>> {
     let mut p = Importer {
         text: file.text(),
         diags: Vec::new(),
@@ -27,7 +35,7 @@ pub fn parse(file: &SourceFile, options: ImportOptions) -> Result<ast::File, Vec
         p.diags.sort_by_key(|d| d.span.start);
         Err(p.diags)
     } else {
-        Ok(tree.unwrap_or(ast::File { systems: Vec::new() }))
+        Ok((tree.unwrap_or(ast::File { systems: Vec::new() }), p.diags))
     }
 }
 
@@ -411,15 +419,13 @@ impl<'t> Importer<'t> {
         let agg = required(self, "aggmethod", "AggMethod");
         let defuzz = required(self, "defuzzmethod", "DefuzzMethod");
         let mut settings = Vec::new();
-        settings.push(self.method(and, "and", "AndMethod", &[("min", "min"), ("prod", "product")]));
-        settings.push(self.method(or, "or", "OrMethod", &[("max", "max"), ("probor", "probor")]));
-        let imp = self.method(imp, "implication", "ImpMethod", &[("min", "min"), ("prod", "product")]);
-        let agg = self.method(
-            agg,
-            "aggregation",
-            "AggMethod",
-            &[("max", "max"), ("sum", "sum"), ("probor", "probor")],
-        );
+        // MATLAB's names, and fuzzylite's `.fis` names for the norms MATLAB lacks.
+        let tnorms = crate::norms::fis_choices(&crate::norms::TNORMS);
+        let snorms = crate::norms::fis_choices(&crate::norms::SNORMS);
+        settings.push(self.method(and, "and", "AndMethod", &tnorms));
+        settings.push(self.method(or, "or", "OrMethod", &snorms));
+        let imp = self.method(imp, "implication", "ImpMethod", &tnorms);
+        let agg = self.method(agg, "aggregation", "AggMethod", &snorms);
         // A Sugeno system's implication and aggregation have no effect (the model ignores
         // them, as MATLAB does): they are checked but not carried over.
         if sugeno != Some(true) {
@@ -613,6 +619,8 @@ impl<'t> Importer<'t> {
             },
             arg: None,
             grid: None,
+            comparator: None,
+            arg2: None,
             span: e.line,
         })
     }
@@ -770,6 +778,11 @@ impl<'t> Importer<'t> {
         }
         let (name, name_span) = name?;
         let (lo, hi, universe_span) = range?;
+        super::super::rename_duplicate_terms(
+            &mut terms,
+            "the rules refer to terms by number, so each keeps its own (MATLAB's meaning; fuzzylite reads them by name, as the first)",
+            &mut self.diags,
+        );
         let n_terms = terms.len();
         let decl = ast::VarDecl {
             name: Ident {
@@ -792,6 +805,27 @@ impl<'t> Importer<'t> {
         self.diags.iter().filter(|d| d.is_error()).count()
     }
 
+    /// fuzzylite 6.0's `.fis` exporter writes `'binarymf,[...]` without the type's closing
+    /// quote: read `'type,` as `'type',` (with a warning) when a `,[` follows a type name.
+    fn unclosed_type(&mut self, cur: &mut Cursor<'t>) -> Option<(String, Span)> {
+        let rest = cur.rest().strip_prefix('\'')?;
+        let end = rest.find(",[")?;
+        let ty = &rest[..end];
+        if ty.is_empty() || !ty.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+            return None;
+        }
+        let span = Span::new(cur.p.start + cur.pos + 1, cur.p.start + cur.pos + 1 + end);
+        cur.pos += 1 + end;
+        self.diags.push(
+            Diagnostic::warning(format!("the type `{ty}` has no closing quote"), span)
+                .with_label("read as if quoted")
+                .with_hint(format!(
+                    "write '{ty}' (fuzzylite 6.0 writes its binarymf lines without the quote)"
+                )),
+        );
+        Some((ty.to_string(), span))
+    }
+
     /// `MFk='name':'type',[params]`.
     fn mf(&mut self, e: &Entry<'t>) -> Option<ast::TermDecl> {
         let mut cur = Cursor { p: e.value, pos: 0 };
@@ -810,7 +844,15 @@ impl<'t> Importer<'t> {
         cur.ws();
         let colon = cur.eat(':');
         cur.ws();
-        let ty = if colon { cur.quoted() } else { None };
+        let at_type = cur.pos;
+        let ty = match colon.then(|| cur.quoted()).flatten() {
+            Some(ty) => Some(ty),
+            None if colon => {
+                cur.pos = at_type;
+                self.unclosed_type(&mut cur)
+            }
+            None => None,
+        };
         cur.ws();
         let comma = cur.eat(',');
         cur.ws();
@@ -1009,12 +1051,17 @@ impl<'t> Importer<'t> {
         });
         let mut tests = Vec::new();
         for (i, tok) in ants.iter().enumerate() {
-            let Some(k) = self.index(*tok, ctx.inputs[i].as_ref(), ctx.in_counts[i], "input", i) else {
+            let Some((k, hedges)) = self.index(*tok, ctx.inputs[i].as_ref(), ctx.in_counts[i], "input", i) else {
                 continue;
             };
             if k == 0 {
                 continue;
             }
+            let word = |w: &str| Ident {
+                name: w.to_string(),
+                span: tok.span(),
+            };
+            let any = hedges == ["any"];
             let (Some(var), Some(term)) = (
                 ctx.inputs[i].as_ref(),
                 ctx.in_terms[i].get(k.unsigned_abs() as usize - 1),
@@ -1027,16 +1074,18 @@ impl<'t> Importer<'t> {
                     span: tok.span(),
                 },
                 negated: k < 0,
-                term: Ident {
-                    name: term.clone(),
-                    span: tok.span(),
+                hedges: if any {
+                    Vec::new()
+                } else {
+                    hedges.iter().map(|h| word(h)).collect()
                 },
+                term: word(if any { "any" } else { term }),
                 span: tok.span(),
             });
         }
         let mut consequents = Vec::new();
         for (o, tok) in cons.iter().enumerate() {
-            let Some(k) = self.index(*tok, ctx.outputs[o].as_ref(), ctx.out_counts[o], "output", o) else {
+            let Some((k, hedges)) = self.index(*tok, ctx.outputs[o].as_ref(), ctx.out_counts[o], "output", o) else {
                 continue;
             };
             if k < 0 {
@@ -1054,17 +1103,19 @@ impl<'t> Importer<'t> {
             let (Some(var), Some(term)) = (ctx.outputs[o].as_ref(), ctx.out_terms[o].get(k as usize - 1)) else {
                 continue;
             };
-            consequents.push((
-                Ident {
-                    name: var.name.clone(),
-                    span: tok.span(),
-                },
-                Ident {
-                    name: term.clone(),
-                    span: tok.span(),
-                },
-            ));
+            let word = |w: &str| Ident {
+                name: w.to_string(),
+                span: tok.span(),
+            };
+            consequents.push(ast::Conclusion {
+                output: word(&var.name),
+                // `any` is no hedge of a conclusion: the checker reports the unknown term.
+                hedges: hedges.iter().filter(|h| **h != "any").map(|h| word(h)).collect(),
+                term: word(if hedges == ["any"] { "any" } else { term }),
+            });
         }
+        // fuzzylite's FisImporter makes the rule `then a is very A and b is B`, read as fuzzylite does.
+        ast::carry_conclusion_hedges(&mut consequents);
         if self.error_count() > before {
             return None;
         }
@@ -1105,32 +1156,55 @@ impl<'t> Importer<'t> {
     }
 
     /// A term index (0, k or -k) for variable `v` with `count` terms.
-    fn index(&mut self, tok: Piece<'t>, v: Option<&Ident>, count: Option<usize>, role: &str, i: usize) -> Option<i64> {
+    /// A term index with fuzzylite's hedge code in its fraction (`2.2` = term 2 `very`;
+    /// the sign is `not`): the signed whole index and the hedges, as written (outermost
+    /// first; `any` alone for `.99`).
+    fn index(
+        &mut self,
+        tok: Piece<'t>,
+        v: Option<&Ident>,
+        count: Option<usize>,
+        role: &str,
+        i: usize,
+    ) -> Option<(i64, &'static [&'static str])> {
         let n = self.number(tok)?;
-        if n.value.fract() != 0.0 {
+        let frac = n.value.abs().fract();
+        let Some(&(_, hedges)) = FIS_HEDGES.iter().find(|(code, _)| (frac - code).abs() < 1e-6) else {
             self.error(
                 format!("`{}` is not a whole term index", tok.text),
                 n.span,
                 "not a term index",
-                "term indices are whole numbers (hedges written as fractions are not supported)",
+                "term indices are whole numbers, or fuzzylite's hedge codes: .01 seldom, .05 somewhat, .2 very, .3 extremely, .4 very very, .99 any",
             );
             return None;
-        }
+        };
         let (Some(v), Some(count)) = (v, count) else {
             return None;
         };
-        if n.value.abs() > count as f64 {
+        if n.value.abs().trunc() > count as f64 {
             self.error(
-                format!("{role} {} (`{}`) has no term {}", i + 1, v.name, n.value.abs()),
+                format!("{role} {} (`{}`) has no term {}", i + 1, v.name, n.value.abs().trunc()),
                 n.span,
                 "no such term",
                 format!("`{}` has {}", v.name, plural(count, "membership function")),
             );
             return None;
         }
-        Some(n.value as i64)
+        Some((n.value.trunc() as i64, hedges))
     }
 }
+
+/// fuzzylite's `.fis` hedge codes (the fraction of a term index, as its FisExporter writes
+/// them and its FisImporter reads them) and the hedges they stand for.
+const FIS_HEDGES: [(f64, &[&str]); 7] = [
+    (0.0, &[]),
+    (0.01, &["seldom"]),
+    (0.05, &["somewhat"]),
+    (0.2, &["very"]),
+    (0.3, &["extremely"]),
+    (0.4, &["very", "very"]),
+    (0.99, &["any"]),
+];
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum SysType {
@@ -1260,6 +1334,12 @@ fn or_list(names: &[&str]) -> String {
 
 /// A decimal number as MATLAB writes it: `1`, `-0.5`, `.25`, `2.5e-3`, `+1`, `-0`.
 fn parse_number(s: &str) -> Option<f64> {
+    // MATLAB and fuzzylite write infinities as `Inf` / `inf` (e.g. a binarymf's direction).
+    match s.to_ascii_lowercase().as_str() {
+        "inf" | "+inf" => return Some(f64::INFINITY),
+        "-inf" => return Some(f64::NEG_INFINITY),
+        _ => {}
+    }
     let b = s.as_bytes();
     let mut i = 0;
     if i < b.len() && (b[i] == b'+' || b[i] == b'-') {

@@ -19,16 +19,17 @@
 //! | `Discrete x1 y1 x2 y2 ...` | `points(x1, y1, x2, y2, ...)` |
 //! | `Constant c`, `Linear c1 ... cn c0` | `constant(c)`, `linear(c1, ..., cn, c0)` |
 //! | a term's last extra parameter (its height) | accepted when it is 1 |
-//! | `conjunction:` / `implication: Minimum`, `AlgebraicProduct` | `and` / `implication = min`, `product` |
-//! | `disjunction: Maximum`, `AlgebraicSum` | `or = max`, `probor` |
-//! | `aggregation: Maximum`, `AlgebraicSum`, `BoundedSum`, `UnboundedSum`, `NormalizedSum` | `aggregation = max`, `probor`, `bounded_sum`, `sum`, `bounded_sum` — fuzzylite folds the S-norm pairwise over the implied sets, and its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum |
+//! | `conjunction:` / `implication:` a T-norm: `Minimum`, `AlgebraicProduct`, `BoundedDifference`, `DrasticProduct`, `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` | `and` / `implication = min`, `product`, `bounded_difference`, `drastic_product`, `einstein_product`, `hamacher_product`, `nilpotent_minimum` |
+//! | `disjunction:` / `aggregation:` an S-norm: `Maximum`, `AlgebraicSum`, `BoundedSum`, `DrasticSum`, `EinsteinSum`, `HamacherSum`, `NilpotentMaximum`, `NormalizedSum`, `UnboundedSum` | `or` / `aggregation = max`, `probor`, `bounded_sum`, `drastic_sum`, `einstein_sum`, `hamacher_sum`, `nilpotent_maximum`, `normalized_sum`, `sum` — fuzzylite folds the aggregation pairwise over the implied sets from 0, as the model does (its `NormalizedSum` `(a + b) / max(1, a + b)` is `min(1, a + b)` pair by pair, the bounded sum) |
 //! | `defuzzifier: Centroid [N]`, `Bisector`, `MeanOfMaximum`, `SmallestOfMaximum`, `LargestOfMaximum` | `centroid`, `bisector`, `mom`, `som`, `lom`, exact — or with [`super::ImportOptions::native_sampling`] (or a `# fz: sampled` comment on the line) sampled like fuzzylite: `centroid(N, midpoint)`, fuzzylite's midpoint rule on `N` samples (no `N` written: 1000, pyfuzzylite 8's default, whose exporter leaves it out; C++ fuzzylite's is 100) |
 //! | `defuzzifier: WeightedAverage [Automatic\|TakagiSugeno\|Tsukamoto]`, `WeightedSum` | `weighted_average`, `weighted_sum` (Tsukamoto's method on monotone terms; `TakagiSugeno` on other Mamdani terms, inverse Tsukamoto, is refused) |
 //! | an `OutputVariable`'s `aggregation`/`defuzzifier` when outputs differ; a `RuleBlock`'s `implication` when blocks differ | the output's own `with aggregation = ..., defuzzifier = ...`; the implication of the outputs the block concludes |
 //! | a rule reading an output (`if Power is LOW ...`) | the same rule (the activation degree of the term); refused when a rule concluding the output comes after it |
 //! | a `RuleBlock` with `enabled: false` | left out, with a warning (fuzzylite skips it) |
 //! | `activation: General` (or `none`) | every rule fires with its strength, as in `.fz` |
-//! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their conjunctions and disjunctions agree |
+//! | `activation: First N T`, `Last N T`, `Highest N`, `Lowest N`, `Proportional`, `Threshold OP T` | `activation = first(N, T)`, `last(N, T)`, `highest(N)`, `lowest(N)`, `proportional`, `threshold(OP T)` |
+//! | `rule: if a is x and (b is not y or c is z) then o is t and p is u with w` | `if ... then o is t, p is u with w`; `and` binds tighter than `or`; several rule blocks are merged when their conjunctions, disjunctions and activations agree (their implications become the outputs' own) |
+//! | hedges `not`, `very`, `somewhat`, `extremely`, `seldom`, `any` in propositions and conclusions (`x is not very A`, `x is any`, `then y is somewhat B`) | the same words in `.fz`; fuzzylite applies a conclusion's hedges to the strength the previous conclusion of the rule left, so `then a is very A and b is B` reads as `then a is very A, b is very B` (and is written back so; a rule whose later conclusion does not end with the earlier one's hedges is refused on export) |
 //! | `enabled: true`, `lock-previous: false`, `lock-range: false` on outputs, `none` operators | the `.fz` behaviour (nothing to write) |
 //!
 //! The aggregation of a weighted (Sugeno) output is not used by the model: pyfuzzylite 8
@@ -37,14 +38,10 @@
 //! `UnboundedSum` (which counts every activation, as the model does).
 //!
 //! Refused with a located "… is not supported yet" error naming the construct (issue 11 adds
-//! them to the language): the terms `Binary`, `Function` (its formula is parsed with
-//! [`crate::expr`] first, so a typo is located); heights other than 1; the hedges `very`, `somewhat`, `extremely`,
-//! `seldom`, `any` (`not` is read); the T-norms `BoundedDifference`, `DrasticProduct`,
-//! `EinsteinProduct`, `HamacherProduct`, `NilpotentMinimum` and the S-norms `DrasticSum`,
-//! `EinsteinSum`, `HamacherSum`, `NilpotentMaximum` (and `AlgebraicSum` anywhere it has no
-//! model counterpart), norm functions; activation methods other than `General`; inverse
-//! Tsukamoto; `enabled: false` on variables; rule blocks whose conjunctions or disjunctions
-//! differ, or whose implications differ for one output. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
+//! them to the language): the term `Function` (its formula is parsed with
+//! [`crate::expr`] first, so a typo is located); heights other than 1; norm and hedge functions;
+//! inverse Tsukamoto; `enabled: false` on variables; rule blocks whose conjunctions,
+//! disjunctions or activations differ, or whose implications differ for one output. Other errors (unknown keys and classes, bad numbers, malformed rules, a second
 //! `Engine:`) are located too.
 //!
 //! # Export
@@ -168,31 +165,12 @@ const HEDGES: &[&str] = &["any", "extremely", "not", "seldom", "somewhat", "very
 
 /// The `.fz` value of a conjunction or implication T-norm.
 fn and_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Minimum" => Some("min"),
-        "AlgebraicProduct" => Some("product"),
-        _ => None,
-    }
+    crate::norms::tnorm_fuzzylite(norm).map(|t| crate::norms::tnorm(t).fz)
 }
 
-/// The `.fz` value of a disjunction S-norm.
+/// The `.fz` value of a disjunction or aggregation S-norm.
 fn or_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Maximum" => Some("max"),
-        "AlgebraicSum" => Some("probor"),
-        _ => None,
-    }
-}
-
-/// The `.fz` value of an aggregation S-norm.
-fn aggregation_name(norm: &str) -> Option<&'static str> {
-    match norm {
-        "Maximum" => Some("max"),
-        "AlgebraicSum" => Some("probor"),
-        "BoundedSum" | "NormalizedSum" => Some("bounded_sum"),
-        "UnboundedSum" => Some("sum"),
-        _ => None,
-    }
+    crate::norms::snorm_fuzzylite(norm).map(|t| crate::norms::snorm(t).fz)
 }
 
 /// The `.fz` defuzzifier of a fuzzylite one, and whether it integrates (has a resolution).
@@ -209,8 +187,9 @@ fn defuzzifier_name(name: &str) -> Option<(&'static str, bool)> {
     })
 }
 
-/// Whether the activation method is the model's (every rule fires with its strength).
-fn activation_supported(name: &str) -> bool {
+/// Whether the activation method is `General` (every rule fires with its strength, the
+/// `.fz` default).
+fn activation_is_general(name: &str) -> bool {
     matches!(name, "General" | "none" | "")
 }
 
