@@ -838,6 +838,8 @@ fn fuzzylites_binarymf_lines_and_duplicate_names_are_read_with_warnings() {
     );
     // At the step both hold (x <= 0.5 and x >= 0.5).
     assert_eq!(evaluate(s, &[0.5]).unwrap(), vec![5.0]);
+}
+
 /// fuzzylite's `.fis` exporter names the norms MATLAB lacks by their `.fz` names
 /// (`AndMethod='einstein_product'`); they are read.
 #[test]
