@@ -55,7 +55,7 @@ fn antecedent(sys: &System, a: &Antecedent, ft: FloatType) -> TokenStream {
         }
         Antecedent::Not(a) => {
             let a = antecedent(sys, a, ft);
-            quote!((#one - #a))
+            quote!((1.0 - #a))
         }
         Antecedent::Hedge(h, a) => {
             let a = antecedent(sys, a, ft);
