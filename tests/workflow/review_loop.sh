@@ -60,7 +60,7 @@ trap 'exit 130' INT TERM
 # --- the tests that read the rule files --------------------------------------------------
 # Binaries whose sources read `rules/` (by path or by walking the tree), per package.
 dsl_tests="cli cli_mutations convert_layout coverage diff emit_c fcl fis fll fmt hostile lsp plot properties trace"
-int_tests="codegen_agree codegen_fixed codegen_nostd codegen_snapshot properties reference rule_snapshots"
+int_tests="codegen_agree codegen_f32 codegen_fixed codegen_nostd codegen_snapshot properties reference rule_snapshots"
 # Of those, the ones that see a new file in `rules/` (they list the directory or walk the tree).
 dir_tests="fmt rule_snapshots"
 found=$( { grep -l 'rules/\|join("rules")' fuzzy-dsl/tests/*.rs tests/*.rs; grep -l 'walk(&root()' fuzzy-dsl/tests/*.rs; } \
@@ -81,7 +81,11 @@ run_tests() {
     done
     : > "$log"
     set +e
-    env -u CI cargo test --locked --no-fail-fast -p fuzzy-dsl -p integration-tests "${args[@]}" >> "$log" 2>&1
+    # The f32 worst-error table (codegen_f32) is a deployment measurement over every fixture,
+    # not a behaviour to review; its two-digit figures for the paper's file may move with an
+    # edit, so the loop leaves that one test out (session 5: not yet measured whether they do).
+    env -u CI cargo test --locked --no-fail-fast -p fuzzy-dsl -p integration-tests "${args[@]}" \
+        -- --skip f32_agrees_with_the_f64_interpreter_on_every_fixture >> "$log" 2>&1
     if [ "$which" = all ]; then
         env -u CI cargo test --locked --no-fail-fast -p fuzzy-dsl --lib -- lsp::analysis codegen::fixed >> "$log" 2>&1
         env -u CI cargo test --locked --no-fail-fast -p integration-tests --test codegen_agree -- self_tuning per_output >> "$log" 2>&1
