@@ -20,7 +20,8 @@
 //! state).
 
 use fuzzy_dsl::interpret::Evaluator;
-use fuzzy_dsl::model::{Shape, System};
+use fuzzy_dsl::model::System;
+use integration_tests::points::{self, Rng};
 
 mod paper {
     fuzzy::fuzzy!("../rules/self_tuning.fz");
@@ -51,80 +52,6 @@ mod grids {
     fuzzy::fuzzy!("fixtures/grid4.fz");
 }
 
-/// Points per system (override with `FUZZY_AGREE_POINTS`): 100,000 for every system in an
-/// optimised build (`cargo test --release -p integration-tests --test codegen_agree`).
-///
-/// In a debug build the two systems with the adaptive smooth defuzzifier get fewer: the
-/// smooth maximum search samples the aggregate 20,000 times per evaluation (on both sides),
-/// and clipped two-sigmoid sets have kinks the quadrature finds adaptively. Measured in a
-/// debug build on the shared 2-core machine: `smooth_som` 88 s for 5,000 points (so about
-/// half an hour for 100,000), `shapes_smooth` 37 s for 20,000.
-fn points(system: &str) -> usize {
-    if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
-        return n;
-    }
-    match system {
-        "smooth_som" if cfg!(debug_assertions) => 5_000,
-        "shapes_smooth" if cfg!(debug_assertions) => 20_000,
-        "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
-        "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
-        "einstein_hamacher" if cfg!(debug_assertions) => 10_000,
-        "hedged_smooth" if cfg!(debug_assertions) => 10_000,
-        _ => 100_000,
-    }
-}
-
-/// xorshift64*: a small seeded generator, so failures reproduce.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-/// One input value for `v`: mostly uniform, often special.
-fn sample(rng: &mut Rng, sys: &System, i: usize) -> f64 {
-    let v = &sys.inputs[i];
-    let (lo, hi) = (v.universe.lo, v.universe.hi);
-    let w = hi - lo;
-    match rng.below(100) {
-        0..=39 => lo + rng.unit() * w,
-        40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
-        60..=79 => {
-            let specials: Vec<f64> = v
-                .terms
-                .iter()
-                .flat_map(|t| match &t.shape {
-                    Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
-                    s => s.params(),
-                })
-                .collect();
-            specials[rng.below(specials.len())]
-        }
-        80..=89 => {
-            if rng.below(2) == 0 {
-                lo
-            } else {
-                hi
-            }
-        }
-        90..=92 => f64::NAN,
-        93..=94 => f64::INFINITY,
-        95..=96 => f64::NEG_INFINITY,
-        _ => lo + (rng.below(9) as f64) * w / 8.0,
-    }
-}
-
 fn check(file: &str, system: &str, tol: f64, generated: impl Fn(&[f64]) -> Vec<f64>) {
     let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
     let src = std::fs::read_to_string(&path).unwrap();
@@ -139,12 +66,12 @@ fn check(file: &str, system: &str, tol: f64, generated: impl Fn(&[f64]) -> Vec<f
         "{system}: the grid systems, and only they, take the fast path"
     );
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ system.len() as u64);
-    let n = points(system);
+    let n = points::count(system);
     let mut worst = 0.0f64;
     let mut x = vec![0.0; sys.inputs.len()];
     for k in 0..n {
         for (i, xi) in x.iter_mut().enumerate() {
-            *xi = sample(&mut rng, sys, i);
+            *xi = points::input(&mut rng, sys, i);
         }
         let want = ev.evaluate(&x).unwrap().to_vec();
         let got = generated(&x);

@@ -37,7 +37,8 @@
 //! (`tests/snapshots/codegen_f32__f32_worst_errors.snap`; the README quotes it).
 
 use fuzzy_dsl::interpret::Evaluator;
-use fuzzy_dsl::model::{Aggregation, Defuzzifier, Shape, System};
+use fuzzy_dsl::model::{Aggregation, Defuzzifier, System};
+use integration_tests::points::{self, Rng};
 use std::fmt::Write as _;
 
 mod paper {
@@ -60,6 +61,15 @@ mod grids {
 mod structure {
     fuzzy::fuzzy!("fixtures/structure.fz", float = f32);
 }
+mod norms {
+    fuzzy::fuzzy!("fixtures/norms.fz", float = f32);
+}
+mod hedges {
+    fuzzy::fuzzy!("fixtures/hedges.fz", float = f32);
+}
+mod activation {
+    fuzzy::fuzzy!("fixtures/activation.fz", float = f32);
+}
 
 /// The unit roundoff of `f32`.
 const U32: f64 = 1.0 / (1u64 << 24) as f64;
@@ -77,75 +87,6 @@ fn f32_factor(sys: &System, o: usize) -> Option<f64> {
             let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
             Some(if quadrature { 1024.0 } else { 256.0 })
         }
-    }
-}
-
-/// Points per system (override with `FUZZY_AGREE_POINTS`): 100,000, but in a debug build
-/// fewer for the systems with the adaptive smooth defuzzifier, as in
-/// `codegen_agree` (its docs give the times); an optimised build
-/// (`cargo test --release -p integration-tests --test codegen_f32`) runs 100,000 for
-/// every system and checks its own snapshot.
-fn points(system: &str) -> usize {
-    if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
-        return n;
-    }
-    match system {
-        "smooth_som" if cfg!(debug_assertions) => 5_000,
-        "shapes_smooth" if cfg!(debug_assertions) => 20_000,
-        "fuzzylite_smooth" if cfg!(debug_assertions) => 10_000,
-        "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
-        _ => 100_000,
-    }
-}
-
-/// xorshift64*: a small seeded generator, so failures reproduce.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-/// One input value for input `i`: mostly uniform, often special (as `codegen_agree`).
-fn sample(rng: &mut Rng, sys: &System, i: usize) -> f64 {
-    let v = &sys.inputs[i];
-    let (lo, hi) = (v.universe.lo, v.universe.hi);
-    let w = hi - lo;
-    match rng.below(100) {
-        0..=39 => lo + rng.unit() * w,
-        40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
-        60..=79 => {
-            let specials: Vec<f64> = v
-                .terms
-                .iter()
-                .flat_map(|t| match &t.shape {
-                    Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
-                    s => s.params(),
-                })
-                .collect();
-            specials[rng.below(specials.len())]
-        }
-        80..=89 => {
-            if rng.below(2) == 0 {
-                lo
-            } else {
-                hi
-            }
-        }
-        90..=92 => f64::NAN,
-        93..=94 => f64::INFINITY,
-        95..=96 => f64::NEG_INFINITY,
-        _ => lo + (rng.below(9) as f64) * w / 8.0,
     }
 }
 
@@ -281,6 +222,78 @@ const CASES: &[Case] = &[
         [0, 1],
         [third, second, first]
     ),
+    case!(
+        "fixtures/norms.fz",
+        norms::einstein_hamacher,
+        "einstein_hamacher",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/norms.fz",
+        norms::drastic_nilpotent,
+        "drastic_nilpotent",
+        [0, 1],
+        [y]
+    ),
+    case!("fixtures/norms.fz", norms::sampled_norms, "sampled_norms", [0, 1], [y]),
+    case!(
+        "fixtures/norms.fz",
+        norms::table_einstein,
+        "table_einstein",
+        [0, 1],
+        [u]
+    ),
+    case!("fixtures/hedges.fz", hedges::hedged_pwl, "hedged_pwl", [0, 1], [y]),
+    case!(
+        "fixtures/hedges.fz",
+        hedges::hedged_smooth,
+        "hedged_smooth",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/hedges.fz",
+        hedges::hedged_sampled,
+        "hedged_sampled",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/activation.fz",
+        activation::act_highest,
+        "act_highest",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/activation.fz",
+        activation::act_first,
+        "act_first",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/activation.fz",
+        activation::act_last_lowest,
+        "act_last_lowest",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/activation.fz",
+        activation::act_proportional,
+        "act_proportional",
+        [0, 1],
+        [y]
+    ),
+    case!(
+        "fixtures/activation.fz",
+        activation::act_threshold,
+        "act_threshold",
+        [0, 1],
+        [y]
+    ),
     // Outputs with state: `State::infer` step after step, as the one interpreter
     // `Evaluator` of `check` walks the same points (each thread its own state).
     Case {
@@ -327,7 +340,7 @@ fn check(case: &Case) -> String {
     // Points where the error exceeded that plain bound (allowed by small strengths).
     let mut widened = vec![0usize; sys.outputs.len()];
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ case.system.len() as u64);
-    let n = points(case.system);
+    let n = points::count(case.system);
     let start = std::time::Instant::now();
     let mut worst = vec![0.0f64; sys.outputs.len()];
     // Every point is checked; the first few violations are reported together.
@@ -336,7 +349,7 @@ fn check(case: &Case) -> String {
     let mut x = vec![0.0f64; sys.inputs.len()];
     for k in 0..n {
         for i in 0..x.len() {
-            x32[i] = sample(&mut rng, sys, i) as f32;
+            x32[i] = points::input(&mut rng, sys, i) as f32;
             x[i] = f64::from(x32[i]);
         }
         let want = ev.evaluate(&x).unwrap().to_vec();

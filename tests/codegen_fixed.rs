@@ -5,6 +5,7 @@
 
 use fuzzy_dsl::emit_c::{fixed, Number};
 use fuzzy_dsl::interpret::Evaluator;
+use integration_tests::points::Rng;
 
 mod q15 {
     fuzzy_macros::fuzzy_fixed!("../rules/self_tuning.fz", q15);
@@ -17,18 +18,6 @@ mod q31 {
     fuzzy_macros::fuzzy_fixed!("../rules/self_tuning.fz", q31);
     pub mod variants {
         fuzzy_macros::fuzzy_fixed!("fixtures/grid_sum.fz", q31);
-    }
-}
-
-/// xorshift64*, seeded.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
     }
 }
 

@@ -45,3 +45,89 @@ pub fn reference_grid() -> Vec<[f64; 4]> {
         })
         .collect()
 }
+
+/// The seeded test points shared by the tests that compare compiled code with the
+/// interpreter (`codegen_agree`, `codegen_f32`, `codegen_fixed`, `emit_c`): one generator
+/// and one sampling of the inputs, so every number type is checked at the same points.
+pub mod points {
+    use fuzzy_dsl::model::{Shape, System};
+
+    /// xorshift64*: a small seeded generator, so a failure reproduces from its seed.
+    pub struct Rng(pub u64);
+
+    impl Rng {
+        /// The next 64 random bits.
+        pub fn next(&mut self) -> u64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+        }
+        /// Uniform in `[0, 1)`, 53 bits.
+        pub fn unit(&mut self) -> f64 {
+            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        }
+        /// Uniform in `0..n` (`n > 0`).
+        pub fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+    }
+
+    /// Points per system (override with `FUZZY_AGREE_POINTS`): 100,000, but fewer in a
+    /// debug build for the systems whose evaluation goes through the adaptive smooth
+    /// quadrature or maximum search, which take minutes per 10,000 points unoptimised
+    /// (measured in a debug build on the shared 2-core machine: `smooth_som` 88 s for
+    /// 5,000 points, `shapes_smooth` 37 s for 20,000). An optimised build (`cargo test
+    /// --release -p integration-tests --test …`) runs 100,000 for every system.
+    pub fn count(system: &str) -> usize {
+        if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
+            return n;
+        }
+        match system {
+            "smooth_som" if cfg!(debug_assertions) => 5_000,
+            "shapes_smooth" if cfg!(debug_assertions) => 20_000,
+            "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
+            "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" if cfg!(debug_assertions) => 10_000,
+            _ => 100_000,
+        }
+    }
+
+    /// One input value for input `i` of `sys`: 40 % uniform in the universe, 20 % uniform
+    /// over it widened by a quarter on each side, 20 % a term parameter (a Gaussian's mean
+    /// and mean ± sigma), 10 % a bound, 3 % NaN, 4 % ±inf, the rest on a grid of eighths.
+    pub fn input(rng: &mut Rng, sys: &System, i: usize) -> f64 {
+        let v = &sys.inputs[i];
+        let (lo, hi) = (v.universe.lo, v.universe.hi);
+        let w = hi - lo;
+        match rng.below(100) {
+            0..=39 => lo + rng.unit() * w,
+            40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
+            60..=79 => {
+                let specials: Vec<f64> = v
+                    .terms
+                    .iter()
+                    .flat_map(|t| match &t.shape {
+                        Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
+                        s => s.params(),
+                    })
+                    .collect();
+                if specials.is_empty() {
+                    lo + rng.unit() * w
+                } else {
+                    specials[rng.below(specials.len())]
+                }
+            }
+            80..=89 => {
+                if rng.below(2) == 0 {
+                    lo
+                } else {
+                    hi
+                }
+            }
+            90..=92 => f64::NAN,
+            93..=94 => f64::INFINITY,
+            95..=96 => f64::NEG_INFINITY,
+            _ => lo + (rng.below(9) as f64) * w / 8.0,
+        }
+    }
+}

@@ -59,8 +59,8 @@ trap 'exit 130' INT TERM
 
 # --- the tests that read the rule files --------------------------------------------------
 # Binaries whose sources read `rules/` (by path or by walking the tree), per package.
-dsl_tests="cli cli_mutations convert_layout coverage diff emit_c fcl fis fll fmt hostile lsp plot properties trace"
-int_tests="codegen_agree codegen_f32 codegen_fixed codegen_nostd codegen_snapshot properties reference rule_snapshots"
+dsl_tests="cli cli_emit_c cli_mutations convert_layout coverage diff fcl fis fll fmt hostile lsp plot properties trace"
+int_tests="codegen_agree codegen_f32 codegen_fixed codegen_nostd codegen_snapshot emit_c properties reference rule_snapshots"
 # Of those, the ones that see a new file in `rules/` (they list the directory or walk the tree).
 dir_tests="fmt rule_snapshots"
 found=$( { grep -l 'rules/\|join("rules")' fuzzy-dsl/tests/*.rs tests/*.rs; grep -l 'walk(&root()' fuzzy-dsl/tests/*.rs; } \

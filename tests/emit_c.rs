@@ -10,12 +10,14 @@
 //!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
 //!
 //! The worst error measured per system, number type and output is snapshotted
-//! (`fuzzy-dsl/tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
+//! (`tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
 //! refuses are listed there with the reason.
 
 use fuzzy_dsl::emit_c::{emit_system, fixed, Number};
 use fuzzy_dsl::interpret::Evaluator;
-use fuzzy_dsl::model::{Shape, System};
+use fuzzy_dsl::model::System;
+use integration_tests::points::{self, Rng};
+use integration_tests::workspace_root;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,11 +36,6 @@ const FIXTURES: &[&str] = &[
     "tests/fixtures/grid3.fz",
     "tests/fixtures/grid4.fz",
 ];
-
-/// The workspace root.
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
-}
 
 const POINTS: usize = 100_000;
 
@@ -68,57 +65,6 @@ fn compile(cc: &str, dir: &Path, sources: &[&str], exe: &str) {
         sources.join(" "),
         String::from_utf8_lossy(&out.stderr)
     );
-}
-
-/// xorshift64*: a small seeded generator, so failures reproduce.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n as u64) as usize
-    }
-}
-
-/// One floating-point input for input `i`: mostly uniform, often special.
-fn sample(rng: &mut Rng, sys: &System, i: usize) -> f64 {
-    let v = &sys.inputs[i];
-    let (lo, hi) = (v.universe.lo, v.universe.hi);
-    let w = hi - lo;
-    match rng.below(100) {
-        0..=39 => lo + rng.unit() * w,
-        40..=59 => lo - 0.25 * w + rng.unit() * 1.5 * w,
-        60..=79 => {
-            let specials: Vec<f64> = v
-                .terms
-                .iter()
-                .flat_map(|t| match &t.shape {
-                    Shape::Gaussian { mean, sigma } => vec![*mean, mean - sigma, mean + sigma],
-                    s => s.params(),
-                })
-                .collect();
-            specials[rng.below(specials.len())]
-        }
-        80..=89 => {
-            if rng.below(2) == 0 {
-                lo
-            } else {
-                hi
-            }
-        }
-        90..=92 => f64::NAN,
-        93..=94 => f64::INFINITY,
-        95..=96 => f64::NEG_INFINITY,
-        _ => lo + (rng.below(9) as f64) * w / 8.0,
-    }
 }
 
 /// One fixed-point input (`2^b` the scale): uniform over the integers, the peaks' integer
@@ -211,12 +157,12 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             let u = sys.inputs[i].universe;
             match number {
                 Number::F64 => {
-                    let x = sample(&mut rng, sys, i);
+                    let x = points::input(&mut rng, sys, i);
                     c_in.push(x);
                     phys_in.push(x);
                 }
                 Number::F32 => {
-                    let x = sample(&mut rng, sys, i) as f32 as f64;
+                    let x = points::input(&mut rng, sys, i) as f32 as f64;
                     c_in.push(x);
                     phys_in.push(x);
                 }
@@ -292,7 +238,7 @@ fn c_agrees_with_the_interpreter_on_every_fixture() {
     let dir = out_dir("emit_c_agree");
     let mut table = String::new();
     for file in FIXTURES {
-        let path = root().join(file);
+        let path = workspace_root().join(file);
         let src = std::fs::read_to_string(&path).unwrap();
         let (model, _) = fuzzy_dsl::load(file, &src).unwrap_or_else(|d| panic!("{}", d.render()));
         for sys in &model.systems {
@@ -337,7 +283,8 @@ fn c_agrees_with_the_interpreter_on_every_fixture() {
 }
 
 /// The hand-written program of `tests/c/` against the documented API, on the paper's
-/// controller as the CLI writes it.
+/// controller in f64, f32 and q15 (the files `fz emit c` writes: `fuzzy-dsl/tests/cli_emit_c.rs`
+/// checks the CLI writes exactly these).
 #[test]
 fn api_program_builds_and_passes() {
     let Some(cc) = compiler() else {
@@ -345,17 +292,15 @@ fn api_program_builds_and_passes() {
         return;
     };
     let dir = out_dir("emit_c_api");
-    let root = root();
-    let fz = env!("CARGO_BIN_EXE_fz");
-    let out = Command::new(fz)
-        .args(["emit", "c"])
-        .arg(root.join("rules/self_tuning.fz"))
-        .arg("--out")
-        .arg(&dir)
-        .args(["--number", "f64", "--number", "f32", "--number", "q15"])
-        .output()
-        .expect("fz runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let root = workspace_root();
+    let src = std::fs::read_to_string(root.join("rules/self_tuning.fz")).unwrap();
+    let (model, _) = fuzzy_dsl::load("rules/self_tuning.fz", &src).unwrap();
+    let sys = model.system("self_tuning").unwrap();
+    for number in [Number::F64, Number::F32, Number::Q15] {
+        let f = emit_system(sys, number).unwrap();
+        std::fs::write(dir.join(&f.header_name), &f.header).unwrap();
+        std::fs::write(dir.join(&f.source_name), &f.source).unwrap();
+    }
     std::fs::copy(root.join("tests/c/self_tuning_api.c"), dir.join("self_tuning_api.c")).unwrap();
     compile(
         &cc,
@@ -374,30 +319,11 @@ fn api_program_builds_and_passes() {
     assert!(text.contains("all checks passed"), "{text}");
 }
 
-/// A system outside the grid strategy is refused with a clear message and nothing written.
-#[test]
-fn cli_refuses_a_general_system_cleanly() {
-    let dir = out_dir("emit_c_refused").join("out");
-    let _ = std::fs::remove_dir_all(&dir);
-    let root = root();
-    let out = Command::new(env!("CARGO_BIN_EXE_fz"))
-        .args(["emit", "c"])
-        .arg(root.join("tests/fixtures/general.fz"))
-        .arg("--out")
-        .arg(&dir)
-        .output()
-        .expect("fz runs");
-    assert!(!out.status.success());
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("system `tipper` is not a grid"), "{err}");
-    assert!(!dir.exists(), "nothing is written when a system is refused");
-}
-
 /// The README quotes the snapshot's rows and the firmware's pinned figures.
 #[test]
 fn readme_figures_are_the_measured_ones() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let snap = std::fs::read_to_string(root().join("fuzzy-dsl/tests/snapshots/emit_c__worst_errors.snap")).unwrap();
+    let readme = std::fs::read_to_string(workspace_root().join("README.md")).unwrap();
+    let snap = std::fs::read_to_string(workspace_root().join("tests/snapshots/emit_c__worst_errors.snap")).unwrap();
     let start = readme.find("Worst error against the interpreter").expect("the section");
     let rest = &readme[start..];
     let open = rest.find("```text\n").unwrap() + "```text\n".len();
@@ -407,7 +333,7 @@ fn readme_figures_are_the_measured_ones() {
     for row in rows {
         assert!(snap.lines().any(|l| l == row), "README row not in the snapshot: {row}");
     }
-    let figures = std::fs::read_to_string(root().join("examples/firmware/figures.txt")).unwrap();
+    let figures = std::fs::read_to_string(workspace_root().join("examples/firmware/figures.txt")).unwrap();
     for line in figures.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
         let f: Vec<&str> = line.split_whitespace().collect();
         let row = readme
