@@ -104,7 +104,20 @@ pub struct TermDecl {
     pub params: Vec<Number>,
     /// The parameter list text (inside the parentheses).
     pub params_span: Span,
+    /// `function("...")`: the formula (then `shape` is `function` and `params` is empty).
+    pub formula: Option<Formula>,
     /// The whole definition.
+    pub span: Span,
+}
+
+/// The text of an expression term's formula, as written (without the quotes), and where
+/// it is in the host file: the checker parses it with [`crate::expr::parse`] at
+/// `span.start`, so its errors point into the file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Formula {
+    /// The formula.
+    pub text: String,
+    /// Where the formula's text starts and ends.
     pub span: Span,
 }
 

@@ -19,6 +19,7 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
         diags: Vec::new(),
         broken: Vec::new(),
         kind_unknown: false,
+        scope: Scope::default(),
     };
     let mut systems: Vec<System> = Vec::new();
     let mut seen: HashMap<&str, Span> = HashMap::new();
@@ -57,6 +58,7 @@ pub fn variable_errors(file: &SourceFile, vars: &[(ast::VarDecl, bool)]) -> Vec<
         diags: Vec::new(),
         broken: Vec::new(),
         kind_unknown: false,
+        scope: Scope::of(vars.iter().map(|(d, o)| (&d.name.name, *o))),
     };
     for (decl, is_output) in vars {
         ck.variable(decl, *is_output);
@@ -76,6 +78,36 @@ struct Checker<'a> {
     /// Some output of the current system failed to check, so its kind (Mamdani or Sugeno)
     /// is unknown.
     kind_unknown: bool,
+    /// The names a function term's formula may read, and those it may not.
+    scope: Scope,
+}
+
+/// The variable names of the current system, for function terms' formulas.
+#[derive(Default)]
+struct Scope {
+    /// The inputs, in declaration order (a formula's scope: these, then `x`).
+    inputs: Vec<String>,
+    /// The outputs (a formula naming one gets its own message).
+    outputs: Vec<String>,
+}
+
+impl Scope {
+    /// The scope of variables `(name, is_output)` in declaration order (the first of a
+    /// duplicated name only, as the checker keeps it).
+    fn of<'n>(vars: impl Iterator<Item = (&'n String, bool)>) -> Scope {
+        let mut s = Scope::default();
+        for (name, is_output) in vars {
+            if s.inputs.contains(name) || s.outputs.contains(name) {
+                continue;
+            }
+            if is_output {
+                s.outputs.push(name.clone());
+            } else {
+                s.inputs.push(name.clone());
+            }
+        }
+        s
+    }
 }
 
 /// A variable being checked, before it is known whether the whole system is valid.
@@ -137,6 +169,11 @@ impl Checker<'_> {
             return None;
         }
         self.broken.clear();
+        self.scope = Scope::of(decl.items.iter().filter_map(|i| match i {
+            Item::Input(v) => Some((&v.name.name, false)),
+            Item::Output(v) => Some((&v.name.name, true)),
+            _ => None,
+        }));
         self.rust_name("system", &decl.name);
         let mut names: HashMap<String, Span> = HashMap::new();
         let mut inputs = Vec::new();
@@ -466,6 +503,9 @@ impl Checker<'_> {
     }
 
     fn term(&mut self, var: &Ident, d: &ast::TermDecl, u: Universe) -> Option<Term> {
+        if d.formula.is_some() || d.shape.name == "function" {
+            return self.function_term(d);
+        }
         let Some(info) = shapes::lookup(&d.shape.name) else {
             self.error(
                 format!("unknown shape `{}`", d.shape.name),
@@ -490,6 +530,74 @@ impl Checker<'_> {
         Some(Term {
             name: d.name.name.clone(),
             shape: (info.build)(&ps),
+            span: d.span,
+        })
+    }
+
+    /// `NAME = function("formula")`: the formula parsed with the inputs and `x` in scope.
+    /// An output's name is refused with its own message (fuzzylite would read the output's
+    /// value from an earlier evaluation), and so is an input named `x` (fuzzylite refuses
+    /// it too: `x` is the term's own variable).
+    fn function_term(&mut self, d: &ast::TermDecl) -> Option<Term> {
+        let Some(f) = &d.formula else {
+            self.error(
+                "`function` takes a quoted formula",
+                d.params_span,
+                "not a formula",
+                "write the formula in double quotes: `function(\"sin(e) / e\")`",
+            );
+            return None;
+        };
+        if self.scope.inputs.iter().any(|n| n == "x") {
+            self.error(
+                "a function term cannot be used in a system with an input named `x`",
+                f.span,
+                "`x` is ambiguous here",
+                "in a formula `x` is the term's own variable (a Sugeno term's firing strength); rename the input (fuzzylite refuses it too)",
+            );
+            return None;
+        }
+        let mut scope: Vec<&str> = self.scope.inputs.iter().map(String::as_str).collect();
+        scope.push("x");
+        let n_in = scope.len();
+        scope.extend(self.scope.outputs.iter().map(String::as_str));
+        let expr = match crate::expr::parse(&f.text, f.span.start, &scope) {
+            Ok(e) => e,
+            Err(mut ds) => {
+                for d in &mut ds {
+                    if d.message.starts_with("unknown name") {
+                        d.hint = Some(format!(
+                            "a formula reads the inputs ({}) and `x` (the firing strength)",
+                            self.scope
+                                .inputs
+                                .iter()
+                                .map(|n| format!("`{n}`"))
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ));
+                    }
+                }
+                self.diags.append(&mut ds);
+                return None;
+            }
+        };
+        let mut ok = true;
+        for (index, name, span) in expr.names() {
+            if index >= n_in {
+                self.error(
+                    format!("a function term cannot read the output `{name}`"),
+                    span,
+                    "an output",
+                    "a formula reads the inputs and `x`; fuzzylite would read the output's value from an earlier evaluation, which .fz does not model",
+                );
+                ok = false;
+            }
+        }
+        ok.then(|| Term {
+            name: d.name.name.clone(),
+            shape: Shape::Function {
+                formula: shapes::Formula { expr },
+            },
             span: d.span,
         })
     }
@@ -555,7 +663,14 @@ impl Checker<'_> {
     fn sugeno_kind(&mut self, inputs: &[VarInfo], outputs: &[VarInfo], decl: &ast::SystemDecl) -> bool {
         for v in inputs {
             for t in &v.var.terms {
-                if !t.shape.info().membership {
+                if matches!(t.shape, Shape::Function { .. }) {
+                    self.error(
+                        format!("input term `{}` is a function term", t.name),
+                        t.span,
+                        "not supported on an input",
+                        "`function(...)` is a Sugeno output term in .fz: its value is the formula at the inputs; inputs need membership functions",
+                    );
+                } else if !t.shape.info().membership {
                     self.error(
                         format!("input term `{}` is a Sugeno output shape", t.name),
                         t.span,
@@ -577,7 +692,7 @@ impl Checker<'_> {
                         format!("`{}` mixes Sugeno and Mamdani output terms", o.var.name),
                         t.span,
                         if this { "a membership function" } else { "a Sugeno term" },
-                        "an output's terms are either all Mamdani sets or all Sugeno terms (singleton, constant, linear); different outputs may differ",
+                        "an output's terms are either all Mamdani sets or all Sugeno terms (singleton, constant, linear, function); different outputs may differ",
                     );
                 }
                 if let Shape::Linear { coeffs } = &t.shape {

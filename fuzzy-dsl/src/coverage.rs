@@ -193,9 +193,11 @@ fn breakpoints(shape: &Shape) -> Vec<f64> {
         Shape::Spike { center, .. } => vec![center],
         Shape::SemiEllipse { start, end } => vec![start, 0.5 * start + 0.5 * end, end],
         Shape::Concave { end, .. } => vec![end],
-        Shape::Sigmoid { .. } | Shape::ProdSigmoid { .. } | Shape::Constant { .. } | Shape::Linear { .. } => {
-            vec![]
-        }
+        Shape::Sigmoid { .. }
+        | Shape::ProdSigmoid { .. }
+        | Shape::Constant { .. }
+        | Shape::Linear { .. }
+        | Shape::Function { .. } => vec![],
         _ => shape.params(),
     }
 }
@@ -240,7 +242,7 @@ fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
             (start < end && x >= end) || (start > end && x <= end),
         ),
         Shape::Concave { inflection, end } => (true, (inflection < end && x >= end) || (inflection > end && x <= end)),
-        Shape::Constant { .. } | Shape::Linear { .. } => (false, false),
+        Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. } => (false, false),
     }
 }
 

@@ -364,8 +364,11 @@ impl<'s> Printer<'s> {
                     self.line(1, &format!("{head} {{"), Span::new(v.span.start, open + 1));
                     let w = terms.iter().map(|t| t.name.name.len()).max().unwrap_or(0);
                     for t in terms {
-                        let ps: Vec<String> = t.params.iter().map(|n| self.num(n)).collect();
-                        let text = format!("{:w$} = {}({})", t.name.name, t.shape.name, ps.join(", "));
+                        let ps = match &t.formula {
+                            Some(f) => format!("\"{}\"", f.text.trim()),
+                            None => t.params.iter().map(|n| self.num(n)).collect::<Vec<_>>().join(", "),
+                        };
+                        let text = format!("{:w$} = {}({ps})", t.name.name, t.shape.name);
                         self.line(2, &text, t.span);
                     }
                     self.close(1, close);

@@ -253,7 +253,10 @@
 //! the output and `w_r > 0` gives `z_r`: `x` for `Singleton { x }`, `c` for
 //! `Constant { c }`, and for `Linear { coeffs }` with `n` inputs
 //! `coeffs[0] * x_0 + ... + coeffs[n-1] * x_{n-1}` (accumulated left to right from 0,
-//! clipped inputs) `+ coeffs[n]` (missing coefficients count as 0). Weighted average is
+//! clipped inputs) `+ coeffs[n]` (missing coefficients count as 0), and for
+//! `Function { formula }` the formula's [`Expr::eval`](crate::expr::Expr::eval) with the
+//! clipped inputs and `x = w_r` (IEEE arithmetic: `1/0` is `inf`, `0/0` NaN; a non-finite
+//! result makes the output its `default`, as below). Weighted average is
 //! `Σ w_r z_r / Σ w_r`, weighted sum `Σ w_r z_r` (sums in rule order); both give the
 //! `default` when `Σ w_r == 0` or the result is not finite. Sugeno results are *not*
 //! clipped to the output universe.
@@ -788,7 +791,7 @@ impl<'s> Evaluator<'s> {
             if !positive(w) {
                 continue;
             }
-            let z = sugeno_value(&terms[t].shape, &self.x);
+            let z = sugeno_value(&terms[t].shape, &self.x, w);
             sw += w;
             swz += w * z;
         }
@@ -1002,8 +1005,9 @@ fn clamp_to(v: f64, u: Universe) -> f64 {
     }
 }
 
-/// The crisp value `z` of a Sugeno term at the clipped inputs `x`.
-fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
+/// The crisp value `z` of a Sugeno term at the clipped inputs `x`, concluded with firing
+/// strength `w` (a function term's `x`).
+fn sugeno_value(shape: &Shape, inputs: &[f64], w: f64) -> f64 {
     match shape {
         Shape::Singleton { x } => *x,
         Shape::Constant { c } => *c,
@@ -1014,6 +1018,7 @@ fn sugeno_value(shape: &Shape, inputs: &[f64]) -> f64 {
             }
             acc + coeffs.get(inputs.len()).copied().unwrap_or(0.0)
         }
+        Shape::Function { formula } => formula.eval(inputs, w),
         _ => f64::NAN,
     }
 }

@@ -199,7 +199,20 @@ fn term_decl(p: P) -> ast::TermDecl {
         span: sp,
     };
     let name = it.next().map(ident).unwrap_or_else(empty);
-    let shape = it.next().map(ident).unwrap_or_else(empty);
+    let Some(next) = it.next() else {
+        return ast::TermDecl {
+            name,
+            shape: empty(),
+            params: Vec::new(),
+            params_span: sp,
+            formula: None,
+            span: sp,
+        };
+    };
+    if next.as_rule() == Rule::function_term {
+        return function_term(name, next, sp);
+    }
+    let shape = ident(next);
     let (params, params_span) = match it.next() {
         Some(ps) => {
             let psp = span(&ps);
@@ -212,6 +225,36 @@ fn term_decl(p: P) -> ast::TermDecl {
         shape,
         params,
         params_span,
+        formula: None,
+        span: sp,
+    }
+}
+
+/// `NAME = function("formula")`.
+fn function_term(name: Ident, p: P, sp: Span) -> ast::TermDecl {
+    let mut shape = Ident {
+        name: "function".to_string(),
+        span: sp,
+    };
+    let mut text = None;
+    for c in p.into_inner() {
+        match c.as_rule() {
+            Rule::kw_function => shape = ident(c),
+            Rule::formula => text = c.into_inner().next(),
+            _ => {}
+        }
+    }
+    let formula = text.map(|t| ast::Formula {
+        text: t.as_str().to_string(),
+        span: span(&t),
+    });
+    let params_span = formula.as_ref().map_or(sp, |f| f.span);
+    ast::TermDecl {
+        name,
+        shape,
+        params: Vec::new(),
+        params_span,
+        formula,
         span: sp,
     }
 }
@@ -530,6 +573,8 @@ pub(crate) fn comment_spans(text: &str) -> Option<Vec<Span>> {
                 | Rule::kw_not
                 | Rule::kw_activation
                 | Rule::comparator
+                | Rule::formula
+                | Rule::kw_function
         ) || is_keyword(p.as_rule())
         {
             out.push((p.as_span().start(), p.as_span().end()));
@@ -632,6 +677,8 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::term_block => "a term block `{ NAME = shape(...) ... }`",
         Rule::term_def => "a term definition `NAME = shape(...)`",
         Rule::params => "parameters",
+        Rule::function_term | Rule::kw_function => "`function(\"formula\")`",
+        Rule::formula => "a quoted formula `\"sin(e) / e\"`",
         Rule::table_body | Rule::table_line | Rule::word => "a table line",
         Rule::disjunction | Rule::conjunction | Rule::negation => "a condition (`VAR is TERM`)",
         Rule::is_test => "a test `VAR is TERM`",

@@ -77,6 +77,8 @@ pub enum Params {
     Pairs,
     /// One coefficient per input, then the constant; at least one number.
     Coefficients,
+    /// A quoted formula instead of numbers (`function("sin(e) / e")`).
+    Formula,
 }
 
 impl Params {
@@ -84,7 +86,7 @@ impl Params {
     pub fn count(self) -> Option<usize> {
         match self {
             Params::Named(names) => Some(names.len()),
-            Params::Pairs | Params::Coefficients => None,
+            Params::Pairs | Params::Coefficients | Params::Formula => None,
         }
     }
 }
@@ -790,6 +792,26 @@ pub static SHAPES: &[ShapeInfo] = &[
         fll: foreign("Linear", &[], "c1 ... cn c0"),
         build: |p| Shape::Linear { coeffs: p.to_vec() },
     },
+    ShapeInfo {
+        keyword: "function",
+        params: Params::Formula,
+        signature: "function(\"formula\"): an expression of the inputs (by name) and x, e.g. function(\"sin(e) / e\")",
+        example: &[],
+        piecewise_linear: false,
+        membership: false,
+        sugeno: true,
+        rules: &[],
+        peak: Peak::None,
+        spread: &[],
+        // fuzzylite's `Function`: the importers and exporters handle it by hand (its one
+        // parameter is text, not numbers).
+        fis: None,
+        fcl: None,
+        fll: None,
+        build: |_| Shape::Function {
+            formula: Formula::nan(),
+        },
+    },
 ];
 
 const PI_ORDER: &str = "a pi_shape's points must satisfy a < b <= c < d";
@@ -804,6 +826,43 @@ const TWO_SIGMOIDS: &[Spread] = &[
         width: Width::InverseOf(2),
     },
 ];
+
+/// The formula of a [`Shape::Function`]: an expression over the system's inputs (scope
+/// index `i` is input `i`) and `x` (index: the number of inputs). Two formulas are equal
+/// when they are the same expression, wherever they were written.
+#[derive(Debug, Clone)]
+pub struct Formula {
+    /// The parsed expression.
+    pub expr: crate::expr::Expr,
+}
+
+impl PartialEq for Formula {
+    fn eq(&self, other: &Formula) -> bool {
+        self.expr.same_as(&other.expr)
+    }
+}
+
+impl Formula {
+    /// The formula `nan` (what the table's `build` gives: a function term's formula comes
+    /// from the checker, never from numbers).
+    pub fn nan() -> Formula {
+        Formula {
+            expr: crate::expr::Expr {
+                kind: crate::expr::Kind::Const(crate::expr::Const::Nan),
+                span: crate::model::Span::new(0, 0),
+            },
+        }
+    }
+
+    /// The value with the (clipped) inputs `inputs` and `x`: [`crate::expr::Expr::eval`]
+    /// of the inputs followed by `x`.
+    pub fn eval(&self, inputs: &[f64], x: f64) -> f64 {
+        let mut vars = Vec::with_capacity(inputs.len() + 1);
+        vars.extend_from_slice(inputs);
+        vars.push(x);
+        self.expr.eval(&vars)
+    }
+}
 
 /// Membership function shapes. Parameters are validated by the checker: ordered where an
 /// order is required, finite, and widths strictly positive.
@@ -1021,6 +1080,14 @@ pub enum Shape {
         /// One coefficient per input, in declaration order, then the constant term.
         coeffs: Vec<f64>,
     },
+    /// Sugeno output `formula(inputs, x)`: fuzzylite's `Function` term. The formula reads
+    /// the inputs by name (clipped to their universes, as a linear term's) and `x`, the
+    /// rule's firing strength (fuzzylite evaluates a Sugeno term's membership at the
+    /// activation degree).
+    Function {
+        /// The formula.
+        formula: Formula,
+    },
 }
 
 impl Shape {
@@ -1050,6 +1117,7 @@ impl Shape {
             Shape::Singleton { .. } => 20,
             Shape::Constant { .. } => 21,
             Shape::Linear { .. } => 22,
+            Shape::Function { .. } => 23,
         };
         &SHAPES[index]
     }
@@ -1111,7 +1179,7 @@ impl Shape {
             Shape::Binary { start, direction } => Mf::Binary(start, direction),
             Shape::Points { ref points } => Mf::Pts(points),
             Shape::Singleton { x } => Mf::Single(x),
-            Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
+            Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. } => Mf::None,
         }
     }
 
@@ -1155,6 +1223,7 @@ impl Shape {
             Shape::Singleton { x } => vec![*x],
             Shape::Constant { c } => vec![*c],
             Shape::Linear { coeffs } => coeffs.clone(),
+            Shape::Function { .. } => Vec::new(),
         }
     }
 }

@@ -245,14 +245,11 @@ fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> Str
     let width = v.terms.iter().map(|t| t.name.len()).max().unwrap_or(0);
     let mut out = format!("{head} {{\n");
     for t in &v.terms {
-        let ps: Vec<String> = t.shape.params().into_iter().map(number).collect();
-        let _ = writeln!(
-            out,
-            "        {} = {}({})",
-            pad(&t.name, width),
-            t.shape.keyword(),
-            ps.join(", ")
-        );
+        let ps = match &t.shape {
+            Shape::Function { formula } => format!("\"{}\"", formula.expr.to_text()),
+            shape => shape.params().into_iter().map(number).collect::<Vec<_>>().join(", "),
+        };
+        let _ = writeln!(out, "        {} = {}({ps})", pad(&t.name, width), t.shape.keyword());
     }
     out.push_str("    }\n");
     out

@@ -632,6 +632,29 @@ fn tsukamoto_terms_match_pyfuzzylite() {
     assert!(fll_err(&inverse).contains("inverse Tsukamoto inference"));
 }
 
+/// fuzzylite's `Function` terms as Sugeno outputs (`tests/data/fuzzylite/function_terms.fll`,
+/// our own engine): formulas of the inputs and of `x` (the activation degree), 0/0 at
+/// `a = 0` (NaN, so the output's `default: nan`), against pyfuzzylite 8.0.6
+/// (`python3 tools/fuzzylite_reference.py fuzzy-dsl/tests/data/fuzzylite/function_terms.fll`):
+/// 281 points within 1e-9 of the range (measured: see the test's stderr).
+#[test]
+fn function_terms_match_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/function_terms.fll")).unwrap();
+    let m = fll(&text);
+    let s = &m.systems[0];
+    assert!(s.outputs[0]
+        .var
+        .terms
+        .iter()
+        .take(4)
+        .all(|t| matches!(t.shape, fuzzy_dsl::model::Shape::Function { .. })));
+    assert_matches_pyfuzzylite("function_terms", 281, 1e-9);
+    // The formulas survive .fz text.
+    let fz_text = fuzzy_dsl::show::model_text(&m);
+    assert!(fz_text.contains(r#"sinc  = function("sin(a) / a")"#), "{fz_text}");
+    same_outputs(s, &fz(&fz_text).systems[0], 300);
+}
+
 /// Evaluate `tests/data/fuzzylite/NAME.fll` at every row of `NAME.expected.csv` (written
 /// by `tools/fuzzylite_reference.py`: the inputs, then every output), in row order with one
 /// evaluator, and assert every output within `tol` of its range (NaN equals NaN) on `rows`

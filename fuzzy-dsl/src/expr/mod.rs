@@ -336,6 +336,18 @@ impl Expr {
         out
     }
 
+    /// Every variable the expression reads, in the order written: its scope index, its
+    /// name and where it is.
+    pub fn names(&self) -> Vec<(usize, String, Span)> {
+        let mut out = Vec::new();
+        self.visit(&mut |e| {
+            if let Kind::Var { index, name } = &e.kind {
+                out.push((*index, name.clone(), e.span));
+            }
+        });
+        out
+    }
+
     /// Call `f` on every node, parents before children.
     fn visit(&self, f: &mut impl FnMut(&Expr)) {
         f(self);

@@ -623,6 +623,7 @@ impl Block {
             },
             params,
             params_span,
+            formula: None,
             span: t.span,
         })
     }

@@ -907,6 +907,7 @@ impl<'t> Importer<'t> {
             },
             params,
             params_span,
+            formula: None,
             span: e.line,
         })
     }

@@ -323,12 +323,12 @@ impl<'t> Importer<'t> {
         for b in blocks {
             match b.kind {
                 Kind::Input => {
-                    if let Some(v) = self.variable(b, true, &inputs, &outputs) {
+                    if let Some(v) = self.variable(b, true) {
                         items.push(Item::Input(v.0));
                     }
                 }
                 Kind::Output => {
-                    if let Some((v, agg, defuzz)) = self.variable(b, false, &inputs, &outputs) {
+                    if let Some((v, agg, defuzz)) = self.variable(b, false) {
                         out_settings.push((v.name.name.clone(), agg, defuzz));
                         items.push(Item::Output(v));
                     }
@@ -597,8 +597,6 @@ impl<'t> Importer<'t> {
         &mut self,
         b: &Block<'t>,
         input: bool,
-        inputs: &[String],
-        outputs: &[String],
     ) -> Option<(ast::VarDecl, Option<ast::Setting>, Option<ast::Setting>)> {
         let before = self.error_count();
         let block = if input { "InputVariable" } else { "OutputVariable" };
@@ -652,7 +650,7 @@ impl<'t> Importer<'t> {
                 "aggregation" if !input => agg = self.norm(l, "aggregation", false),
                 "defuzzifier" if !input => defuzz = self.defuzzifier(l),
                 "term" => {
-                    if let Some(t) = self.term(l, inputs, outputs) {
+                    if let Some(t) = self.term(l) {
                         terms.push(t);
                     }
                 }
@@ -874,7 +872,7 @@ impl<'t> Importer<'t> {
     }
 
     /// `term: name Class parameters...`.
-    fn term(&mut self, l: &Line<'t>, inputs: &[String], outputs: &[String]) -> Option<ast::TermDecl> {
+    fn term(&mut self, l: &Line<'t>) -> Option<ast::TermDecl> {
         let words = l.value.words();
         let (Some(name), Some(class)) = (words.first().copied(), words.get(1).copied()) else {
             self.error(
@@ -890,18 +888,25 @@ impl<'t> Importer<'t> {
             .sub(class.start + class.text.len() - l.value.start, l.value.text.len())
             .trim();
         if class.text == "Function" {
-            // Check the formula now, so a typo is reported where it is.
-            let mut scope: Vec<&str> = inputs.iter().chain(outputs).map(String::as_str).collect();
-            scope.push("x");
-            match crate::expr::parse(rest.text, rest.start, &scope) {
-                Err(mut ds) => self.diags.append(&mut ds),
-                Ok(_) => self.unsupported(
-                    "the term `Function` (an expression term)",
-                    class.span(),
-                    "the expression language exists (fuzzy_dsl::expr) but terms cannot use it yet; see issue 11",
-                ),
-            }
-            return None;
+            // The checker parses the formula (inputs and `x` in scope), located in this file.
+            return Some(ast::TermDecl {
+                name: self.ident(name),
+                shape: Ident {
+                    name: "function".to_string(),
+                    span: class.span(),
+                },
+                params: Vec::new(),
+                params_span: if rest.text.is_empty() {
+                    class.span()
+                } else {
+                    rest.span()
+                },
+                formula: Some(ast::Formula {
+                    text: rest.text.to_string(),
+                    span: rest.span(),
+                }),
+                span: l.line.span(),
+            });
         }
         let Some((shape, order)) = term_spec(class.text) else {
             let known = super::TERMS.contains(&class.text);
@@ -974,6 +979,7 @@ impl<'t> Importer<'t> {
             } else {
                 rest.span()
             },
+            formula: None,
             span: l.line.span(),
         })
     }
