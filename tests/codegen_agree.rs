@@ -17,7 +17,8 @@
 //! outputs with operators of their own (`structure.fz`: a hybrid Mamdani/Sugeno system, and a
 //! grid-shaped system that the grid strategy leaves to the general one because an output sets
 //! its own, a chained system whose rules read outputs, Tsukamoto outputs, and outputs with
-//! state).
+//! state), and function terms as Sugeno outputs (`functions.fz`: the formulas' generated
+//! Rust, bit for bit).
 
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::{Shape, System};
@@ -45,6 +46,9 @@ mod hedges {
 }
 mod activation {
     fuzzy::fuzzy!("fixtures/activation.fz");
+}
+mod functions {
+    fuzzy::fuzzy!("fixtures/functions.fz");
 }
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
@@ -386,6 +390,15 @@ agree!(
     "chained",
     [0, 1],
     [third, second, first]
+);
+
+agree!(
+    functions,
+    "fixtures/functions.fz",
+    functions::functions,
+    "functions",
+    [0, 1],
+    [wave, total]
 );
 
 /// Outputs with state (`lock_previous`): the generated `State::infer`, step after step, agrees

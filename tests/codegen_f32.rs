@@ -60,6 +60,9 @@ mod grids {
 mod structure {
     fuzzy::fuzzy!("fixtures/structure.fz", float = f32);
 }
+mod functions {
+    fuzzy::fuzzy!("fixtures/functions.fz", float = f32);
+}
 
 /// The unit roundoff of `f32`.
 const U32: f64 = 1.0 / (1u64 << 24) as f64;
@@ -280,6 +283,13 @@ const CASES: &[Case] = &[
         "chained",
         [0, 1],
         [third, second, first]
+    ),
+    case!(
+        "fixtures/functions.fz",
+        functions::functions,
+        "functions",
+        [0, 1],
+        [wave, total]
     ),
     // Outputs with state: `State::infer` step after step, as the one interpreter
     // `Evaluator` of `check` walks the same points (each thread its own state).

@@ -56,9 +56,13 @@ impl Grid {
     /// emitter) is written for those.
     pub(crate) fn detect(sys: &System) -> Option<Grid> {
         let n = sys.inputs.len();
-        // The grid strategies assume one set of operators for every output, and no
-        // Tsukamoto output.
+        // The grid strategies assume one set of operators for every output, no Tsukamoto
+        // output and no function term (their tables hold numbers, not formulas).
         if !classic_operators(&sys.ops) || sys.has_output_ops() || (0..sys.outputs.len()).any(|o| sys.is_tsukamoto(o)) {
+            return None;
+        }
+        let formula = |o: &crate::model::Output| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. }));
+        if sys.outputs.iter().any(formula) {
             return None;
         }
         if n == 0 || n > MAX_INPUTS || !sys.inputs.iter().all(Variable::is_triangular_partition) {

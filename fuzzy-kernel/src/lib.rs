@@ -38,6 +38,12 @@ pub use ops::{
     MAX_TOLERANCE,
 };
 pub use pwl::Seg;
+
+/// The `libm` crate the kernel computes with: generated code reaches it here
+/// (`::fuzzy::kernel::libm`) for the functions of `.fz` formulas, so that it calls exactly
+/// the functions the interpreter does.
+#[doc(hidden)]
+pub use libm;
 pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 
 /// The three defuzzification paths of a Mamdani output.

@@ -260,7 +260,11 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
         .collect::<Vec<_>>();
     let uses_x = sys.outputs.iter().enumerate().any(|(o, out)| {
         sys.output_ops(o).defuzzifier.is_sugeno()
-            && out.var.terms.iter().any(|t| matches!(t.shape, Shape::Linear { .. }))
+            && out
+                .var
+                .terms
+                .iter()
+                .any(|t| matches!(t.shape, Shape::Linear { .. } | Shape::Function { .. }))
     });
     let (xfield, xinit) = if uses_x {
         (
@@ -374,6 +378,7 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
                     let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
                     quote!((0.0 #(#parts)* + #k))
                 }
+                Shape::Function { formula } => function_value(formula, n_in, ft),
                 _ => {
                     let ty = ft.ty();
                     quote!(#ty::NAN)
@@ -566,4 +571,28 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize, ft: FloatType)
         }
     };
     (prelude, quote!(#value kernel::finish(v, #lo, #hi, #default)))
+}
+
+/// A function term's value, written by [`crate::expr::Expr::emit`] over the clipped inputs
+/// `f.x[i]` and the firing strength `w` (the formula's `x`): the interpreter's
+/// [`crate::shapes::Formula::eval`] bit for bit in `f64`. With `f32` the formula is computed
+/// in `f64` from the `f32` values (the `libm` functions exist in `f64` only) and rounded.
+fn function_value(formula: &crate::shapes::Formula, n_in: usize, ft: FloatType) -> TokenStream {
+    let libm = quote!(::fuzzy::kernel::libm);
+    let widen = |t: TokenStream| match ft {
+        FloatType::F64 => t,
+        FloatType::F32 => quote!((#t as f64)),
+    };
+    let mut vars: Vec<TokenStream> = (0..n_in)
+        .map(|i| {
+            let il = usize_lit(i);
+            widen(quote!(f.x[#il]))
+        })
+        .collect();
+    vars.push(widen(quote!(w)));
+    let e = formula.expr.emit(&libm, &vars);
+    match ft {
+        FloatType::F64 => quote!((#e)),
+        FloatType::F32 => quote!(((#e) as f32)),
+    }
 }
