@@ -588,7 +588,7 @@ impl Checker<'_> {
                     format!("a function term cannot read the output `{name}`"),
                     span,
                     "an output",
-                    "a formula reads the inputs and `x`; fuzzylite would read the output's value from an earlier evaluation, which .fz does not model",
+                    "a formula reads the inputs and `x`; fuzzylite reads an output's current value (from this evaluation for an output declared before, else from the previous one), which .fz does not model",
                 );
                 ok = false;
             }
@@ -820,7 +820,7 @@ impl Checker<'_> {
         let (msg, hint) = match (sugeno, output) {
             (true, None) => (
                 "a Sugeno system needs weighted_average or weighted_sum".to_string(),
-                "its outputs are singleton/constant/linear terms".to_string(),
+                "its outputs are singleton, constant, linear or function terms (a function term is a Sugeno output in .fz, never a membership function)".to_string(),
             ),
             (false, None) => (
                 "weighted_average and weighted_sum are for Sugeno systems".to_string(),

@@ -653,6 +653,80 @@ fn function_terms_match_pyfuzzylite() {
     let fz_text = fuzzy_dsl::show::model_text(&m);
     assert!(fz_text.contains(r#"sinc  = function("sin(a) / a")"#), "{fz_text}");
     same_outputs(s, &fz(&fz_text).systems[0], 300);
+    same_outputs(s, &fll(&export(&m, Format::Fll).unwrap()).systems[0], 300);
+}
+
+/// Function terms written in `.fz` (`tests/data/fuzzylite/function_export.fz`), exported to
+/// FLL in fuzzylite's dialect of formulas and evaluated there by pyfuzzylite 8.0.6
+/// (`function_export.expected.csv`, the commands in the file's header): the `.fz` model and
+/// its FLL export both agree within 1e-9 of the range on 281 points; the FIS and FCL
+/// exports (fuzzylite's `'function',[...]` and `Function ...` forms) read back to the same
+/// outputs; a function fuzzylite lacks is refused by name.
+#[test]
+fn function_terms_export_in_fuzzylites_dialect() {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let m = fz(&std::fs::read_to_string(dir.join("function_export.fz")).unwrap());
+    let csv = std::fs::read_to_string(dir.join("function_export.expected.csv")).unwrap();
+    let worst = matches_csv(&m.systems[0], &csv, 281, 1e-9);
+    eprintln!("function_export (.fz): worst difference {worst:.1e} of the range");
+    let text = export(&m, Format::Fll).unwrap();
+    assert!(
+        text.contains("term: tail Function ((!neq(b, 0)) + (max(a, 2 * b) / 10)) - (fabs(b) ^ 0.5)"),
+        "{text}"
+    );
+    let back = fll(&text);
+    let worst = matches_csv(&back.systems[0], &csv, 281, 1e-9);
+    eprintln!("function_export (FLL export): worst difference {worst:.1e} of the range");
+    // (`default nan` is left out here: the FIS export writes it as a `% fz: default = NaN`
+    // comment its importer does not read back, a limitation of its own.)
+    let m = fz(&std::fs::read_to_string(dir.join("function_export.fz"))
+        .unwrap()
+        .replace("default nan", "default 0"));
+    for format in [Format::Fis, Format::Fcl] {
+        let text = export(&m, format).unwrap();
+        assert!(text.contains("fmod((~exp(~(b ^ 2))) * cos(a / 3), 0.7)"), "{text}");
+        let (again, _) = load_as(format, "f", text.as_bytes(), exact()).unwrap_or_else(|e| panic!("{}", e.render()));
+        same_outputs(&m.systems[0], &again.systems[0], 300);
+    }
+    let hypot = std::fs::read_to_string(dir.join("function_export.fz"))
+        .unwrap()
+        .replace("max(a, 2 * b)", "hypot(a, 2 * b)");
+    let e = export(&fz(&hypot), Format::Fll).unwrap_err().to_string();
+    assert!(
+        e.contains("the function term `tail` of `y`: fuzzylite has no `hypot`"),
+        "{e}"
+    );
+}
+
+/// Evaluate `sys` at every row of a pyfuzzylite CSV (the inputs, then every output) in row
+/// order with one evaluator; assert every output within `tol` of its range (NaN equals NaN)
+/// on `rows` rows, and return the worst difference.
+fn matches_csv(sys: &System, csv: &str, rows: usize, tol: f64) -> f64 {
+    let n = sys.inputs.len();
+    let mut ev = fuzzy_dsl::interpret::Evaluator::new(sys);
+    let mut worst: f64 = 0.0;
+    let mut seen = 0;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+        let got = ev.evaluate(&v[..n]).unwrap();
+        for (o, out) in sys.outputs.iter().enumerate() {
+            let range = out.var.universe.hi - out.var.universe.lo;
+            let (g, w) = (got[o], v[n + o]);
+            if g.is_nan() && w.is_nan() {
+                continue;
+            }
+            worst = worst.max((g - w).abs() / range);
+            assert!(
+                (g - w).abs() <= tol * range,
+                "at {:?}: `{}` is {g} in fz, {w} in pyfuzzylite",
+                &v[..n],
+                out.var.name
+            );
+        }
+        seen += 1;
+    }
+    assert_eq!(seen, rows);
+    worst
 }
 
 /// Evaluate `tests/data/fuzzylite/NAME.fll` at every row of `NAME.expected.csv` (written

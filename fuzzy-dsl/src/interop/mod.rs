@@ -137,6 +137,16 @@ pub fn export(model: &Model, format: Format) -> Result<String, ExportError> {
     }
 }
 
+/// A function term's formula in fuzzylite's syntax ([`crate::expr::Expr::to_fuzzylite`]),
+/// as the FLL and fuzzylite's FIS and FCL dialects write it after `Function`, or why it has
+/// none.
+pub(crate) fn function_text(formula: &crate::shapes::Formula, term: &str, var: &str) -> Result<String, String> {
+    formula
+        .expr
+        .to_fuzzylite()
+        .map_err(|f| format!("the function term `{term}` of `{var}`: fuzzylite has no `{f}`"))
+}
+
 /// MATLAB and fuzzylite allow two terms of a variable to share a name (MATLAB's juggler
 /// names all nine output terms `out1mf`); `.fz` does not. Every later duplicate is renamed
 /// `NAME_2`, `NAME_3`, … (skipping names in use), with a warning at its name: `what_rules`

@@ -202,6 +202,12 @@ fn variable_fcl(out: &mut String, v: &Variable, refuse: &dyn Fn(String) -> Expor
     let u = v.universe;
     let _ = writeln!(out, "    RANGE := ({} .. {});", num(u.lo), num(u.hi));
     for t in &v.terms {
+        if let Shape::Function { formula } = &t.shape {
+            // fuzzylite's FclExporter's form (IEC 61131-7 has no such term).
+            let text = crate::interop::function_text(formula, &t.name, &v.name).map_err(refuse)?;
+            let _ = writeln!(out, "    TERM {} := Function {text};", t.name);
+            continue;
+        }
         let body = term_fcl(&t.shape, u)
             .ok_or_else(|| refuse(format!("the {} term `{}` of `{}`", t.shape.keyword(), t.name, v.name)))?;
         let _ = writeln!(out, "    TERM {} := {body};", t.name);

@@ -139,6 +139,8 @@ enum Body {
     Shape(Ident, Vec<Number>, Span),
     /// `value`.
     Singleton(Number),
+    /// `Function formula` (fuzzylite's), with the keyword.
+    Formula(Ident, ast::Formula),
 }
 
 /// A `FUZZIFY` or `DEFUZZIFY` block.
@@ -598,6 +600,19 @@ impl Block {
     fn term(&mut self, t: &RawTerm, lo: f64, hi: f64) -> Option<ast::TermDecl> {
         let (keyword, params, params_span, shape_span) = match &t.body {
             Body::Singleton(n) => ("singleton", vec![*n], n.span, n.span),
+            Body::Formula(kw, f) => {
+                return Some(ast::TermDecl {
+                    name: t.name.clone(),
+                    shape: Ident {
+                        name: "function".to_string(),
+                        span: kw.span,
+                    },
+                    params: Vec::new(),
+                    params_span: f.span,
+                    formula: Some(f.clone()),
+                    span: t.span,
+                })
+            }
             Body::Points(pts, sp) => {
                 let (k, ps) = point_shape(pts, lo, hi, *sp);
                 (k, ps, *sp, *sp)
@@ -908,6 +923,16 @@ fn raw_term(p: P) -> RawTerm {
                 .collect();
             Body::Points(pts, bsp)
         }
+        Some(b) if b.as_rule() == Rule::function_call => {
+            let mut parts = b.into_inner();
+            let kw = parts.next().map_or(name.clone(), |n| ident(&n));
+            let (text, fsp) = parts.next().map_or((String::new(), kw.span), |f| {
+                let t = f.as_str();
+                let start = f.as_span().start();
+                (t.trim_end().to_string(), Span::new(start, start + t.trim_end().len()))
+            });
+            Body::Formula(kw, ast::Formula { text, span: fsp })
+        }
         Some(b) if b.as_rule() == Rule::shape_call => {
             let mut parts = b.into_inner();
             let shape = parts.next().map_or(name.clone(), |n| ident(&n));
@@ -957,7 +982,7 @@ fn fll_class(s: &ShapeInfo) -> Option<Foreign> {
 /// Whether an output term makes its system Sugeno: a singleton, or a Sugeno-only shape.
 fn is_sugeno_term(body: &Body) -> bool {
     match body {
-        Body::Singleton(_) => true,
+        Body::Singleton(_) | Body::Formula(..) => true,
         Body::Shape(name, ..) => shape_spec(&name.name)
             .and_then(|(keyword, _)| crate::shapes::lookup(keyword))
             .is_some_and(|s| !s.membership),
@@ -983,6 +1008,7 @@ fn derived_universe(terms: &[RawTerm]) -> (f64, f64) {
         match &t.body {
             Body::Points(pts, _) => xs.extend(pts.iter().map(|p| p.0.value)),
             Body::Singleton(n) => xs.push(n.value),
+            Body::Formula(..) => {}
             Body::Shape(name, ps, _) => {
                 let spec = shape_spec(&name.name);
                 let ps: Vec<f64> = ps.iter().map(|n| n.value).collect();
@@ -1096,6 +1122,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::enabled_def | Rule::kw_enabled => "`ENABLED`",
         Rule::point_list | Rule::point => "a point `(x, y)`",
         Rule::shape_call => "a shape (`trian 0 5 10`)",
+        Rule::function_call | Rule::kw_function => "a function (`Function sin(x) / x`)",
         Rule::operator_def | Rule::operator_key => "an operator (`AND : MIN;`)",
         Rule::rule | Rule::kw_rule => "a rule (`RULE 1 : IF ... THEN ...;`)",
         Rule::rule_label => "a rule number",

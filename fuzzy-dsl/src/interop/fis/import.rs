@@ -862,6 +862,9 @@ impl<'t> Importer<'t> {
             return None;
         };
         let params = cur.remaining();
+        if ty.eq_ignore_ascii_case("function") {
+            return self.function_mf(&name, name_span, ty_span, params, e.line);
+        }
         let (ps, params_span) = self.vector(params, "the parameters")?;
         let lower = ty.to_ascii_lowercase();
         let Some(ty_info) = mf_type(&lower) else {
@@ -909,6 +912,46 @@ impl<'t> Importer<'t> {
             params_span,
             formula: None,
             span: e.line,
+        })
+    }
+
+    /// `MFk='name':'function',[formula]`: fuzzylite's FisExporter writes a `Function` term
+    /// so, its formula in the brackets (the checker parses it, located in this file).
+    fn function_mf(
+        &mut self,
+        name: &str,
+        name_span: Span,
+        ty_span: Span,
+        params: Piece<'t>,
+        line: Span,
+    ) -> Option<ast::TermDecl> {
+        let inner = params.text.strip_prefix('[').and_then(|s| s.strip_suffix(']'));
+        let Some(inner) = inner else {
+            self.error(
+                "a function's formula must be in brackets",
+                params.span(),
+                "expected [formula]",
+                "fuzzylite writes MF1='f':'function',[sin(x)/x]",
+            );
+            return None;
+        };
+        let formula = params.sub(1, 1 + inner.len()).trim();
+        Some(ast::TermDecl {
+            name: Ident {
+                name: sanitize_name(name),
+                span: name_span,
+            },
+            shape: Ident {
+                name: "function".to_string(),
+                span: ty_span,
+            },
+            params: Vec::new(),
+            params_span: formula.span(),
+            formula: Some(ast::Formula {
+                text: formula.text.to_string(),
+                span: formula.span(),
+            }),
+            span: line,
         })
     }
 
