@@ -548,15 +548,6 @@ impl Checker<'_> {
             );
             return None;
         };
-        if self.scope.inputs.iter().any(|n| n == "x") {
-            self.error(
-                "a function term cannot be used in a system with an input named `x`",
-                f.span,
-                "`x` is ambiguous here",
-                "in a formula `x` is the term's own variable (a Sugeno term's firing strength); rename the input (fuzzylite refuses it too)",
-            );
-            return None;
-        }
         let mut scope: Vec<&str> = self.scope.inputs.iter().map(String::as_str).collect();
         scope.push("x");
         let n_in = scope.len();
@@ -581,6 +572,15 @@ impl Checker<'_> {
                 return None;
             }
         };
+        if self.scope.inputs.iter().any(|n| n == "x") {
+            self.error(
+                "a function term cannot be used in a system with an input named `x`",
+                f.span,
+                "`x` is ambiguous here",
+                "in a formula `x` is the term's own variable (a Sugeno term's firing strength); rename the input (fuzzylite refuses it too)",
+            );
+            return None;
+        }
         let mut ok = true;
         for (index, name, span) in expr.names() {
             if index >= n_in {

@@ -792,6 +792,8 @@ fn hint_for(expected: &[&str]) -> &'static str {
         "each table row is the row term followed by one cell per column, on one line"
     } else if has("a universe") {
         "declare variables as `input NAME in [lo, hi] = triangles(A, B, C)` or with a `{ ... }` term block"
+    } else if has("a quoted formula") {
+        "a function term's formula is written in double quotes, on one line: `f = function(\"sin(e) / e\")`"
     } else if has("a number") {
         "numbers are written like 1, -0.5, 2.5e-3 or 2/3"
     } else if has("`then`") {

@@ -1240,6 +1240,13 @@ mod tests {
     /// A one-term system using `info`'s example: on the input for membership functions,
     /// on the output of a Sugeno system for Sugeno-only terms.
     fn source(info: &ShapeInfo) -> String {
+        if info.params == Params::Formula {
+            // A formula of the input (`x` is the term's own variable, so the input is `e`).
+            return format!(
+                "system s {{\n input e in [-10, 10] = triangles(n, p)\n output y in [-10, 10] {{ t = {}(\"e / 2 + x\") }}\n defuzzifier = weighted_average\n if e is p then y is t\n}}\n",
+                info.keyword
+            );
+        }
         let term = format!("t = {}({})", info.keyword, numbers(info.example));
         if info.membership {
             format!(
@@ -1328,7 +1335,9 @@ mod tests {
         let src = "system s { input x in [-10, 10] { t = blob(1) } output y in [0, 1] = triangles(lo, hi) if x is t then y is hi }";
         let errors = crate::load("t.fz", src).unwrap_err().render();
         assert!(errors.contains(&keyword_list()), "{errors}");
-        assert!(keyword_list().starts_with("triangle, trapezoid, ") && keyword_list().ends_with(" and linear"));
+        assert!(
+            keyword_list().starts_with("triangle, trapezoid, ") && keyword_list().ends_with(", linear and function")
+        );
     }
 
     /// Every entry with a name in another format survives export and import in that format.

@@ -132,6 +132,17 @@ fn mutated_fz_files() {
 }
 
 #[test]
+fn mutated_function_terms() {
+    run_mutations("tests/fixtures/functions.fz", "fz", 0x5851_f42d_4c95_7f2d, "a=3,b=-0.5");
+    run_mutations(
+        "fuzzy-dsl/tests/data/fuzzylite/function_terms.fll",
+        "fll",
+        0x1405_7b7e_f767_814f,
+        "a=3,b=-0.5",
+    );
+}
+
+#[test]
 fn mutated_fis_files() {
     run_mutations(
         "fuzzy-dsl/tests/data/fis/tipper.fis",

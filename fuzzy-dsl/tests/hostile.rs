@@ -173,6 +173,37 @@ fn deep_nesting_is_a_located_error() {
     check_fails("deep.fcl", fcl.as_bytes(), "limit of 64 levels", "12:174");
 }
 
+/// A function term's formula nesting 5,000 levels deep, or chaining 100,000 operations, is
+/// one located error through the CLI renderer (in `.fz` and in FLL), not a stack overflow.
+#[test]
+fn deep_formulas_are_located_errors() {
+    let fz_file = |formula: &str| {
+        format!(
+            "system s {{\n  input e in [0, 1] = triangles(lo, hi)\n  output u in [-1, 1] {{\n    f = function(\"{formula}\")\n  }}\n  defuzzifier = weighted_average\n  if e is hi then u is f\n}}\n"
+        )
+        .into_bytes()
+    };
+    let deep = format!("{}e{}", "(".repeat(5_000), ")".repeat(5_000));
+    check_fails(
+        "deep_formula.fz",
+        &fz_file(&deep),
+        "the expression nests more than 64 levels deep",
+        "4:83",
+    );
+    let long = vec!["e"; 100_000].join(" + ");
+    check_fails("long_formula.fz", &fz_file(&long), "1024", "4:");
+    let fll = format!(
+        "Engine: s\nInputVariable: e\n  range: 0 1\n  term: hi Ramp 0 1\nOutputVariable: u\n  range: -1 1\n  defuzzifier: WeightedAverage\n  term: f Function {}\nRuleBlock:\n  rule: if e is hi then u is f\n",
+        "~".repeat(3_000) + "e"
+    );
+    check_fails(
+        "deep_formula.fll",
+        fll.as_bytes(),
+        "nests more than 64 levels deep",
+        "8:",
+    );
+}
+
 // ---- item 3: large files --------------------------------------------------------------
 
 #[test]

@@ -567,12 +567,13 @@ impl<'t> Importer<'t> {
         }
     }
 
-    /// `WeightedAverage TakagiSugeno` (or `WeightedSum`) on terms that are not Constant or
-    /// Linear is fuzzylite's inverse Tsukamoto (`z = μ(w)`), which the model does not have.
+    /// `WeightedAverage TakagiSugeno` (or `WeightedSum`) on terms that are not Constant,
+    /// Linear or Function is fuzzylite's inverse Tsukamoto (`z = μ(w)`), which the model
+    /// does not have.
     fn inverse_tsukamoto(&mut self, b: &Block<'t>, terms: &[ast::TermDecl]) {
         let sugeno = terms
             .iter()
-            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear"));
+            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear" | "function"));
         if sugeno || terms.is_empty() {
             return;
         }
@@ -581,9 +582,9 @@ impl<'t> Importer<'t> {
             if let [name, ty] = words.as_slice() {
                 if name.text.starts_with("Weighted") && ty.text == "TakagiSugeno" {
                     self.unsupported(
-                        "inverse Tsukamoto inference (`TakagiSugeno` on terms that are not Constant or Linear)",
+                        "inverse Tsukamoto inference (`TakagiSugeno` on terms that are not Constant, Linear or Function)",
                         ty.span(),
-                        "write `Tsukamoto` (or `Automatic`) for monotone terms, or use Constant and Linear terms",
+                        "write `Tsukamoto` (or `Automatic`) for monotone terms, or use Constant, Linear and Function terms",
                     );
                 }
             }

@@ -1,0 +1,92 @@
+//! Function terms (`f = function("formula")`) under hostile input: every truncation and
+//! seeded mutations of a formula either load (and then evaluate, print and format without
+//! a panic) or give located errors, in `.fz` and in fuzzylite's FLL.
+
+use fuzzy_dsl::interop::{load_as, Format, ImportOptions};
+use proptest::prelude::*;
+
+const FZ: &str = include_str!("../../tests/fixtures/functions.fz");
+const FLL: &str = include_str!("data/fuzzylite/function_terms.fll");
+
+/// `text` loads as `format` or fails with errors inside it; a model that loads evaluates at
+/// a few points, prints as `.fz` that loads again, and its source formats.
+fn never_panics(format: Format, text: &str) -> Result<(), TestCaseError> {
+    match load_as(format, "m", text.as_bytes(), ImportOptions::default()) {
+        Err(e) => {
+            prop_assert!(e.has_errors());
+            for d in &e.items {
+                prop_assert!(d.span.start <= d.span.end && d.span.end <= text.len(), "{:?}", d.span);
+            }
+            let _ = e.render();
+        }
+        Ok((m, _)) => {
+            for s in &m.systems {
+                let mut ev = fuzzy_dsl::interpret::Evaluator::new(s);
+                for x in [0.0, 0.5, -1.0, 7.25, f64::NAN] {
+                    let _ = ev.evaluate(&vec![x; s.inputs.len()]);
+                }
+            }
+            let shown = fuzzy_dsl::show::model_text(&m);
+            prop_assert!(fuzzy_dsl::load("shown.fz", &shown).is_ok(), "{shown}");
+            if format == Format::Fz {
+                prop_assert!(fuzzy_dsl::fmt::format_source("m.fz", text).is_ok());
+            }
+        }
+    }
+    Ok(())
+}
+
+#[test]
+fn every_truncation_gets_a_result_or_located_errors() {
+    for (format, text) in [(Format::Fz, FZ), (Format::Fll, FLL)] {
+        for cut in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
+            never_panics(format, &text[..cut]).unwrap();
+        }
+    }
+}
+
+/// The byte ranges of the formulas in `text` (inside `"..."` for `.fz`, after `Function`
+/// for FLL).
+fn formulas(format: Format, text: &str) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    let (open, close) = if format == Format::Fz {
+        ("function(\"", "\"")
+    } else {
+        ("Function ", "\n")
+    };
+    while let Some(i) = text[at..].find(open) {
+        let start = at + i + open.len();
+        let end = text[start..].find(close).map_or(text.len(), |j| start + j);
+        out.push((start, end));
+        at = end;
+    }
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(1000))]
+
+    #[test]
+    fn mutated_formulas_never_panic(
+        fll in any::<bool>(),
+        which in 0usize..8,
+        at in 0usize..200,
+        len in 0usize..6,
+        insert in prop::sample::select(vec![
+            "", "(", ")", "((((", "^", "^-", "**", "~", "!", "-", "+", ",", "/ 0", "% 0", "1e999",
+            "1e-400", "nan", "inf", "pi", "x", "e", "a", "b", "u", "sin(", "atan2(a", "max(1, 2, 3)",
+            "lt(", "and", "or", "<", "<=", "==", "!=", ".", "..", "0x1F", "é", "\"", "\n", "#",
+        ]),
+    ) {
+        let (format, text) = if fll { (Format::Fll, FLL) } else { (Format::Fz, FZ) };
+        let spans = formulas(format, text);
+        let (start, end) = spans[which % spans.len()];
+        let mut a = (start + at % (end - start + 1)).min(end);
+        while !text.is_char_boundary(a) { a -= 1; }
+        let mut b = (a + len).min(end);
+        while !text.is_char_boundary(b) { b -= 1; }
+        let mutated = format!("{}{insert}{}", &text[..a], &text[b..]);
+        never_panics(format, &mutated)?;
+    }
+}
