@@ -803,11 +803,11 @@ pub static SHAPES: &[ShapeInfo] = &[
         rules: &[],
         peak: Peak::None,
         spread: &[],
-        // fuzzylite's `Function`: the importers and exporters handle it by hand (its one
-        // parameter is text, not numbers).
-        fis: None,
-        fcl: None,
-        fll: None,
+        // fuzzylite's `Function` and its FisExporter's and FclExporter's forms: the
+        // importers and exporters handle it by hand (its one parameter is text, not numbers).
+        fis: foreign("function", &[], "[formula]"),
+        fcl: foreign("Function", &[], "formula"),
+        fll: foreign("Function", &[], "formula"),
         build: |_| Shape::Function {
             formula: Formula::nan(),
         },

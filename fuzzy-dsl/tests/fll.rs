@@ -326,7 +326,7 @@ fn constructs_not_in_the_language_are_named_and_located() {
         (
             "a Triangle 0 0 1",
             "a Function x + 1",
-            "the term `Function` (an expression term) is not supported yet (t.fll:10:11)",
+            "a function term cannot be used in a system with an input named `x` (t.fll:10:20)",
         ),
     ] {
         let e = first_error(from, to);
@@ -636,7 +636,7 @@ fn tsukamoto_terms_match_pyfuzzylite() {
 /// our own engine): formulas of the inputs and of `x` (the activation degree), 0/0 at
 /// `a = 0` (NaN, so the output's `default: nan`), against pyfuzzylite 8.0.6
 /// (`python3 tools/fuzzylite_reference.py fuzzy-dsl/tests/data/fuzzylite/function_terms.fll`):
-/// 281 points within 1e-9 of the range (measured: see the test's stderr).
+/// 281 points within 1e-15 of the range (the README's number; measured 1.1e-16, printed).
 #[test]
 fn function_terms_match_pyfuzzylite() {
     let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/function_terms.fll")).unwrap();
@@ -648,7 +648,7 @@ fn function_terms_match_pyfuzzylite() {
         .iter()
         .take(4)
         .all(|t| matches!(t.shape, fuzzy_dsl::model::Shape::Function { .. })));
-    assert_matches_pyfuzzylite("function_terms", 281, 1e-9);
+    assert_matches_pyfuzzylite("function_terms", 281, 1e-15);
     // The formulas survive .fz text.
     let fz_text = fuzzy_dsl::show::model_text(&m);
     assert!(fz_text.contains(r#"sinc  = function("sin(a) / a")"#), "{fz_text}");
@@ -659,7 +659,7 @@ fn function_terms_match_pyfuzzylite() {
 /// Function terms written in `.fz` (`tests/data/fuzzylite/function_export.fz`), exported to
 /// FLL in fuzzylite's dialect of formulas and evaluated there by pyfuzzylite 8.0.6
 /// (`function_export.expected.csv`, the commands in the file's header): the `.fz` model and
-/// its FLL export both agree within 1e-9 of the range on 281 points; the FIS and FCL
+/// its FLL export both agree within 1e-15 of the range on 281 points; the FIS and FCL
 /// exports (fuzzylite's `'function',[...]` and `Function ...` forms) read back to the same
 /// outputs; a function fuzzylite lacks is refused by name.
 #[test]
@@ -667,7 +667,7 @@ fn function_terms_export_in_fuzzylites_dialect() {
     let dir = crate_dir().join("tests/data/fuzzylite");
     let m = fz(&std::fs::read_to_string(dir.join("function_export.fz")).unwrap());
     let csv = std::fs::read_to_string(dir.join("function_export.expected.csv")).unwrap();
-    let worst = matches_csv(&m.systems[0], &csv, 281, 1e-9);
+    let worst = matches_csv(&m.systems[0], &csv, 281, 1e-15);
     eprintln!("function_export (.fz): worst difference {worst:.1e} of the range");
     let text = export(&m, Format::Fll).unwrap();
     assert!(
@@ -675,7 +675,7 @@ fn function_terms_export_in_fuzzylites_dialect() {
         "{text}"
     );
     let back = fll(&text);
-    let worst = matches_csv(&back.systems[0], &csv, 281, 1e-9);
+    let worst = matches_csv(&back.systems[0], &csv, 281, 1e-15);
     eprintln!("function_export (FLL export): worst difference {worst:.1e} of the range");
     // (`default nan` is left out here: the FIS export writes it as a `% fz: default = NaN`
     // comment its importer does not read back, a limitation of its own.)

@@ -115,6 +115,22 @@ fn fuzzylite_shapes_example_checks_and_evaluates() {
     assert!(at(0.5) > 0.6, "low level opens the valve: {}", at(0.5));
 }
 
+/// The function terms example: the values the guide states, and the default where the
+/// formula is NaN.
+#[test]
+fn function_terms_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Function terms");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("approximation").expect("approximation");
+    let at = |v: f64| fuzzy_dsl::interpret::evaluate(sys, &[v]).expect("one input")[0];
+    assert_eq!(at(2.5), -0.005305571179208712);
+    assert!((at(7.0) - 0.244).abs() < 1e-15, "{}", at(7.0));
+    assert_eq!(at(0.0), 0.0);
+    let text = readme();
+    assert!(text.contains("`fz eval FILE --at v=2.5` prints −0.005305571179208712"));
+}
+
 /// The guide's vocabulary table has one row per shape of the table of shapes, with the names
 /// fuzzylite, MATLAB and FCL files use for it (the importers read and the exporters write
 /// exactly these), so the table cannot fall behind the code.
