@@ -829,11 +829,18 @@ const TWO_SIGMOIDS: &[Spread] = &[
 
 /// The formula of a [`Shape::Function`]: an expression over the system's inputs (scope
 /// index `i` is input `i`) and `x` (index: the number of inputs). Two formulas are equal
-/// when they are the same expression, wherever they were written.
-#[derive(Debug, Clone)]
+/// when they are the same expression, wherever they were written; `{:?}` shows the
+/// expression's text, not where it was written.
+#[derive(Clone)]
 pub struct Formula {
     /// The parsed expression.
     pub expr: crate::expr::Expr,
+}
+
+impl core::fmt::Debug for Formula {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "Formula({:?})", self.expr.to_text())
+    }
 }
 
 impl PartialEq for Formula {
