@@ -160,10 +160,9 @@ fn structure(o: &System, n: &System, r: &mut Report) {
             .chain(s.outputs.iter().map(|v| ("output", &v.var)))
             .flat_map(|(role, v)| {
                 v.terms.iter().map(move |t| {
-                    let ps: Vec<String> = t.shape.params().iter().map(|p| show::number(*p)).collect();
                     (
                         format!("term `{}` of {role} `{}`", t.name, v.name),
-                        format!("{}({})", t.shape.keyword(), ps.join(", ")),
+                        format!("{}({})", t.shape.keyword(), t.shape.args_text(show::number)),
                     )
                 })
             })

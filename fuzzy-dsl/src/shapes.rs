@@ -1190,6 +1190,15 @@ impl Shape {
         }
     }
 
+    /// What `.fz` writes inside the shape's parentheses: the parameters (each by `number`),
+    /// or a function term's quoted formula.
+    pub fn args_text(&self, number: impl Fn(f64) -> String) -> String {
+        match self {
+            Shape::Function { formula } => format!("\"{}\"", formula.expr.to_text()),
+            shape => shape.params().into_iter().map(number).collect::<Vec<_>>().join(", "),
+        }
+    }
+
     /// The shape's parameters in the order the language writes them (for
     /// [`Shape::Points`] the pairs flattened: `x1, m1, x2, m2, ...`).
     pub fn params(&self) -> Vec<f64> {

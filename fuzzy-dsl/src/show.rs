@@ -245,10 +245,7 @@ fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> Str
     let width = v.terms.iter().map(|t| t.name.len()).max().unwrap_or(0);
     let mut out = format!("{head} {{\n");
     for t in &v.terms {
-        let ps = match &t.shape {
-            Shape::Function { formula } => format!("\"{}\"", formula.expr.to_text()),
-            shape => shape.params().into_iter().map(number).collect::<Vec<_>>().join(", "),
-        };
+        let ps = t.shape.args_text(number);
         let _ = writeln!(out, "        {} = {}({ps})", pad(&t.name, width), t.shape.keyword());
     }
     out.push_str("    }\n");

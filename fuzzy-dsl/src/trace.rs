@@ -87,6 +87,8 @@ pub struct ImpliedTrace {
     pub shape: String,
     /// Its parameters, as the language writes them.
     pub params: Vec<f64>,
+    /// What the language writes in its parentheses (the parameters, or a quoted formula).
+    pub args: String,
     /// The strength it is implied with.
     pub strength: f64,
 }
@@ -153,6 +155,7 @@ pub fn trace(sys: &System, file: &SourceFile, inputs: &[f64]) -> Result<Trace, E
                     term: t.name.clone(),
                     shape: t.shape.keyword().to_string(),
                     params: t.shape.params(),
+                    args: t.shape.args_text(show::number),
                     strength: s.strength,
                 }
             })
@@ -250,13 +253,16 @@ impl Trace {
             let ops: Vec<String> = o.operators.iter().map(|(k, v)| format!("{k} = {v}")).collect();
             let _ = writeln!(s, "\noutput {} ({}):", o.name, ops.join(", "));
             for i in &o.implied {
-                let ps: Vec<String> = i.params.iter().map(|p| n(*p)).collect();
+                let ps = if i.params.is_empty() {
+                    i.args.clone()
+                } else {
+                    i.params.iter().map(|p| n(*p)).collect::<Vec<_>>().join(", ")
+                };
                 let _ = writeln!(
                     s,
-                    "  implied: {} = {}({}) at strength {}",
+                    "  implied: {} = {}({ps}) at strength {}",
                     i.term,
                     i.shape,
-                    ps.join(", "),
                     n(i.strength)
                 );
             }

@@ -90,3 +90,25 @@ proptest! {
         never_panics(format, &mutated)?;
     }
 }
+
+/// What does not handle function terms says so by name: the C emitter, and `fz trace`
+/// shows the formula.
+#[test]
+fn the_c_emitter_refuses_function_terms_by_name() {
+    let src = "system s {\n input a in [0, 10] = triangles(low, high)\n output y in [-1, 1] {\n  sinc = function(\"sin(a) / a\")\n  one = constant(1)\n }\n if a is low then y is sinc\n if a is high then y is one\n}\n";
+    let (c, _) = fuzzy_dsl::load("s.fz", src).unwrap();
+    let e = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::F64)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("the function term `sinc` of `y` is an expression; the C emitter does not write expressions yet"),
+        "{e}"
+    );
+    let (m, _) = fuzzy_dsl::load("functions.fz", FZ).unwrap();
+    let file = fuzzy_dsl::diagnostic::SourceFile::new("functions.fz", FZ);
+    let t = fuzzy_dsl::trace::trace(&m.systems[0], &file, &[1.0, 0.5])
+        .unwrap()
+        .text();
+    assert!(t.contains(r#"sinc = function("sin(a) / a") at strength"#), "{t}");
+}

@@ -120,6 +120,18 @@ pub enum EmitCError {
         /// The system.
         system: String,
     },
+    /// An output has a function term (an expression).
+    #[error(
+        "system `{system}`: the function term `{term}` of `{output}` is an expression; the C emitter does not write expressions yet (`fuzzy!` does)"
+    )]
+    Function {
+        /// The system.
+        system: String,
+        /// The output.
+        output: String,
+        /// The term.
+        term: String,
+    },
     /// Some output sets operators of its own (a hybrid system).
     #[error(
         "system `{system}` sets operators per output (`with ...`); the C emitter supports one set of operators per system so far"
@@ -209,6 +221,17 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
     if sys.has_output_ops() {
         return Err(EmitCError::OutputOps {
             system: sys.name.clone(),
+        });
+    }
+    let function = sys.outputs.iter().find_map(|o| {
+        let t = o.var.terms.iter().find(|t| matches!(t.shape, Shape::Function { .. }))?;
+        Some((o.var.name.clone(), t.name.clone()))
+    });
+    if let Some((output, term)) = function {
+        return Err(EmitCError::Function {
+            system: sys.name.clone(),
+            output,
+            term,
         });
     }
     if !crate::plan::classic_operators(&sys.ops) {

@@ -327,8 +327,7 @@ impl Analysis {
         };
         let ti = v.term_index(name)?;
         let shape = &v.terms[ti].shape;
-        let ps: Vec<String> = shape.params().into_iter().map(show::number).collect();
-        s.push_str(&format!("\n\n`{}({})`", shape.keyword(), ps.join(", ")));
+        s.push_str(&format!("\n\n`{}({})`", shape.keyword(), shape.args_text(show::number)));
         if let Some(peak) = peak(v, ti) {
             s.push_str(&format!(", {peak}"));
         }
