@@ -300,7 +300,7 @@ pub struct Output {
 }
 
 impl Output {
-    /// Whether the output's terms are Sugeno terms (singleton, constant, linear).
+    /// Whether the output's terms are Sugeno terms (singleton, constant, linear, function).
     pub fn is_sugeno(&self) -> bool {
         self.var.terms.iter().any(|t| t.shape.is_sugeno())
     }

@@ -656,6 +656,16 @@ fn function_terms_match_pyfuzzylite() {
     same_outputs(s, &fll(&export(&m, Format::Fll).unwrap()).systems[0], 300);
 }
 
+/// A Sugeno output whose only terms are Function terms is a Sugeno output (its rule
+/// block's implication does not apply to it), as in fuzzylite's `approximation` example.
+#[test]
+fn an_output_of_function_terms_only_is_sugeno() {
+    let text = "Engine: e\nInputVariable: v\n  range: 0 10\n  term: all Triangle -1 5 11\nOutputVariable: y\n  range: -1 1\n  aggregation: none\n  defuzzifier: WeightedAverage\n  default: nan\n  term: f Function sin(v) / v\nRuleBlock:\n  conjunction: Minimum\n  implication: Minimum\n  rule: if v is all then y is f\n";
+    let m = fll(text);
+    let y = evaluate(&m.systems[0], &[2.0]).unwrap()[0];
+    assert_eq!(y, 2.0f64.sin() / 2.0);
+}
+
 /// Function terms written in `.fz` (`tests/data/fuzzylite/function_export.fz`), exported to
 /// FLL in fuzzylite's dialect of formulas and evaluated there by pyfuzzylite 8.0.6
 /// (`function_export.expected.csv`, the commands in the file's header): the `.fz` model and

@@ -97,10 +97,10 @@ proptest! {
 fn the_c_emitter_refuses_function_terms_by_name() {
     let src = "system s {\n input a in [0, 10] = triangles(low, high)\n output y in [-1, 1] {\n  sinc = function(\"sin(a) / a\")\n  one = constant(1)\n }\n if a is low then y is sinc\n if a is high then y is one\n}\n";
     let (c, _) = fuzzy_dsl::load("s.fz", src).unwrap();
-    let e = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::F64)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::F64) else {
+        panic!("the C emitter accepted a function term");
+    };
+    let e = e.to_string();
     assert!(
         e.contains("the function term `sinc` of `y` is an expression; the C emitter does not write expressions yet"),
         "{e}"

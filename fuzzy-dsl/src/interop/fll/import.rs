@@ -1153,12 +1153,12 @@ fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting
     })
 }
 
-/// Whether output `name` among `items` has Sugeno terms (constant, linear).
+/// Whether output `name` among `items` has Sugeno terms (constant, linear, function).
 fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
     output_decl(items, name).is_some_and(|v| match &v.terms {
         ast::TermSet::Explicit(ts) => ts
             .iter()
-            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear")),
+            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear" | "function")),
         ast::TermSet::Triangles { .. } => false,
     })
 }
