@@ -77,6 +77,8 @@ pub enum Params {
     Pairs,
     /// One coefficient per input, then the constant; at least one number.
     Coefficients,
+    /// A quoted formula instead of numbers (`function("sin(e) / e")`).
+    Formula,
 }
 
 impl Params {
@@ -84,7 +86,7 @@ impl Params {
     pub fn count(self) -> Option<usize> {
         match self {
             Params::Named(names) => Some(names.len()),
-            Params::Pairs | Params::Coefficients => None,
+            Params::Pairs | Params::Coefficients | Params::Formula => None,
         }
     }
 }
@@ -790,6 +792,26 @@ pub static SHAPES: &[ShapeInfo] = &[
         fll: foreign("Linear", &[], "c1 ... cn c0"),
         build: |p| Shape::Linear { coeffs: p.to_vec() },
     },
+    ShapeInfo {
+        keyword: "function",
+        params: Params::Formula,
+        signature: "function(\"formula\"): an expression of the inputs (by name) and x, e.g. function(\"sin(e) / e\")",
+        example: &[],
+        piecewise_linear: false,
+        membership: false,
+        sugeno: true,
+        rules: &[],
+        peak: Peak::None,
+        spread: &[],
+        // fuzzylite's `Function` and its FisExporter's and FclExporter's forms: the
+        // importers and exporters handle it by hand (its one parameter is text, not numbers).
+        fis: foreign("function", &[], "[formula]"),
+        fcl: foreign("Function", &[], "formula"),
+        fll: foreign("Function", &[], "formula"),
+        build: |_| Shape::Function {
+            formula: Formula::nan(),
+        },
+    },
 ];
 
 const PI_ORDER: &str = "a pi_shape's points must satisfy a < b <= c < d";
@@ -804,6 +826,50 @@ const TWO_SIGMOIDS: &[Spread] = &[
         width: Width::InverseOf(2),
     },
 ];
+
+/// The formula of a [`Shape::Function`]: an expression over the system's inputs (scope
+/// index `i` is input `i`) and `x` (index: the number of inputs). Two formulas are equal
+/// when they are the same expression, wherever they were written; `{:?}` shows the
+/// expression's text, not where it was written.
+#[derive(Clone)]
+pub struct Formula {
+    /// The parsed expression.
+    pub expr: crate::expr::Expr,
+}
+
+impl core::fmt::Debug for Formula {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "Formula({:?})", self.expr.to_text())
+    }
+}
+
+impl PartialEq for Formula {
+    fn eq(&self, other: &Formula) -> bool {
+        self.expr.same_as(&other.expr)
+    }
+}
+
+impl Formula {
+    /// The formula `nan` (what the table's `build` gives: a function term's formula comes
+    /// from the checker, never from numbers).
+    pub fn nan() -> Formula {
+        Formula {
+            expr: crate::expr::Expr {
+                kind: crate::expr::Kind::Const(crate::expr::Const::Nan),
+                span: crate::model::Span::new(0, 0),
+            },
+        }
+    }
+
+    /// The value with the (clipped) inputs `inputs` and `x`: [`crate::expr::Expr::eval`]
+    /// of the inputs followed by `x`.
+    pub fn eval(&self, inputs: &[f64], x: f64) -> f64 {
+        let mut vars = Vec::with_capacity(inputs.len() + 1);
+        vars.extend_from_slice(inputs);
+        vars.push(x);
+        self.expr.eval(&vars)
+    }
+}
 
 /// Membership function shapes. Parameters are validated by the checker: ordered where an
 /// order is required, finite, and widths strictly positive.
@@ -1021,6 +1087,14 @@ pub enum Shape {
         /// One coefficient per input, in declaration order, then the constant term.
         coeffs: Vec<f64>,
     },
+    /// Sugeno output `formula(inputs, x)`: fuzzylite's `Function` term. The formula reads
+    /// the inputs by name (clipped to their universes, as a linear term's) and `x`, the
+    /// rule's firing strength (fuzzylite evaluates a Sugeno term's membership at the
+    /// activation degree).
+    Function {
+        /// The formula.
+        formula: Formula,
+    },
 }
 
 impl Shape {
@@ -1050,6 +1124,7 @@ impl Shape {
             Shape::Singleton { .. } => 20,
             Shape::Constant { .. } => 21,
             Shape::Linear { .. } => 22,
+            Shape::Function { .. } => 23,
         };
         &SHAPES[index]
     }
@@ -1111,7 +1186,16 @@ impl Shape {
             Shape::Binary { start, direction } => Mf::Binary(start, direction),
             Shape::Points { ref points } => Mf::Pts(points),
             Shape::Singleton { x } => Mf::Single(x),
-            Shape::Constant { .. } | Shape::Linear { .. } => Mf::None,
+            Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. } => Mf::None,
+        }
+    }
+
+    /// What `.fz` writes inside the shape's parentheses: the parameters (each by `number`),
+    /// or a function term's quoted formula.
+    pub fn args_text(&self, number: impl Fn(f64) -> String) -> String {
+        match self {
+            Shape::Function { formula } => format!("\"{}\"", formula.expr.to_text()),
+            shape => shape.params().into_iter().map(number).collect::<Vec<_>>().join(", "),
         }
     }
 
@@ -1155,6 +1239,7 @@ impl Shape {
             Shape::Singleton { x } => vec![*x],
             Shape::Constant { c } => vec![*c],
             Shape::Linear { coeffs } => coeffs.clone(),
+            Shape::Function { .. } => Vec::new(),
         }
     }
 }
@@ -1171,6 +1256,13 @@ mod tests {
     /// A one-term system using `info`'s example: on the input for membership functions,
     /// on the output of a Sugeno system for Sugeno-only terms.
     fn source(info: &ShapeInfo) -> String {
+        if info.params == Params::Formula {
+            // A formula of the input (`x` is the term's own variable, so the input is `e`).
+            return format!(
+                "system s {{\n input e in [-10, 10] = triangles(n, p)\n output y in [-10, 10] {{ t = {}(\"e / 2 + x\") }}\n defuzzifier = weighted_average\n if e is p then y is t\n}}\n",
+                info.keyword
+            );
+        }
         let term = format!("t = {}({})", info.keyword, numbers(info.example));
         if info.membership {
             format!(
@@ -1259,7 +1351,9 @@ mod tests {
         let src = "system s { input x in [-10, 10] { t = blob(1) } output y in [0, 1] = triangles(lo, hi) if x is t then y is hi }";
         let errors = crate::load("t.fz", src).unwrap_err().render();
         assert!(errors.contains(&keyword_list()), "{errors}");
-        assert!(keyword_list().starts_with("triangle, trapezoid, ") && keyword_list().ends_with(" and linear"));
+        assert!(
+            keyword_list().starts_with("triangle, trapezoid, ") && keyword_list().ends_with(", linear and function")
+        );
     }
 
     /// Every entry with a name in another format survives export and import in that format.
