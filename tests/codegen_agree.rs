@@ -21,7 +21,7 @@
 //! Rust, bit for bit).
 
 use fuzzy_dsl::interpret::Evaluator;
-use fuzzy_dsl::model::System;
+
 use integration_tests::points::{self, Rng};
 
 mod paper {

@@ -26,6 +26,11 @@
 //!   in `f64` but a strength of a few ε does in `f32`, the `f64` default and an `f32`
 //!   centroid differ by up to the width). `shapes_pwl.w` shows it: at `a = 5.5` every
 //!   strength concluding `w` is below 1e-6.
+//! - a sampled bisector (`bisector(N)`) returns one of its samples: where the half area
+//!   falls on a sample boundary, an `f32` rounding moves the result to the neighbouring
+//!   sample, so its bound is the one above plus one sample spacing (`W / (N - 1)`, the
+//!   wider of the two grids). `sampled_norms` (bisector(300) over a drastic sum) shows it:
+//!   its worst is one spacing of 300 samples.
 //! - maximum-based defuzzifiers (`mom`, `som`, `lom`, exact or sampled): the result jumps
 //!   where two maxima tie, and a tie decided differently in `f32` moves it by up to the
 //!   whole universe. `f32` cannot promise more than `W` there; the bound is `W`, and the
@@ -90,6 +95,17 @@ fn f32_factor(sys: &System, o: usize) -> Option<f64> {
             let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
             Some(if quadrature { 1024.0 } else { 256.0 })
         }
+    }
+}
+
+/// One sample spacing of a sampled bisector's grid (`W / (N - 1)`), else 0: how far an
+/// `f32` rounding can move a result that is one of the samples (see the crate docs).
+fn sample_step(sys: &System, o: usize) -> f64 {
+    match sys.output_ops(o).defuzzifier {
+        Defuzzifier::Bisector(Some(sampling)) if sampling.n > 1 => {
+            sys.outputs[o].var.universe.width() / f64::from(sampling.n - 1)
+        }
+        _ => 0.0,
     }
 }
 
@@ -341,11 +357,11 @@ fn check(case: &Case) -> String {
             .unwrap()
             .iter()
             .fold(0.0f64, |m, set| m.max(set.strength));
-        (k * U32 * w / s.min(1.0)).min(w)
+        (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
     };
     // The bound where every strength is at least 1, as the table shows it.
     let bounds: Vec<f64> = (0..sys.outputs.len())
-        .map(|o| factors[o].map_or(widths[o], |k| k * U32 * widths[o]))
+        .map(|o| factors[o].map_or(widths[o], |k| k * U32 * widths[o] + sample_step(sys, o)))
         .collect();
     // Points where the error exceeded that plain bound (allowed by small strengths).
     let mut widened = vec![0usize; sys.outputs.len()];
