@@ -47,16 +47,16 @@ fn check(
     let mut worst = vec![0.0f64; bounds.len()];
     for _ in 0..100_000 {
         let q: Vec<i64> = (0..sys.inputs.len())
-            .map(|i| match rng.next() % 10 {
-                0..=5 => (rng.next() % (2 * top as u64)) as i64 - top,
+            .map(|i| match rng.bits() % 10 {
+                0..=5 => (rng.bits() % (2 * top as u64)) as i64 - top,
                 6..=8 => {
                     let (mid, hw) = in_scaling[i];
                     let terms = &sys.inputs[i].terms;
-                    let p = terms[(rng.next() % terms.len() as u64) as usize].shape.params()[1];
-                    let c = ((p - mid) / hw * top as f64).round() as i64 + (rng.next() % 5) as i64 - 2;
+                    let p = terms[(rng.bits() % terms.len() as u64) as usize].shape.params()[1];
+                    let c = ((p - mid) / hw * top as f64).round() as i64 + (rng.bits() % 5) as i64 - 2;
                     c.clamp(-top, top - 1)
                 }
-                _ => [-top, top - 1][(rng.next() % 2) as usize],
+                _ => [-top, top - 1][(rng.bits() % 2) as usize],
             })
             .collect();
         let x: Vec<f64> = q

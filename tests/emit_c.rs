@@ -73,7 +73,7 @@ fn sample_fixed(rng: &mut Rng, sys: &System, i: usize, b: u32) -> i64 {
     let top = 1i64 << b;
     let v = &sys.inputs[i];
     match rng.below(10) {
-        0..=5 => (rng.next() % (2 * top as u64)) as i64 - top,
+        0..=5 => (rng.bits() % (2 * top as u64)) as i64 - top,
         6..=8 => {
             let u = v.universe;
             let (mid, hw) = (0.5 * (u.lo + u.hi), 0.5 * (u.hi - u.lo));

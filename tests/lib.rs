@@ -57,7 +57,7 @@ pub mod points {
 
     impl Rng {
         /// The next 64 random bits.
-        pub fn next(&mut self) -> u64 {
+        pub fn bits(&mut self) -> u64 {
             self.0 ^= self.0 >> 12;
             self.0 ^= self.0 << 25;
             self.0 ^= self.0 >> 27;
@@ -65,11 +65,11 @@ pub mod points {
         }
         /// Uniform in `[0, 1)`, 53 bits.
         pub fn unit(&mut self) -> f64 {
-            (self.next() >> 11) as f64 / (1u64 << 53) as f64
+            (self.bits() >> 11) as f64 / (1u64 << 53) as f64
         }
         /// Uniform in `0..n` (`n > 0`).
         pub fn below(&mut self, n: usize) -> usize {
-            (self.next() % n as u64) as usize
+            (self.bits() % n as u64) as usize
         }
     }
 
