@@ -51,7 +51,10 @@ impl Grid {
             let (x, k, mu) = (&xs[i], &ks[i], &mus[i]);
             let (lo, hi) = (lit(v.universe.lo), lit(v.universe.hi));
             // Clip, then the index of the segment [P_k, P_k+1) holding x: one comparison per
-            // inner peak (branch-free: summed booleans).
+            // inner peak (branch-free: summed booleans). The two active terms are `1 - t` and
+            // `t`, t the position of x in the segment. (As `(P_k+1 - x) / w` and
+            // `(x - P_k) / w`, LLVM vectorised the pair in `f32`, and the minimum of the
+            // strengths became a vector comparison plus one branch per cell.)
             let cmps: Vec<TokenStream> = p[1..p.len() - 1]
                 .iter()
                 .map(|&q| {
@@ -67,8 +70,8 @@ impl Grid {
             body.extend(quote! {
                 let #x = if #x < #lo { #lo } else if #x > #hi { #hi } else { #x };
                 let #k = #kexpr;
-                let r = #wd[#k];
-                let #mu = [(#pk[#k + 1] - #x) * r, (#x - #pk[#k]) * r];
+                let t = (#x - #pk[#k]) * #wd[#k];
+                let #mu = [1.0 - t, t];
             });
         }
         let base_terms = (0..n).map(|i| {
@@ -229,24 +232,16 @@ impl Grid {
         let exact = ops.defuzzifier == Defuzzifier::Centroid(None);
         let nl = nt + 1;
         // Max aggregation: the level of each term is the largest strength concluding it
-        // (slot `nt` collects the empty cells). `__max` is a select, not a branch.
-        //
-        // In `f32` each level sits in its own 8-byte slot (`[[f32; 2]; _]`, the second
-        // element unused): with packed `f32` levels LLVM vectorises the centroid's per-pair
-        // terms into 8-byte loads of two levels just written by 4-byte stores, which stall
-        // on store forwarding (measured: the f32 grid3 and grid4 paths 1.3x slower than f64;
-        // `cargo bench -p integration-tests --bench codegen`, group `f32_vs_f64_10k`).
+        // (slot `nt` collects the empty cells). `__max` is a select, not a branch. Each
+        // level is a `__Level`, see `level_slot`.
         let zero = ft.zero();
-        let (init, slot) = match ft {
-            FloatType::F64 => (quote!(#zero), quote!()),
-            FloatType::F32 => (quote!([#zero; 2]), quote!([0])),
-        };
-        let mut levels = quote!(let mut l = [#init; #nl];);
+        let slot = level_slot(ft);
+        let mut levels = quote!(#slot let mut l = [__Level(#zero); #nl];);
         for j in 0..nc {
             let (t, st) = corner(j);
             levels.extend(quote! {
                 let t = #t;
-                l[t]#slot = __max(l[t]#slot, #st);
+                l[t].0 = __max(l[t].0, #st);
             });
         }
         if partition && exact && ops.aggregation == Aggregation::Max {
@@ -262,7 +257,7 @@ impl Grid {
         let (sets, k) = if ops.aggregation == Aggregation::Max {
             let items = (0..nt).map(|t| {
                 let tl = usize_lit(t);
-                quote!(kernel::ImpliedSet::new(#tl, l[#tl]#slot))
+                quote!(kernel::ImpliedSet::new(#tl, l[#tl].0))
             });
             (quote!(#levels let sets = [#(#items),*];), nt)
         } else {
@@ -282,6 +277,22 @@ impl Grid {
             }
         };
         (prelude, f, true)
+    }
+}
+
+/// `__Level`, the type of a term level of max aggregation (defined in each output function
+/// that has levels): one level in an 8-byte-aligned slot, the same layout in `f32` (4 bytes
+/// of padding) and `f64`. With packed `f32` levels LLVM read two levels with one 8-byte load
+/// right after their 4-byte stores, a store-forwarding stall on x86-64 (`cargo bench -p
+/// integration-tests --bench codegen -- f32_vs_f64`); padding rather than a second `f32`
+/// keeps the zeroing of the array to one store per level (a `[[f32; 2]; 8]` was cleared by
+/// a call to `memclr` on the Cortex-M4F, `examples/firmware/check.py`).
+fn level_slot(ft: FloatType) -> TokenStream {
+    let t = ft.ty();
+    quote! {
+        #[derive(Clone, Copy)]
+        #[repr(align(8))]
+        struct __Level(#t);
     }
 }
 
@@ -401,11 +412,7 @@ fn max_centroid(
     let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
     let (area, moment) = crate::plan::max_centroid_sums(out, imp);
     let ls: Vec<Ident> = (0..nt).map(|j| format_ident!("l{}", j)).collect();
-    // The levels' slots (see `Grid::output`: one `[f32; 2]` per level in f32).
-    let unpack = match ft {
-        FloatType::F64 => quote!(let [#(#ls,)* _] = l;),
-        FloatType::F32 => quote!(let [#([#ls, _],)* _] = l;),
-    };
+    let unpack = quote!(let [#(__Level(#ls),)* _] = l;);
     let ident = |x: &Q| match *x {
         Q::A(j) => format_ident!("a{}", j),
         Q::Sm(j) => format_ident!("sm{}", j),
