@@ -51,10 +51,8 @@ impl Grid {
             let (x, k, mu) = (&xs[i], &ks[i], &mus[i]);
             let (lo, hi) = (lit(v.universe.lo), lit(v.universe.hi));
             // Clip, then the index of the segment [P_k, P_k+1) holding x: one comparison per
-            // inner peak (branch-free: summed booleans). The two active terms are `1 - t` and
-            // `t`, t the position of x in the segment. (As `(P_k+1 - x) / w` and
-            // `(x - P_k) / w`, LLVM vectorised the pair in `f32`, and the minimum of the
-            // strengths became a vector comparison plus one branch per cell.)
+            // inner peak (branch-free: summed booleans), then the memberships of the two
+            // active terms (`memberships`).
             let cmps: Vec<TokenStream> = p[1..p.len() - 1]
                 .iter()
                 .map(|&q| {
@@ -70,9 +68,8 @@ impl Grid {
             body.extend(quote! {
                 let #x = if #x < #lo { #lo } else if #x > #hi { #hi } else { #x };
                 let #k = #kexpr;
-                let t = (#x - #pk[#k]) * #wd[#k];
-                let #mu = [1.0 - t, t];
             });
+            body.extend(memberships(x, mu, &pk, &wd, k, ft));
         }
         let base_terms = (0..n).map(|i| {
             let k = &ks[i];
@@ -277,6 +274,26 @@ impl Grid {
             }
         };
         (prelude, f, true)
+    }
+}
+
+/// `let mu = [falling, rising]`: the memberships of the two active terms of an input on its
+/// segment `k`, with the reciprocal widths `wd`. In `f64`, `(P_k+1 - x) / w` and
+/// `(x - P_k) / w`, the operations of the interpreter's grid fast path (`interpret::grid`),
+/// so the results do not move with the code's layout. In `f32`, `1 - t` and `t` with `t = (x - P_k) / w`: LLVM vectorised the
+/// `f64` form's pair in `f32` (both peaks in one 8-byte load), and the minimum of the cell
+/// strengths then became a vector comparison plus one data-dependent branch per cell
+/// (grid3 and grid4 1.2x slower than in `f64`; `docs/codegen.md`).
+fn memberships(x: &Ident, mu: &Ident, pk: &Ident, wd: &Ident, k: &Ident, ft: FloatType) -> TokenStream {
+    match ft {
+        FloatType::F64 => quote! {
+            let r = #wd[#k];
+            let #mu = [(#pk[#k + 1] - #x) * r, (#x - #pk[#k]) * r];
+        },
+        FloatType::F32 => quote! {
+            let t = (#x - #pk[#k]) * #wd[#k];
+            let #mu = [1.0 - t, t];
+        },
     }
 }
 
