@@ -279,11 +279,11 @@ impl Grid {
 
 /// `let mu = [falling, rising]`: the memberships of the two active terms of an input on its
 /// segment `k`, with the reciprocal widths `wd`. In `f64`, `(P_k+1 - x) / w` and
-/// `(x - P_k) / w`, the operations of the interpreter's grid fast path (`interpret::grid`),
-/// so the results do not move with the code's layout. In `f32`, `1 - t` and `t` with `t = (x - P_k) / w`: LLVM vectorised the
-/// `f64` form's pair in `f32` (both peaks in one 8-byte load), and the minimum of the cell
-/// strengths then became a vector comparison plus one data-dependent branch per cell
-/// (grid3 and grid4 1.2x slower than in `f64`; `docs/codegen.md`).
+/// `(x - P_k) / w`, the operations of the interpreter's grid fast path (`interpret::grid`).
+/// In `f32`, `1 - t` and `t` with `t = (x - P_k) / w`: LLVM vectorised the `f64` form's
+/// pair in `f32` (both peaks in one 8-byte load), and the minimum of the cell strengths
+/// then became a vector comparison plus one data-dependent branch per cell (grid3 and
+/// grid4 1.2x slower than in `f64`; `docs/codegen.md`).
 fn memberships(x: &Ident, mu: &Ident, pk: &Ident, wd: &Ident, k: &Ident, ft: FloatType) -> TokenStream {
     match ft {
         FloatType::F64 => quote! {
