@@ -93,6 +93,14 @@ pub trait Controller {
     fn reset(&mut self);
     /// Computes the command at time `t` from the measurement.
     fn update(&mut self, t: f64, meas: &Measurement) -> Result<Command, ControlError>;
+
+    /// [`Controller::update`] given the sines and cosines of `meas.q`, which the
+    /// simulation loop has already evaluated for the plant: the same command, without
+    /// evaluating them again. The default ignores `trig`.
+    fn update_with_trig(&mut self, t: f64, meas: &Measurement, trig: &Trig) -> Result<Command, ControlError> {
+        let _ = trig;
+        self.update(t, meas)
+    }
 }
 
 /// Contact detection from the force sensor: latches `t_sw` at the first sample where the
@@ -200,6 +208,17 @@ impl HybridCore {
 
     /// Updates contact detection and computes the task errors of eqs. (13) and (20).
     pub fn context(&mut self, t: f64, meas: &Measurement) -> Result<TaskContext, ControlError> {
+        self.context_with_trig(t, meas, &Trig::new(&meas.q))
+    }
+
+    /// [`HybridCore::context`] with the trigonometric terms `trig` of `meas.q` already
+    /// evaluated.
+    pub fn context_with_trig(
+        &mut self,
+        t: f64,
+        meas: &Measurement,
+        trig: &Trig,
+    ) -> Result<TaskContext, ControlError> {
         if !(meas.q.iter().all(|v| v.is_finite())) {
             return Err(ControlError::NonFiniteMeasurement("q"));
         }
@@ -211,7 +230,7 @@ impl HybridCore {
         }
         let t_sw = self.detector.observe(t, meas.force);
         let mode = if t_sw.is_some() { Mode::Contact } else { Mode::Free };
-        let trig = Trig::new(&meas.q);
+        let trig = *trig;
         let x = self.model.h_t(&trig);
         let xd = self.model.J_t(&trig) * meas.qd;
         let desired = self.reference.position(t);
@@ -372,7 +391,11 @@ impl Controller for PdHybrid {
     }
 
     fn update(&mut self, t: f64, meas: &Measurement) -> Result<Command, ControlError> {
-        let ctx = self.core.context(t, meas)?;
+        self.update_with_trig(t, meas, &Trig::new(&meas.q))
+    }
+
+    fn update_with_trig(&mut self, t: f64, meas: &Measurement, trig: &Trig) -> Result<Command, ControlError> {
+        let ctx = self.core.context_with_trig(t, meas, trig)?;
         let a = self.task_acceleration(&ctx);
         self.core.command(&ctx, meas, a, Alphas::default())
     }

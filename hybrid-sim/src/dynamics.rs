@@ -93,12 +93,18 @@ impl JointFriction {
     /// branch is predicted) and its sign is taken without a branch on `v`.
     #[inline(always)]
     pub fn joint(&self, i: usize, v: f64) -> f64 {
-        let viscous = self.viscous[i] * v;
+        let viscous = self.viscous_joint(i, v);
         if self.coulomb[i] == 0.0 {
             return viscous;
         }
         let sgn = if v.abs() > 0.0 { 1f64.copysign(v) } else { 0.0 };
         viscous + self.coulomb[i] * sgn
+    }
+
+    /// The viscous part `b_i q̇_i` of [`JointFriction::joint`], all of it when `c_i = 0`.
+    #[inline(always)]
+    pub fn viscous_joint(&self, i: usize, v: f64) -> f64 {
+        self.viscous[i] * v
     }
 }
 

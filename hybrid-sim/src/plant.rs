@@ -61,8 +61,14 @@ impl Plant {
 
     /// Contact force `f = (f_N, 0)` exerted by the end effector on the wall (eq. 17).
     pub fn contact_force(&self, s: &State) -> Vector2<f64> {
-        let x = self.position(s);
-        let xd = self.velocity(s);
+        self.contact_force_t(s, &Trig::new(&s.q))
+    }
+
+    /// [`Plant::contact_force`] from the trigonometric terms `t` of `s.q`.
+    #[inline]
+    pub fn contact_force_t(&self, s: &State, t: &Trig) -> Vector2<f64> {
+        let x = self.arm.h_t(t);
+        let xd = self.arm.J_t(t) * s.qd;
         Vector2::new(self.wall.normal_force(x[0], xd[0]), 0.0)
     }
 
@@ -103,6 +109,7 @@ impl Plant {
             base: Trig::new(&Vector2::zeros()),
             base_q: Vector2::zeros(),
             base_q12: 0.0,
+            coulomb: self.arm.friction.coulomb != Vector2::zeros(),
         }
     }
 }
@@ -124,6 +131,9 @@ pub struct Stepper<'a> {
     base_q: Vector2<f64>,
     /// `base_q[0] + base_q[1]`, the angle of link 2 at the step's start.
     base_q12: f64,
+    /// Whether a joint has Coulomb friction; without, the stages skip its test
+    /// (decided once per step, not eight times).
+    coulomb: bool,
 }
 
 impl Stepper<'_> {
@@ -143,12 +153,21 @@ impl Stepper<'_> {
             self.base_q = s.q;
             self.base_q12 = s.q[0] + s.q[1];
         }
-        let mut stage = Stage {
-            stepper: self,
-            tau: (tau[0], tau[1]),
-            next: 0,
+        let x = s.to_vector();
+        let tau = (tau[0], tau[1]);
+        let next = if self.coulomb {
+            rk4_step_of(&mut Stage::<true>::new(self, tau), 0.0, &x, dt)
+        } else {
+            rk4_step_of(&mut Stage::<false>::new(self, tau), 0.0, &x, dt)
         };
-        State::from_vector(&rk4_step_of(&mut stage, 0.0, &s.to_vector(), dt))
+        State::from_vector(&next)
+    }
+
+    /// The trigonometric terms of the last step's start, exact (`sin_cos`) right after
+    /// [`Stepper::sync`].
+    #[inline]
+    pub fn trig(&self) -> &Trig {
+        &self.base
     }
 
     /// [`Plant::energy`] of `s`, from the cached terms (valid right after
@@ -170,16 +189,19 @@ impl Stepper<'_> {
     fn trig_at(&self, q1: f64, q2: f64) -> Trig {
         let d1 = q1 - self.base_q[0];
         let d12 = (q1 + q2) - self.base_q12;
-        if d1.abs() <= Trig::NEAR_LIMIT && d12.abs() <= Trig::NEAR_LIMIT {
+        // `&`, not `&&`: one branch for both increments.
+        if (d1.abs() <= Trig::NEAR_LIMIT) & (d12.abs() <= Trig::NEAR_LIMIT) {
             self.base.rotated(d1, d12)
         } else {
             trig_far(q1, q2)
         }
     }
 
-    /// `q̈` of eq. (2) from the trigonometric terms `t` of `q` and the speeds `q̇`.
+    /// `q̈` of eq. (2) from the trigonometric terms `t` of `q` and the speeds `q̇`;
+    /// `COULOMB = false` (no joint has Coulomb friction) takes the friction's viscous part
+    /// only, which is then all of it.
     #[inline(always)]
-    fn acceleration(&self, t: &Trig, qd1: f64, qd2: f64, tau: (f64, f64)) -> (f64, f64) {
+    fn acceleration<const COULOMB: bool>(&self, t: &Trig, qd1: f64, qd2: f64, tau: (f64, f64)) -> (f64, f64) {
         let c = &self.c;
         // J first row (normal direction) and the contact force (eq. 17)
         let j01 = -c.l2 * t.s12;
@@ -189,15 +211,23 @@ impl Stepper<'_> {
         // Vm q̇ = h S2 (−q̇2 (2 q̇1 + q̇2), q̇1²)
         let hs = c.h * t.s2;
         let g2 = c.g2 * t.c12;
-        let r1 = tau.0 + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - c.friction.joint(0, qd1) - j00 * f_n;
-        let r2 = tau.1 - hs * qd1 * qd1 - g2 - c.friction.joint(1, qd2) - j01 * f_n;
+        let friction = |i, v| {
+            if COULOMB {
+                c.friction.joint(i, v)
+            } else {
+                c.friction.viscous_joint(i, v)
+            }
+        };
+        let r1 = tau.0 + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - friction(0, qd1) - j00 * f_n;
+        let r2 = tau.1 - hs * qd1 * qd1 - g2 - friction(1, qd2) - j01 * f_n;
         // M = [[m11, m12], [m12, m22]]
         let hc = c.h * t.c2;
         let m11 = c.m11 + 2.0 * hc;
         let m12 = c.m22 + hc;
         let m22 = c.m22;
         let det = m11 * m22 - m12 * m12;
-        if det.is_nan() || det <= 0.0 {
+        // one comparison: false for NaN too
+        if !(det > 0.0) {
             // Only for non-finite states (M is positive definite); the loop flags them.
             return (f64::NAN, f64::NAN);
         }
@@ -215,8 +245,9 @@ fn trig_far(q1: f64, q2: f64) -> Trig {
 }
 
 /// One step's right-hand side for [`rk4_step_of`]: eq. (2) with the held torque, the
-/// stages' trigonometric terms from the step's start.
-struct Stage<'s, 'a> {
+/// stages' trigonometric terms from the step's start; `COULOMB` as in
+/// [`Stepper::acceleration`].
+struct Stage<'s, 'a, const COULOMB: bool> {
     stepper: &'s Stepper<'a>,
     tau: (f64, f64),
     /// Index of the next evaluation, 0 (`k1`, at the step's start, whose terms are the
@@ -225,7 +256,13 @@ struct Stage<'s, 'a> {
     next: u8,
 }
 
-impl Stage<'_, '_> {
+impl<'s, 'a, const COULOMB: bool> Stage<'s, 'a, COULOMB> {
+    /// The stages of one step from `stepper`'s start with the held torque `tau`.
+    #[inline(always)]
+    fn new(stepper: &'s Stepper<'a>, tau: (f64, f64)) -> Self {
+        Self { stepper, tau, next: 0 }
+    }
+
     /// `d/dt [q, q̇]` at `x`, eq. (2).
     #[inline(always)]
     fn derivative(&mut self, x: &Vector4<f64>) -> Vector4<f64> {
@@ -233,12 +270,12 @@ impl Stage<'_, '_> {
         let st = self.stepper;
         let t = if self.next == 0 { st.base } else { st.trig_at(q1, q2) };
         self.next += 1;
-        let (qdd1, qdd2) = st.acceleration(&t, qd1, qd2, self.tau);
+        let (qdd1, qdd2) = st.acceleration::<COULOMB>(&t, qd1, qd2, self.tau);
         Vector4::new(qd1, qd2, qdd1, qdd2)
     }
 }
 
-impl Rhs<4> for Stage<'_, '_> {
+impl<const COULOMB: bool> Rhs<4> for Stage<'_, '_, COULOMB> {
     #[inline(always)]
     fn eval(&mut self, _t: f64, x: &Vector4<f64>) -> Vector4<f64> {
         self.derivative(x)
@@ -275,7 +312,7 @@ mod tests {
             let s = State { q: base_q + dq, qd };
             let slow = plant.derivative(&s.to_vector(), &tau);
             // As a stage after the first (terms from the step's start).
-            let mut stage = Stage {
+            let mut stage = Stage::<true> {
                 stepper: &stepper,
                 tau: (tau[0], tau[1]),
                 next: 1,

@@ -363,14 +363,16 @@ pub fn run(
                 };
                 break;
             }
-            let f_true = plant.contact_force(&state)[0];
+            // The plant's and the controller's terms of `q` are those of the sync.
+            let trig = *stepper.trig();
+            let f_true = plant.contact_force_t(&state, &trig)[0];
             let f_meas = sensor.read(f_true);
             let meas = Measurement {
                 q: state.q,
                 qd: state.qd,
                 force: f_meas,
             };
-            let cmd = match controller.update(t, &meas) {
+            let cmd = match controller.update_with_trig(t, &meas, &trig) {
                 Ok(c) => c,
                 Err(error) => {
                     status = RunStatus::ControllerFailed { t, error };
@@ -379,7 +381,7 @@ pub fn run(
             };
             tau = cmd.tau;
             samples += 1;
-            let x = plant.position(&state);
+            let x = plant.arm.h_t(&trig);
             observer.observe(&TraceRow {
                 t,
                 q1: state.q[0],
@@ -412,8 +414,11 @@ pub fn run(
         while k < until {
             let next = stepper.step(&state, &tau, cfg.dt);
             let [qd1, qd2] = [next.qd[0].abs(), next.qd[1].abs()];
-            let plausible =
-                qd1 <= fast_speed_limit && qd2 <= fast_speed_limit && next.q[0].is_finite() && next.q[1].is_finite();
+            // `&`, not `&&`: one branch for the four tests
+            let plausible = (qd1 <= fast_speed_limit)
+                & (qd2 <= fast_speed_limit)
+                & next.q[0].is_finite()
+                & next.q[1].is_finite();
             if !plausible {
                 if let Some(reason) = divergence(&next, cfg.max_joint_speed) {
                     t_final = k as f64 * cfg.dt;

@@ -38,6 +38,8 @@
 
 use nalgebra::Vector2;
 
+use crate::dynamics::Trig;
+
 use super::{Alphas, Command, ControlError, Controller, HybridCore, Measurement, Mode, TaskContext};
 
 /// The fuzzy inference of the self-tuning controller: Tables 1 and 2 evaluated at
@@ -186,7 +188,11 @@ impl<R: SelfTuningRules> Controller for FuzzyHybrid<R> {
     }
 
     fn update(&mut self, t: f64, meas: &Measurement) -> Result<Command, ControlError> {
-        let ctx = self.core.context(t, meas)?;
+        self.update_with_trig(t, meas, &Trig::new(&meas.q))
+    }
+
+    fn update_with_trig(&mut self, t: f64, meas: &Measurement, trig: &Trig) -> Result<Command, ControlError> {
+        let ctx = self.core.context_with_trig(t, meas, trig)?;
         let (a, alpha) = self.task_acceleration(&ctx);
         self.core.command(&ctx, meas, a, alpha)
     }
