@@ -213,12 +213,7 @@ impl HybridCore {
 
     /// [`HybridCore::context`] with the trigonometric terms `trig` of `meas.q` already
     /// evaluated.
-    pub fn context_with_trig(
-        &mut self,
-        t: f64,
-        meas: &Measurement,
-        trig: &Trig,
-    ) -> Result<TaskContext, ControlError> {
+    pub fn context_with_trig(&mut self, t: f64, meas: &Measurement, trig: &Trig) -> Result<TaskContext, ControlError> {
         if !(meas.q.iter().all(|v| v.is_finite())) {
             return Err(ControlError::NonFiniteMeasurement("q"));
         }

@@ -183,7 +183,13 @@ impl Trig {
     /// the scalar formulas.
     #[inline(always)]
     pub fn rotated(&self, d1: f64, d12: f64) -> Self {
-        let (sd, cd) = small_sin_cos(f64x2::new([d1, d12]));
+        self.rotated_pair(f64x2::new([d1, d12]))
+    }
+
+    /// [`Trig::rotated`] with the increments `[d1, d12]` as one pair.
+    #[inline(always)]
+    pub fn rotated_pair(&self, d: f64x2) -> Self {
+        let (sd, cd) = small_sin_cos(d);
         let (s, c) = (f64x2::new([self.s1, self.s12]), f64x2::new([self.c1, self.c12]));
         // per lane: s' = s cos d + c sin d, c' = c cos d − s sin d
         let [s1, s12] = (s * cd + c * sd).to_array();
@@ -245,7 +251,11 @@ fn small_sin_cos(d: f64x2) -> (f64x2, f64x2) {
     // Taylor coefficients (−1)^k/(2k+1)! and (−1)^k/(2k)!, folded at compile time.
     // For |d| ≤ 2e-3 the first omitted terms are d⁷/7! < 3e-23 and d⁸/8! < 7e-27.
     let [s3, s5] = [f64x2::splat(-1.0 / 6.0), f64x2::splat(1.0 / 120.0)];
-    let [c2, c4, c6] = [f64x2::splat(-1.0 / 2.0), f64x2::splat(1.0 / 24.0), f64x2::splat(-1.0 / 720.0)];
+    let [c2, c4, c6] = [
+        f64x2::splat(-1.0 / 2.0),
+        f64x2::splat(1.0 / 24.0),
+        f64x2::splat(-1.0 / 720.0),
+    ];
     let d2 = d * d;
     let s = d + d * d2 * (s3 + d2 * s5);
     let c = f64x2::ONE + d2 * (c2 + d2 * (c4 + d2 * c6));

@@ -4,6 +4,7 @@
 //! (eq. 17, one-sided), so the wall pushes back on the arm with `−f`.
 
 use nalgebra::{Vector2, Vector4};
+use wide::{f64x2, CmpLe};
 
 use crate::dynamics::{ArmCoeffs, ArmParams, Trig};
 use crate::environment::Wall;
@@ -108,7 +109,7 @@ impl Plant {
             c: ArmCoeffs::new(&self.arm),
             base: Trig::new(&Vector2::zeros()),
             base_q: Vector2::zeros(),
-            base_q12: 0.0,
+            base_angles: f64x2::ZERO,
             coulomb: self.arm.friction.coulomb != Vector2::zeros(),
         }
     }
@@ -129,8 +130,8 @@ pub struct Stepper<'a> {
     c: ArmCoeffs,
     base: Trig,
     base_q: Vector2<f64>,
-    /// `base_q[0] + base_q[1]`, the angle of link 2 at the step's start.
-    base_q12: f64,
+    /// `[base_q[0], base_q[0] + base_q[1]]`, the angles of the links at the step's start.
+    base_angles: f64x2,
     /// Whether a joint has Coulomb friction; without, the stages skip its test
     /// (decided once per step, not eight times).
     coulomb: bool,
@@ -142,7 +143,7 @@ impl Stepper<'_> {
     pub fn sync(&mut self, q: &Vector2<f64>) {
         self.base = Trig::new(q);
         self.base_q = *q;
-        self.base_q12 = q[0] + q[1];
+        self.base_angles = f64x2::new([q[0], q[0] + q[1]]);
     }
 
     /// One RK4 step of length `dt` from `s` with the held torque `tau`.
@@ -151,7 +152,7 @@ impl Stepper<'_> {
         if s.q != self.base_q {
             self.base = self.trig_at(s.q[0], s.q[1]);
             self.base_q = s.q;
-            self.base_q12 = s.q[0] + s.q[1];
+            self.base_angles = f64x2::new([s.q[0], s.q[0] + s.q[1]]);
         }
         let x = s.to_vector();
         let tau = (tau[0], tau[1]);
@@ -184,14 +185,13 @@ impl Stepper<'_> {
     }
 
     /// The trigonometric terms at `(q1, q2)` near the step's start: [`Trig::near`] with
-    /// the start's `q1 + q2` cached (the same numbers).
+    /// the start's link angles `[q1, q1 + q2]` cached (the same numbers).
     #[inline(always)]
     fn trig_at(&self, q1: f64, q2: f64) -> Trig {
-        let d1 = q1 - self.base_q[0];
-        let d12 = (q1 + q2) - self.base_q12;
-        // `&`, not `&&`: one branch for both increments.
-        if (d1.abs() <= Trig::NEAR_LIMIT) & (d12.abs() <= Trig::NEAR_LIMIT) {
-            self.base.rotated(d1, d12)
+        // [q1 − q1₀, (q1 + q2) − (q1₀ + q2₀)], both tested at once
+        let d = f64x2::new([q1, q1 + q2]) - self.base_angles;
+        if d.abs().cmp_le(f64x2::splat(Trig::NEAR_LIMIT)).all() {
+            self.base.rotated_pair(d)
         } else {
             trig_far(q1, q2)
         }
@@ -226,13 +226,13 @@ impl Stepper<'_> {
         let m12 = c.m22 + hc;
         let m22 = c.m22;
         let det = m11 * m22 - m12 * m12;
-        // one comparison: false for NaN too
-        if !(det > 0.0) {
-            // Only for non-finite states (M is positive definite); the loop flags them.
-            return (f64::NAN, f64::NAN);
+        // one comparison, false for NaN too
+        if det > 0.0 {
+            let inv = 1.0 / det;
+            return ((m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv);
         }
-        let inv = 1.0 / det;
-        ((m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv)
+        // Only for non-finite states (M is positive definite); the loop flags them.
+        (f64::NAN, f64::NAN)
     }
 }
 
