@@ -148,6 +148,21 @@ impl Trig {
 }
 
 impl Trig {
+    /// The six terms `[s1, c1, s12, c12, s2, c2]`, for tests that compare two sets term by
+    /// term (the exhaustive pattern makes a new field a compile error here).
+    #[cfg(test)]
+    pub(crate) fn fields(&self) -> [f64; 6] {
+        let Self {
+            s1,
+            c1,
+            s12,
+            c12,
+            s2,
+            c2,
+        } = *self;
+        [s1, c1, s12, c12, s2, c2]
+    }
+
     /// Largest angle increment (rad) for which [`Trig::near`] uses the addition formulas;
     /// beyond it, it falls back to [`Trig::new`].
     pub const NEAR_LIMIT: f64 = 2e-3;
@@ -635,14 +650,7 @@ mod tests {
                 let q = base_q + Vector2::new(d, m * d);
                 let a = Trig::near(&base, &base_q, &q);
                 let b = Trig::new(&q);
-                for (x, y) in [
-                    (a.s1, b.s1),
-                    (a.c1, b.c1),
-                    (a.s12, b.s12),
-                    (a.c12, b.c12),
-                    (a.s2, b.s2),
-                    (a.c2, b.c2),
-                ] {
+                for (x, y) in a.fields().into_iter().zip(b.fields()) {
                     assert!((x - y).abs() < 4e-16, "{d}: {x} vs {y}");
                 }
             }

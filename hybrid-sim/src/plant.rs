@@ -372,14 +372,7 @@ mod tests {
                 assert!((s.to_vector() - slow).abs().max() < 1e-13, "{s:?} vs {slow}");
                 // the terms the next step starts from, carried from this step's start
                 let (a, b) = (stepper.trig_at(s.q[0], s.q[1]), Trig::new(&s.q));
-                for (x, y) in [
-                    (a.s1, b.s1),
-                    (a.c1, b.c1),
-                    (a.s12, b.s12),
-                    (a.c12, b.c12),
-                    (a.s2, b.s2),
-                    (a.c2, b.c2),
-                ] {
+                for (x, y) in a.fields().into_iter().zip(b.fields()) {
                     assert!((x - y).abs() < 1e-15, "{qd}: {x} vs {y}");
                 }
             }
