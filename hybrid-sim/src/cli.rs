@@ -20,6 +20,33 @@ use crate::output::metrics_text;
 use crate::scenario::Scenario;
 use crate::trajectory::ForceShape;
 
+/// `--force` (repeatable), shared by `compare`, `sweep` and `tune`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ForceArgs {
+    /// Force profile (repeatable). Default: exp and step.
+    #[arg(long, value_enum)]
+    pub force: Vec<ForceShape>,
+}
+
+impl ForceArgs {
+    /// The profiles given, or both ([`ForceShape::ALL`]) when none is.
+    pub fn shapes(&self) -> Vec<ForceShape> {
+        if self.force.is_empty() {
+            ForceShape::ALL.to_vec()
+        } else {
+            self.force.clone()
+        }
+    }
+}
+
+/// `--duration` of the commands built on one base scenario (`sweep`, `tune`).
+#[derive(Debug, Clone, clap::Args)]
+pub struct BaseDurationArgs {
+    /// Override the base scenario's simulated duration (s).
+    #[arg(long)]
+    pub duration: Option<f64>,
+}
+
 /// Options of `hybrid-sim run`.
 #[derive(Debug, clap::Args)]
 pub struct RunArgs {
@@ -45,9 +72,8 @@ pub struct CompareArgs {
     /// scenarios (built into the binary).
     #[arg(long)]
     pub scenario: Vec<PathBuf>,
-    /// Force profile (repeatable). Default: exp and step.
-    #[arg(long, value_enum)]
-    pub force: Vec<ForceShape>,
+    #[command(flatten)]
+    pub forces: ForceArgs,
     /// Controller (repeatable). Default: pd and fuzzy.
     #[arg(long, value_enum)]
     pub controller: Vec<ControllerKind>,
@@ -76,15 +102,13 @@ pub struct SweepArgs {
     /// Output directory (created if missing).
     #[arg(long, default_value = "out/sweep")]
     pub out: PathBuf,
-    /// Force profile (repeatable). Default: exp and step.
-    #[arg(long, value_enum)]
-    pub force: Vec<ForceShape>,
+    #[command(flatten)]
+    pub forces: ForceArgs,
     /// Controller (repeatable). Default: pd, fuzzy and fuzzy-no-inv-ke.
     #[arg(long, value_enum)]
     pub controller: Vec<ControllerKind>,
-    /// Override the base scenario's simulated duration (s).
-    #[arg(long)]
-    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub base_duration: BaseDurationArgs,
     /// Worker threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -133,9 +157,8 @@ pub struct TuneArgs {
     /// Output directory (created if missing): summary.md, runs.csv, tuned.toml.
     #[arg(long, default_value = "out/tune")]
     pub out: PathBuf,
-    /// Force profile (repeatable). Default: exp and step.
-    #[arg(long, value_enum)]
-    pub force: Vec<ForceShape>,
+    #[command(flatten)]
+    pub forces: ForceArgs,
     /// Eq. (24) reading to tune (repeatable; one optimisation each, the better one is
     /// kept). Default: printed and no_inv_ke.
     #[arg(long, value_enum)]
@@ -158,9 +181,8 @@ pub struct TuneArgs {
     /// RMS force error worth one unit of cost (N).
     #[arg(long, default_value_t = 1.0)]
     pub force_scale_n: f64,
-    /// Override the base scenario's simulated duration (s).
-    #[arg(long)]
-    pub duration: Option<f64>,
+    #[command(flatten)]
+    pub base_duration: BaseDurationArgs,
     /// Worker threads (default: all cores); the result does not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
@@ -215,6 +237,22 @@ fn builtin(path: &str, text: &str) -> Result<Scenario> {
     Ok(sc)
 }
 
+/// Creates the output directory `out` (and its parents).
+fn create_out(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out)
+        .into_diagnostic()
+        .wrap_err_with(|| format!("creating {}", out.display()))
+}
+
+/// The worker pool of `sweep` and `tune`: `threads` threads, all cores when `None`.
+fn worker_pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .into_diagnostic()
+        .wrap_err("starting the worker threads")
+}
+
 /// 0 when everything completed, 2 otherwise (see the module documentation).
 fn exit_status(all_completed: bool) -> ExitCode {
     if all_completed {
@@ -248,19 +286,13 @@ pub fn compare(a: CompareArgs) -> Result<ExitCode> {
                 .wrap_err_with(|| format!("--duration {d} for scenario {name}"))?;
         }
     }
-    let forces = if a.force.is_empty() {
-        ForceShape::ALL.to_vec()
-    } else {
-        a.force
-    };
+    let forces = a.forces.shapes();
     let kinds = if a.controller.is_empty() {
         ControllerKind::DEFAULT.to_vec()
     } else {
         a.controller
     };
-    std::fs::create_dir_all(&a.out)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("creating {}", a.out.display()))?;
+    create_out(&a.out)?;
     let results = compare::run_compare(&loaded, &forces, &kinds).into_diagnostic()?;
     for r in &results {
         eprintln!(
@@ -316,9 +348,7 @@ pub fn run(a: RunArgs) -> Result<ExitCode> {
         setup.sim.dt,
         1.0 / setup.sim.control_period
     );
-    std::fs::create_dir_all(&out)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("creating {}", out.display()))?;
+    create_out(&out)?;
     let base = format!("{stem}_{}_{}", kind.label(), force.label());
     let csv_path = out.join(format!("{base}.csv"));
     let file = std::fs::File::create(&csv_path)
@@ -391,7 +421,7 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
             .map(|p| stem_of(&sc, p))
             .unwrap_or_else(|| "scenario".into());
     }
-    if let Some(d) = a.duration {
+    if let Some(d) = a.base_duration.duration {
         sc.sim.t_end = d;
     }
     let r = &mut sc.sweep;
@@ -420,22 +450,14 @@ pub fn sweep(a: SweepArgs) -> Result<ExitCode> {
         .into_diagnostic()
         .wrap_err_with(|| format!("sweep settings (base scenario {label} and options)"))?;
     let mut cfg = SweepConfig::new(a.runs, a.seed);
-    if !a.force.is_empty() {
-        cfg.forces = a.force.clone();
-    }
+    cfg.forces = a.forces.shapes();
     if !a.controller.is_empty() {
         cfg.controllers = a.controller.iter().map(|&c| c.into()).collect();
     }
     cfg.check().map_err(|e| miette!("--runs: {e}"))?;
-    std::fs::create_dir_all(&a.out)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("creating {}", a.out.display()))?;
+    create_out(&a.out)?;
 
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads.unwrap_or(0))
-        .build()
-        .into_diagnostic()
-        .wrap_err("starting the worker threads")?;
+    let pool = worker_pool(a.threads)?;
     let threads = pool.current_num_threads();
     let total = cfg.total_runs();
     eprintln!(
@@ -508,7 +530,7 @@ pub fn tune(a: TuneArgs) -> Result<ExitCode> {
     for w in warnings {
         eprintln!("warning: {w}");
     }
-    if let Some(d) = a.duration {
+    if let Some(d) = a.base_duration.duration {
         sc.sim.t_end = d;
         sc.validate()
             .into_diagnostic()
@@ -518,11 +540,7 @@ pub fn tune(a: TuneArgs) -> Result<ExitCode> {
         seed: a.seed,
         train_draws: a.train_draws,
         test_draws: a.test_draws,
-        forces: if a.force.is_empty() {
-            ForceShape::ALL.to_vec()
-        } else {
-            a.force.clone()
-        },
+        forces: a.forces.shapes(),
         readings: if a.reading.is_empty() {
             Reading::ALL.to_vec()
         } else {
@@ -538,14 +556,8 @@ pub fn tune(a: TuneArgs) -> Result<ExitCode> {
         },
     };
     cfg.check().map_err(|e| miette!("{e}"))?;
-    std::fs::create_dir_all(&a.out)
-        .into_diagnostic()
-        .wrap_err_with(|| format!("creating {}", a.out.display()))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(a.threads.unwrap_or(0))
-        .build()
-        .into_diagnostic()
-        .wrap_err("starting the worker threads")?;
+    create_out(&a.out)?;
+    let pool = worker_pool(a.threads)?;
     let threads = pool.current_num_threads();
     eprintln!(
         "tune: {} reading(s) × at most {} Nelder–Mead iterations, each cost {} training draws × {} profiles of {} s; \

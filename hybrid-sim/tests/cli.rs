@@ -53,3 +53,14 @@ fn bad_scenario_reports_field() {
     assert!(err.contains("k_ee"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The options and help of every subcommand (shared option groups are flattened into
+/// several subcommands; their help must read as before).
+#[test]
+fn subcommand_help_is_pinned() {
+    for cmd in ["run", "compare", "sweep", "tune"] {
+        let o = bin().args([cmd, "--help"]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        insta::assert_snapshot!(format!("help_{cmd}"), String::from_utf8_lossy(&o.stdout));
+    }
+}
