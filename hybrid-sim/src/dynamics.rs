@@ -13,7 +13,6 @@
 
 use nalgebra::{Matrix2, Vector2};
 use thiserror::Error;
-use wide::f64x2;
 
 /// Standard gravity used by the paper's model (m/s²), acting along −y.
 pub const GRAVITY: f64 = 9.81;
@@ -94,18 +93,12 @@ impl JointFriction {
     /// branch is predicted) and its sign is taken without a branch on `v`.
     #[inline(always)]
     pub fn joint(&self, i: usize, v: f64) -> f64 {
-        let viscous = self.viscous_joint(i, v);
+        let viscous = self.viscous[i] * v;
         if self.coulomb[i] == 0.0 {
             return viscous;
         }
         let sgn = if v.abs() > 0.0 { 1f64.copysign(v) } else { 0.0 };
         viscous + self.coulomb[i] * sgn
-    }
-
-    /// The viscous part `b_i q̇_i` of [`JointFriction::joint`], all of it when `c_i = 0`.
-    #[inline(always)]
-    pub fn viscous_joint(&self, i: usize, v: f64) -> f64 {
-        self.viscous[i] * v
     }
 }
 
@@ -191,24 +184,19 @@ impl Trig {
     /// from this one's, by the angle-addition formulas with Taylor polynomials of the
     /// increments (valid for increments up to [`Trig::NEAR_LIMIT`], not checked; see
     /// [`Trig::near`]). Zero increments give back exactly these terms.
-    ///
-    /// The two angles (`q1`, `q1 + q2`) are the two lanes of SSE2-sized vectors
-    /// ([`wide::f64x2`]; plain arrays where the target has no such unit): each lane
-    /// does exactly the scalar operations, in the same order, so the numbers are those of
-    /// the scalar formulas.
     #[inline(always)]
     pub fn rotated(&self, d1: f64, d12: f64) -> Self {
-        self.rotated_pair(f64x2::new([d1, d12]))
+        self.rotated_by(small_sin_cos(d1), small_sin_cos(d12))
     }
 
-    /// [`Trig::rotated`] with the increments `[d1, d12]` as one pair.
+    /// The angle-addition formulas for increments of `q1` and `q1 + q2` with the given
+    /// `(sin, cos)`.
     #[inline(always)]
-    pub fn rotated_pair(&self, d: f64x2) -> Self {
-        let (sd, cd) = small_sin_cos(d);
-        let (s, c) = (f64x2::new([self.s1, self.s12]), f64x2::new([self.c1, self.c12]));
-        // per lane: s' = s cos d + c sin d, c' = c cos d − s sin d
-        let [s1, s12] = (s * cd + c * sd).to_array();
-        let [c1, c12] = (c * cd - s * sd).to_array();
+    fn rotated_by(&self, (sd1, cd1): (f64, f64), (sd12, cd12): (f64, f64)) -> Self {
+        let s1 = self.s1 * cd1 + self.c1 * sd1;
+        let c1 = self.c1 * cd1 - self.s1 * sd1;
+        let s12 = self.s12 * cd12 + self.c12 * sd12;
+        let c12 = self.c12 * cd12 - self.s12 * sd12;
         Self {
             s1,
             c1,
@@ -259,21 +247,19 @@ impl ArmCoeffs {
     }
 }
 
-/// `(sin d, cos d)` for small `|d|` (≤ [`Trig::NEAR_LIMIT`]) by Taylor polynomials, for
-/// both lanes of `d`.
+/// `(sin d, cos d)` for small `|d|` (≤ [`Trig::NEAR_LIMIT`]) by Taylor polynomials.
 #[inline(always)]
-fn small_sin_cos(d: f64x2) -> (f64x2, f64x2) {
+fn small_sin_cos(d: f64) -> (f64, f64) {
     // Taylor coefficients (−1)^k/(2k+1)! and (−1)^k/(2k)!, folded at compile time.
     // For |d| ≤ 2e-3 the first omitted terms are d⁷/7! < 3e-23 and d⁸/8! < 7e-27.
-    let [s3, s5] = [f64x2::splat(-1.0 / 6.0), f64x2::splat(1.0 / 120.0)];
-    let [c2, c4, c6] = [
-        f64x2::splat(-1.0 / 2.0),
-        f64x2::splat(1.0 / 24.0),
-        f64x2::splat(-1.0 / 720.0),
-    ];
+    const S3: f64 = -1.0 / 6.0;
+    const S5: f64 = 1.0 / 120.0;
+    const C2: f64 = -1.0 / 2.0;
+    const C4: f64 = 1.0 / 24.0;
+    const C6: f64 = -1.0 / 720.0;
     let d2 = d * d;
-    let s = d + d * d2 * (s3 + d2 * s5);
-    let c = f64x2::ONE + d2 * (c2 + d2 * (c4 + d2 * c6));
+    let s = d + d * d2 * (S3 + d2 * S5);
+    let c = 1.0 + d2 * (C2 + d2 * (C4 + d2 * C6));
     (s, c)
 }
 

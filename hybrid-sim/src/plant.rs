@@ -4,7 +4,6 @@
 //! (eq. 17, one-sided), so the wall pushes back on the arm with `−f`.
 
 use nalgebra::{Vector2, Vector4};
-use wide::{f64x2, CmpLe};
 
 use crate::dynamics::{ArmCoeffs, ArmParams, Trig};
 use crate::environment::Wall;
@@ -109,8 +108,7 @@ impl Plant {
             c: ArmCoeffs::new(&self.arm),
             base: Trig::new(&Vector2::zeros()),
             base_q: Vector2::zeros(),
-            base_angles: f64x2::ZERO,
-            coulomb: self.arm.friction.coulomb != Vector2::zeros(),
+            base_q12: 0.0,
         }
     }
 }
@@ -130,11 +128,8 @@ pub struct Stepper<'a> {
     c: ArmCoeffs,
     base: Trig,
     base_q: Vector2<f64>,
-    /// `[base_q[0], base_q[0] + base_q[1]]`, the angles of the links at the step's start.
-    base_angles: f64x2,
-    /// Whether a joint has Coulomb friction; without, the stages skip its test
-    /// (decided once per step, not eight times).
-    coulomb: bool,
+    /// `base_q[0] + base_q[1]`, the angle of link 2 at the step's start.
+    base_q12: f64,
 }
 
 impl Stepper<'_> {
@@ -143,7 +138,7 @@ impl Stepper<'_> {
     pub fn sync(&mut self, q: &Vector2<f64>) {
         self.base = Trig::new(q);
         self.base_q = *q;
-        self.base_angles = f64x2::new([q[0], q[0] + q[1]]);
+        self.base_q12 = q[0] + q[1];
     }
 
     /// One RK4 step of length `dt` from `s` with the held torque `tau`.
@@ -152,16 +147,14 @@ impl Stepper<'_> {
         if s.q != self.base_q {
             self.base = self.trig_at(s.q[0], s.q[1]);
             self.base_q = s.q;
-            self.base_angles = f64x2::new([s.q[0], s.q[0] + s.q[1]]);
+            self.base_q12 = s.q[0] + s.q[1];
         }
-        let x = s.to_vector();
-        let tau = (tau[0], tau[1]);
-        let next = if self.coulomb {
-            rk4_step_of(&mut Stage::<true>::new(self, tau), 0.0, &x, dt)
-        } else {
-            rk4_step_of(&mut Stage::<false>::new(self, tau), 0.0, &x, dt)
+        let mut stage = Stage {
+            stepper: self,
+            tau: (tau[0], tau[1]),
+            next: 0,
         };
-        State::from_vector(&next)
+        State::from_vector(&rk4_step_of(&mut stage, 0.0, &s.to_vector(), dt))
     }
 
     /// The trigonometric terms of the last step's start, exact (`sin_cos`) right after
@@ -185,23 +178,21 @@ impl Stepper<'_> {
     }
 
     /// The trigonometric terms at `(q1, q2)` near the step's start: [`Trig::near`] with
-    /// the start's link angles `[q1, q1 + q2]` cached (the same numbers).
+    /// the start's `q1 + q2` cached (the same numbers).
     #[inline(always)]
     fn trig_at(&self, q1: f64, q2: f64) -> Trig {
-        // [q1 − q1₀, (q1 + q2) − (q1₀ + q2₀)], both tested at once
-        let d = f64x2::new([q1, q1 + q2]) - self.base_angles;
-        if d.abs().cmp_le(f64x2::splat(Trig::NEAR_LIMIT)).all() {
-            self.base.rotated_pair(d)
+        let d1 = q1 - self.base_q[0];
+        let d12 = (q1 + q2) - self.base_q12;
+        if d1.abs() <= Trig::NEAR_LIMIT && d12.abs() <= Trig::NEAR_LIMIT {
+            self.base.rotated(d1, d12)
         } else {
             trig_far(q1, q2)
         }
     }
 
-    /// `q̈` of eq. (2) from the trigonometric terms `t` of `q` and the speeds `q̇`;
-    /// `COULOMB = false` (no joint has Coulomb friction) takes the friction's viscous part
-    /// only, which is then all of it.
+    /// `q̈` of eq. (2) from the trigonometric terms `t` of `q` and the speeds `q̇`.
     #[inline(always)]
-    fn acceleration<const COULOMB: bool>(&self, t: &Trig, qd1: f64, qd2: f64, tau: (f64, f64)) -> (f64, f64) {
+    fn acceleration(&self, t: &Trig, qd1: f64, qd2: f64, tau: (f64, f64)) -> (f64, f64) {
         let c = &self.c;
         // J first row (normal direction) and the contact force (eq. 17)
         let j01 = -c.l2 * t.s12;
@@ -211,28 +202,20 @@ impl Stepper<'_> {
         // Vm q̇ = h S2 (−q̇2 (2 q̇1 + q̇2), q̇1²)
         let hs = c.h * t.s2;
         let g2 = c.g2 * t.c12;
-        let friction = |i, v| {
-            if COULOMB {
-                c.friction.joint(i, v)
-            } else {
-                c.friction.viscous_joint(i, v)
-            }
-        };
-        let r1 = tau.0 + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - friction(0, qd1) - j00 * f_n;
-        let r2 = tau.1 - hs * qd1 * qd1 - g2 - friction(1, qd2) - j01 * f_n;
+        let r1 = tau.0 + hs * qd2 * (2.0 * qd1 + qd2) - (c.g1 * t.c1 + g2) - c.friction.joint(0, qd1) - j00 * f_n;
+        let r2 = tau.1 - hs * qd1 * qd1 - g2 - c.friction.joint(1, qd2) - j01 * f_n;
         // M = [[m11, m12], [m12, m22]]
         let hc = c.h * t.c2;
         let m11 = c.m11 + 2.0 * hc;
         let m12 = c.m22 + hc;
         let m22 = c.m22;
         let det = m11 * m22 - m12 * m12;
-        // one comparison, false for NaN too
-        if det > 0.0 {
-            let inv = 1.0 / det;
-            return ((m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv);
+        if det.is_nan() || det <= 0.0 {
+            // Only for non-finite states (M is positive definite); the loop flags them.
+            return (f64::NAN, f64::NAN);
         }
-        // Only for non-finite states (M is positive definite); the loop flags them.
-        (f64::NAN, f64::NAN)
+        let inv = 1.0 / det;
+        ((m22 * r1 - m12 * r2) * inv, (m11 * r2 - m12 * r1) * inv)
     }
 }
 
@@ -245,9 +228,8 @@ fn trig_far(q1: f64, q2: f64) -> Trig {
 }
 
 /// One step's right-hand side for [`rk4_step_of`]: eq. (2) with the held torque, the
-/// stages' trigonometric terms from the step's start; `COULOMB` as in
-/// [`Stepper::acceleration`].
-struct Stage<'s, 'a, const COULOMB: bool> {
+/// stages' trigonometric terms from the step's start.
+struct Stage<'s, 'a> {
     stepper: &'s Stepper<'a>,
     tau: (f64, f64),
     /// Index of the next evaluation, 0 (`k1`, at the step's start, whose terms are the
@@ -256,13 +238,7 @@ struct Stage<'s, 'a, const COULOMB: bool> {
     next: u8,
 }
 
-impl<'s, 'a, const COULOMB: bool> Stage<'s, 'a, COULOMB> {
-    /// The stages of one step from `stepper`'s start with the held torque `tau`.
-    #[inline(always)]
-    fn new(stepper: &'s Stepper<'a>, tau: (f64, f64)) -> Self {
-        Self { stepper, tau, next: 0 }
-    }
-
+impl Stage<'_, '_> {
     /// `d/dt [q, q̇]` at `x`, eq. (2).
     #[inline(always)]
     fn derivative(&mut self, x: &Vector4<f64>) -> Vector4<f64> {
@@ -270,12 +246,12 @@ impl<'s, 'a, const COULOMB: bool> Stage<'s, 'a, COULOMB> {
         let st = self.stepper;
         let t = if self.next == 0 { st.base } else { st.trig_at(q1, q2) };
         self.next += 1;
-        let (qdd1, qdd2) = st.acceleration::<COULOMB>(&t, qd1, qd2, self.tau);
+        let (qdd1, qdd2) = st.acceleration(&t, qd1, qd2, self.tau);
         Vector4::new(qd1, qd2, qdd1, qdd2)
     }
 }
 
-impl<const COULOMB: bool> Rhs<4> for Stage<'_, '_, COULOMB> {
+impl Rhs<4> for Stage<'_, '_> {
     #[inline(always)]
     fn eval(&mut self, _t: f64, x: &Vector4<f64>) -> Vector4<f64> {
         self.derivative(x)
@@ -312,7 +288,7 @@ mod tests {
             let s = State { q: base_q + dq, qd };
             let slow = plant.derivative(&s.to_vector(), &tau);
             // As a stage after the first (terms from the step's start).
-            let mut stage = Stage::<true> {
+            let mut stage = Stage {
                 stepper: &stepper,
                 tau: (tau[0], tau[1]),
                 next: 1,

@@ -414,9 +414,8 @@ pub fn run(
         while k < until {
             let next = stepper.step(&state, &tau, cfg.dt);
             let [qd1, qd2] = [next.qd[0].abs(), next.qd[1].abs()];
-            // `&`, not `&&`: one branch for the four tests
             let plausible =
-                (qd1 <= fast_speed_limit) & (qd2 <= fast_speed_limit) & next.q[0].is_finite() & next.q[1].is_finite();
+                qd1 <= fast_speed_limit && qd2 <= fast_speed_limit && next.q[0].is_finite() && next.q[1].is_finite();
             if !plausible {
                 if let Some(reason) = divergence(&next, cfg.max_joint_speed) {
                     t_final = k as f64 * cfg.dt;
