@@ -68,17 +68,12 @@ def cat(fn,f,line):
         return 'libm (sin_cos, exp)'
     if fn and ('control::' in fn or 'trajectory::' in fn or 'rules::' in fn or 'fuzzy' in fn):
         return 'controller'
-    # the f64x2 operations (wide -> safe_arch -> core::arch SSE2 intrinsics), inlined into the
-    # loop: their only users in the hot path are the stages' trig terms (Trig::rotated_pair,
-    # Stepper::trig_at)
-    if '/wide-' in f or '/safe_arch-' in f or 'core_arch/src/x86' in f:
-        return 'stage trig terms'
     if '/hybrid-sim/src/' in f:
         e=enclosing(f,line); base=f.split('/')[-1]
-        if base=='dynamics.rs' and e in('near','rotated','rotated_pair','rotated_by','small_sin_cos','new'): return 'stage trig terms'
+        if base=='dynamics.rs' and e in('near','rotated','rotated_by','small_sin_cos','new'): return 'stage trig terms'
         if base=='plant.rs' and e in('trig_at',): return 'stage trig terms'
         if base=='plant.rs' and e in('derivative','acceleration'): return 'eq. (2) in the stages'
-        if base=='dynamics.rs' and e in('torque','joint','viscous_joint'): return 'eq. (2) in the stages'
+        if base=='dynamics.rs' and e in('torque','joint'): return 'eq. (2) in the stages'
         if base=='environment.rs' and e=='normal_force': return 'eq. (2) in the stages'
         if base=='integrator.rs': return 'RK4 vector arithmetic'
         if base=='plant.rs' and e in('to_vector','from_vector','step','eval'): return 'RK4 vector arithmetic'
