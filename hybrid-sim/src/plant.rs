@@ -61,8 +61,14 @@ impl Plant {
 
     /// Contact force `f = (f_N, 0)` exerted by the end effector on the wall (eq. 17).
     pub fn contact_force(&self, s: &State) -> Vector2<f64> {
-        let x = self.position(s);
-        let xd = self.velocity(s);
+        self.contact_force_t(s, &Trig::new(&s.q))
+    }
+
+    /// [`Plant::contact_force`] from the trigonometric terms `t` of `s.q`.
+    #[inline]
+    pub fn contact_force_t(&self, s: &State, t: &Trig) -> Vector2<f64> {
+        let x = self.arm.h_t(t);
+        let xd = self.arm.J_t(t) * s.qd;
         Vector2::new(self.wall.normal_force(x[0], xd[0]), 0.0)
     }
 
@@ -149,6 +155,13 @@ impl Stepper<'_> {
             next: 0,
         };
         State::from_vector(&rk4_step_of(&mut stage, 0.0, &s.to_vector(), dt))
+    }
+
+    /// The trigonometric terms of the last step's start, exact (`sin_cos`) right after
+    /// [`Stepper::sync`].
+    #[inline]
+    pub fn trig(&self) -> &Trig {
+        &self.base
     }
 
     /// [`Plant::energy`] of `s`, from the cached terms (valid right after
@@ -335,14 +348,7 @@ mod tests {
                 assert!((s.to_vector() - slow).abs().max() < 1e-13, "{s:?} vs {slow}");
                 // the terms the next step starts from, carried from this step's start
                 let (a, b) = (stepper.trig_at(s.q[0], s.q[1]), Trig::new(&s.q));
-                for (x, y) in [
-                    (a.s1, b.s1),
-                    (a.c1, b.c1),
-                    (a.s12, b.s12),
-                    (a.c12, b.c12),
-                    (a.s2, b.s2),
-                    (a.c2, b.c2),
-                ] {
+                for (x, y) in a.fields().into_iter().zip(b.fields()) {
                     assert!((x - y).abs() < 1e-15, "{qd}: {x} vs {y}");
                 }
             }
