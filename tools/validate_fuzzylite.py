@@ -145,6 +145,7 @@ def survey(engine) -> dict:
     """What the engine uses: features fz's model may lack, and what the exporters drop."""
     unsupported: list[str] = []  # stated in the exported file; fz should refuse if it lacks them
     dropped: list[str] = []  # lost by the exporters: the exported file is another engine
+    ambiguous: list[str] = []  # read differently by fuzzylite's two implementations, in every format
     etype = engine.infer_type().name
     if etype not in ("Mamdani", "Larsen", "TakagiSugeno"):
         unsupported.append(f"engine type {etype}")
@@ -179,7 +180,7 @@ def survey(engine) -> dict:
         for n in sorted({n for n in names if names.count(n) > 1}):
             # Not an exporter's loss but an ambiguity: rules name the term, and pyfuzzylite
             # takes the last term of that name where C++ fuzzylite (and fz) take the first.
-            dropped.append(f"`{v.name}` has {names.count(n)} terms named `{n}` (pyfuzzylite reads the last, C++ fuzzylite and fz the first)")
+            ambiguous.append(f"`{v.name}` has {names.count(n)} terms named `{n}` (pyfuzzylite reads the last, C++ fuzzylite and fz the first)")
     for v in engine.input_variables:
         if not v.enabled:
             dropped.append(f"input `{v.name}` disabled")
@@ -205,6 +206,7 @@ def survey(engine) -> dict:
         "terms": terms,
         "unsupported": sorted(set(unsupported)),
         "dropped": sorted(set(dropped)),
+        "ambiguous": sorted(set(ambiguous)),
         "rules": sum(len(rb.rules) for rb in engine.rule_blocks),
     }
 
@@ -606,7 +608,9 @@ def main() -> int:
                     vals = [rel_max(nat[:, j], ref[:, j], widths[j])[0] for j in range(n_out) if defz[j] == "Centroid"]
                     row["native"] = max(vals) if vals else float("nan")
             # The drops are the FIS/FCL exporters'; the .fll row is the engine itself.
-            if info["dropped"] and fmt_name != "fll":
+            if info["ambiguous"]:
+                row["status"] = "excluded: " + "; ".join(info["ambiguous"]) + (f" (Δ {fmt(worst['hi'])})" if bad else "")
+            elif info["dropped"] and fmt_name != "fll":
                 row["status"] = "excluded: " + row["dropped"] + (f" (Δ {fmt(worst['hi'])})" if bad else "")
             elif bad:
                 row["status"] = "MISMATCH: " + ", ".join(bad)
