@@ -719,3 +719,67 @@ fn fuzzylite_hedges_are_read() {
     let e = export(&m, Format::Fcl).unwrap_err().to_string();
     assert!(e.contains("IEC 61131-7 has none"), "{e}");
 }
+
+/// Each `DEFUZZIFY` block's own `METHOD`: outputs with different methods get their own
+/// defuzzifier (as `output … with defuzzifier = …` in `.fz`), and evaluate as that system.
+#[test]
+fn outputs_with_different_methods_keep_their_own() {
+    let m = fcl(
+        "methods.fcl",
+        "FUNCTION_BLOCK methods
+VAR_INPUT a : REAL; END_VAR
+VAR_OUTPUT y : REAL; z : REAL; END_VAR
+FUZZIFY a
+  RANGE := (0 .. 1);
+  TERM lo := (0, 1) (1, 0);
+  TERM hi := (0, 0) (1, 1);
+END_FUZZIFY
+DEFUZZIFY y
+  RANGE := (0 .. 1);
+  TERM s := (0, 1) (0.5, 0);
+  TERM l := (0.5, 0) (1, 1);
+  METHOD : COG;
+  DEFAULT := 0;
+END_DEFUZZIFY
+DEFUZZIFY z
+  RANGE := (0 .. 1);
+  TERM s := (0, 1) (0.5, 0);
+  TERM l := (0.5, 0) (1, 1);
+  METHOD : LM;
+  DEFAULT := 0;
+END_DEFUZZIFY
+RULEBLOCK rules
+  AND : MIN;
+  ACT : MIN;
+  ACCU : MAX;
+  RULE 1 : IF a IS lo THEN y IS s, z IS s;
+  RULE 2 : IF a IS hi THEN y IS l, z IS l;
+END_RULEBLOCK
+END_FUNCTION_BLOCK
+",
+    );
+    let sys = &m.systems[0];
+    assert_eq!(sys.output_ops(0).defuzzifier, Defuzzifier::Centroid(None));
+    assert_eq!(sys.output_ops(1).defuzzifier, Defuzzifier::SmallestOfMaximum(None)); // LM: left-most maximum
+    let want = fz("system methods {
+    input a in [0, 1] {
+        lo = points(0, 1, 1, 0)
+        hi = points(0, 0, 1, 1)
+    }
+    output y in [0, 1] default 0 with defuzzifier = centroid {
+        s = points(0, 1, 0.5, 0)
+        l = points(0.5, 0, 1, 1)
+    }
+    output z in [0, 1] default 0 with defuzzifier = som {
+        s = points(0, 1, 0.5, 0)
+        l = points(0.5, 0, 1, 1)
+    }
+    if a is lo then y is s, z is s
+    if a is hi then y is l, z is l
+}");
+    for a in [0.0, 0.2, 0.5, 0.7, 1.0] {
+        let got = evaluate(sys, &[a]).unwrap();
+        let exp = evaluate(&want.systems[0], &[a]).unwrap();
+        assert_eq!(got, exp, "at a = {a}");
+    }
+}

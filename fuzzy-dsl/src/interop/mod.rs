@@ -181,3 +181,11 @@ pub(crate) fn rename_duplicate_terms(
         t.name.name = renamed;
     }
 }
+
+/// The declaration of output `name` among an imported system's items.
+pub(crate) fn output_decl<'i>(items: &'i mut [crate::ast::Item], name: &str) -> Option<&'i mut crate::ast::VarDecl> {
+    items.iter_mut().find_map(|i| match i {
+        crate::ast::Item::Output(v) if v.name.name == name => Some(v),
+        _ => None,
+    })
+}

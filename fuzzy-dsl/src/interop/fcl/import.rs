@@ -175,6 +175,8 @@ struct Block {
     fuzzify: Vec<VarBlock>,
     defuzzify: Vec<VarBlock>,
     rule_blocks: Vec<RuleBlock>,
+    /// Settings of one output each (its own defuzzifier), set by `operators`.
+    per_output: Vec<(String, Item)>,
     errors: Vec<Diagnostic>,
     warnings: Vec<Diagnostic>,
 }
@@ -486,6 +488,11 @@ impl Block {
             .any(|b| b.terms.iter().any(|t| is_sugeno_term(&t.body)));
         let rule_blocks = std::mem::take(&mut self.rule_blocks);
         items.extend(self.operators(&rule_blocks, &defuzzify, sugeno, name.span));
+        for (output, item) in std::mem::take(&mut self.per_output) {
+            if let (Some(v), Item::Setting(s)) = (super::super::output_decl(&mut items, &output), item) {
+                v.settings.push(s);
+            }
+        }
         for rb in rule_blocks {
             items.extend(rb.rules.into_iter().map(Item::Rule));
         }
@@ -719,29 +726,26 @@ impl Block {
             accu,
             accu_seen.as_ref().map_or(at, |a| a.0.span),
         ));
-        // One defuzzifier for every output.
-        let mut method: Option<(Ident, &'static str)> = None;
+        // One system setting when every output's METHOD agrees, else each output's own
+        // (`output y ... with defuzzifier = ...`, placed by the caller).
+        let mut methods: Vec<(String, Span, &'static str)> = Vec::new();
         for b in outs {
-            let Some(m) = &b.method else { continue };
-            let Some(d) = self.method(m, b) else { continue };
-            match &method {
-                Some((first, fd)) if *fd != d => {
-                    let first_text = first.name.clone();
-                    self.error(
-                        "different defuzzification methods for the outputs of one block are not supported",
-                        m.span,
-                        "differs",
-                        format!(
-                            "an earlier output uses `METHOD : {first_text}`; the model has one defuzzifier per system"
-                        ),
-                    );
-                }
-                Some(_) => {}
-                None => method = Some((m.clone(), d)),
+            let (Some(m), Some(name)) = (&b.method, &b.name) else {
+                continue;
+            };
+            if let Some(d) = self.method(m, b) {
+                methods.push((name.name.clone(), m.span, d));
             }
         }
-        if let Some((m, d)) = &method {
-            items.push(setting("defuzzifier", d, m.span));
+        if methods.windows(2).all(|w| w[0].2 == w[1].2) {
+            if let Some((_, span, d)) = methods.first() {
+                items.push(setting("defuzzifier", d, *span));
+            }
+        } else {
+            self.per_output = methods
+                .into_iter()
+                .map(|(name, span, d)| (name, setting("defuzzifier", d, span)))
+                .collect();
         }
         if sugeno && !matches!(accu, "sum") {
             self.singletons_once(

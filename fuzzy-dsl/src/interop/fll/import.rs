@@ -486,7 +486,7 @@ impl<'t> Importer<'t> {
             }
         }
         for (o, s) in per_output {
-            if let Some(v) = output_decl(items, &o) {
+            if let Some(v) = super::super::output_decl(items, &o) {
                 v.settings.push(s);
             }
         }
@@ -531,7 +531,7 @@ impl<'t> Importer<'t> {
                 None => {}
             }
             own.extend(defuzz);
-            if let Some(v) = output_decl(items, &name) {
+            if let Some(v) = super::super::output_decl(items, &name) {
                 v.settings.extend(own);
             }
         }
@@ -1117,7 +1117,7 @@ struct BlockOps {
 /// Whether output `name` among `items` has only monotone terms (a Tsukamoto output when its
 /// defuzzifier is weighted).
 fn is_monotone_output(items: &mut [Item], name: &str) -> bool {
-    output_decl(items, name).is_some_and(|v| match &v.terms {
+    super::super::output_decl(items, name).is_some_and(|v| match &v.terms {
         ast::TermSet::Explicit(ts) => {
             !ts.is_empty()
                 && ts.iter().all(|t| {
@@ -1155,7 +1155,7 @@ fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting
 
 /// Whether output `name` among `items` has Sugeno terms (constant, linear, function).
 fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
-    output_decl(items, name).is_some_and(|v| match &v.terms {
+    super::super::output_decl(items, name).is_some_and(|v| match &v.terms {
         ast::TermSet::Explicit(ts) => ts
             .iter()
             .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear" | "function")),
@@ -1164,12 +1164,6 @@ fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
 }
 
 /// The declaration of output `name` among `items`.
-fn output_decl<'i>(items: &'i mut [Item], name: &str) -> Option<&'i mut ast::VarDecl> {
-    items.iter_mut().find_map(|i| match i {
-        Item::Output(v) if v.name.name == name => Some(v),
-        _ => None,
-    })
-}
 
 /// The tokens of a rule: words and `(`, `)`.
 fn rule_tokens(p: Piece<'_>) -> Vec<Piece<'_>> {
