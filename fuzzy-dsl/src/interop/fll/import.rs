@@ -1163,8 +1163,6 @@ fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
     })
 }
 
-/// The declaration of output `name` among `items`.
-
 /// The tokens of a rule: words and `(`, `)`.
 fn rule_tokens(p: Piece<'_>) -> Vec<Piece<'_>> {
     let mut out = Vec::new();
