@@ -230,13 +230,7 @@ pub fn generate_system(sys: &System, ft: FloatType) -> TokenStream {
             },
         );
     }
-    let kernel = if needs_rt {
-        quote!(
-            use ::fuzzy::kernel;
-        )
-    } else {
-        TokenStream::new()
-    };
+    let kernel = kernel_import(needs_rt);
     quote! {
         #[doc = #doc]
         #[allow(non_snake_case, non_upper_case_globals, clippy::all)]
@@ -357,13 +351,7 @@ fn stateful_system(sys: &System, p: StatefulParts<'_>) -> TokenStream {
             }
         }
     });
-    let kernel = if needs_rt {
-        quote!(
-            use ::fuzzy::kernel;
-        )
-    } else {
-        TokenStream::new()
-    };
+    let kernel = kernel_import(needs_rt);
     quote! {
         #[doc = #doc]
         #[allow(non_snake_case, non_upper_case_globals, clippy::all)]
@@ -779,6 +767,17 @@ pub fn skeleton_as(systems: &[SkeletonSystem], ft: FloatType) -> TokenStream {
             }
         })
         .collect()
+}
+
+/// `use ::fuzzy::kernel;` for a module whose code calls the kernel, else nothing.
+fn kernel_import(needs_rt: bool) -> TokenStream {
+    if needs_rt {
+        quote!(
+            use ::fuzzy::kernel;
+        )
+    } else {
+        TokenStream::new()
+    }
 }
 
 #[cfg(test)]
