@@ -215,9 +215,15 @@ expect "$failed" "$(printf '%s\n' \
     'rule_snapshots rules_behaviour')" "$(printf '%s\n' \
     'tests/snapshots/codegen_snapshot__self_tuning.snap.new' \
     'tests/snapshots/rule_snapshots__rules_behaviour@self_tuning.fz.snap.new')"
+# Each of the two tests' panic messages (found by their own opening words, wherever libtest
+# puts them in the log) says which value is expected and that the file is the paper's.
 note="this file is the paper's Tables 1 and 2 as printed"
-for t in eval_matches_reference_csv paper_system_matches_reference_grid; do
-    awk -v t="$t" '$0 ~ "^---- .*" t " stdout ----" {on=1; next} on && /^----/ {on=0} on' "$tmp/test.log" \
-        | grep -q "expected .*$note" || fail "$t: its message should say which value is expected and that the file is the paper's"
-done
+check_message() { # $1 test name, $2 the opening words of its assertion message (a regex)
+    grep -q "^$2.*expected .*$note" "$tmp/test.log" && return
+    echo "--- what the log says about $1:"
+    grep -n -A12 "$1" "$tmp/test.log" | head -60
+    fail "$1: its message should say which value is expected and that the file is the paper's"
+}
+check_message eval_matches_reference_csv 'fz eval rules/self_tuning\.fz: \(u\|alpha\) at ('
+check_message paper_system_matches_reference_grid 'rules/self_tuning\.fz: \(u\|alpha\)('
 echo; echo "review_loop: ok (${SECONDS}s)"
