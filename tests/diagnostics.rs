@@ -41,32 +41,46 @@ fn broken_files() {
 #[test]
 fn broken_fll_files() {
     insta::glob!("broken/fll/*.fll", |path| {
-        let src = std::fs::read(path).expect("readable fixture");
-        let name = relative(path);
-        let diags = match fuzzy_dsl::interop::load_path(&name, &src, Default::default()) {
-            Ok((_, warnings)) => warnings,
-            Err(errors) => errors,
-        };
-        let file_name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
-        assert!(!diags.items.is_empty(), "{name}: expected a diagnostic");
-        assert_eq!(
-            diags.has_errors(),
-            !file_name.starts_with("warning_"),
-            "{name}:\n{diags}"
-        );
-        for d in &diags.items {
-            assert!(
-                d.span.start <= d.span.end && d.span.end <= src.len(),
-                "{name}: span out of the file"
-            );
-            assert!(
-                d.hint.is_some(),
-                "{name}: every diagnostic carries a hint: {}",
-                d.message
-            );
-        }
-        insta::assert_snapshot!(diags.render());
+        insta::assert_snapshot!(imported_diagnostics(path));
     });
+}
+
+/// The same for `.fis` files (`tests/broken/fis/`).
+#[test]
+fn broken_fis_files() {
+    insta::glob!("broken/fis/*.fis", |path| {
+        insta::assert_snapshot!(imported_diagnostics(path));
+    });
+}
+
+/// The rendered diagnostics of importing the file at `path` (by its extension), checked:
+/// errors unless its name starts with `warning_`, spans inside the file, a hint on each.
+fn imported_diagnostics(path: &std::path::Path) -> String {
+    let src = std::fs::read(path).expect("readable fixture");
+    let name = relative(path);
+    let diags = match fuzzy_dsl::interop::load_path(&name, &src, Default::default()) {
+        Ok((_, warnings)) => warnings,
+        Err(errors) => errors,
+    };
+    let file_name = path.file_name().and_then(|n| n.to_str()).unwrap_or_default();
+    assert!(!diags.items.is_empty(), "{name}: expected a diagnostic");
+    assert_eq!(
+        diags.has_errors(),
+        !file_name.starts_with("warning_"),
+        "{name}:\n{diags}"
+    );
+    for d in &diags.items {
+        assert!(
+            d.span.start <= d.span.end && d.span.end <= src.len(),
+            "{name}: span out of the file"
+        );
+        assert!(
+            d.hint.is_some(),
+            "{name}: every diagnostic carries a hint: {}",
+            d.message
+        );
+    }
+    diags.render()
 }
 
 #[test]

@@ -42,7 +42,9 @@ Semantic differences, and how they are handled:
 * what the FIS/FCL exporters drop silently (lock-previous, lock-range on outputs, disabled
   variables or rule blocks, activation methods other than General, more than one rule block
   in FIS): the exported file is then not the engine fuzzylite evaluates, so such engines are
-  still run through fz but marked "excluded: REASON" and never count against the tolerance.
+  still run through fz; a row that agrees anyway is "ok (agrees although the exporter
+  drops: REASON)", one that does not is "excluded: REASON (Δ ...)" and never counts against
+  the tolerance.
   The `.fll` rows are pyfuzzylite's own export of the engine, so they are never excluded:
   fz evaluates a table's rows in order with one evaluator, as pyfuzzylite processes the
   points of a chunk, so `lock-previous` outputs are compared too.
@@ -610,8 +612,11 @@ def main() -> int:
             # The drops are the FIS/FCL exporters'; the .fll row is the engine itself.
             if info["ambiguous"]:
                 row["status"] = "excluded: " + "; ".join(info["ambiguous"]) + (f" (Δ {fmt(worst['hi'])})" if bad else "")
+            elif info["dropped"] and fmt_name != "fll" and bad:
+                row["status"] = "excluded: " + row["dropped"] + f" (Δ {fmt(worst['hi'])})"
             elif info["dropped"] and fmt_name != "fll":
-                row["status"] = "excluded: " + row["dropped"] + (f" (Δ {fmt(worst['hi'])})" if bad else "")
+                # What the exporter dropped made no difference within the tolerance.
+                row["status"] = "ok (agrees although the exporter drops: " + row["dropped"] + ")"
             elif bad:
                 row["status"] = "MISMATCH: " + ", ".join(bad)
                 failures.append(f"{name}.{fmt_name}: {row['status']}")
@@ -643,7 +648,7 @@ def main() -> int:
                      f"{fmt(r['hi'])} | {fmt(r['default'])} | {fmt(r['r100'])} | {fmt(r['matlab'])} | "
                      f"{fmt(r['native'])} | {r['features'].replace('|', '/') or '–'} |")
     lines.append("")
-    n_ok = sum(r["status"] == "ok" for r in rows)
+    n_ok = sum(r["status"].startswith("ok") for r in rows)
     n_ref = sum(r["status"].startswith("import refused") for r in rows)
     n_exp = sum(r["status"].startswith("fuzzylite export failed") for r in rows)
     n_exc = sum(r["status"].startswith("excluded") for r in rows)
@@ -652,7 +657,7 @@ def main() -> int:
                  f"{time.time() - t_start:.0f} s")
     for f in EXPORTER_FORMATS:
         fr = [r for r in rows if r["format"] == f]
-        lines.append(f"- `{f}`: {sum(r['status'] == 'ok' for r in fr)} ok, "
+        lines.append(f"- `{f}`: {sum(r['status'].startswith('ok') for r in fr)} ok, "
                      f"{sum(r['status'].startswith(('MISMATCH', 'FAIL')) for r in fr)} failed, "
                      f"{sum(r['status'].startswith('import refused') for r in fr)} refused, "
                      f"{sum(r['status'].startswith('fuzzylite export failed') for r in fr)} not exportable, "

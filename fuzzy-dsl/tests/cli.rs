@@ -285,3 +285,30 @@ fn broken_fis_is_located() {
     assert!(err.contains(&format!("broken.fis:{line}:")), "{err}");
     assert!(err.contains("out of order"), "{err}");
 }
+
+/// Every broken `.fis` of `tests/broken/fis/` through `fz check`: exit status 1 with a located
+/// error (0 with a located warning for `warning_*`), the caret under the text.
+#[test]
+fn broken_fis_files_through_the_cli() {
+    let dir = root().join("tests/broken/fis");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).expect("tests/broken/fis") {
+        let path = entry.expect("entry").path();
+        let name = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or_default()
+            .to_string();
+        let rel = format!("tests/broken/fis/{name}");
+        let r = fz(&["check", &rel], "");
+        let err = text(&r.stderr);
+        let want = if name.starts_with("warning_") { 0 } else { 1 };
+        assert_eq!(r.status.code(), Some(want), "{name}: {err}");
+        assert!(
+            err.contains(&format!("{rel}:")) && (err.contains('^') || err.contains('─')),
+            "{name}: {err}"
+        );
+        seen += 1;
+    }
+    assert!(seen >= 5, "{seen} files");
+}

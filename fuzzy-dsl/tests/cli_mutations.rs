@@ -152,6 +152,23 @@ fn mutated_fis_files() {
     );
 }
 
+/// fuzzylite's `.fis` types `tsukamoto` and `hybrid`.
+#[test]
+fn mutated_fuzzylite_fis_types() {
+    run_mutations(
+        "fuzzy-dsl/tests/data/fis/valve_tsukamoto.fis",
+        "fis",
+        0x6a09_e667_f3bc_c908,
+        "level=4,inflow=2",
+    );
+    run_mutations(
+        "fuzzy-dsl/tests/data/fis/tipper_hybrid.fis",
+        "fis",
+        0xbb67_ae85_84ca_a73b,
+        "service=3,food=7",
+    );
+}
+
 #[test]
 fn mutated_fcl_files() {
     run_mutations(

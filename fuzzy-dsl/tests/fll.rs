@@ -969,3 +969,48 @@ fn conclusion_hedges_carry_on_as_in_fuzzylite() {
     let e = export(&fz(fz_text), Format::Fll).unwrap_err().to_string();
     assert!(e.contains("on top of the previous conclusion's"), "{e}");
 }
+
+/// fuzzylite's `.fis` types that MATLAB lacks, read from the project's own files
+/// (`tests/data/fis/valve_tsukamoto.fis`, `Type='tsukamoto'`; `tests/data/fis/tipper_hybrid.fis`,
+/// `Type='hybrid'`, a Mamdani bisector output and a Sugeno output), against pyfuzzylite 8.0.6
+/// on the engines they state (`tests/data/fuzzylite/fis_*.fll`, fuzzylite 6.0's own reading
+/// of the files, the hybrid's Sugeno defuzzifier set by hand; CSVs from
+/// `python3 tools/fuzzylite_reference.py`): 281 points each, Tsukamoto within 1e-15 of the
+/// range, the hybrid within 2e-6 (measured 1.0e-6; pyfuzzylite's bisector on 10⁶ samples; fz's is exact).
+/// Both export back to the same `.fis` type and the same model.
+#[test]
+fn fuzzylites_fis_types_match_pyfuzzylite() {
+    let dir = crate_dir().join("tests/data");
+    for (name, tol) in [("valve_tsukamoto", 1e-15), ("tipper_hybrid", 2e-6)] {
+        let path = format!("tests/data/fis/{name}.fis");
+        let bytes = std::fs::read(dir.join(format!("fis/{name}.fis"))).unwrap();
+        let (m, warnings) = load_path(&path, &bytes, Default::default()).unwrap_or_else(|e| panic!("{e}"));
+        let s = &m.systems[0];
+        if name == "tipper_hybrid" {
+            let w = warnings.render();
+            assert!(
+                w.contains("DefuzzMethod does not suit its Sugeno output `rating`"),
+                "{w}"
+            );
+            assert_eq!(s.output_ops(0).defuzzifier, Defuzzifier::Bisector(None));
+            assert_eq!(s.output_ops(1).defuzzifier, Defuzzifier::WeightedAverage);
+        } else {
+            assert!(warnings.items.is_empty(), "{warnings}");
+            assert!(s.is_tsukamoto(0) && s.is_tsukamoto(1));
+        }
+        let csv = std::fs::read_to_string(dir.join(format!("fuzzylite/fis_{name}.expected.csv"))).unwrap();
+        let worst = matches_csv(s, &csv, 281, tol);
+        eprintln!("{name}: worst difference {worst:.1e} of the range");
+        let text = export(&m, Format::Fis).unwrap();
+        let kind = if name == "tipper_hybrid" { "hybrid" } else { "tsukamoto" };
+        assert!(text.contains(&format!("Type='{kind}'")), "{text}");
+        let back = load_as(Format::Fis, "back.fis", text.as_bytes(), Default::default())
+            .unwrap()
+            .0;
+        assert_eq!(
+            fuzzy_dsl::show::model_text(&back),
+            fuzzy_dsl::show::model_text(&m),
+            "{name}: the export reads back to the same model"
+        );
+    }
+}

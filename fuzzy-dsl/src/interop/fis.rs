@@ -14,6 +14,8 @@
 //! | --- | --- |
 //! | `Name='tipper'` | `system tipper` (name sanitised, see [`sanitize_name`]) |
 //! | `Type='mamdani'` / `'sugeno'` | (Mamdani sets / Sugeno `constant`, `linear` outputs) |
+//! | fuzzylite's `Type='tsukamoto'` | weighted `DefuzzMethod` on monotone output terms (`rampmf`, `sigmf`, `smf`, `zmf`, `concavemf`, `arcmf`); `AggMethod` groups each term's degrees, `ImpMethod` has no effect |
+//! | fuzzylite's `Type='hybrid'` | Mamdani and Sugeno outputs side by side: each Mamdani output takes `ImpMethod`, `AggMethod` and (when of its kind) `DefuzzMethod` as its own `with ...` settings, each Sugeno output the weighted `DefuzzMethod` or else `weighted_average`; fuzzylite writes the first output's defuzzifier only, so the other kind takes its default with a located warning. Written back the same way, refused when the outputs' operators differ beyond that |
 //! | `Version=...` | ignored |
 //! | `NumInputs`, `NumOutputs`, `NumRules`, `NumMFs` | cross-checked against the sections, MF lines and rule lines; optional |
 //! | `AndMethod='min'` / `'prod'` | `and = min` / `product` |
@@ -50,8 +52,8 @@
 //! where MATLAB averages all maximising samples (they differ only when the maxima are not
 //! contiguous); duplicate rules, which MATLAB lets fire twice, are refused by the checker.
 //!
-//! Refused with a located error, never approximated: other `Type`s (type-2 systems and
-//! the like), custom AND/OR/implication/aggregation/defuzzification functions, custom
+//! Refused with a located error, never approximated: other `Type`s (type-2 systems,
+//! fuzzylite's `'inverse tsukamoto'` and the like), custom AND/OR/implication/aggregation/defuzzification functions, custom
 //! or unknown MF types, keys the format above does not have (e.g. `DisN`, `DisT`), a
 //! negated consequent (MATLAB's `output is not term` complements the set, which `.fz`
 //! cannot say), a rule with every input index 0 (no condition) or every output index 0 (no

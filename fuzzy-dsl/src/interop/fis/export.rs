@@ -12,20 +12,8 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
-    if let Some(o) = (0..s.outputs.len()).find(|&o| s.is_tsukamoto(o)) {
-        return Err(refuse(format!(
-            "Tsukamoto inference (output `{}`: a weighted defuzzifier on monotone terms)",
-            s.outputs[o].var.name
-        )));
-    }
-    if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
-        return Err(refuse(format!(
-            "the operators of output `{}` alone (`with ...`; MATLAB's .fis has one implication, aggregation and defuzzifier per system)",
-            o.var.name
-        )));
-    }
-    let sugeno = s.is_sugeno();
-    let ops = s.ops;
+    let kind = system_kind(s).map_err(refuse)?;
+    let ops = shared_ops(s, kind).map_err(refuse)?;
     // MATLAB's names; the norms MATLAB lacks are refused (fuzzylite's `.fis` exporter
     // writes their `.fz` names, which MATLAB would take for custom functions; the importer
     // reads them).
@@ -44,16 +32,18 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         crate::norms::snorm(ops.or).matlab,
         "max or probor",
     )?;
-    let (imp, agg) = if sugeno {
+    let t = crate::norms::tnorm(ops.implication);
+    let a = crate::norms::snorm(ops.aggregation);
+    let (imp, agg) = match kind {
         // MATLAB's Sugeno systems always use prod and sum; neither affects the result.
-        ("prod", "sum")
-    } else {
-        let t = crate::norms::tnorm(ops.implication);
-        let a = crate::norms::snorm(ops.aggregation);
-        (
+        FisKind::Sugeno => ("prod", "sum"),
+        // A Tsukamoto system's implication has no effect; its aggregation groups each term's
+        // degrees.
+        FisKind::Tsukamoto => ("min", matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?),
+        FisKind::Mamdani | FisKind::Hybrid => (
             matlab("implication", t.fz, t.matlab, "min or prod")?,
             matlab("aggregation", a.fz, a.matlab, "max, sum or probor")?,
-        )
+        ),
     };
     if ops.activation != Activation::General {
         return Err(refuse(format!(
@@ -62,11 +52,18 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         )));
     }
     let defuzz = defuzzifier(ops.defuzzifier).map_err(refuse)?;
+    let sugeno = kind == FisKind::Sugeno;
+    let type_name = match kind {
+        FisKind::Mamdani => "mamdani",
+        FisKind::Sugeno => "sugeno",
+        FisKind::Tsukamoto => "tsukamoto",
+        FisKind::Hybrid => "hybrid",
+    };
 
     let mut out = String::new();
     let _ = writeln!(out, "[System]");
     let _ = writeln!(out, "Name='{}'", s.name);
-    let _ = writeln!(out, "Type='{}'", if sugeno { "sugeno" } else { "mamdani" });
+    let _ = writeln!(out, "Type='{type_name}'");
     let _ = writeln!(out, "Version=2.0");
     let _ = writeln!(out, "NumInputs={}", s.inputs.len());
     let _ = writeln!(out, "NumOutputs={}", s.outputs.len());
@@ -82,7 +79,15 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     }
     for (i, o) in s.outputs.iter().enumerate() {
         out.push('\n');
-        variable(&mut out, &format!("Output{}", i + 1), &o.var, Some(o.default), sugeno).map_err(refuse)?;
+        let sugeno_output = sugeno || (kind == FisKind::Hybrid && o.is_sugeno());
+        variable(
+            &mut out,
+            &format!("Output{}", i + 1),
+            &o.var,
+            Some(o.default),
+            sugeno_output,
+        )
+        .map_err(refuse)?;
     }
     out.push_str("\n[Rules]\n");
     for r in &s.rules {
@@ -97,6 +102,97 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         let _ = writeln!(out, "{line}");
     }
     Ok(out)
+}
+
+/// The `Type` a system is written with: MATLAB's `mamdani` and `sugeno`, or fuzzylite's
+/// `tsukamoto` (every output Tsukamoto) and `hybrid` (Mamdani and Sugeno outputs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum FisKind {
+    Mamdani,
+    Sugeno,
+    Tsukamoto,
+    Hybrid,
+}
+
+fn system_kind(s: &System) -> Result<FisKind, String> {
+    let n = s.outputs.len();
+    let tsukamoto = (0..n).filter(|&o| s.is_tsukamoto(o)).count();
+    let sugeno = s.outputs.iter().filter(|o| o.is_sugeno()).count();
+    match (tsukamoto, sugeno) {
+        (0, 0) => Ok(FisKind::Mamdani),
+        (0, k) if k == n => Ok(FisKind::Sugeno),
+        (0, _) => Ok(FisKind::Hybrid),
+        (k, _) if k == n => Ok(FisKind::Tsukamoto),
+        _ => {
+            let o = (0..n).find(|&o| s.is_tsukamoto(o)).unwrap_or(0);
+            Err(format!(
+                "Tsukamoto output `{}` beside outputs of another kind (a .fis system has one type; .fll has it)",
+                s.outputs.get(o).map_or("", |o| o.var.name.as_str())
+            ))
+        }
+    }
+}
+
+/// The one set of operators the `[System]` section states: every output's own must be
+/// these (the outputs of a hybrid system's second kind: their kind's default defuzzifier,
+/// which is what the importer gives them). `lock_previous` and `lock_range` have no `.fis`
+/// form.
+fn shared_ops(s: &System, kind: FisKind) -> Result<Operators, String> {
+    if let Some(o) = s.outputs.iter().find(|o| o.ops.lock_previous || o.ops.lock_range) {
+        return Err(format!(
+            "`lock_previous`/`lock_range` on output `{}` (.fis has neither; .fll has both)",
+            o.var.name
+        ));
+    }
+    let per_output = |o: usize| s.output_ops(o);
+    let Some(first) = (0..s.outputs.len()).next().map(per_output) else {
+        return Ok(s.ops);
+    };
+    if kind != FisKind::Hybrid {
+        if let Some(o) = (0..s.outputs.len()).find(|&o| per_output(o) != first) {
+            return Err(format!(
+                "the operators of output `{}` alone (`with ...`; a .fis file has one implication, aggregation and defuzzifier per system)",
+                s.outputs[o].var.name
+            ));
+        }
+        return Ok(first);
+    }
+    // Hybrid: the Mamdani outputs share implication, aggregation and defuzzifier; the Sugeno
+    // outputs their defuzzifier; the kind of the first output states `DefuzzMethod`.
+    let mamdani: Vec<usize> = (0..s.outputs.len()).filter(|&o| !s.outputs[o].is_sugeno()).collect();
+    let sugeno: Vec<usize> = (0..s.outputs.len()).filter(|&o| s.outputs[o].is_sugeno()).collect();
+    let m = per_output(mamdani[0]);
+    let w = per_output(sugeno[0]).defuzzifier;
+    let differs = mamdani
+        .iter()
+        .find(|&&o| {
+            let x = per_output(o);
+            (x.implication, x.aggregation, x.defuzzifier) != (m.implication, m.aggregation, m.defuzzifier)
+        })
+        .or_else(|| sugeno.iter().find(|&&o| per_output(o).defuzzifier != w));
+    if let Some(&o) = differs {
+        return Err(format!(
+            "the operators of output `{}` alone (`with ...`; a hybrid .fis file states one implication, aggregation and defuzzifier for its Mamdani outputs and one defuzzifier for its Sugeno outputs)",
+            s.outputs[o].var.name
+        ));
+    }
+    let first_sugeno = s.outputs[0].is_sugeno();
+    let (other, default, other_kind) = if first_sugeno {
+        (m.defuzzifier, Defuzzifier::Centroid(None), "Mamdani")
+    } else {
+        (w, Defuzzifier::WeightedAverage, "Sugeno")
+    };
+    if other != default {
+        return Err(format!(
+            "the {other_kind} outputs' defuzzifier `{}` (a hybrid .fis file states the first output's defuzzifier only; the others read as `{}`)",
+            crate::show::defuzzifier_text(other),
+            crate::show::defuzzifier_text(default)
+        ));
+    }
+    Ok(Operators {
+        defuzzifier: if first_sugeno { w } else { m.defuzzifier },
+        ..m
+    })
 }
 
 fn defuzzifier(d: Defuzzifier) -> Result<&'static str, String> {

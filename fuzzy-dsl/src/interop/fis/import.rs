@@ -409,7 +409,7 @@ impl<'t> Importer<'t> {
         let n_inputs = declared(self, "numinputs", "NumInputs");
         let n_outputs = declared(self, "numoutputs", "NumOutputs");
         let n_rules = declared(self, "numrules", "NumRules");
-        let sugeno = kind.map(|(k, _)| k == SysType::Sugeno);
+        let k = kind.map(|(k, _)| k);
 
         let mut items = Vec::new();
         // Operators.
@@ -427,10 +427,18 @@ impl<'t> Importer<'t> {
         let imp = self.method(imp, "implication", "ImpMethod", &tnorms);
         let agg = self.method(agg, "aggregation", "AggMethod", &snorms);
         // A Sugeno system's implication and aggregation have no effect (the model ignores
-        // them, as MATLAB does): they are checked but not carried over.
-        if sugeno != Some(true) {
-            settings.push(imp);
-            settings.push(agg);
+        // them, as MATLAB does): they are checked but not carried over. A Tsukamoto system's
+        // aggregation groups the degrees of each term; its implication has no effect. A
+        // hybrid system's are its Mamdani outputs' own (placed below).
+        let (mut hybrid_imp, mut hybrid_agg) = (None, None);
+        match k {
+            Some(SysType::Sugeno) => {}
+            Some(SysType::Tsukamoto) => settings.push(agg),
+            Some(SysType::Hybrid) => (hybrid_imp, hybrid_agg) = (imp, agg),
+            Some(SysType::Mamdani) | None => {
+                settings.push(imp);
+                settings.push(agg);
+            }
         }
         let defuzz_setting = self.method(
             defuzz,
@@ -446,13 +454,18 @@ impl<'t> Importer<'t> {
                 ("wtsum", "weighted_sum"),
             ],
         );
+        let mut hybrid_defuzz = None;
         if let (Some(mut s), Some((k, type_span))) = (defuzz_setting, kind) {
             let is_sugeno_defuzz = matches!(s.value.name.as_str(), "weighted_average" | "weighted_sum");
-            if is_sugeno_defuzz != (k == SysType::Sugeno) {
-                let (what, want) = if k == SysType::Sugeno {
-                    ("a Sugeno", "wtaver or wtsum")
-                } else {
-                    ("a Mamdani", "centroid, bisector, mom, lom or som")
+            if k == SysType::Hybrid {
+                // fuzzylite writes the first output's defuzzifier; the outputs of the other
+                // kind get their kind's default (placed with the outputs, below).
+                hybrid_defuzz = Some(s.clone());
+            } else if is_sugeno_defuzz != k.weighted() {
+                let (what, want) = match k {
+                    SysType::Sugeno => ("a Sugeno", "wtaver or wtsum"),
+                    SysType::Tsukamoto => ("a Tsukamoto", "wtaver or wtsum"),
+                    _ => ("a Mamdani", "centroid, bisector, mom, lom or som"),
                 };
                 let line = SourceFile::new("", self.text).line_col(type_span.start).0;
                 self.error(
@@ -471,7 +484,9 @@ impl<'t> Importer<'t> {
                 });
                 super::sampling::set_linspace(&mut s);
             }
-            settings.push(Some(s));
+            if k != SysType::Hybrid {
+                settings.push(Some(s));
+            }
         }
 
         // Variables.
@@ -480,9 +495,21 @@ impl<'t> Importer<'t> {
         let term_counts_in: Vec<Option<usize>> = inputs.iter().map(|v| v.as_ref().map(|v| v.1)).collect();
         let term_counts_out: Vec<Option<usize>> = outputs.iter().map(|v| v.as_ref().map(|v| v.1)).collect();
         // Output kinds against the system type.
+        let mut outputs = outputs;
         if let Some((k, type_span)) = kind {
             for v in outputs.iter().flatten() {
                 self.output_kinds(&v.0, k, type_span);
+            }
+            if k == SysType::Hybrid {
+                let ops = HybridOps {
+                    implication: hybrid_imp,
+                    aggregation: hybrid_agg,
+                    defuzzifier: hybrid_defuzz,
+                    native_sampling: options.native_sampling,
+                };
+                for v in outputs.iter_mut().flatten() {
+                    self.hybrid_output(&mut v.0, &ops);
+                }
             }
         }
         let input_names: Vec<Option<Ident>> = inputs.iter().map(|v| v.as_ref().map(|v| v.0.name.clone())).collect();
@@ -572,16 +599,76 @@ impl<'t> Importer<'t> {
         match t.to_ascii_lowercase().as_str() {
             "mamdani" => Some((SysType::Mamdani, span)),
             "sugeno" => Some((SysType::Sugeno, span)),
+            "tsukamoto" => Some((SysType::Tsukamoto, span)),
+            "hybrid" => Some((SysType::Hybrid, span)),
             _ => {
                 self.error(
                     format!("the system type `{t}` is not supported"),
                     span,
                     "not supported",
-                    "only type-1 'mamdani' and 'sugeno' systems can be imported",
+                    "type-1 'mamdani' and 'sugeno' systems (MATLAB) and fuzzylite's 'tsukamoto' and 'hybrid' can be imported",
                 );
                 None
             }
         }
+    }
+
+    /// One output of a `Type='hybrid'` system (fuzzylite's exporter: one engine with
+    /// Mamdani and Sugeno outputs): a Mamdani output takes the file's implication and
+    /// aggregation as its own, and `DefuzzMethod` when that is of its kind; a Sugeno output
+    /// the weighted defuzzifier when `DefuzzMethod` is one. fuzzylite writes the first
+    /// output's defuzzifier only, so an output of the other kind gets its kind's default
+    /// (`centroid`, `weighted_average`), with a warning at `DefuzzMethod`. A Sugeno output
+    /// takes no aggregation: fuzzylite 6, which writes these files, ignores aggregation in
+    /// weighted defuzzifiers.
+    fn hybrid_output(&mut self, v: &mut ast::VarDecl, ops: &HybridOps) {
+        let ast::TermSet::Explicit(terms) = &v.terms else {
+            return;
+        };
+        let is_sugeno = |t: &ast::TermDecl| crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership);
+        let sugeno = terms.iter().any(is_sugeno);
+        if sugeno && !terms.iter().all(is_sugeno) {
+            return; // mixed kinds: an error already (`output_kinds`)
+        }
+        let given = ops.defuzzifier.as_ref();
+        let given_weighted = given.is_some_and(|s| s.value.name.starts_with("weighted"));
+        if !sugeno {
+            v.settings.extend(ops.implication.iter().cloned());
+            v.settings.extend(ops.aggregation.iter().cloned());
+        }
+        let own = match given {
+            Some(s) if given_weighted == sugeno => {
+                let mut s = s.clone();
+                if ops.native_sampling && !sugeno {
+                    s.arg = Some(Number {
+                        value: f64::from(MATLAB_SAMPLES),
+                        span: s.value.span,
+                    });
+                    super::sampling::set_linspace(&mut s);
+                }
+                s
+            }
+            Some(s) => {
+                let default = if sugeno { "weighted_average" } else { "centroid" };
+                let kind = if sugeno { "Sugeno" } else { "Mamdani" };
+                self.diags.push(
+                    Diagnostic::warning(
+                        format!(
+                            "the hybrid system's DefuzzMethod does not suit its {kind} output `{}`: it takes `{default}`",
+                            v.name.name
+                        ),
+                        s.value.span,
+                    )
+                    .with_label("the first output's defuzzifier")
+                    .with_hint(format!(
+                        "a .fis file has one DefuzzMethod; fuzzylite writes the first output's, so the {kind} outputs' is not in the file"
+                    )),
+                );
+                hybrid_setting("defuzzifier", default, s.span, s.value.span)
+            }
+            None => return,
+        };
+        v.settings.push(own);
     }
 
     /// An operator key: its `.fz` setting, or a located error.
@@ -955,14 +1042,49 @@ impl<'t> Importer<'t> {
         })
     }
 
-    /// Sugeno outputs need constant/linear terms, Mamdani outputs membership functions.
+    /// Sugeno outputs need constant/linear terms, Mamdani outputs membership functions,
+    /// Tsukamoto outputs monotone ones; a hybrid system's outputs are each of one kind.
     fn output_kinds(&mut self, v: &ast::VarDecl, kind: SysType, type_span: Span) {
         let ast::TermSet::Explicit(terms) = &v.terms else {
             return;
         };
         let line = SourceFile::new("", self.text).line_col(type_span.start).0;
+        let first_sugeno = terms
+            .first()
+            .map(|t| crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership));
         for t in terms {
             let sugeno_term = crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership);
+            if kind == SysType::Hybrid {
+                if Some(sugeno_term) != first_sugeno {
+                    self.error(
+                        format!(
+                            "output `{}` mixes Sugeno and Mamdani terms: `{}`",
+                            v.name.name,
+                            self.slice(t.shape.span)
+                        ),
+                        t.shape.span,
+                        "of the other kind",
+                        "in a hybrid system each output is Mamdani (membership functions) or Sugeno (constant, linear, function)",
+                    );
+                }
+                continue;
+            }
+            if kind == SysType::Tsukamoto {
+                if !TSUKAMOTO_SHAPES.contains(&t.shape.name.as_str()) {
+                    self.error(
+                        format!(
+                            "a Tsukamoto output needs a monotone term, not `{}`",
+                            self.slice(t.shape.span)
+                        ),
+                        t.shape.span,
+                        "not monotone",
+                        format!(
+                            "the Type on line {line} is 'tsukamoto'; its outputs' terms are rampmf, sigmf, smf, zmf, concavemf or arcmf"
+                        ),
+                    );
+                }
+                continue;
+            }
             if sugeno_term && kind == SysType::Mamdani {
                 self.error(
                     format!(
@@ -1254,6 +1376,47 @@ const FIS_HEDGES: [(f64, &[&str]); 7] = [
 enum SysType {
     Mamdani,
     Sugeno,
+    /// fuzzylite's: weighted defuzzifiers over monotone output terms.
+    Tsukamoto,
+    /// fuzzylite's: Mamdani and Sugeno outputs in one system.
+    Hybrid,
+}
+
+impl SysType {
+    /// Whether `DefuzzMethod` must be a weighted one (`wtaver`, `wtsum`).
+    fn weighted(self) -> bool {
+        matches!(self, SysType::Sugeno | SysType::Tsukamoto)
+    }
+}
+
+/// The `.fz` shapes of a Tsukamoto output's terms (monotone, so each level has one point).
+const TSUKAMOTO_SHAPES: [&str; 6] = ["ramp", "sigmoid", "s_shape", "z_shape", "concave", "arc"];
+
+/// A hybrid system's operators, as read from `[System]`, for its outputs.
+struct HybridOps {
+    implication: Option<ast::Setting>,
+    aggregation: Option<ast::Setting>,
+    defuzzifier: Option<ast::Setting>,
+    native_sampling: bool,
+}
+
+/// A setting `key = value` placed at `span` (`value_span`: its value), for an output.
+fn hybrid_setting(key: &str, value: &str, span: Span, value_span: Span) -> ast::Setting {
+    ast::Setting {
+        key: Ident {
+            name: key.to_string(),
+            span,
+        },
+        value: Ident {
+            name: value.to_string(),
+            span: value_span,
+        },
+        arg: None,
+        arg2: None,
+        comparator: None,
+        grid: None,
+        span,
+    }
 }
 
 struct RuleCtx<'a> {
