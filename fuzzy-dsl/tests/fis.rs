@@ -909,3 +909,22 @@ fn fuzzylite_hedge_codes_are_read() {
         assert!(shown.contains(want), "{to}: want {want} in\n{shown}");
     }
 }
+
+/// `default nan` goes out as the structured comment `% fz: default = NaN` and reads back
+/// (it did not: the comment's value was read as a number only).
+#[test]
+fn a_nan_default_round_trips() {
+    let m = fz("system s {
+    input x in [0, 10] = triangles(lo, hi)
+    output y in [0, 1] default nan = triangles(lo, hi)
+    if x is lo then y is lo
+    if x is hi then y is hi
+}");
+    let text = export(&m, Format::Fis).unwrap();
+    assert!(text.contains("% fz: default = NaN\n"), "{text}");
+    let back = load_as(Format::Fis, "s.fis", text.as_bytes(), exact())
+        .unwrap_or_else(|d| panic!("{d}"))
+        .0;
+    assert!(back.systems[0].outputs[0].default.is_nan());
+    assert_eq!(export(&back, Format::Fis).unwrap(), text);
+}

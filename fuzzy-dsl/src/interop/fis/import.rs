@@ -855,7 +855,15 @@ impl<'t> Importer<'t> {
             match p.text.strip_prefix("default").map(str::trim_start) {
                 Some(rest) if !input && rest.starts_with('=') => {
                     let body = p.sub(p.text.len() - rest.len() + 1, p.text.len()).trim();
-                    default = self.number(body);
+                    // `nan` too: what the exporter writes for `default nan`.
+                    default = if body.text.eq_ignore_ascii_case("nan") {
+                        Some(Number {
+                            value: f64::NAN,
+                            span: body.span(),
+                        })
+                    } else {
+                        self.number(body)
+                    };
                 }
                 _ => self.bad_pragma(*p, &format!("[{section_name}]")),
             }
