@@ -156,7 +156,7 @@ fn show_prints_tables_as_grids() {
 
 /// A unique scratch directory under the system's temp dir.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fz-cli-{name}-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-cli-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).expect("temp dir");
     dir
@@ -188,10 +188,12 @@ fn convert_round_trips_through_fis_and_fcl() {
         "",
     );
     assert_eq!(bad.status.code(), Some(1));
+    // The message wraps where the path makes it long: compare its words.
+    let err = text(&bad.stderr);
+    let words: Vec<&str> = err.split_whitespace().filter(|w| *w != "│").collect();
     assert!(
-        text(&bad.stderr).contains("is not a .fz, .fis, .fcl or .fll file"),
-        "{}",
-        text(&bad.stderr)
+        words.join(" ").contains("is not a .fz, .fis, .fcl or .fll file"),
+        "{err}"
     );
 }
 

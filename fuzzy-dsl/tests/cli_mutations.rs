@@ -95,7 +95,8 @@ fn exits_cleanly(out: &Output, what: &str) {
 
 fn run_mutations(seed_file: &str, ext: &str, seed: u64, eval_at: &str) {
     let src = std::fs::read(root().join(seed_file)).expect("seed file");
-    let dir = std::env::temp_dir().join(format!("fz-mutations-{}-{seed}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-mutations-{}-{seed}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("scratch dir");
     let mut rng = Rng(seed);
     let mut failed_checks = 0;

@@ -27,7 +27,8 @@ fn table<'t>(text: &'t str, name: &str) -> &'t str {
 
 #[test]
 fn the_papers_tables_survive_a_round_trip_through_fis_and_fcl() {
-    let dir = std::env::temp_dir().join(format!("fz-convert-layout-{}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-convert-layout-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let original_path = root().join("rules/self_tuning.fz");
     let original = std::fs::read_to_string(&original_path).expect("rules");
@@ -62,7 +63,8 @@ fn the_papers_tables_survive_a_round_trip_through_fis_and_fcl() {
 
 #[test]
 fn rules_that_are_not_a_complete_grid_stay_single() {
-    let dir = std::env::temp_dir().join(format!("fz-convert-single-{}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-convert-single-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let fis = root().join("fuzzy-dsl/tests/data/fis/tipper.fis");
     let back = dir.join("tipper.fz");
@@ -93,7 +95,8 @@ fn comment_lines(text: &str) -> Vec<String> {
 
 #[test]
 fn comments_survive_a_chain_of_conversions() {
-    let dir = std::env::temp_dir().join(format!("fz-convert-comments-{}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-convert-comments-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let original_path = root().join("rules/self_tuning.fz");
     let original = std::fs::read_to_string(&original_path).expect("rules");
@@ -150,7 +153,7 @@ fn twenty_thousand_commented_rules_convert_with_their_comments() {
         }
     }
     src.push_str("}\n");
-    let dir = std::env::temp_dir().join(format!("fz-convert-big-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-convert-big-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let original = dir.join("big.fz");
     std::fs::write(&original, &src).expect("write");

@@ -429,7 +429,7 @@ fn fz_commands_read_fll_by_extension() {
     let csv = String::from_utf8(out.stdout).unwrap();
     let want = evaluate(&m.systems[0], &[-1.0, 0.1]).unwrap()[0];
     assert_eq!(csv, format!("error,rate,valve\n-1,0.1,{want}\n"));
-    let dir = std::env::temp_dir().join(format!("fz-fll-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-fll-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let target = dir.join("heater.fz");
     let st = std::process::Command::new(env!("CARGO_BIN_EXE_fz"))

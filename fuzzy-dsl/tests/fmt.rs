@@ -362,7 +362,7 @@ const TIDY: &str = "system s { # the system\n    input e in [0, 1] = triangles(l
 
 #[test]
 fn check_mode_prints_a_diff_and_fails_then_formatting_in_place_fixes_it() {
-    let dir = std::env::temp_dir().join(format!("fz-fmt-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-fmt-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     std::fs::write(dir.join("a.fz"), MESSY).expect("write");
     std::fs::write(dir.join("b.fz"), TIDY).expect("write");

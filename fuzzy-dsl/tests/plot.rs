@@ -15,7 +15,7 @@ fn root() -> PathBuf {
 /// A fresh, empty directory under the system's temp dir, unique to this process and call.
 fn scratch(name: &str) -> PathBuf {
     static N: AtomicUsize = AtomicUsize::new(0);
-    let dir = std::env::temp_dir().join(format!(
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
         "fz-plot-{}-{}-{name}",
         std::process::id(),
         N.fetch_add(1, Ordering::Relaxed)

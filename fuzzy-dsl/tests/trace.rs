@@ -158,7 +158,7 @@ fn text_trace_lists_every_stage() {
 
 #[test]
 fn no_rule_fires_says_default() {
-    let dir = std::env::temp_dir().join(format!("fz-trace-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("fz-trace-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("gap.fz");
     std::fs::write(

@@ -8,7 +8,7 @@ fn bin() -> Command {
 
 #[test]
 fn run_writes_csv_and_prints_metrics() {
-    let out = std::env::temp_dir().join(format!("hybrid-sim-cli-{}", std::process::id()));
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hybrid-sim-cli-{}", std::process::id()));
     let scen = format!("{}/scenarios/nominal.toml", env!("CARGO_MANIFEST_DIR"));
     let o = bin()
         .args([
@@ -37,7 +37,8 @@ fn run_writes_csv_and_prints_metrics() {
 
 #[test]
 fn bad_scenario_reports_field() {
-    let dir = std::env::temp_dir().join(format!("hybrid-sim-cli-bad-{}", std::process::id()));
+    let dir =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hybrid-sim-cli-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let p = dir.join("bad.toml");
     std::fs::write(&p, "[wall]\nk_ee = 3.0\n").unwrap();

@@ -9,7 +9,8 @@ use hybrid_sim::trajectory::ForceShape;
 
 #[test]
 fn compare_writes_every_file() {
-    let out = std::env::temp_dir().join(format!("hybrid-sim-compare-{}", std::process::id()));
+    let out =
+        std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hybrid-sim-compare-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let o = Command::new(env!("CARGO_BIN_EXE_hybrid-sim"))
         .args(["compare", "--duration", "0.3", "--out"])

@@ -26,7 +26,8 @@ fn bin(args: &[&str]) -> Output {
 
 /// A fresh empty directory `<tmp>/hybrid-sim-hostile-<tag>-<pid>/a/b/out`, and its root.
 fn nested_out(tag: &str) -> (PathBuf, PathBuf) {
-    let root = std::env::temp_dir().join(format!("hybrid-sim-hostile-{tag}-{}", std::process::id()));
+    let root = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("hybrid-sim-hostile-{tag}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
     let out = root.join("a/b/out");
     std::fs::create_dir_all(&out).unwrap();
@@ -178,7 +179,8 @@ fn degenerate_setups_are_refused_with_located_errors() {
         for w in words {
             assert!(msg.contains(w), "{file}: `{w}` not in {msg}");
         }
-        let out = std::env::temp_dir().join(format!("hybrid-sim-hostile-refused-{}", std::process::id()));
+        let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("hybrid-sim-hostile-refused-{}", std::process::id()));
         let o = bin(&[
             "run",
             "--scenario",
@@ -194,7 +196,8 @@ fn degenerate_setups_are_refused_with_located_errors() {
 
 #[test]
 fn counts_from_the_command_line_are_checked() {
-    let out = std::env::temp_dir().join(format!("hybrid-sim-hostile-counts-{}", std::process::id()));
+    let out = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("hybrid-sim-hostile-counts-{}", std::process::id()));
     let o = bin(&["compare", "--duration", "1e15", "--out", out.to_str().unwrap()]);
     let err = assert_clean_failure(&o);
     assert!(has(&err, "RK4 steps"), "{err}");

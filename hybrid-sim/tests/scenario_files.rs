@@ -54,7 +54,7 @@ fn shipped_scenarios_have_documented_values() {
 
 #[test]
 fn malformed_file_errors_name_the_field() {
-    let dir = std::env::temp_dir().join(format!("hybrid-sim-test-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hybrid-sim-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let cases = [
         ("[controller]\nke_hat = 800.0\nkp_gain = 3.0\n", "kp_gain"),
