@@ -182,9 +182,12 @@
 //!   area still missing and `k = (f1 - f0) / h` (the stable root of the quadratic);
 //! - **maxima**: `m` is the largest segment end value; the maximising points are the
 //!   segment ends whose value is `>= m - 1e-12 max(1, m)`; **smallest of maximum** is the
-//!   smallest of them, **largest of maximum** the largest, and **mean of maximum** is
-//!   `(SOM + LOM) / 2` (fuzzylite's convention: the midpoint of the two extremes, not the
-//!   mean over the maximising set, so two separate plateaus give the point between them).
+//!   smallest of them, **largest of maximum** the largest, and **mean of maximum** is the
+//!   mean of the maximising set by length: the segments at the maximum at both ends are the
+//!   plateaus, and MOM = `Σ h (x0 + x1) / 2 / Σ h` over them (two separate plateaus weigh by
+//!   their lengths), as fuzzylite 7, pyfuzzylite 8 and MATLAB average their maximising
+//!   samples; where the set has no length (isolated peaks), `(SOM + LOM) / 2`. fuzzylite 6
+//!   took `(SOM + LOM) / 2` always.
 //!
 //! ### Smooth sets
 //!
@@ -229,7 +232,10 @@
 //!   strict peaks in place. The
 //!   location of a smooth peak is accurate to about `1e-8` of the universe width (the
 //!   limit of locating a maximum from `f64` values); clip plateaus are exact since their
-//!   ends are special points.
+//!   ends are special points. MOM: each run of samples at the maximum is a plateau, its
+//!   ends moved outwards the same way, and MOM is their mean by length (a plateau narrower
+//!   than a sample step that no sample hits is left out); `(SOM + LOM) / 2` when no run has
+//!   length.
 //!
 //! ### Discretised defuzzifiers (`Some(sampling)`)
 //!
@@ -243,7 +249,8 @@
 //! - centroid: `Σ y_i μ(y_i) / Σ μ(y_i)`;
 //! - bisector: the first `y_i` where the running sum `Σ_{j <= i} μ(y_j)` is `>= total / 2`;
 //! - maxima: `m = max μ(y_i)`, the maximising samples are those `>= m - 1e-12 max(1, m)`,
-//!   then SOM / LOM / MOM as above;
+//!   SOM / LOM the first and last of them, MOM their mean (fuzzylite 7, pyfuzzylite 8,
+//!   MATLAB);
 //! - `n == 0`, zero sum or zero maximum give the `default`.
 //!
 //! ## Sugeno outputs

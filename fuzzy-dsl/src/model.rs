@@ -426,7 +426,8 @@ pub enum Defuzzifier {
     Centroid(Option<Sampling>),
     /// The point splitting the area under the aggregated set in half.
     Bisector(Option<Sampling>),
-    /// Midpoint between the smallest and largest maximising points.
+    /// The mean of the maximising set by length (plateaus weighted by their lengths; the
+    /// midpoint of the smallest and largest maximising points when the set has no length).
     MeanOfMaximum(Option<Sampling>),
     /// Smallest maximising point.
     SmallestOfMaximum(Option<Sampling>),

@@ -1014,3 +1014,17 @@ fn fuzzylites_fis_types_match_pyfuzzylite() {
         );
     }
 }
+
+/// Mean of maximum over separate plateaus (`tests/data/fuzzylite/mean_of_maximum.fll`, the
+/// project's own engine): the mean of the maximising set by length, against pyfuzzylite
+/// 8.0.6's mean of maximising samples at 10⁶ samples (`python3 tools/fuzzylite_reference.py`),
+/// 209 points within 2e-6 of the range; at `x = 0.5` the plateaus [1, 3] and [4.5, 9] give
+/// (2 · 2 + 4.5 · 6.75) / 6.5 exactly.
+#[test]
+fn mean_of_maximum_matches_pyfuzzylite() {
+    assert_matches_pyfuzzylite("mean_of_maximum", 209, 2e-6);
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/mean_of_maximum.fll")).unwrap();
+    let m = fll(&text);
+    let y = evaluate(&m.systems[0], &[0.5]).unwrap()[0];
+    assert!((y - (2.0 * 2.0 + 4.5 * 6.75) / 6.5).abs() < 1e-14, "{y}");
+}

@@ -219,7 +219,10 @@ pub enum Kind {
     Smallest,
     /// Largest of maximum.
     Largest,
-    /// Mean of maximum (the midpoint of the smallest and the largest).
+    /// Mean of maximum: the mean of the set where the aggregate takes its maximum, by
+    /// length (the midpoint of a single plateau; plateaus weighted by their lengths), as
+    /// fuzzylite 7, pyfuzzylite 8 and MATLAB average their maximising samples. Where the set
+    /// has no length (isolated peaks), the midpoint of the smallest and the largest.
     Mean,
 }
 
@@ -380,13 +383,28 @@ pub fn finish<F: Float>(v: Option<F>, lo: F, hi: F, default: F) -> F {
     }
 }
 
-/// SOM, LOM or MOM from the smallest and largest maximising points.
+/// SOM or LOM from the smallest and largest maximising points; for MOM, their midpoint
+/// (MOM's value when the maximising set is one interval or has no length).
 #[inline]
 pub(crate) fn pick<F: Float>(kind: Kind, som: F, lom: F) -> F {
     match kind {
         Kind::Smallest => som,
         Kind::Largest => lom,
         _ => F::HALF * (som + lom),
+    }
+}
+
+/// MOM over plateaus of total length `len > 0` and first moment `moment`, kept inside
+/// `[som, lom]` against rounding.
+#[inline]
+pub(crate) fn plateau_mean<F: Float>(moment: F, len: F, som: F, lom: F) -> F {
+    let y = moment / len;
+    if y < som {
+        som
+    } else if y > lom {
+        lom
+    } else {
+        y
     }
 }
 

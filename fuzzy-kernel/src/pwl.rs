@@ -2,7 +2,9 @@
 
 use crate::float::Float;
 use crate::mf::Mf;
-use crate::ops::{imply, pick, positive, special_points, Agg, Imp, ImpliedSet, Kind, List, MAX_TOLERANCE};
+use crate::ops::{
+    imply, pick, plateau_mean, positive, special_points, Agg, Imp, ImpliedSet, Kind, List, MAX_TOLERANCE,
+};
 
 /// One straight piece of an aggregate: from `(x0, f0)` to `(x1, f1)`, `x0 < x1`.
 ///
@@ -248,6 +250,8 @@ pub fn defuzzify<F: Float>(
             }
             let thr = m - F::of(MAX_TOLERANCE) * m.max(F::ONE);
             let (mut som, mut lom) = (F::INFINITY, F::NEG_INFINITY);
+            // The plateaus: segments at the maximum at both ends (linear, so all along).
+            let (mut len, mut moment) = (F::ZERO, F::ZERO);
             segments(terms, sets, imp, agg, lo, hi, scratch, |s| {
                 if s.f0 >= thr {
                     som = som.min(s.x0);
@@ -257,11 +261,18 @@ pub fn defuzzify<F: Float>(
                     som = som.min(s.x1);
                     lom = lom.max(s.x1);
                 }
+                if s.f0 >= thr && s.f1 >= thr {
+                    let h = s.x1 - s.x0;
+                    len += h;
+                    moment += h * F::HALF * (s.x0 + s.x1);
+                }
             });
-            if som <= lom {
-                Some(pick(kind, som, lom))
-            } else {
+            if som > lom {
                 None
+            } else if kind == Kind::Mean && len > F::ZERO {
+                Some(plateau_mean(moment, len, som, lom))
+            } else {
+                Some(pick(kind, som, lom))
             }
         }
     }

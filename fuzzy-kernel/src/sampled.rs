@@ -1,7 +1,7 @@
 //! Discretised defuzzifiers: `n` samples of the aggregate on a [`Grid`], summed in order.
 
 use crate::float::Float;
-use crate::ops::{pick, positive, Grid, Kind, MAX_TOLERANCE};
+use crate::ops::{pick, plateau_mean, positive, Grid, Kind, MAX_TOLERANCE};
 
 /// Defuzzify `f` on `n` samples of `[lo, hi]` on `grid`: `None` when `n == 0`, a linspace
 /// grid has fewer than 2 samples, or the sum (centroid, bisector) or maximum (maxima) of
@@ -59,6 +59,8 @@ pub fn defuzzify<F: Float, G: Fn(F) -> F>(f: &G, lo: F, hi: F, n: u32, grid: Gri
             }
             let thr = m - F::of(MAX_TOLERANCE) * m.max(F::ONE);
             let (mut som, mut lom) = (None, None);
+            // MOM: the mean of every maximising sample (fuzzylite 7, pyfuzzylite 8, MATLAB).
+            let (mut count, mut sum) = (F::ZERO, F::ZERO);
             for i in 0..n {
                 let y = y_at(i);
                 if f(y) >= thr {
@@ -66,9 +68,16 @@ pub fn defuzzify<F: Float, G: Fn(F) -> F>(f: &G, lo: F, hi: F, n: u32, grid: Gri
                         som = Some(y);
                     }
                     lom = Some(y);
+                    count += F::ONE;
+                    sum += y;
                 }
             }
-            Some(pick(kind, som?, lom?))
+            let (som, lom) = (som?, lom?);
+            if kind == Kind::Mean {
+                Some(plateau_mean(sum, count, som, lom))
+            } else {
+                Some(pick(kind, som, lom))
+            }
         }
     }
 }

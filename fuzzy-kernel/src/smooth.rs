@@ -5,7 +5,8 @@
 use crate::float::Float;
 use crate::mf::Mf;
 use crate::ops::{
-    aggregate_at, pick, positive, special_points, top_term, Agg, Imp, ImpliedSet, Kind, List, MAX_TOLERANCE,
+    aggregate_at, pick, plateau_mean, positive, special_points, top_term, Agg, Imp, ImpliedSet, Kind, List,
+    MAX_TOLERANCE,
 };
 
 /// Absolute tolerance on both `∫ μ` and `∫ y μ`.
@@ -126,7 +127,8 @@ pub fn defuzzify<F: Float>(
     match kind {
         Kind::Centroid => centroid(&f, pts, scratch.pieces),
         Kind::Bisector => bisector(&f, pts, scratch.pieces),
-        Kind::Smallest | Kind::Largest | Kind::Mean => maxima(&f, pts, lo, hi).map(|(som, lom)| pick(kind, som, lom)),
+        Kind::Smallest | Kind::Largest => maxima(&f, pts, lo, hi).map(|(som, lom)| pick(kind, som, lom)),
+        Kind::Mean => maxima(&f, pts, lo, hi).map(|(som, lom)| mean_of_maximum(&f, lo, hi, som, lom)),
     }
 }
 
@@ -411,6 +413,48 @@ fn maxima<F: Float, G: Fn(F) -> F>(f: &G, pts: &[F], lo: F, hi: F) -> Option<(F,
     let som = extend(f, som, (som - step).max(lo));
     let lom = extend(f, lom, (lom + step).min(hi));
     Some((som.min(lom), lom.max(som)))
+}
+
+/// MOM given the smallest and largest maximisers: the mean by length of the plateaus,
+/// each a run of the `MAX_SAMPLES + 1` samples at the maximum (within `1e-12 max(1, m)`)
+/// whose ends are moved outwards by bisection as in [`maxima`]. A plateau narrower than a
+/// sample step that no sample hits is left out; the midpoint of `som` and `lom` when no
+/// run has length (isolated peaks).
+fn mean_of_maximum<F: Float, G: Fn(F) -> F>(f: &G, lo: F, hi: F, som: F, lom: F) -> F {
+    let m = f(som).max(f(lom));
+    let thr = m - F::of(MAX_TOLERANCE) * m.max(F::ONE);
+    let step = (hi - lo) / F::of_usize(MAX_SAMPLES);
+    let y_at = |i: usize| {
+        if i == MAX_SAMPLES {
+            hi
+        } else {
+            lo + F::of_usize(i) * step
+        }
+    };
+    let (mut len, mut moment) = (F::ZERO, F::ZERO);
+    let mut run: Option<F> = None; // the first sample of the current run
+    for i in 0..=MAX_SAMPLES + 1 {
+        let at_max = i <= MAX_SAMPLES && f(y_at(i)) >= thr;
+        match (run, at_max) {
+            (None, true) => run = Some(y_at(i)),
+            (Some(first), false) => {
+                let last = y_at(i - 1);
+                let a = extend(f, first, (first - step).max(lo));
+                let b = extend(f, last, (last + step).min(hi));
+                if b > a {
+                    len += b - a;
+                    moment += (b - a) * F::HALF * (a + b);
+                }
+                run = None;
+            }
+            _ => {}
+        }
+    }
+    if len > F::ZERO {
+        plateau_mean(moment, len, som, lom)
+    } else {
+        pick(Kind::Mean, som, lom)
+    }
 }
 
 /// From `y` towards `limit` (at most one sample step away), the farthest point found by

@@ -48,9 +48,9 @@
 //! over: neither MATLAB nor the model uses them for Sugeno outputs.
 //!
 //! Known semantic differences that remain: inputs outside their range are clipped (as in
-//! every `.fz` model); `mom` is the midpoint of the smallest and largest maximising points,
-//! where MATLAB averages all maximising samples (they differ only when the maxima are not
-//! contiguous); duplicate rules, which MATLAB lets fire twice, are refused by the checker.
+//! every `.fz` model); duplicate rules, which MATLAB lets fire twice, are refused by the
+//! checker. (`mom` is the mean of the maximising set by length, as MATLAB averages all
+//! maximising samples.)
 //!
 //! Refused with a located error, never approximated: other `Type`s (type-2 systems,
 //! fuzzylite's `'inverse tsukamoto'` and the like), custom AND/OR/implication/aggregation/defuzzification functions, custom

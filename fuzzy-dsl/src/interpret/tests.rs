@@ -459,12 +459,35 @@ fn maxima_of_clipped_plateaus() {
     assert_eq!(run(Implication::Product, Defuzzifier::LargestOfMaximum(None)), 8.0);
     assert_eq!(run(Implication::Product, Defuzzifier::MeanOfMaximum(None)), 7.0);
     // Two separate plateaus at the same height: T0 at 0.8 is flat on [1.6, 2.4], so
-    // SOM 1.6, LOM 8.4 and (fuzzylite's convention) MOM = (1.6 + 8.4) / 2 = 5.
+    // SOM 1.6, LOM 8.4 and MOM the mean of the maximising set by length, as fuzzylite 7,
+    // pyfuzzylite 8 and MATLAB average their maximising samples:
+    // (0.8 · 2 + 3 · 6.9) / 3.8 = 22.3 / 3.8 (fuzzylite 6 took the midpoint, 5).
     let st = [(0, 0.8), (1, 0.8)];
     let run = |d| run_fixed(0.0, 10.0, &shapes, &st, ops(Implication::Min, Aggregation::Max, d));
     assert_close!(run(Defuzzifier::SmallestOfMaximum(None)), 1.6, 1e-14);
     assert_close!(run(Defuzzifier::LargestOfMaximum(None)), 8.4, 1e-14);
-    assert_close!(run(Defuzzifier::MeanOfMaximum(None)), 5.0, 1e-14);
+    assert_close!(run(Defuzzifier::MeanOfMaximum(None)), 22.3 / 3.8, 1e-14);
+    // Sampled at 100 midpoints: 8 samples 1.65 .. 2.35 (mean 2) and 30 samples 5.45 .. 8.35
+    // (mean 6.9): (8 · 2 + 30 · 6.9) / 38, the same value.
+    assert_close!(
+        run(Defuzzifier::MeanOfMaximum(Some(Sampling::midpoint(100)))),
+        223.0 / 38.0,
+        1e-12
+    );
+    // Smooth: gaussians (2, 0.5) and (7, 1) clipped at 0.8 are flat where
+    // |x - c| <= sigma sqrt(-2 ln 0.8), lengths in the ratio 1 : 2, so MOM = (2 + 2 · 7) / 3.
+    let smooth = [
+        Shape::Gaussian { mean: 2.0, sigma: 0.5 },
+        Shape::Gaussian { mean: 7.0, sigma: 1.0 },
+    ];
+    let mom = run_fixed(
+        0.0,
+        10.0,
+        &smooth,
+        &st,
+        ops(Implication::Min, Aggregation::Max, Defuzzifier::MeanOfMaximum(None)),
+    );
+    assert_close!(mom, 16.0 / 3.0, 1e-9);
     // Sampled: 100 midpoints 0.05, 0.15, ...; the plateau [5.4, 8.4] holds 5.45 .. 8.35.
     let st = [(0, 0.5), (1, 0.8)];
     let run = |d| run_fixed(0.0, 10.0, &shapes, &st, ops(Implication::Min, Aggregation::Max, d));
