@@ -804,7 +804,9 @@ impl Checker<'_> {
             if ops.implication == Some(sys.implication) {
                 ops.implication = None;
             }
-            if ops.aggregation == Some(sys.aggregation) {
+            // A Sugeno output's own aggregation groups its terms' activations; the system's
+            // does not apply to it, so it is kept even when the two agree.
+            if ops.aggregation == Some(sys.aggregation) && !sugeno {
                 ops.aggregation = None;
             }
             if ops.defuzzifier == Some(sys.defuzzifier) {

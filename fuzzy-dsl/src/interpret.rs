@@ -769,7 +769,10 @@ impl<'s> Evaluator<'s> {
         } else {
             match self.modes[o] {
                 Mode::Invalid => None,
-                Mode::Sugeno => self.sugeno(o),
+                Mode::Sugeno => match sys.sugeno_aggregation(o) {
+                    Some(agg) => self.sugeno_grouped(o, agg),
+                    None => self.sugeno(o),
+                },
                 Mode::Tsukamoto => {
                     let degrees = sys.term_degrees(o, &self.strengths);
                     let average = sys.output_ops(o).defuzzifier == Defuzzifier::WeightedAverage;
@@ -794,6 +797,43 @@ impl<'s> Evaluator<'s> {
             let z = sugeno_value(&terms[t].shape, &self.x, w);
             sw += w;
             swz += w * z;
+        }
+        if !positive(sw) {
+            return None;
+        }
+        match self.system.output_ops(o).defuzzifier {
+            Defuzzifier::WeightedAverage => Some(swz / sw),
+            Defuzzifier::WeightedSum => Some(swz),
+            _ => None,
+        }
+    }
+
+    /// A Sugeno output whose activations of one term are grouped with `agg` first
+    /// ([`System::sugeno_aggregation`]): each concluded term's degree is its (hedged)
+    /// strengths folded with [`fuzzy_kernel::accumulate`], and `z` is the term's value at
+    /// that degree; the weighted average or sum runs over the terms in order of first
+    /// conclusion.
+    fn sugeno_grouped(&mut self, o: usize, agg: Aggregation) -> Option<f64> {
+        let terms = &self.system.outputs[o].var.terms;
+        let degree = &mut self.act[..terms.len()];
+        degree.fill(0.0);
+        self.sets.clear();
+        for &(r, t, ref h) in &self.by_output[o] {
+            let w = hedged(self.strengths[r], self.on[r], h);
+            if !positive(w) {
+                continue;
+            }
+            if !positive(degree[t]) {
+                self.sets.push(ImpliedSet { term: t, strength: 0.0 });
+            }
+            degree[t] = fuzzy_kernel::accumulate(agg, degree[t], w);
+        }
+        let (mut sw, mut swz) = (0.0, 0.0);
+        for s in &self.sets {
+            let d = degree[s.term];
+            let z = sugeno_value(&terms[s.term].shape, &self.x, d);
+            sw += d;
+            swz += d * z;
         }
         if !positive(sw) {
             return None;

@@ -99,6 +99,24 @@ impl System {
             && out.var.terms.iter().all(|t| t.shape.to_mf().is_monotone())
     }
 
+    /// The S-norm that groups the activations of one term of Sugeno output `o` before its
+    /// weighted average or sum, as fuzzylite 8 does (`Aggregated.grouped_terms`): the
+    /// output's own `aggregation` (`with aggregation = max`), `None` when it sets none (or
+    /// `o` is not a Sugeno output, or is a Tsukamoto one). `None` is the plain weighted
+    /// average over rules, `Σ w_r z_r / Σ w_r`, which is also the grouping by `sum` except
+    /// for function terms reading `x`; with `Some(agg)` each concluded term `t` has degree
+    /// `d_t`, its rules' strengths folded with `agg` ([`fuzzy_kernel::accumulate`]), and the
+    /// output is `Σ d_t z_t / Σ d_t` over the terms in order of first conclusion. The
+    /// system's `aggregation` is for Mamdani and Tsukamoto outputs only.
+    pub fn sugeno_aggregation(&self, o: usize) -> Option<Aggregation> {
+        let out = self.outputs.get(o)?;
+        let weighted = self.output_ops(o).defuzzifier.is_sugeno();
+        if !weighted || !out.is_sugeno() || self.is_tsukamoto(o) {
+            return None;
+        }
+        out.ops.aggregation
+    }
+
     /// `(term, degree)` of every term of output `o` some rule concludes, in order of first
     /// conclusion, given every rule's strength: what [`fuzzy_kernel::tsukamoto`] weighs.
     pub fn term_degrees(&self, o: usize, strengths: &[f64]) -> Vec<(usize, f64)> {

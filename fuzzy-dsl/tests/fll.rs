@@ -405,15 +405,15 @@ fn different_settings_per_output_are_each_outputs_own() {
         e.contains("an implication differing between the rule blocks concluding about `y` is not supported yet"),
         "{e}"
     );
+    // A weighted output's aggregation becomes its own where a term is concluded twice ...
     let sugeno = data("mixer.fll").replace("if flow is large then pump is ramp", "if flow is large then pump is on");
     let sugeno = sugeno.replacen("aggregation: none", "aggregation: Maximum", 2);
-    let e = fll_err(&sugeno);
-    assert!(
-        e.contains("aggregating repeated activations of `on` with `Maximum`"),
-        "{e}"
-    );
-    // without a repeated term the aggregation is harmless and accepted
-    fll(&data("mixer.fll").replacen("aggregation: none", "aggregation: Maximum", 2));
+    let m = fll(&sugeno);
+    let pump = m.systems[0].output_index("pump").unwrap();
+    assert_eq!(m.systems[0].sugeno_aggregation(pump), Some(Aggregation::Max));
+    // ... and is left out where it changes nothing, so the system keeps one set of operators.
+    let m = fll(&data("mixer.fll").replacen("aggregation: none", "aggregation: Maximum", 2));
+    assert!(!m.systems[0].has_output_ops());
 }
 
 #[test]
@@ -553,6 +553,55 @@ fn hybrid_outputs_match_pyfuzzylite() {
     assert_eq!(s.output_ops(1).aggregation, Aggregation::ProbSum);
     assert_eq!(s.output_ops(2).defuzzifier, Defuzzifier::WeightedAverage);
     assert_matches_pyfuzzylite("hybrid_outputs", 281, 1e-9);
+}
+
+/// Sugeno outputs whose terms several rules conclude, each output with its own aggregation
+/// (`Maximum`, `AlgebraicSum`, `EinsteinSum`; constant, linear and function terms, hedged
+/// conclusions, weighted average and sum): pyfuzzylite 8 groups each term's activations with
+/// it before the weighted average (`Aggregated.grouped_terms`), and so does the model
+/// (`tests/data/fuzzylite/sugeno_aggregation.fll`, our own engine; reference values from
+/// `python3 tools/fuzzylite_reference.py`): 281 points, measured within 1.8e-16 of the range.
+#[test]
+fn grouped_sugeno_terms_match_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/sugeno_aggregation.fll")).unwrap();
+    let m = fll(&text);
+    let s = &m.systems[0];
+    let aggs: Vec<_> = (0..3).map(|o| s.sugeno_aggregation(o)).collect();
+    assert_eq!(
+        aggs,
+        [
+            Some(Aggregation::Max),
+            Some(Aggregation::ProbSum),
+            Some(Aggregation::EinsteinSum)
+        ]
+    );
+    assert_matches_pyfuzzylite("sugeno_aggregation", 281, 1e-12);
+    // Grouping matters here: the plain weighted average over rules differs.
+    let plain = fll(&text.replace("aggregation: Maximum", "aggregation: none"));
+    let differs = points(s, 40).iter().any(|p| {
+        let (a, b) = (evaluate(s, p).unwrap()[0], evaluate(&plain.systems[0], p).unwrap()[0]);
+        (a - b).abs() > 1e-3
+    });
+    assert!(
+        differs,
+        "the fixture should conclude a term twice where max and sum differ"
+    );
+    // FLL export writes each output's aggregation, and reads back the same; so does .fz.
+    let back = export(&m, Format::Fll).unwrap();
+    for want in [
+        "aggregation: Maximum",
+        "aggregation: AlgebraicSum",
+        "aggregation: EinsteinSum",
+    ] {
+        assert!(back.contains(want), "{want}:\n{back}");
+    }
+    same_outputs(s, &fll(&back).systems[0], 300);
+    let fz_text = fuzzy_dsl::show::model_text(&m);
+    assert!(
+        fz_text.contains("output mx in [0, 10] default nan with aggregation = max {"),
+        "{fz_text}"
+    );
+    same_outputs(s, &fz(&fz_text).systems[0], 300);
 }
 
 /// Rules reading earlier outputs (fuzzylite's chained engines), across rule blocks, with a

@@ -363,34 +363,66 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
     }
     if ops.defuzzifier.is_sugeno() {
         let n_in = sys.inputs.len();
+        let value = |t: usize| match &terms[t].shape {
+            Shape::Singleton { x } => ft.lit(*x),
+            Shape::Constant { c } => ft.lit(*c),
+            Shape::Linear { coeffs } => {
+                let parts = (0..n_in.min(coeffs.len())).map(|i| {
+                    let c = ft.lit(coeffs[i]);
+                    let il = usize_lit(i);
+                    quote!(+ #c * f.x[#il])
+                });
+                let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
+                quote!((0.0 #(#parts)* + #k))
+            }
+            Shape::Function { formula } => function_value(formula, n_in, ft),
+            _ => {
+                let ty = ft.ty();
+                quote!(#ty::NAN)
+            }
+        };
         let mut steps = TokenStream::new();
-        for &(r, t, ref h) in &cons {
-            let w = hedged_strength(r, h, gated);
-            let z = match &terms[t].shape {
-                Shape::Singleton { x } => ft.lit(*x),
-                Shape::Constant { c } => ft.lit(*c),
-                Shape::Linear { coeffs } => {
-                    let parts = (0..n_in.min(coeffs.len())).map(|i| {
-                        let c = ft.lit(coeffs[i]);
-                        let il = usize_lit(i);
-                        quote!(+ #c * f.x[#il])
+        match sys.sugeno_aggregation(o) {
+            // Each rule's activation on its own: Σ w_r z_r (the code as before grouping).
+            None => {
+                for &(r, t, ref h) in &cons {
+                    let w = hedged_strength(r, h, gated);
+                    let z = value(t);
+                    steps.extend(quote! {
+                        let w = #w;
+                        if w > 0.0 {
+                            sw += w;
+                            swz += w * #z;
+                        }
                     });
-                    let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
-                    quote!((0.0 #(#parts)* + #k))
                 }
-                Shape::Function { formula } => function_value(formula, n_in, ft),
-                _ => {
-                    let ty = ft.ty();
-                    quote!(#ty::NAN)
+            }
+            // The activations of each term grouped with `kernel::accumulate` first (the
+            // interpreter's `sugeno_grouped`), the terms in order of first conclusion.
+            Some(agg) => {
+                let agg = format_ident!("{}", format!("{:?}", agg));
+                let mut order: Vec<usize> = Vec::new();
+                for &(_, t, _) in &cons {
+                    if !order.contains(&t) {
+                        order.push(t);
+                    }
                 }
-            };
-            steps.extend(quote! {
-                let w = #w;
-                if w > 0.0 {
-                    sw += w;
-                    swz += w * #z;
+                for &t in &order {
+                    let mut acc = quote!(#zero);
+                    for &(r, _, ref h) in cons.iter().filter(|&&(_, u, _)| u == t) {
+                        let w = hedged_strength(r, h, gated);
+                        acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, #w));
+                    }
+                    let z = value(t);
+                    steps.extend(quote! {
+                        let w = #acc;
+                        if w > 0.0 {
+                            sw += w;
+                            swz += w * #z;
+                        }
+                    });
                 }
-            });
+            }
         }
         let result = if ops.defuzzifier == Defuzzifier::WeightedAverage {
             quote!(swz / sw)

@@ -28,10 +28,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
     for (i, o) in s.outputs.iter().enumerate() {
         let own = s.output_ops(i);
         let sugeno = o.is_sugeno();
-        let aggregation = if sugeno {
-            "none"
-        } else {
-            crate::norms::snorm(own.aggregation).fuzzylite
+        // A Sugeno output's own aggregation groups its terms' activations, as pyfuzzylite
+        // 8 reads `aggregation:` on a weighted output; without one, `none` (their sum).
+        let aggregation = match s.sugeno_aggregation(i) {
+            Some(a) => crate::norms::snorm(a).fuzzylite,
+            None if sugeno => "none",
+            None => crate::norms::snorm(own.aggregation).fuzzylite,
         };
         let mut defuzzifier = defuzzifier(own.defuzzifier).map_err(refuse)?;
         if s.is_tsukamoto(i) {

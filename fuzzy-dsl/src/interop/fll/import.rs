@@ -504,6 +504,7 @@ impl<'t> Importer<'t> {
             .all(|w| text(&w[0].1) == text(&w[1].1) && text(&w[0].2) == text(&w[1].2));
         if same {
             let all_monotone = outs.iter().all(|(n, _, _)| is_monotone_output(items, n));
+            let names: Vec<String> = outs.iter().map(|(n, _, _)| n.clone()).collect();
             let Some((_, agg, defuzz)) = outs.into_iter().next() else {
                 return;
             };
@@ -512,7 +513,11 @@ impl<'t> Importer<'t> {
                 _ if weighted && all_monotone => {
                     items.extend(tsukamoto_aggregation(agg, defuzz.as_ref()).map(Item::Setting))
                 }
-                Some(a) if weighted => self.weighted_aggregation(&a, items, None),
+                Some(a) if weighted => {
+                    for name in &names {
+                        weighted_aggregation(&a, items, name);
+                    }
+                }
                 Some(a) => items.push(Item::Setting(a)),
                 None => {}
             }
@@ -526,43 +531,13 @@ impl<'t> Importer<'t> {
                 _ if weighted && is_monotone_output(items, &name) => {
                     own.extend(tsukamoto_aggregation(agg, defuzz.as_ref()))
                 }
-                Some(a) if weighted => self.weighted_aggregation(&a, items, Some(&name)),
+                Some(a) if weighted => weighted_aggregation(&a, items, &name),
                 Some(a) => own.push(a),
                 None => {}
             }
             own.extend(defuzz);
             if let Some(v) = super::super::output_decl(items, &name) {
                 v.settings.extend(own);
-            }
-        }
-    }
-
-    /// A weighted output's aggregation: pyfuzzylite 8 aggregates the activations of one term
-    /// with it, the model counts each; they agree unless a term is concluded twice (or the
-    /// aggregation is the plain sum). `output`: only that output's conclusions count.
-    fn weighted_aggregation(&mut self, agg: &ast::Setting, items: &[Item], output: Option<&str>) {
-        if agg.value.name == "sum" {
-            return;
-        }
-        let mut seen: Vec<(&str, &str)> = Vec::new();
-        for item in items {
-            let Item::Rule(r) = item else { continue };
-            for ast::Conclusion { output: o, term: t, .. } in &r.consequents {
-                if output.is_some_and(|name| name != o.name) {
-                    continue;
-                }
-                let key = (o.name.as_str(), t.name.as_str());
-                if seen.contains(&key) {
-                    let norm = self.text.get(agg.value.span.start..agg.value.span.end).unwrap_or("");
-                    let line = SourceFile::new("", self.text).line_col(agg.span.start).0;
-                    self.unsupported(
-                        format!("aggregating repeated activations of `{}` with `{norm}` (line {line})", t.name),
-                        Span::new(o.span.start, t.span.end),
-                        "a weighted output's aggregation is honoured only when no term is concluded twice; use `aggregation: none` or `UnboundedSum`",
-                    );
-                    return;
-                }
-                seen.push(key);
             }
         }
     }
@@ -1151,6 +1126,32 @@ fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting
             span: d.span,
         })
     })
+}
+
+/// A weighted output's aggregation `agg`: pyfuzzylite 8 groups the activations of one term
+/// with it before the weighted average (`Aggregated.grouped_terms`), which the model does
+/// with the output's own aggregation ([`crate::model::System::sugeno_aggregation`]). It is
+/// placed on Sugeno output `name` (`with aggregation = ...`) only where it changes
+/// something: when a term of `name` is concluded twice and `agg` is not the plain sum (the
+/// model's weighted average without one).
+fn weighted_aggregation(agg: &ast::Setting, items: &mut [Item], name: &str) {
+    if agg.value.name == "sum" || !is_sugeno_output(items, name) {
+        return;
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    let mut twice = false;
+    for item in items.iter() {
+        let Item::Rule(r) = item else { continue };
+        for c in r.consequents.iter().filter(|c| c.output.name == name) {
+            twice |= seen.contains(&c.term.name.as_str());
+            seen.push(c.term.name.as_str());
+        }
+    }
+    if twice {
+        if let Some(v) = super::super::output_decl(items, name) {
+            v.settings.push(agg.clone());
+        }
+    }
 }
 
 /// Whether output `name` among `items` has Sugeno terms (constant, linear, function).
