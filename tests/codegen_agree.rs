@@ -16,8 +16,8 @@
 //! every hedge in conditions and conclusions; `activation.fz`: every activation method), and
 //! outputs with operators of their own (`structure.fz`: a hybrid Mamdani/Sugeno system, and a
 //! grid-shaped system that the grid strategy leaves to the general one because an output sets
-//! its own, a chained system whose rules read outputs, Tsukamoto outputs, and outputs with
-//! state), and function terms as Sugeno outputs (`functions.fz`: the formulas' generated
+//! its own, a chained system whose rules read outputs, Tsukamoto outputs, outputs with
+//! state, and Sugeno outputs grouping each term's activations by their own aggregation), and function terms as Sugeno outputs (`functions.fz`: the formulas' generated
 //! Rust, bit for bit).
 
 use fuzzy_dsl::interpret::Evaluator;
@@ -317,6 +317,14 @@ agree!(
     "chained",
     [0, 1],
     [third, second, first]
+);
+agree!(
+    grouped,
+    "fixtures/structure.fz",
+    structure::grouped,
+    "grouped",
+    [0, 1],
+    [mx, ps, es]
 );
 
 agree!(

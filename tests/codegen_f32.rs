@@ -242,6 +242,13 @@ const CASES: &[Case] = &[
         [third, second, first]
     ),
     case!(
+        "fixtures/structure.fz",
+        structure::grouped,
+        "grouped",
+        [0, 1],
+        [mx, ps, es]
+    ),
+    case!(
         "fixtures/norms.fz",
         norms::einstein_hamacher,
         "einstein_hamacher",

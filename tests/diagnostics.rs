@@ -40,7 +40,20 @@ fn broken_files() {
 /// checker's, located in the `.fll` text.
 #[test]
 fn broken_fll_files() {
-    insta::glob!("broken/fll/*.fll", |path| {
+    insta::glob!("broken/fll/*.fll", |path| insta::assert_snapshot!(broken_import(path)));
+}
+
+/// The same for FCL (`tests/broken/fcl/`): the importer's own errors, located in the `.fcl`
+/// text.
+#[test]
+fn broken_fcl_files() {
+    insta::glob!("broken/fcl/*.fcl", |path| insta::assert_snapshot!(broken_import(path)));
+}
+
+/// One broken file of another format: its diagnostics, each inside the file and with a
+/// hint, errors unless the name starts with `warning_`, rendered for the snapshot.
+fn broken_import(path: &std::path::Path) -> String {
+    {
         let src = std::fs::read(path).expect("readable fixture");
         let name = relative(path);
         let diags = match fuzzy_dsl::interop::load_path(&name, &src, Default::default()) {
@@ -65,8 +78,8 @@ fn broken_fll_files() {
                 d.message
             );
         }
-        insta::assert_snapshot!(diags.render());
-    });
+        diags.render()
+    }
 }
 
 #[test]

@@ -358,13 +358,87 @@ fn singletons_need_cogs_and_exact_accumulation() {
     let fan = data("singletons.fcl");
     let r = rendered(&fcl_err(&fan.replace("METHOD : COGS;", "METHOD : COG;")));
     assert!(r.contains("`METHOD : COG` on singleton terms is not supported"), "{r}");
-    // Two rules concluding the same singleton: MAX would differ from the weighted average.
+    // Two rules concluding the same singleton without ACCU: their activations add up (as
+    // fuzzylite's FclImporter leaves the aggregation unset), the plain weighted average.
     let twice = fan.replace("THEN speed IS fast;", "THEN speed IS slow;");
-    let r = rendered(&fcl_err(&twice));
-    assert!(r.contains("two rules concluding `speed IS slow`"), "{r}");
-    // NSUM is exact.
+    let s = fcl("t.fcl", &twice).systems.remove(0);
+    assert_eq!(s.sugeno_aggregation(0), None);
+    assert!(!s.has_output_ops());
+    // With `ACCU : MAX` they are grouped by MAX first, the output's own aggregation.
+    let max = fcl(
+        "t.fcl",
+        &twice.replace("METHOD : COGS;", "METHOD : COGS;\n    ACCU : MAX;"),
+    );
+    assert_eq!(max.systems[0].sugeno_aggregation(0), Some(Aggregation::Max));
+    let differs = [[20.0, 60.0], [22.0, 50.0], [18.0, 55.0], [24.0, 65.0]]
+        .iter()
+        .any(|x| {
+            let (a, b) = (evaluate(&s, x).unwrap()[0], evaluate(&max.systems[0], x).unwrap()[0]);
+            (a - b).abs() > 1e-6
+        });
+    assert!(differs, "grouping by MAX changes the weighted average somewhere");
+    // FCL export writes that accumulation in the output's DEFUZZIFY block; it reads back.
+    let text = export(&max, Format::Fcl).unwrap();
+    assert!(text.contains("METHOD : COGS;\n    ACCU : MAX;"), "{text}");
+    let back = fcl("back.fcl", &text);
+    assert_eq!(back.systems[0].sugeno_aggregation(0), Some(Aggregation::Max));
+    for x in [[20.0, 60.0], [22.0, 50.0], [18.0, 55.0], [24.0, 65.0]] {
+        assert_eq!(
+            evaluate(&max.systems[0], &x).unwrap(),
+            evaluate(&back.systems[0], &x).unwrap()
+        );
+    }
+    // ... and `ACCU : NSUM` in the rule block is the sum: nothing to group.
     let m = fcl("t.fcl", &twice.replace("OR : ASUM;", "OR : ASUM;\n    ACCU : NSUM;"));
     assert_eq!(m.systems[0].ops.aggregation, Aggregation::Sum);
+    assert_eq!(m.systems[0].sugeno_aggregation(0), None);
+}
+
+/// Two rule blocks with different `ACT`, each concluding about its own Mamdani output (the
+/// implication becomes each output's own, as the FLL importer places fuzzylite's per-block
+/// implications), Mamdani outputs with different `ACCU`, and COGS outputs both blocks
+/// conclude: one with `ACCU : MAX` (each term's activations grouped by it), one without
+/// (no aggregation in fuzzylite: they add up). Reference values: pyfuzzylite 8.0.6 on the
+/// same engine in FLL (`tests/data/fuzzylite/fcl_blocks.fll`, centroids on 10⁶ samples,
+/// `tools/fuzzylite_reference.py`), 281 points; the FLL import agrees with the FCL one.
+#[test]
+fn rule_blocks_and_accumulations_match_pyfuzzylite() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite");
+    let m = fcl(
+        "fcl_blocks.fcl",
+        &std::fs::read_to_string(dir.join("fcl_blocks.fcl")).unwrap(),
+    );
+    let s = &m.systems[0];
+    let [mx, sm, clipped, scaled] = ["mx", "sm", "clipped", "scaled"].map(|n| s.output_index(n).unwrap());
+    assert_eq!(s.sugeno_aggregation(mx), Some(Aggregation::Max));
+    assert_eq!(s.sugeno_aggregation(sm), None);
+    assert_eq!(s.output_ops(clipped).implication, Implication::Min);
+    assert_eq!(s.output_ops(scaled).implication, Implication::Product);
+    assert_eq!(s.output_ops(scaled).aggregation, Aggregation::ProbSum);
+    let csv = std::fs::read_to_string(dir.join("fcl_blocks.expected.csv")).unwrap();
+    let mut rows = 0;
+    let mut worst = 0.0f64;
+    for line in csv.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let got = evaluate(s, &v[..2]).unwrap();
+        for (o, out) in s.outputs.iter().enumerate() {
+            let (want, range) = (v[2 + o], out.var.universe.hi - out.var.universe.lo);
+            if want.is_nan() {
+                continue;
+            }
+            worst = worst.max((got[o] - want).abs() / range);
+            assert!(
+                (got[o] - want).abs() <= 1e-9 * range,
+                "at {:?}: `{}` is {} in fz, {want} in pyfuzzylite",
+                &v[..2],
+                out.var.name,
+                got[o]
+            );
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 281);
+    eprintln!("fcl_blocks: worst difference {worst:.1e} of the range");
 }
 
 #[test]

@@ -189,3 +189,30 @@ pub(crate) fn output_decl<'i>(items: &'i mut [crate::ast::Item], name: &str) -> 
         _ => None,
     })
 }
+
+/// Whether output `name` among `items` has only monotone terms (a Tsukamoto output when its
+/// defuzzifier is weighted).
+pub(crate) fn is_monotone_output(items: &mut [crate::ast::Item], name: &str) -> bool {
+    output_decl(items, name).is_some_and(|v| match &v.terms {
+        crate::ast::TermSet::Explicit(ts) => {
+            !ts.is_empty()
+                && ts.iter().all(|t| {
+                    matches!(
+                        t.shape.name.as_str(),
+                        "ramp" | "sigmoid" | "s_shape" | "z_shape" | "concave" | "arc"
+                    )
+                })
+        }
+        crate::ast::TermSet::Triangles { .. } => false,
+    })
+}
+
+/// Whether output `name` among `items` has Sugeno terms (singleton, constant, linear, function).
+pub(crate) fn is_sugeno_output(items: &mut [crate::ast::Item], name: &str) -> bool {
+    output_decl(items, name).is_some_and(|v| match &v.terms {
+        crate::ast::TermSet::Explicit(ts) => ts
+            .iter()
+            .any(|t| matches!(t.shape.name.as_str(), "singleton" | "constant" | "linear" | "function")),
+        crate::ast::TermSet::Triangles { .. } => false,
+    })
+}

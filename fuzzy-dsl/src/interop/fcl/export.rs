@@ -82,7 +82,22 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             s.outputs[o].var.name
         )));
     }
-    if let Some(o) = s.outputs.iter().find(|o| o.ops != OutputOps::default()) {
+    // A Sugeno output's own aggregation (the grouping of its terms' activations) is its
+    // DEFUZZIFY block's `ACCU`; any other operator of an output alone is refused.
+    let own_accu = |o: usize| s.sugeno_aggregation(o);
+    let grouping = (0..s.outputs.len()).any(|o| own_accu(o).is_some());
+    let other_own = |o: usize, out: &Output| {
+        let ops = OutputOps {
+            aggregation: if own_accu(o).is_some() {
+                None
+            } else {
+                out.ops.aggregation
+            },
+            ..out.ops
+        };
+        ops != OutputOps::default()
+    };
+    if let Some((_, o)) = s.outputs.iter().enumerate().find(|&(i, o)| other_own(i, o)) {
         return Err(refuse(format!(
             "the operators of output `{}` alone (`with ...`; this exporter writes one method, accumulation and activation per function block)",
             o.var.name
@@ -140,10 +155,19 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         Aggregation::ProbSum => "PROBOR",
         other => super::snorm_word(other).unwrap_or("BSUM"),
     };
-    for o in &s.outputs {
+    let accu_word = |a: Aggregation| match a {
+        Aggregation::Sum => "NSUM",
+        Aggregation::ProbSum => "PROBOR",
+        other => super::snorm_word(other).unwrap_or("BSUM"),
+    };
+    for (i, o) in s.outputs.iter().enumerate() {
         let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
         variable_fcl(&mut out, &o.var, &refuse)?;
         let _ = writeln!(out, "    METHOD : {method};");
+        // With some output's own ACCU, every output's is in its block (NSUM: the sum).
+        if grouping {
+            let _ = writeln!(out, "    ACCU : {};", own_accu(i).map_or("NSUM", accu_word));
+        }
         let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
         out.push_str("END_DEFUZZIFY\n");
     }
@@ -155,9 +179,14 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         ))
     })?;
     let act = super::tnorm_word(ops.implication);
+    let accu = if grouping {
+        String::new()
+    } else {
+        format!("    ACCU : {accu};\n")
+    };
     let _ = write!(
         out,
-        "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n    ACCU : {accu};\n\n"
+        "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n{accu}\n"
     );
     for (i, r) in s.rules.iter().enumerate() {
         let cond = condition_fcl(&r.antecedent, &s.inputs, true);

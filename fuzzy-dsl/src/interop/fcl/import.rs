@@ -483,11 +483,8 @@ impl Block {
                 items.push(if output { Item::Output(decl) } else { Item::Input(decl) });
             }
         }
-        let sugeno = defuzzify
-            .iter()
-            .any(|b| b.terms.iter().any(|t| is_sugeno_term(&t.body)));
         let rule_blocks = std::mem::take(&mut self.rule_blocks);
-        items.extend(self.operators(&rule_blocks, &defuzzify, sugeno, name.span));
+        self.operators(&rule_blocks, &defuzzify, name.span, &mut items);
         for (output, item) in std::mem::take(&mut self.per_output) {
             if let (Some(v), Item::Setting(s)) = (super::super::output_decl(&mut items, &output), item) {
                 v.settings.push(s);
@@ -650,13 +647,26 @@ impl Block {
         })
     }
 
-    /// The system's operator settings: the rule blocks' operators (which must agree), the
-    /// outputs' methods and accumulations (which must agree too).
-    fn operators(&mut self, blocks: &[RuleBlock], outs: &[VarBlock], sugeno: bool, at: Span) -> Vec<Item> {
-        let mut items = Vec::new();
+    /// The system's operator settings: the rule blocks' `AND` and `OR` (which must agree),
+    /// their `ACT` (one system implication when the blocks agree on the Mamdani outputs
+    /// they conclude, else each output's own), and each output's method and accumulation.
+    /// `items` holds the variables already; settings of one output go into its declaration.
+    fn operators(&mut self, blocks: &[RuleBlock], outs: &[VarBlock], at: Span, items: &mut Vec<Item>) {
         // (fz key, value, span) per block, effective values with duals and defaults applied.
         let mut chosen: Vec<(&'static str, &'static str, Span, String)> = Vec::new();
-        let mut accu_seen: Option<(Ident, &'static str)> = None;
+        let mut block_accu: Option<(Ident, &'static str)> = None;
+        // (output, implication, span of the ACT or of the block) for every Mamdani output a
+        // block concludes about.
+        let mut acts: Vec<(String, &'static str, Span)> = Vec::new();
+        let weighted = |b: &VarBlock| match &b.method {
+            Some(m) => m.name.eq_ignore_ascii_case("COGS"),
+            None => b.terms.iter().any(|t| is_sugeno_term(&t.body)),
+        };
+        let weighted_outputs: Vec<&str> = outs
+            .iter()
+            .filter(|b| weighted(b))
+            .filter_map(|b| b.name.as_ref().map(|n| n.name.as_str()))
+            .collect();
         for rb in blocks {
             let here = rb.name.as_ref().map_or(at, |n| n.span);
             let and = rb.and.as_ref().and_then(|v| self.op(OpKind::And, v));
@@ -682,7 +692,6 @@ impl Block {
                     if rb.or.is_some() { sp(&rb.or) } else { sp(&rb.and) },
                     "OR",
                 ),
-                ("implication", act.unwrap_or("min"), sp(&rb.act), "ACT"),
             ];
             for (key, value, span, fcl) in entries {
                 match chosen.iter().find(|c| c.0 == key) {
@@ -701,15 +710,20 @@ impl Block {
                     None => chosen.push((key, value, span, fcl.to_string())),
                 }
             }
-            if let (Some(id), Some(v)) = (&rb.accu, accu) {
-                self.same_accu(&mut accu_seen, id, v);
-            }
-        }
-        for b in outs {
-            if let Some(id) = &b.accu {
-                if let Some(v) = self.op(OpKind::Accu, id) {
-                    self.same_accu(&mut accu_seen, id, v);
+            // A block's ACT implies the sets of the Mamdani outputs it concludes about
+            // (weighted outputs take no implication); without ACT, MIN.
+            let act_value = act.unwrap_or("min");
+            for r in &rb.rules {
+                for c in &r.consequents {
+                    let o = c.output.name.as_str();
+                    if weighted_outputs.contains(&o) || acts.iter().any(|(n, v, _)| n == o && *v == act_value) {
+                        continue;
+                    }
+                    acts.push((o.to_string(), act_value, sp(&rb.act)));
                 }
+            }
+            if let (Some(id), Some(v)) = (&rb.accu, accu) {
+                self.same_accu(&mut block_accu, id, v);
             }
         }
         for (key, value, span, _) in &chosen {
@@ -718,16 +732,11 @@ impl Block {
         if !chosen.iter().any(|c| c.0 == "and") {
             items.push(setting("and", "min", at));
             items.push(setting("or", "max", at));
-            items.push(setting("implication", "min", at));
         }
-        let accu = accu_seen.as_ref().map_or("max", |a| a.1);
-        items.push(setting(
-            "aggregation",
-            accu,
-            accu_seen.as_ref().map_or(at, |a| a.0.span),
-        ));
+        self.implications(&acts, blocks, at, items);
+        self.accumulations(outs, &weighted_outputs, block_accu, blocks, items);
         // One system setting when every output's METHOD agrees, else each output's own
-        // (`output y ... with defuzzifier = ...`, placed by the caller).
+        // (`output y ... with defuzzifier = ...`).
         let mut methods: Vec<(String, Span, &'static str)> = Vec::new();
         for b in outs {
             let (Some(m), Some(name)) = (&b.method, &b.name) else {
@@ -742,19 +751,116 @@ impl Block {
                 items.push(setting("defuzzifier", d, *span));
             }
         } else {
-            self.per_output = methods
-                .into_iter()
-                .map(|(name, span, d)| (name, setting("defuzzifier", d, span)))
-                .collect();
-        }
-        if sugeno && !matches!(accu, "sum") {
-            self.singletons_once(
-                blocks,
-                outs,
-                accu_seen.as_ref().map(|a| a.0.name.as_str()).unwrap_or("MAX"),
+            self.per_output.extend(
+                methods
+                    .into_iter()
+                    .map(|(name, span, d)| (name, setting("defuzzifier", d, span))),
             );
         }
-        items
+    }
+
+    /// The implication: one system setting when every rule block concluding about Mamdani
+    /// outputs has the same `ACT`, else each output's own (fuzzylite's implication per rule
+    /// block, as the FLL importer places it). An output concluded by blocks of different
+    /// `ACT` is refused at the later one: an output has one implication.
+    fn implications(
+        &mut self,
+        acts: &[(String, &'static str, Span)],
+        blocks: &[RuleBlock],
+        at: Span,
+        items: &mut Vec<Item>,
+    ) {
+        let first = acts.first().map(|a| (a.1, a.2)).or_else(|| {
+            let v = blocks.first()?.act.as_ref()?;
+            Some((super::tnorm_of_word(&v.name.to_ascii_uppercase())?, v.span))
+        });
+        let (value, span) = first.unwrap_or(("min", at));
+        items.push(setting("implication", value, span));
+        if acts.iter().all(|a| a.1 == value) {
+            return;
+        }
+        for (k, (o, v, sp)) in acts.iter().enumerate() {
+            if let Some((_, first_v, _)) = acts[..k].iter().find(|(n, _, _)| n == o) {
+                self.error(
+                    format!("rule blocks with different `ACT` operators concluding about `{o}` are not supported"),
+                    *sp,
+                    format!("`{v}` here").as_str(),
+                    format!("an output has one implication, and an earlier rule block implies `{o}` with `{first_v}`; conclude about `{o}` in blocks of one ACT"),
+                );
+                continue;
+            }
+            if *v != value {
+                self.per_output.push((o.clone(), setting("implication", v, *sp)));
+            }
+        }
+    }
+
+    /// Each output's accumulation: its DEFUZZIFY block's `ACCU`, else the rule blocks'
+    /// (IEC 61131-7 puts it there; they must agree, and agree with the output's own), else
+    /// `MAX` for a Mamdani output and none for a `COGS` one (fuzzylite's FclImporter leaves
+    /// the aggregation unset, and pyfuzzylite's weighted average then adds the activations
+    /// of a term). The Mamdani outputs' accumulation is the system's when they agree, else
+    /// each one's own; a weighted output's groups the activations of each of its terms
+    /// ([`crate::model::System::sugeno_aggregation`]), placed on it where it changes
+    /// something (a term concluded twice, an accumulation other than the sum; always on a
+    /// Tsukamoto output, whose degrees it folds).
+    fn accumulations(
+        &mut self,
+        outs: &[VarBlock],
+        weighted: &[&str],
+        block_accu: Option<(Ident, &'static str)>,
+        blocks: &[RuleBlock],
+        items: &mut Vec<Item>,
+    ) {
+        let mut mamdani: Vec<(String, &'static str, Span)> = Vec::new();
+        for b in outs {
+            let Some(name) = &b.name else { continue };
+            let own = b
+                .accu
+                .as_ref()
+                .and_then(|id| self.op(OpKind::Accu, id).map(|v| (id.clone(), v)));
+            if let (Some((id, v)), Some(_)) = (&own, &block_accu) {
+                let mut seen = block_accu.clone();
+                self.same_accu(&mut seen, id, v);
+            }
+            let is_weighted = weighted.contains(&name.name.as_str());
+            let (value, span) = match own.as_ref().or(block_accu.as_ref()) {
+                Some((id, v)) => (*v, id.span),
+                None if is_weighted => ("sum", name.span),
+                None => ("max", name.span),
+            };
+            if !is_weighted {
+                mamdani.push((name.name.clone(), value, span));
+                continue;
+            }
+            let monotone = super::super::is_monotone_output(items, &name.name);
+            let mut terms: Vec<&str> = Vec::new();
+            let mut twice = false;
+            for c in blocks.iter().flat_map(|rb| &rb.rules).flat_map(|r| &r.consequents) {
+                if c.output.name == name.name {
+                    twice |= terms.contains(&c.term.name.as_str());
+                    terms.push(c.term.name.as_str());
+                }
+            }
+            if monotone || (twice && value != "sum") {
+                self.per_output
+                    .push((name.name.clone(), setting("aggregation", value, span)));
+            }
+        }
+        // The system's: the Mamdani outputs' when they agree (the first one's otherwise, the
+        // others' set on them), else the rule blocks'.
+        let system = mamdani
+            .first()
+            .map(|(_, v, sp)| (*v, *sp))
+            .or_else(|| block_accu.as_ref().map(|(id, v)| (*v, id.span)));
+        if let Some((value, span)) = system {
+            items.push(setting("aggregation", value, span));
+            for (o, v, sp) in mamdani {
+                if v != value {
+                    self.per_output.push((o, setting("aggregation", v, sp)));
+                }
+            }
+        }
     }
 
     fn same_accu(&mut self, seen: &mut Option<(Ident, &'static str)>, id: &Ident, v: &'static str) {
@@ -765,43 +871,11 @@ impl Block {
                     "different accumulation methods in one block are not supported",
                     id.span,
                     "differs",
-                    format!("`ACCU : {first_text}` is given earlier; the model has one accumulation per system"),
+                    format!("`ACCU : {first_text}` is given earlier (in a rule block, or another one); an output has one accumulation"),
                 );
             }
             Some(_) => {}
             None => *seen = Some((id.clone(), v)),
-        }
-    }
-
-    /// With COGS and an accumulation other than (N)SUM, each singleton may be concluded by
-    /// one rule only (see the module docs).
-    fn singletons_once(&mut self, blocks: &[RuleBlock], outs: &[VarBlock], accu: &str) {
-        let singleton_outputs: Vec<&str> = outs
-            .iter()
-            .filter(|b| b.terms.iter().all(|t| matches!(t.body, Body::Singleton(_))))
-            .filter_map(|b| b.name.as_ref().map(|n| n.name.as_str()))
-            .collect();
-        let mut seen: HashMap<(String, String), Span> = HashMap::new();
-        let mut errors = Vec::new();
-        for r in blocks.iter().flat_map(|b| &b.rules) {
-            for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
-                if !singleton_outputs.contains(&v.name.as_str()) {
-                    continue;
-                }
-                if seen.insert((v.name.clone(), t.name.clone()), t.span).is_some() {
-                    errors.push((v.name.clone(), t.name.clone(), t.span));
-                }
-            }
-        }
-        for (v, t, sp) in errors {
-            self.error(
-                format!("with `ACCU : {accu}`, two rules concluding `{v} IS {t}` are not supported"),
-                sp,
-                "concluded again",
-                format!(
-                    "COGS would combine them by {accu}, the model's weighted average adds them; use `ACCU : NSUM;` (exact) or merge the rules"
-                ),
-            );
         }
     }
 

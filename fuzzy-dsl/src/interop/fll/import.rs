@@ -463,7 +463,7 @@ impl<'t> Importer<'t> {
                 .map(|(s, _)| Item::Setting(s)),
         );
         // Weighted (Sugeno) outputs take no implication.
-        implication.retain(|(o, _)| !is_sugeno_output(items, o));
+        implication.retain(|(o, _)| !super::super::is_sugeno_output(items, o));
         let Some((_, first)) = implication.first() else { return };
         if implication.iter().all(|(_, s)| s.value.name == first.value.name) {
             items.push(Item::Setting(first.clone()));
@@ -503,7 +503,7 @@ impl<'t> Importer<'t> {
             .windows(2)
             .all(|w| text(&w[0].1) == text(&w[1].1) && text(&w[0].2) == text(&w[1].2));
         if same {
-            let all_monotone = outs.iter().all(|(n, _, _)| is_monotone_output(items, n));
+            let all_monotone = outs.iter().all(|(n, _, _)| super::super::is_monotone_output(items, n));
             let names: Vec<String> = outs.iter().map(|(n, _, _)| n.clone()).collect();
             let Some((_, agg, defuzz)) = outs.into_iter().next() else {
                 return;
@@ -528,7 +528,7 @@ impl<'t> Importer<'t> {
             let weighted = defuzz.as_ref().is_some_and(|d| d.value.name.starts_with("weighted"));
             let mut own: Vec<ast::Setting> = Vec::new();
             match agg {
-                _ if weighted && is_monotone_output(items, &name) => {
+                _ if weighted && super::super::is_monotone_output(items, &name) => {
                     own.extend(tsukamoto_aggregation(agg, defuzz.as_ref()))
                 }
                 Some(a) if weighted => weighted_aggregation(&a, items, &name),
@@ -1089,23 +1089,6 @@ struct BlockOps {
     implication: Vec<(String, ast::Setting)>,
 }
 
-/// Whether output `name` among `items` has only monotone terms (a Tsukamoto output when its
-/// defuzzifier is weighted).
-fn is_monotone_output(items: &mut [Item], name: &str) -> bool {
-    super::super::output_decl(items, name).is_some_and(|v| match &v.terms {
-        ast::TermSet::Explicit(ts) => {
-            !ts.is_empty()
-                && ts.iter().all(|t| {
-                    matches!(
-                        t.shape.name.as_str(),
-                        "ramp" | "sigmoid" | "s_shape" | "z_shape" | "concave" | "arc"
-                    )
-                })
-        }
-        ast::TermSet::Triangles { .. } => false,
-    })
-}
-
 /// A Tsukamoto output's aggregation, which groups the activation degrees of each term:
 /// the one given, or for `none` fuzzylite's default for grouping, the unbounded sum.
 fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting>) -> Option<ast::Setting> {
@@ -1135,7 +1118,7 @@ fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting
 /// something: when a term of `name` is concluded twice and `agg` is not the plain sum (the
 /// model's weighted average without one).
 fn weighted_aggregation(agg: &ast::Setting, items: &mut [Item], name: &str) {
-    if agg.value.name == "sum" || !is_sugeno_output(items, name) {
+    if agg.value.name == "sum" || !super::super::is_sugeno_output(items, name) {
         return;
     }
     let mut seen: Vec<&str> = Vec::new();
@@ -1152,16 +1135,6 @@ fn weighted_aggregation(agg: &ast::Setting, items: &mut [Item], name: &str) {
             v.settings.push(agg.clone());
         }
     }
-}
-
-/// Whether output `name` among `items` has Sugeno terms (constant, linear, function).
-fn is_sugeno_output(items: &mut [Item], name: &str) -> bool {
-    super::super::output_decl(items, name).is_some_and(|v| match &v.terms {
-        ast::TermSet::Explicit(ts) => ts
-            .iter()
-            .any(|t| matches!(t.shape.name.as_str(), "constant" | "linear" | "function")),
-        ast::TermSet::Triangles { .. } => false,
-    })
 }
 
 /// The tokens of a rule: words and `(`, `)`.
