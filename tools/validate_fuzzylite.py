@@ -170,8 +170,10 @@ def survey(engine) -> dict:
             hedges |= {w for w in words if w in HEDGES}
             if " and " in r.antecedent.text and " or " in r.antecedent.text or "(" in r.antecedent.text:
                 unsupported.append("rules mixing and/or (not expressible in FIS)")
+    # fuzzylite's FisExporter merges rule blocks; its FclExporter writes each one.
+    dropped_fis = []
     if len(engine.rule_blocks) > 1:
-        dropped.append(f"{len(engine.rule_blocks)} rule blocks (FIS has one)")
+        dropped_fis.append(f"{len(engine.rule_blocks)} rule blocks (FIS has one)")
     for v in engine.variables:
         for t in v.terms:
             if getattr(t, "height", 1.0) != 1.0:
@@ -206,6 +208,7 @@ def survey(engine) -> dict:
         "terms": terms,
         "unsupported": sorted(set(unsupported)),
         "dropped": sorted(set(dropped)),
+        "dropped_fis": dropped_fis,
         "ambiguous": sorted(set(ambiguous)),
         "rules": sum(len(rb.rules) for rb in engine.rule_blocks),
     }
@@ -543,7 +546,8 @@ def main() -> int:
             target = out / (f"{name}.fcl" if fmt_name == "fcl*" else f"{name}.{fmt_name}")
             row = {"engine": name, "format": fmt_name, "type": info["type"], "inputs": n_in, "outputs": n_out,
                    "rules": info["rules"], "features": "; ".join(info["unsupported"]),
-                   "dropped": "; ".join(info["dropped"]), "defuzzifier": "/".join(sorted(set(defz))),
+                   "dropped": "; ".join(info["dropped"] + (info["dropped_fis"] if fmt_name == "fis" else [])),
+                   "defuzzifier": "/".join(sorted(set(defz))),
                    "points": len(pts), "not_fired": no_fire, "cpp_vs_py100": cpp_vs_py, "cpp_note": cpp_note,
                    "hi": None, "default": None, "r100": None, "matlab": None, "native": None, "status": ""}
             if fmt_name == "fll":
@@ -610,7 +614,7 @@ def main() -> int:
             # The drops are the FIS/FCL exporters'; the .fll row is the engine itself.
             if info["ambiguous"]:
                 row["status"] = "excluded: " + "; ".join(info["ambiguous"]) + (f" (Δ {fmt(worst['hi'])})" if bad else "")
-            elif info["dropped"] and fmt_name != "fll":
+            elif row["dropped"] and fmt_name != "fll":
                 row["status"] = "excluded: " + row["dropped"] + (f" (Δ {fmt(worst['hi'])})" if bad else "")
             elif bad:
                 row["status"] = "MISMATCH: " + ", ".join(bad)

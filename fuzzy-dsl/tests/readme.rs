@@ -93,6 +93,21 @@ fn output_options_example_gives_the_stated_values() {
 }
 
 #[test]
+fn grouped_sugeno_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Sugeno outputs grouping their terms");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("fan").expect("fan");
+    assert_eq!(sys.sugeno_aggregation(0), Some(fuzzy_dsl::model::Aggregation::Max));
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[10.0]).expect("one input")[0];
+    assert_eq!(out, 43.333333333333336);
+    let plain = src.replace(" with aggregation = max", "");
+    let (model, _) = fuzzy_dsl::load("README.md", &plain).unwrap_or_else(|e| panic!("{e}"));
+    let out = fuzzy_dsl::interpret::evaluate(&model.systems[0], &[10.0]).expect("one input")[0];
+    assert_eq!(out, 34.0);
+}
+
+#[test]
 fn tsukamoto_example_gives_the_stated_value() {
     let src = block_after(&readme(), "### Tsukamoto inference");
     let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));

@@ -24,16 +24,20 @@
 //! | `AND : MIN / PROD / BDIF;` `OR : MAX / ASUM / BSUM;` | `and = min / product / bounded_difference`, `or = max / probor / bounded_sum`; one given alone implies its De Morgan dual (MIN–MAX, PROD–ASUM, BDIF–BSUM, ...), as in jFuzzyLogic |
 //! | fuzzylite's `AND`/`ACT : DPROD / EPROD / HPROD / NMIN;` `OR`/`ACCU : DSUM / ESUM / HSUM / NMAX;`, `OR : NSUM;` | `drastic_product`, `einstein_product`, `hamacher_product`, `nilpotent_minimum`; `drastic_sum`, `einstein_sum`, `hamacher_sum`, `nilpotent_maximum`; `or = normalized_sum` (fuzzylite's `NormalizedSum`, pairwise the bounded sum) |
 //! | `ACT : MIN / PROD;` | `implication = min / product` |
-//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY`) | `aggregation = max / bounded_sum / sum`; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`). Written back the same; `aggregation = normalized_sum` is written `BSUM` (the same values), `or = sum` is refused (FCL's OR has no unbounded sum) |
+//! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY` as fuzzylite writes it; a block's applies to every output without its own, and the two must agree) | each output's aggregation: `aggregation = max / bounded_sum / sum` for the system when the Mamdani outputs agree, else `with aggregation = ...` per output; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`). Written back the same; `aggregation = normalized_sum` is written `BSUM` (the same values), `or = sum` is refused (FCL's OR has no unbounded sum) |
+//! | no `ACCU` | `MAX` (IEC 61131-7's default) on a Mamdani output; on a `COGS` output none, as fuzzylite's FclImporter leaves the aggregation unset: the activations add up, the plain weighted average (`sum` on a Tsukamoto output) |
+//! | `ACT` of a rule block | the implication of the Mamdani outputs its rules conclude (COGS outputs take none): the system's when the blocks agree, else each output's own (`with implication = ...`), as the FLL importer places fuzzylite's per-block implications; an output concluded by blocks of different `ACT` is refused at the later `ACT` |
 //! | `WITH w` after the last conclusion | the rule's weight (jFuzzyLogic's and fuzzylite's reading; the same `WITH` on every conclusion is accepted too) |
 //! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; several rule blocks are merged when their operators agree; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
 //!
 //! Why `NSUM` is exact: the normalised sum divides the summed sets by `max(1, height)`, a
 //! constant for given inputs, and every defuzzifier here (COG, COA, LM, RM, MM, COGS) gives
 //! the same value for a set and a positive multiple of it. For the same reason `COGS` equals
-//! the model's weighted average when accumulation is `NSUM`/`SUM`, or when no singleton is
-//! concluded by two rules; with `MAX`/`BSUM` and a singleton concluded twice the result
-//! would differ, so such a file is refused (located at the second conclusion).
+//! the plain weighted average when accumulation is `NSUM`/`SUM`, or when no singleton is
+//! concluded by two rules; with `MAX`/`BSUM` (or another S-norm) and a singleton concluded
+//! twice, the activations of each singleton are first combined by that norm, as pyfuzzylite
+//! 8 groups them (`Aggregated.grouped_terms`): the output's own aggregation
+//! ([`crate::model::System::sugeno_aggregation`]), placed only on such outputs.
 //!
 //! fuzzylite's FclExporter writes its own class names for shapes IEC 61131-7 lacks; they are
 //! read in fuzzylite's parameter order, including the Sugeno terms `Linear c1 ... cn c0` and
@@ -44,9 +48,10 @@
 //!
 //! Refused with a located error saying what is not supported: other variable types, plain
 //! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `AND : BDIF`, `OR : BSUM`, unknown
-//! operators and methods, `COG` on singleton outputs (write `COGS`), different methods or
-//! accumulations for the outputs of one block (the model has one per system), different
-//! weights for the conclusions of one rule, rule blocks whose operators differ,
+//! operators and methods, `COG` on singleton outputs (write `COGS`), an output whose own
+//! `ACCU` differs from its rule blocks' (or rule blocks whose `ACCU` differ), different
+//! weights for the conclusions of one rule, rule blocks whose `AND` or `OR` differ, an
+//! output concluded by rule blocks of different `ACT`,
 //! `ENABLED : FALSE`, `LOCK` other than `NONE`, unknown shapes. Everything else the model
 //! cannot express is reported by the checker.
 //!
@@ -68,7 +73,10 @@
 //! (`gauss`, `gbell`, `sigm`, `gauss2`, `dsigm`, `psigm`, `sshape`, `zshape`, `pishape`) —
 //! common extensions (jFuzzyLogic, fuzzylite), not IEC. A Sugeno system with a singleton
 //! concluded by two rules gets `ACCU : NSUM`, which keeps COGS equal to its weighted
-//! average. Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
+//! average; one whose outputs group their terms' activations by their own aggregation
+//! ([`crate::model::System::sugeno_aggregation`]) gets each output's `ACCU` in its
+//! `DEFUZZIFY` block (`NSUM` for those without) and none in the `RULEBLOCK`. Other operators
+//! of one output alone (hybrid systems, per-output implications) are refused. Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
 //! defuzzifiers such as `centroid(101, linspace)` (FCL has no sample count), and names that
 //! are FCL keywords.
 
