@@ -45,6 +45,15 @@ fn broken_fll_files() {
     });
 }
 
+/// The same for FCL (`tests/broken/fcl/`): the importer's own errors, located in the `.fcl`
+/// text.
+#[test]
+fn broken_fcl_files() {
+    insta::glob!("broken/fcl/*.fcl", |path| {
+        insta::assert_snapshot!(imported_diagnostics(path));
+    });
+}
+
 /// The same for `.fis` files (`tests/broken/fis/`).
 #[test]
 fn broken_fis_files() {
