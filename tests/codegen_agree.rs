@@ -17,8 +17,8 @@
 //! outputs with operators of their own (`structure.fz`: a hybrid Mamdani/Sugeno system, and a
 //! grid-shaped system that the grid strategy leaves to the general one because an output sets
 //! its own, a chained system whose rules read outputs, Tsukamoto outputs, and outputs with
-//! state), and function terms as Sugeno outputs (`functions.fz`: the formulas' generated
-//! Rust, bit for bit).
+//! state), and function terms as Sugeno outputs and as membership functions of inputs and
+//! Mamdani outputs (`functions.fz`: the formulas' generated Rust, bit for bit).
 
 use fuzzy_dsl::interpret::Evaluator;
 
@@ -326,6 +326,14 @@ agree!(
     "functions",
     [0, 1],
     [wave, total]
+);
+agree!(
+    function_memberships,
+    "fixtures/functions.fz",
+    functions::function_memberships,
+    "function_memberships",
+    [0, 1],
+    [y, z]
 );
 
 /// Outputs with state (`lock_previous`): the generated `State::infer`, step after step, agrees

@@ -320,6 +320,13 @@ const CASES: &[Case] = &[
         [0, 1],
         [wave, total]
     ),
+    case!(
+        "fixtures/functions.fz",
+        functions::function_memberships,
+        "function_memberships",
+        [0, 1],
+        [y, z]
+    ),
     // Outputs with state: `State::infer` step after step, as the one interpreter
     // `Evaluator` of `check` walks the same points (each thread its own state).
     Case {

@@ -84,7 +84,7 @@ pub mod points {
             return n;
         }
         match system {
-            "smooth_som" if cfg!(debug_assertions) => 5_000,
+            "smooth_som" | "function_memberships" if cfg!(debug_assertions) => 5_000,
             "shapes_smooth" if cfg!(debug_assertions) => 20_000,
             "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
             "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" if cfg!(debug_assertions) => 10_000,

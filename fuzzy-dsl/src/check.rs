@@ -211,6 +211,10 @@ impl Checker<'_> {
                 "declare at least one `output NAME in [lo, hi] ...`",
             );
         }
+        function_kinds(&mut inputs, &mut outputs, decl);
+        for v in inputs.iter().chain(&outputs) {
+            self.membership_range(&v.var);
+        }
         let sugeno = self.sugeno_kind(&inputs, &outputs, decl);
         // With an output that failed to check, whether the system is Sugeno is unknown: the
         // defuzzifier's kind is then not judged (one mistake, one error).
@@ -558,7 +562,7 @@ impl Checker<'_> {
                 for d in &mut ds {
                     if d.message.starts_with("unknown name") {
                         d.hint = Some(format!(
-                            "a formula reads the inputs ({}) and `x` (the firing strength)",
+                            "a formula reads the inputs ({}) and `x` (a Sugeno term's firing strength, a membership function's variable)",
                             self.scope
                                 .inputs
                                 .iter()
@@ -577,7 +581,7 @@ impl Checker<'_> {
                 "a function term cannot be used in a system with an input named `x`",
                 f.span,
                 "`x` is ambiguous here",
-                "in a formula `x` is the term's own variable (a Sugeno term's firing strength); rename the input (fuzzylite refuses it too)",
+                "in a formula `x` is the term's own variable (a Sugeno term's firing strength, a membership function's variable); rename the input (fuzzylite refuses it too)",
             );
             return None;
         }
@@ -597,6 +601,7 @@ impl Checker<'_> {
             name: d.name.name.clone(),
             shape: Shape::Function {
                 formula: shapes::Formula { expr },
+                membership: false,
             },
             span: d.span,
         })
@@ -659,17 +664,66 @@ impl Checker<'_> {
         Some(())
     }
 
-    /// Whether the system is Sugeno; reports mixed or misplaced Sugeno terms.
+    /// Warn about a function term used as a membership function whose values leave
+    /// `[0, 1]` (or are NaN) on its variable's universe, sampled at 1001 evenly spaced points
+    /// (only formulas of `x` alone: the others depend on the inputs), naming the farthest
+    /// value. Such values are used as they come, as fuzzylite does, except NaN, which counts
+    /// as 0.
+    fn membership_range(&mut self, var: &Variable) {
+        let n_in = self.scope.inputs.len();
+        let inputs = vec![f64::NAN; n_in];
+        for t in &var.terms {
+            let Shape::Function {
+                formula,
+                membership: true,
+            } = &t.shape
+            else {
+                continue;
+            };
+            if formula.expr.names().iter().any(|(i, _, _)| *i != n_in) {
+                continue;
+            }
+            let u = var.universe;
+            // The farthest value from [0, 1] (a NaN first), the first where several tie.
+            let distance = |m: f64| if m.is_nan() { f64::INFINITY } else { (-m).max(m - 1.0) };
+            let outside = (0..=1000)
+                .map(|i| {
+                    if i == 1000 {
+                        u.hi
+                    } else {
+                        u.lo + i as f64 * (u.hi - u.lo) / 1000.0
+                    }
+                })
+                .map(|x| (x, formula.eval(&inputs, x)))
+                .filter(|&(_, m)| distance(m) > 0.0)
+                .fold(None, |worst: Option<(f64, f64)>, (x, m)| match worst {
+                    Some((_, w)) if distance(w) >= distance(m) => worst,
+                    _ => Some((x, m)),
+                });
+            if let Some((x, m)) = outside {
+                self.warning(
+                    format!(
+                        "the membership function `{}` of `{}` is {} at x = {}, outside [0, 1]",
+                        t.name,
+                        var.name,
+                        crate::show::number(m),
+                        crate::show::number(x)
+                    ),
+                    formula.expr.span,
+                    "leaves [0, 1]",
+                    "fuzzylite uses a formula's values as they are, and so does .fz (a NaN counts as 0): below 0 it lowers a sum aggregation, above 1 it passes the firing strength under product implication; clamp it if that is not meant: `max(0, min(1, ...))`",
+                );
+            }
+        }
+    }
+
+    /// Whether the system is Sugeno; reports mixed or misplaced Sugeno terms (function terms
+    /// are sorted by [`function_kinds`] first).
     fn sugeno_kind(&mut self, inputs: &[VarInfo], outputs: &[VarInfo], decl: &ast::SystemDecl) -> bool {
         for v in inputs {
             for t in &v.var.terms {
-                if matches!(t.shape, Shape::Function { .. }) {
-                    self.error(
-                        format!("input term `{}` is a function term", t.name),
-                        t.span,
-                        "not supported on an input",
-                        "`function(...)` is a Sugeno output term in .fz: its value is the formula at the inputs; inputs need membership functions",
-                    );
+                if t.shape.is_function_membership() {
+                    // A membership function of the input's value.
                 } else if !t.shape.info().membership {
                     self.error(
                         format!("input term `{}` is a Sugeno output shape", t.name),
@@ -820,7 +874,7 @@ impl Checker<'_> {
         let (msg, hint) = match (sugeno, output) {
             (true, None) => (
                 "a Sugeno system needs weighted_average or weighted_sum".to_string(),
-                "its outputs are singleton, constant, linear or function terms (a function term is a Sugeno output in .fz, never a membership function)".to_string(),
+                "its outputs are singleton, constant, linear or function terms".to_string(),
             ),
             (false, None) => (
                 "weighted_average and weighted_sum are for Sugeno systems".to_string(),
@@ -1646,5 +1700,50 @@ fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
         Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => mark_used(inner, used),
         Antecedent::Any { .. } => {}
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
+    }
+}
+
+/// Decide what each function term is (fuzzylite's `Function` is both): on an input, a
+/// membership function of the input's value; on an output, a membership function when the
+/// output is Mamdani — it has other membership functions, or only function terms and a
+/// Mamdani defuzzifier written (its own, else the system's) — and a Sugeno term otherwise
+/// (beside singleton, constant or linear terms, or with no Mamdani defuzzifier written).
+fn function_kinds(inputs: &mut [VarInfo], outputs: &mut [VarInfo], decl: &ast::SystemDecl) {
+    let set = |terms: &mut [Term], membership: bool| {
+        for t in terms {
+            if let Shape::Function { membership: m, .. } = &mut t.shape {
+                *m = membership;
+            }
+        }
+    };
+    for v in inputs {
+        set(&mut v.var.terms, true);
+    }
+    fn mamdani_written<'s>(mut settings: impl Iterator<Item = &'s ast::Setting>) -> Option<bool> {
+        settings
+            .find(|s| s.key.name == "defuzzifier")
+            .map(|s| !matches!(s.value.name.as_str(), "weighted_average" | "weighted_sum"))
+    }
+    let system_settings = || {
+        decl.items.iter().filter_map(|i| match i {
+            Item::Setting(s) => Some(s),
+            _ => None,
+        })
+    };
+    for o in outputs {
+        let others = o
+            .var
+            .terms
+            .iter()
+            .filter(|t| !matches!(t.shape, Shape::Function { .. }));
+        let mut others = others.peekable();
+        let membership = if others.peek().is_some() {
+            others.any(|t| !t.shape.is_sugeno())
+        } else {
+            mamdani_written(o.settings.iter())
+                .or_else(|| mamdani_written(system_settings()))
+                .unwrap_or(false)
+        };
+        set(&mut o.var.terms, membership);
     }
 }

@@ -242,6 +242,9 @@ fn predicates(shape: &Shape, x: f64) -> (bool, bool) {
             (start < end && x >= end) || (start > end && x <= end),
         ),
         Shape::Concave { inflection, end } => (true, (inflection < end && x >= end) || (inflection > end && x <= end)),
+        // A formula's membership is not analysed: taken as positive (and never 1)
+        // everywhere, so that a rule testing it is never said not to fire.
+        Shape::Function { membership: true, .. } => (true, false),
         Shape::Constant { .. } | Shape::Linear { .. } | Shape::Function { .. } => (false, false),
     }
 }

@@ -416,8 +416,13 @@ pub struct Evaluator<'s> {
     sets: Vec<ImpliedSet>,
     /// Every input's terms as the kernel evaluates them, in the order of `mu`.
     in_mf: Vec<Mf<'s, f64>>,
-    /// Every output's terms as the kernel evaluates them.
+    /// Every output's terms as the kernel evaluates them ([`Mf::None`] in place of a
+    /// function term, whose membership depends on the inputs: see [`Evaluator::with_terms`]).
     out_mf: Vec<Vec<Mf<'s, f64>>>,
+    /// The function terms of the inputs: `(index in mu, input, formula)`.
+    in_fn: Vec<(usize, usize, &'s crate::shapes::Formula)>,
+    /// Per output: whether it has function terms (membership functions).
+    out_fn: Vec<bool>,
     /// The kernel's scratch space, sized once for the most demanding output.
     points: Vec<f64>,
     lines: Vec<(f64, f64)>,
@@ -533,6 +538,21 @@ impl<'s> Evaluator<'s> {
             .iter()
             .map(|o| o.var.terms.iter().map(|t| t.shape.to_mf()).collect())
             .collect();
+        let mut in_fn = Vec::new();
+        let mut k = 0;
+        for (i, v) in system.inputs.iter().enumerate() {
+            for t in &v.terms {
+                if let Shape::Function { formula, .. } = &t.shape {
+                    in_fn.push((k, i, formula));
+                }
+                k += 1;
+            }
+        }
+        let out_fn = system
+            .outputs
+            .iter()
+            .map(|o| o.var.terms.iter().any(|t| t.shape.is_function_membership()))
+            .collect();
         let sizes: Vec<Sizes> = system
             .outputs
             .iter()
@@ -570,6 +590,8 @@ impl<'s> Evaluator<'s> {
             sets: Vec::with_capacity(system.rules.len()),
             in_mf,
             out_mf,
+            in_fn,
+            out_fn,
             points: vec![0.0; most(|s| s.points)],
             lines: vec![(0.0, 0.0); most(|s| s.lines)],
             splits: vec![0.0; most(|s| s.splits)],
@@ -696,6 +718,11 @@ impl<'s> Evaluator<'s> {
                 k += 1;
             }
         }
+        // Function terms read every (clipped) input, so they come once all are known.
+        for &(k, i, formula) in &self.in_fn {
+            let at = formula.at(&self.x);
+            self.mu[k] = Mf::Fn(fuzzy_kernel::Formula(&at)).at(self.x[i]);
+        }
         let (and, or) = (sys.ops.and, sys.ops.or);
         let mu = &self.mu[..];
         for &r in &self.order {
@@ -812,29 +839,57 @@ impl<'s> Evaluator<'s> {
         }
         let ops = self.system.output_ops(o);
         let u = self.system.outputs[o].var.universe;
-        let terms = &self.out_mf[o][..];
         let kind = ops.defuzzifier.kind()?;
         let (imp, agg) = (ops.implication, ops.aggregation);
         let sets = &self.sets[..];
-        if let Some(s) = ops.defuzzifier.resolution() {
-            let f = |y: f64| fuzzy_kernel::aggregate_at(terms, sets, imp, agg, y);
-            return defuzzify::sampled(&f, u.lo, u.hi, s.n, s.grid.kernel(), kind);
-        }
-        if mode == Mode::Pwl {
-            let mut scratch = PwlScratch {
-                points: &mut self.points,
-                lines: &mut self.lines,
-                splits: &mut self.splits,
-            };
-            defuzzify::pwl(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
-        } else {
-            let mut scratch = SmoothScratch {
-                points: &mut self.points,
-                pieces: &mut self.pieces,
-            };
-            defuzzify::smooth(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
-        }
+        let (points, lines, splits, pieces) = (&mut self.points, &mut self.lines, &mut self.splits, &mut self.pieces);
+        with_terms(self.system, o, &self.out_mf[o], self.out_fn[o], &self.x, |terms| {
+            if let Some(s) = ops.defuzzifier.resolution() {
+                let f = |y: f64| fuzzy_kernel::aggregate_at(terms, sets, imp, agg, y);
+                return defuzzify::sampled(&f, u.lo, u.hi, s.n, s.grid.kernel(), kind);
+            }
+            if mode == Mode::Pwl {
+                let mut scratch = PwlScratch { points, lines, splits };
+                defuzzify::pwl(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
+            } else {
+                let mut scratch = SmoothScratch { points, pieces };
+                defuzzify::smooth(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
+            }
+        })
     }
+}
+
+/// Call `f` with the terms of output `o` as the kernel evaluates them: `mf` (built once),
+/// with each function term (when `has_fn`) as [`Mf::Fn`] over its formula at the clipped
+/// inputs `x` (built for this call: its membership depends on the inputs).
+fn with_terms<R>(
+    sys: &System,
+    o: usize,
+    mf: &[Mf<'_, f64>],
+    has_fn: bool,
+    x: &[f64],
+    f: impl FnOnce(&[Mf<'_, f64>]) -> R,
+) -> R {
+    if !has_fn {
+        return f(mf);
+    }
+    let terms = &sys.outputs[o].var.terms;
+    let ats: Vec<Option<crate::shapes::FormulaAt<'_>>> = terms
+        .iter()
+        .map(|t| match &t.shape {
+            Shape::Function { formula, .. } => Some(formula.at(x)),
+            _ => None,
+        })
+        .collect();
+    let all: Vec<Mf<'_, f64>> = mf
+        .iter()
+        .zip(&ats)
+        .map(|(m, at)| match at {
+            Some(at) => Mf::Fn(fuzzy_kernel::Formula(at)),
+            None => *m,
+        })
+        .collect();
+    f(&all)
 }
 
 /// How one rule's antecedent is computed.
@@ -1018,7 +1073,7 @@ fn sugeno_value(shape: &Shape, inputs: &[f64], w: f64) -> f64 {
             }
             acc + coeffs.get(inputs.len()).copied().unwrap_or(0.0)
         }
-        Shape::Function { formula } => formula.eval(inputs, w),
+        Shape::Function { formula, .. } => formula.eval(inputs, w),
         _ => f64::NAN,
     }
 }
@@ -1091,7 +1146,10 @@ pub fn aggregated_set(
             } else {
                 u.lo + i as f64 * step
             };
-            (y, fuzzy_kernel::aggregate_at(&ev.out_mf[output], &ev.sets, imp, agg, y))
+            let mu = with_terms(system, output, &ev.out_mf[output], ev.out_fn[output], &ev.x, |terms| {
+                fuzzy_kernel::aggregate_at(terms, &ev.sets, imp, agg, y)
+            });
+            (y, mu)
         })
         .collect())
 }

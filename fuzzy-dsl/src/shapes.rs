@@ -810,6 +810,7 @@ pub static SHAPES: &[ShapeInfo] = &[
         fll: foreign("Function", &[], "formula"),
         build: |_| Shape::Function {
             formula: Formula::nan(),
+            membership: false,
         },
     },
 ];
@@ -864,10 +865,32 @@ impl Formula {
     /// The value with the (clipped) inputs `inputs` and `x`: [`crate::expr::Expr::eval`]
     /// of the inputs followed by `x`.
     pub fn eval(&self, inputs: &[f64], x: f64) -> f64 {
-        let mut vars = Vec::with_capacity(inputs.len() + 1);
-        vars.extend_from_slice(inputs);
-        vars.push(x);
-        self.expr.eval(&vars)
+        let n = inputs.len();
+        self.expr.eval_with(&|i: usize| match i.cmp(&n) {
+            core::cmp::Ordering::Less => inputs[i],
+            core::cmp::Ordering::Equal => x,
+            core::cmp::Ordering::Greater => f64::NAN,
+        })
+    }
+
+    /// The formula as a membership function of `x` at the (clipped) inputs `inputs`, for
+    /// the kernel's [`fuzzy_kernel::Mf::Fn`].
+    pub fn at<'a>(&'a self, inputs: &'a [f64]) -> FormulaAt<'a> {
+        FormulaAt { formula: self, inputs }
+    }
+}
+
+/// A [`Formula`] at given inputs: the membership function `x ↦ formula(inputs, x)` the
+/// kernel calls ([`fuzzy_kernel::Membership`]).
+#[derive(Debug, Clone, Copy)]
+pub struct FormulaAt<'a> {
+    formula: &'a Formula,
+    inputs: &'a [f64],
+}
+
+impl fuzzy_kernel::Membership<f64> for FormulaAt<'_> {
+    fn at(&self, x: f64) -> f64 {
+        self.formula.eval(self.inputs, x)
     }
 }
 
@@ -1087,13 +1110,18 @@ pub enum Shape {
         /// One coefficient per input, in declaration order, then the constant term.
         coeffs: Vec<f64>,
     },
-    /// Sugeno output `formula(inputs, x)`: fuzzylite's `Function` term. The formula reads
-    /// the inputs by name (clipped to their universes, as a linear term's) and `x`, the
-    /// rule's firing strength (fuzzylite evaluates a Sugeno term's membership at the
-    /// activation degree).
+    /// fuzzylite's `Function` term: `formula(inputs, x)`. The formula reads the inputs by
+    /// name (clipped to their universes, as a linear term's) and `x`. On a Sugeno output
+    /// (`membership` false) it is the output's value and `x` the rule's firing strength
+    /// (fuzzylite evaluates a Sugeno term's membership at the activation degree); on an
+    /// input or a Mamdani output (`membership` true) it is a membership function and `x`
+    /// the variable's value (smooth, no special points, not clamped to `[0, 1]`).
     Function {
         /// The formula.
         formula: Formula,
+        /// Whether the term is a membership function (the checker decides from where it
+        /// stands: on an input, or on an output that is not Sugeno).
+        membership: bool,
     },
 }
 
@@ -1134,9 +1162,18 @@ impl Shape {
         self.info().keyword
     }
 
-    /// Whether this is a Sugeno output term (singleton, constant or linear).
+    /// Whether this is a Sugeno output term (singleton, constant, linear, or a function
+    /// term that is not a membership function).
     pub fn is_sugeno(&self) -> bool {
-        self.info().sugeno
+        match self {
+            Shape::Function { membership, .. } => !membership,
+            _ => self.info().sugeno,
+        }
+    }
+
+    /// Whether this is a function term used as a membership function.
+    pub fn is_function_membership(&self) -> bool {
+        matches!(self, Shape::Function { membership: true, .. })
     }
 
     /// Whether the shape is piecewise linear (its membership function is made of straight
@@ -1194,7 +1231,7 @@ impl Shape {
     /// or a function term's quoted formula.
     pub fn args_text(&self, number: impl Fn(f64) -> String) -> String {
         match self {
-            Shape::Function { formula } => format!("\"{}\"", formula.expr.to_text()),
+            Shape::Function { formula, .. } => format!("\"{}\"", formula.expr.to_text()),
             shape => shape.params().into_iter().map(number).collect::<Vec<_>>().join(", "),
         }
     }

@@ -656,6 +656,41 @@ fn function_terms_match_pyfuzzylite() {
     same_outputs(s, &fll(&export(&m, Format::Fll).unwrap()).systems[0], 300);
 }
 
+/// fuzzylite's `Function` terms as membership functions
+/// (`tests/data/fuzzylite/function_memberships.fll`, our own engine): `x` is the variable's
+/// value; on an input, on two Mamdani outputs (max and sum aggregation), one reading an input,
+/// one whose values leave [0, 1] (used as they come, as fuzzylite does), against pyfuzzylite
+/// 8.0.6 (`python3 tools/fuzzylite_reference.py
+/// fuzzy-dsl/tests/data/fuzzylite/function_memberships.fll`, centroids on 10⁶ samples): 281
+/// points within 1e-11 of the range (measured 7.9e-13, printed). The formulas survive `.fz` text and the FLL,
+/// FIS and FCL exports.
+#[test]
+fn function_memberships_match_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/function_memberships.fll")).unwrap();
+    let m = fll(&text);
+    let s = &m.systems[0];
+    let memberships =
+        |v: &fuzzy_dsl::model::Variable| v.terms.iter().filter(|t| t.shape.is_function_membership()).count();
+    assert_eq!(memberships(&s.inputs[0]), 1);
+    assert_eq!(memberships(&s.outputs[0].var), 4);
+    assert!(!s.is_sugeno());
+    assert_matches_pyfuzzylite("function_memberships", 281, 1e-11);
+    let fz_text = fuzzy_dsl::show::model_text(&m);
+    assert!(fz_text.contains(r#"over    = function("(x - 2) / 4")"#), "{fz_text}");
+    same_outputs(s, &fz(&fz_text).systems[0], 300);
+    same_outputs(s, &fll(&export(&m, Format::Fll).unwrap()).systems[0], 300);
+    // FIS and FCL write one aggregation per system: without `z`'s own.
+    let one = fz(&fz_text
+        .replace(" with aggregation = sum", "")
+        .replace("default nan", "default 0"));
+    for format in [Format::Fis, Format::Fcl] {
+        let text = export(&one, format).unwrap();
+        assert!(text.contains("(x - 2) / 4"), "{text}");
+        let (again, _) = load_as(format, "f", text.as_bytes(), exact()).unwrap_or_else(|e| panic!("{}", e.render()));
+        same_outputs(&one.systems[0], &again.systems[0], 300);
+    }
+}
+
 /// A Sugeno output whose only terms are Function terms is a Sugeno output (its rule
 /// block's implication does not apply to it), as in fuzzylite's `approximation` example.
 #[test]

@@ -32,7 +32,7 @@ mod smooth;
 
 pub use activation::{activate, Activation, Comparator};
 pub use float::Float;
-pub use mf::{triangle, Mf};
+pub use mf::{triangle, Formula, Membership, Mf};
 pub use ops::{
     accumulate, aggregate_at, finish, imply, tsukamoto, Agg, Grid, Hedge, Imp, ImpliedSet, Kind, SNorm, TNorm,
     MAX_TOLERANCE,

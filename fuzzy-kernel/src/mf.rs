@@ -56,8 +56,47 @@ pub enum Mf<'a, F> {
     Pts(&'a [(F, F)]),
     /// `singleton(x)`.
     Single(F),
+    /// A membership function given by its caller (fuzzylite's `Function` term used as a
+    /// membership function: an expression of `x`): smooth, with no special points, its
+    /// values used as they come (not clamped to `[0, 1]`, as fuzzylite; NaN becomes 0).
+    Fn(Formula<'a, F>),
     /// A Sugeno term, or no term: membership 0 everywhere.
     None,
+}
+
+/// A membership function the kernel calls but does not know ([`Mf::Fn`]): the
+/// interpreter implements it over a parsed expression, generated code passes a closure
+/// (every `Fn(F) -> F` is one).
+pub trait Membership<F> {
+    /// The membership of `x`.
+    fn at(&self, x: F) -> F;
+}
+
+impl<F, G: Fn(F) -> F> Membership<F> for G {
+    #[inline]
+    fn at(&self, x: F) -> F {
+        self(x)
+    }
+}
+
+/// A borrowed [`Membership`], the payload of [`Mf::Fn`] (`Sync`, so that tables of terms
+/// may be statics). Two are equal when they are the same object.
+#[derive(Clone, Copy)]
+pub struct Formula<'a, F>(pub &'a (dyn Membership<F> + Sync));
+
+impl<F> core::fmt::Debug for Formula<'_, F> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("Formula")
+    }
+}
+
+impl<F> PartialEq for Formula<'_, F> {
+    fn eq(&self, other: &Self) -> bool {
+        core::ptr::addr_eq(
+            self.0 as *const (dyn Membership<F> + Sync),
+            other.0 as *const (dyn Membership<F> + Sync),
+        )
+    }
 }
 
 impl<F: Float> Mf<'_, F> {
@@ -196,6 +235,7 @@ impl<F: Float> Mf<'_, F> {
                 }
             }
             Mf::Pts(points) => points_at(points, x),
+            Mf::Fn(m) => m.0.at(x),
             Mf::Single(x0) => {
                 if x == x0 {
                     F::ONE
@@ -237,6 +277,7 @@ impl<F: Float> Mf<'_, F> {
             Mf::SemiEllipse(a, b) => ("SemiEllipse", [a, b, z, z], 2),
             Mf::Arc(a, b) => ("Arc", [a, b, z, z], 2),
             Mf::Pts(_) => ("Pts", [z; 4], 0),
+            Mf::Fn(_) => ("Fn", [z; 4], 0),
             Mf::Single(a) => ("Single", [a, z, z, z], 1),
             Mf::None => ("None", [z; 4], 0),
         }
@@ -267,6 +308,10 @@ impl<F: Float> Mf<'_, F> {
             }
             Mf::DSig(..) => 7,
             Mf::Pi(..) => 8,
+            // None of its own, but room for the universe's cuts and the crossings searched
+            // for (where it becomes positive, where it crosses the clip; see
+            // `smooth::defuzzify`).
+            Mf::Fn(_) => crate::smooth::FN_SPLITS + 8,
             _ => 6,
         }
     }
@@ -494,7 +539,8 @@ impl<F: Float> Mf<'_, F> {
                 }
             }
             Mf::Single(x) => push(x),
-            Mf::None => {}
+            // Nothing is known of a caller's function: the quadrature adapts to it.
+            Mf::Fn(_) | Mf::None => {}
         }
     }
 }

@@ -21,6 +21,9 @@ const REL_TOL_ULPS: f64 = 16.0;
 pub const MAX_SAMPLES: usize = 10_000;
 /// At most this many local maxima are refined by golden-section search.
 const MAX_REFINEMENTS: usize = 256;
+/// Equal parts the universe is cut into when some implied set is a caller's function
+/// ([`Mf::Fn`], which has no special points of its own).
+pub const FN_SPLITS: usize = 32;
 /// Samples per interval (between consecutive special points) of the crossing search.
 pub const CROSS_SAMPLES: usize = 8;
 /// Bisections of the adaptive quadrature beyond the initial intervals (bounds the work and
@@ -114,6 +117,29 @@ pub fn defuzzify<F: Float>(
     let f = |y: F| aggregate_at(terms, sets, imp, agg, y);
     let mut pts = List::new(&mut *scratch.points);
     special_points(terms, sets, imp, lo, hi, &mut pts);
+    // A caller's function has no known special points: the universe is cut into
+    // `FN_SPLITS` equal parts, and where it becomes positive (the end of a piece written as
+    // `(x < a) * ...`) and where it crosses its clipping strength are searched for as the
+    // other crossings are (so at a sample spacing of 1/256 of the universe at most), one set
+    // and one question at a time. What changes and changes back within one sample step is
+    // not seen (the quadrature still integrates it, as well as it samples it).
+    let functions = sets
+        .iter()
+        .any(|s| positive(s.strength) && matches!(terms.get(s.term), Some(Mf::Fn(_))));
+    if functions {
+        for k in 1..FN_SPLITS {
+            pts.push(lo + (hi - lo) * (F::of_usize(k) / F::of_usize(FN_SPLITS)));
+        }
+        pts.sort_dedup();
+    }
+    for s in sets.iter().filter(|s| positive(s.strength)) {
+        if let Some(t @ Mf::Fn(_)) = terms.get(s.term) {
+            add_crossings(&|y: F| usize::from(positive(t.at(y))), &mut pts);
+            if imp == Imp::Min {
+                add_crossings(&|y: F| usize::from(t.at(y) >= s.strength), &mut pts);
+            }
+        }
+    }
     match agg {
         Agg::Max => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
         // The aggregations that saturate at 1 have a kink or a jump where they reach it.

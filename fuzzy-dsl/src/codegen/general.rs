@@ -243,6 +243,13 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
         let c = format_ident!("IN_{}_TERMS", v.name);
         let x = &xs[i];
         let tl = usize_lit(t);
+        if let Shape::Function { formula, .. } = &v.terms[t].shape {
+            // A membership function of the input's value over every clipped input.
+            let inputs = xs.iter().map(|x| quote!(#x)).collect();
+            let f = membership_closure(formula, inputs, ft);
+            body.extend(quote!(let #m = kernel::Mf::Fn(kernel::Formula(&#f)).at(#x);));
+            continue;
+        }
         body.extend(quote!(let #m = #c[#tl].at(#x);));
     }
     let strengths: Vec<TokenStream> = sys
@@ -259,12 +266,12 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
         })
         .collect::<Vec<_>>();
     let uses_x = sys.outputs.iter().enumerate().any(|(o, out)| {
-        sys.output_ops(o).defuzzifier.is_sugeno()
-            && out
-                .var
-                .terms
-                .iter()
-                .any(|t| matches!(t.shape, Shape::Linear { .. } | Shape::Function { .. }))
+        let sugeno = sys.output_ops(o).defuzzifier.is_sugeno();
+        out.var.terms.iter().any(|t| match t.shape {
+            Shape::Linear { .. } => sugeno,
+            Shape::Function { .. } => true,
+            _ => false,
+        })
     });
     let (xfield, xinit) = if uses_x {
         (
@@ -378,7 +385,7 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
                     let k = ft.lit(coeffs.get(n_in).copied().unwrap_or(0.0));
                     quote!((0.0 #(#parts)* + #k))
                 }
-                Shape::Function { formula } => function_value(formula, n_in, ft),
+                Shape::Function { formula, .. } => function_value(formula, n_in, ft),
                 _ => {
                     let ty = ft.ty();
                     quote!(#ty::NAN)
@@ -438,7 +445,7 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
         });
         (quote!(let sets = [#(#items),*];), cons.len())
     };
-    let (p, call) = defuzz_call(ops, out, k, ft);
+    let (p, call) = defuzz_call(ops, out, k, sys.inputs.len(), ft);
     let f = quote! {
         #[inline(always)]
         fn #fname(f: &__Fired) -> #t {
@@ -499,16 +506,44 @@ fn tsukamoto_output(
 
 /// The defuzzification of Mamdani output `out` from a local `sets: [kernel::ImpliedSet<f64>;
 /// k]` (zero strengths are ignored) with the output's operators `ops`, and the constant
-/// term table it uses.
-pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize, ft: FloatType) -> (TokenStream, TokenStream) {
+/// term table it uses (a local of the function instead when the output has function terms:
+/// closures over the system's `n_in` clipped inputs `f.x`).
+pub(crate) fn defuzz_call(
+    ops: Operators,
+    out: &Output,
+    k: usize,
+    n_in: usize,
+    ft: FloatType,
+) -> (TokenStream, TokenStream) {
     let (t, zero) = (ft.ty(), ft.zero());
     let name = &out.var.name;
     let terms = &out.var.terms;
     let tab = format_ident!("OUT_{}_TERMS", name);
     let nt = terms.len();
-    let ts = terms.iter().map(|t| mf(&t.shape, ft));
     let d = format!(" The terms of `{name}`.");
-    let mut prelude = quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];);
+    // With function terms the table is built in the function: their memberships read the
+    // inputs (`f.x`), so they are closures there.
+    let with_functions = terms.iter().any(|t| t.shape.is_function_membership());
+    let (mut prelude, table) = if with_functions {
+        let n_in = f_inputs(n_in);
+        let ts = terms.iter().map(|t| match &t.shape {
+            Shape::Function { formula, .. } => {
+                let f = membership_closure(formula, n_in.clone(), ft);
+                quote!(kernel::Mf::Fn(kernel::Formula(&#f)))
+            }
+            shape => mf(shape, ft),
+        });
+        (
+            TokenStream::new(),
+            quote!(let #tab: [kernel::Mf<'_, #t>; #nt] = [#(#ts),*];),
+        )
+    } else {
+        let ts = terms.iter().map(|t| mf(&t.shape, ft));
+        (
+            quote!(#[doc = #d] static #tab: [kernel::Mf<'static, #t>; #nt] = [#(#ts),*];),
+            TokenStream::new(),
+        )
+    };
     let (lo, hi) = (ft.lit(out.var.universe.lo), ft.lit(out.var.universe.hi));
     let default = core_default(out, ft);
     let imp = format_ident!("{}", format!("{:?}", ops.implication));
@@ -570,7 +605,7 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize, ft: FloatType)
             }
         }
     };
-    (prelude, quote!(#value kernel::finish(v, #lo, #hi, #default)))
+    (prelude, quote!(#table #value kernel::finish(v, #lo, #hi, #default)))
 }
 
 /// A function term's value, written by [`crate::expr::Expr::emit`] over the clipped inputs
@@ -578,18 +613,42 @@ pub(crate) fn defuzz_call(ops: Operators, out: &Output, k: usize, ft: FloatType)
 /// [`crate::shapes::Formula::eval`] bit for bit in `f64`. With `f32` the formula is computed
 /// in `f64` from the `f32` values (the `libm` functions exist in `f64` only) and rounded.
 fn function_value(formula: &crate::shapes::Formula, n_in: usize, ft: FloatType) -> TokenStream {
+    formula_expr(formula, f_inputs(n_in), quote!(w), ft)
+}
+
+/// The `n_in` clipped inputs as an output's functions read them: `f.x[i]`.
+fn f_inputs(n_in: usize) -> Vec<TokenStream> {
+    (0..n_in)
+        .map(|i| {
+            let il = usize_lit(i);
+            quote!(f.x[#il])
+        })
+        .collect()
+}
+
+/// A function term used as a membership function: the closure `|x| formula(inputs, x)`
+/// (a `kernel::Membership`), over the clipped inputs `inputs`.
+fn membership_closure(formula: &crate::shapes::Formula, inputs: Vec<TokenStream>, ft: FloatType) -> TokenStream {
+    let t = ft.ty();
+    let e = formula_expr(formula, inputs, quote!(__m), ft);
+    quote!(|__m: #t| -> #t { #e })
+}
+
+/// The formula over `inputs` (the scope's inputs, in order) and `x`, as [`function_value`]
+/// writes it: in `f64` (the `f32` values widened), rounded to `f32` for `f32`.
+fn formula_expr(
+    formula: &crate::shapes::Formula,
+    inputs: Vec<TokenStream>,
+    x: TokenStream,
+    ft: FloatType,
+) -> TokenStream {
     let libm = quote!(::fuzzy::kernel::libm);
     let widen = |t: TokenStream| match ft {
         FloatType::F64 => t,
         FloatType::F32 => quote!((#t as f64)),
     };
-    let mut vars: Vec<TokenStream> = (0..n_in)
-        .map(|i| {
-            let il = usize_lit(i);
-            widen(quote!(f.x[#il]))
-        })
-        .collect();
-    vars.push(widen(quote!(w)));
+    let mut vars: Vec<TokenStream> = inputs.into_iter().map(widen).collect();
+    vars.push(widen(x));
     let e = formula.expr.emit(&libm, &vars);
     match ft {
         FloatType::F64 => quote!((#e)),

@@ -6,15 +6,21 @@ use super::{BinOp, Const, Expr, Func, Kind, UnOp};
 impl Expr {
     /// The value with `vars[i]` for the scope's `i`-th variable (NaN for a missing one).
     pub fn eval(&self, vars: &[f64]) -> f64 {
+        self.eval_with(&|i: usize| vars.get(i).copied().unwrap_or(f64::NAN))
+    }
+
+    /// The value with `var(i)` for the scope's `i`-th variable (the same operations as
+    /// [`Expr::eval`], without a slice of the variables).
+    pub fn eval_with<V: Fn(usize) -> f64>(&self, var: &V) -> f64 {
         match &self.kind {
             Kind::Number(v) => *v,
             Kind::Const(c) => constant(*c),
-            Kind::Var { index, .. } => vars.get(*index).copied().unwrap_or(f64::NAN),
-            Kind::Unary(op, a) => unary(*op, a.eval(vars)),
-            Kind::Binary(op, a, b) => binary(*op, a.eval(vars), b.eval(vars)),
+            Kind::Var { index, .. } => var(*index),
+            Kind::Unary(op, a) => unary(*op, a.eval_with(var)),
+            Kind::Binary(op, a, b) => binary(*op, a.eval_with(var), b.eval_with(var)),
             Kind::Call(f, args) => {
-                let a = args.first().map_or(f64::NAN, |a| a.eval(vars));
-                let b = args.get(1).map_or(f64::NAN, |b| b.eval(vars));
+                let a = args.first().map_or(f64::NAN, |a| a.eval_with(var));
+                let b = args.get(1).map_or(f64::NAN, |b| b.eval_with(var));
                 call(*f, a, b)
             }
         }

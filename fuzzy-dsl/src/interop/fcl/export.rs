@@ -202,7 +202,7 @@ fn variable_fcl(out: &mut String, v: &Variable, refuse: &dyn Fn(String) -> Expor
     let u = v.universe;
     let _ = writeln!(out, "    RANGE := ({} .. {});", num(u.lo), num(u.hi));
     for t in &v.terms {
-        if let Shape::Function { formula } = &t.shape {
+        if let Shape::Function { formula, .. } = &t.shape {
             // fuzzylite's FclExporter's form (IEC 61131-7 has no such term).
             let text = crate::interop::function_text(formula, &t.name, &v.name).map_err(refuse)?;
             let _ = writeln!(out, "    TERM {} := Function {text};", t.name);

@@ -137,7 +137,7 @@ fn variable(out: &mut String, section: &str, v: &Variable, default: Option<f64>,
         }
     }
     for (k, t) in v.terms.iter().enumerate() {
-        if let Shape::Function { formula } = &t.shape {
+        if let Shape::Function { formula, .. } = &t.shape {
             // fuzzylite's FisExporter's form (MATLAB has no such type).
             let text = crate::interop::function_text(formula, &t.name, &v.name)?;
             let _ = writeln!(out, "MF{}='{}':'function',[{text}]", k + 1, t.name);

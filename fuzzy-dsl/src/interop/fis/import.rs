@@ -955,13 +955,17 @@ impl<'t> Importer<'t> {
         })
     }
 
-    /// Sugeno outputs need constant/linear terms, Mamdani outputs membership functions.
+    /// Sugeno outputs need constant/linear terms, Mamdani outputs membership functions
+    /// (fuzzylite's `function` is either: a membership function of `x` in a Mamdani system).
     fn output_kinds(&mut self, v: &ast::VarDecl, kind: SysType, type_span: Span) {
         let ast::TermSet::Explicit(terms) = &v.terms else {
             return;
         };
         let line = SourceFile::new("", self.text).line_col(type_span.start).0;
         for t in terms {
+            if t.formula.is_some() {
+                continue;
+            }
             let sugeno_term = crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership);
             if sugeno_term && kind == SysType::Mamdani {
                 self.error(

@@ -144,7 +144,7 @@ fn defuzzifier(d: Defuzzifier) -> Result<String, String> {
 
 fn terms(out: &mut String, v: &Variable, sugeno_output: bool) -> Result<(), String> {
     for t in &v.terms {
-        if let Shape::Function { formula } = &t.shape {
+        if let Shape::Function { formula, .. } = &t.shape {
             let text = crate::interop::function_text(formula, &t.name, &v.name)?;
             let _ = writeln!(out, "  term: {} Function {text}", t.name);
             continue;
