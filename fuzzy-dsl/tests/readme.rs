@@ -131,6 +131,22 @@ fn function_terms_example_gives_the_stated_values() {
     assert!(text.contains("`fz eval FILE --at v=2.5` prints −0.005305571179208712"));
 }
 
+/// The function-membership example: the values the guide states.
+#[test]
+fn function_membership_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Function terms as membership functions");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("steer").expect("steer");
+    assert!(sys.outputs[0].var.terms.iter().all(|t| t.shape.is_function_membership()));
+    let at = |v: f64| fuzzy_dsl::interpret::evaluate(sys, &[v]).expect("one input")[0];
+    assert_eq!(at(0.2), 0.7094271796671046);
+    assert_eq!(at(0.9), 0.1696428571428571);
+    let text = readme();
+    assert!(text.contains("`fz eval FILE --at obstacle=0.2` prints 0.7094271796671046"));
+    assert!(text.contains("0.16964285714307514 where fz prints 0.1696428571428571"));
+}
+
 /// The guide's vocabulary table has one row per shape of the table of shapes, with the names
 /// fuzzylite, MATLAB and FCL files use for it (the importers read and the exporters write
 /// exactly these), so the table cannot fall behind the code.
