@@ -138,7 +138,11 @@ fn function_membership_example_gives_the_stated_values() {
     let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
     assert!(warnings.items.is_empty(), "{warnings}");
     let sys = model.system("steer").expect("steer");
-    assert!(sys.outputs[0].var.terms.iter().all(|t| t.shape.is_function_membership()));
+    assert!(sys.outputs[0]
+        .var
+        .terms
+        .iter()
+        .all(|t| t.shape.is_function_membership()));
     let at = |v: f64| fuzzy_dsl::interpret::evaluate(sys, &[v]).expect("one input")[0];
     assert_eq!(at(0.2), 0.7094271796671046);
     assert_eq!(at(0.9), 0.1696428571428571);
