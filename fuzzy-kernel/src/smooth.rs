@@ -483,6 +483,33 @@ mod tests {
         assert!((m / a - 0.3).abs() < 1e-9);
     }
 
+    /// A caller's function ([`Mf::Fn`]) with kinks and a jump nowhere near a special point
+    /// gives the centroid of the same shape written as the kernel's own terms: the cuts
+    /// and the positivity and clip crossings find its corners.
+    #[test]
+    fn functions_find_their_corners() {
+        use crate::mf::Formula;
+        use crate::ops::{Agg, Imp, ImpliedSet, Kind};
+        let tri = |x: f64| crate::mf::triangle(0.1, 1.3, 2.9, x);
+        let step = |x: f64| if (2.2..=2.7).contains(&x) { 0.8 } else { 0.0 };
+        let own = [Mf::Tri(0.1, 1.3, 2.9), Mf::Rect(2.2, 2.7)];
+        let given = [Mf::Fn(Formula(&tri)), Mf::Fn(Formula(&step))];
+        for (w, agg) in [(0.37, Agg::Max), (0.9, Agg::Sum), (1.0, Agg::Max)] {
+            let sets = [ImpliedSet::new(0, w), ImpliedSet::new(1, 0.5)];
+            let run = |terms: &[Mf<'_, f64>]| {
+                let mut points = [0.0; 2000];
+                let mut pieces = [Piece::ZERO; 2000];
+                let mut scratch = SmoothScratch {
+                    points: &mut points,
+                    pieces: &mut pieces,
+                };
+                defuzzify(terms, &sets, Imp::Min, agg, 0.0, 3.0, Kind::Centroid, &mut scratch).unwrap()
+            };
+            let (a, b) = (run(&own), run(&given));
+            assert!((a - b).abs() < 1e-10, "w = {w}: {a} vs {b}");
+        }
+    }
+
     #[test]
     fn golden_finds_peak() {
         let (y, v) = golden(&|y: f64| -(y - 0.25) * (y - 0.25), 0.0, 1.0);
