@@ -22,6 +22,9 @@ const REL_TOL_ULPS: f64 = 16.0;
 pub const MAX_SAMPLES: usize = 10_000;
 /// At most this many local maxima are refined by golden-section search.
 const MAX_REFINEMENTS: usize = 256;
+/// Equal parts the universe is cut into when some implied set is a caller's function
+/// ([`Mf::Fn`], which has no special points of its own).
+pub const FN_SPLITS: usize = 32;
 /// Samples per interval (between consecutive special points) of the crossing search.
 pub const CROSS_SAMPLES: usize = 8;
 /// Bisections of the adaptive quadrature beyond the initial intervals (bounds the work and
@@ -115,6 +118,29 @@ pub fn defuzzify<F: Float>(
     let f = |y: F| aggregate_at(terms, sets, imp, agg, y);
     let mut pts = List::new(&mut *scratch.points);
     special_points(terms, sets, imp, lo, hi, &mut pts);
+    // A caller's function has no known special points: the universe is cut into
+    // `FN_SPLITS` equal parts, and where it becomes positive (the end of a piece written as
+    // `(x < a) * ...`) and where it crosses its clipping strength are searched for as the
+    // other crossings are (so at a sample spacing of 1/256 of the universe at most), one set
+    // and one question at a time. What changes and changes back within one sample step is
+    // not seen (the quadrature still integrates it, as well as it samples it).
+    let functions = sets
+        .iter()
+        .any(|s| positive(s.strength) && matches!(terms.get(s.term), Some(Mf::Fn(_))));
+    if functions {
+        for k in 1..FN_SPLITS {
+            pts.push(lo + (hi - lo) * (F::of_usize(k) / F::of_usize(FN_SPLITS)));
+        }
+        pts.sort_dedup();
+    }
+    for s in sets.iter().filter(|s| positive(s.strength)) {
+        if let Some(t @ Mf::Fn(_)) = terms.get(s.term) {
+            add_crossings(&|y: F| usize::from(positive(t.at(y))), &mut pts);
+            if imp == Imp::Min {
+                add_crossings(&|y: F| usize::from(t.at(y) >= s.strength), &mut pts);
+            }
+        }
+    }
     match agg {
         Agg::Max => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
         // The aggregations that saturate at 1 have a kink or a jump where they reach it.
@@ -499,6 +525,33 @@ mod tests {
         assert!(n <= 64);
         assert!((a - 1.0).abs() < 1e-9, "{a}");
         assert!((m / a - 0.3).abs() < 1e-9);
+    }
+
+    /// A caller's function ([`Mf::Fn`]) with kinks and a jump nowhere near a special point
+    /// gives the centroid of the same shape written as the kernel's own terms: the cuts
+    /// and the positivity and clip crossings find its corners.
+    #[test]
+    fn functions_find_their_corners() {
+        use crate::mf::Formula;
+        use crate::ops::{Agg, Imp, ImpliedSet, Kind};
+        let tri = |x: f64| crate::mf::triangle(0.1, 1.3, 2.9, x);
+        let step = |x: f64| if (2.2..=2.7).contains(&x) { 0.8 } else { 0.0 };
+        let own = [Mf::Tri(0.1, 1.3, 2.9), Mf::Rect(2.2, 2.7)];
+        let given = [Mf::Fn(Formula(&tri)), Mf::Fn(Formula(&step))];
+        for (w, agg) in [(0.37, Agg::Max), (0.9, Agg::Sum), (1.0, Agg::Max)] {
+            let sets = [ImpliedSet::new(0, w), ImpliedSet::new(1, 0.5)];
+            let run = |terms: &[Mf<'_, f64>]| {
+                let mut points = [0.0; 2000];
+                let mut pieces = [Piece::ZERO; 2000];
+                let mut scratch = SmoothScratch {
+                    points: &mut points,
+                    pieces: &mut pieces,
+                };
+                defuzzify(terms, &sets, Imp::Min, agg, 0.0, 3.0, Kind::Centroid, &mut scratch).unwrap()
+            };
+            let (a, b) = (run(&own), run(&given));
+            assert!((a - b).abs() < 1e-10, "w = {w}: {a} vs {b}");
+        }
     }
 
     #[test]

@@ -1051,7 +1051,8 @@ impl<'t> Importer<'t> {
     }
 
     /// Sugeno outputs need constant/linear terms, Mamdani outputs membership functions,
-    /// Tsukamoto outputs monotone ones; a hybrid system's outputs are each of one kind.
+    /// Tsukamoto outputs monotone ones; a hybrid system's outputs are each of one kind
+    /// (fuzzylite's `function` is either: a membership function of `x` in a Mamdani system).
     fn output_kinds(&mut self, v: &ast::VarDecl, kind: SysType, type_span: Span) {
         let ast::TermSet::Explicit(terms) = &v.terms else {
             return;
@@ -1061,6 +1062,9 @@ impl<'t> Importer<'t> {
             .first()
             .map(|t| crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership));
         for t in terms {
+            if t.formula.is_some() {
+                continue;
+            }
             let sugeno_term = crate::shapes::lookup(&t.shape.name).is_some_and(|s| !s.membership);
             if kind == SysType::Hybrid {
                 if Some(sugeno_term) != first_sugeno {
