@@ -259,7 +259,12 @@
 //! result makes the output its `default`, as below). Weighted average is
 //! `Σ w_r z_r / Σ w_r`, weighted sum `Σ w_r z_r` (sums in rule order); both give the
 //! `default` when `Σ w_r == 0` or the result is not finite. Sugeno results are *not*
-//! clipped to the output universe.
+//! clipped to the output universe. An output with an aggregation of its own
+//! ([`System::sugeno_aggregation`]) first groups the activations of each term: the
+//! (hedged) strengths of the rules concluding term `t` folded with
+//! [`fuzzy_kernel::accumulate`] give its degree `d_t`, `z_t` is computed with `x = d_t`,
+//! and the sums run over the concluded terms in order of first conclusion,
+//! `Σ d_t z_t / Σ d_t` (pyfuzzylite 8's `Aggregated.grouped_terms`).
 //!
 //! ## Mismatches
 //!
