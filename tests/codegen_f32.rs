@@ -42,7 +42,7 @@
 //! (`tests/snapshots/codegen_f32__f32_worst_errors.snap`; the README quotes it).
 
 use fuzzy_dsl::interpret::Evaluator;
-use fuzzy_dsl::model::{Aggregation, Defuzzifier, System};
+use integration_tests::f32_bound::{f32_factor, sample_step, U32};
 use integration_tests::points::{self, Rng};
 use std::fmt::Write as _;
 
@@ -77,36 +77,6 @@ mod activation {
 }
 mod functions {
     fuzzy::fuzzy!("fixtures/functions.fz", float = f32);
-}
-
-/// The unit roundoff of `f32`.
-const U32: f64 = 1.0 / (1u64 << 24) as f64;
-
-/// `K` of an output's bound `K · 2⁻²⁴ · W` (see the crate docs), `None` when the bound is
-/// the whole width (maximum-based defuzzifiers).
-fn f32_factor(sys: &System, o: usize) -> Option<f64> {
-    let (ops, out) = (sys.output_ops(o), &sys.outputs[o]);
-    let d = ops.defuzzifier;
-    match d {
-        Defuzzifier::MeanOfMaximum(_) | Defuzzifier::SmallestOfMaximum(_) | Defuzzifier::LargestOfMaximum(_) => None,
-        _ => {
-            let smooth =
-                ops.aggregation == Aggregation::ProbSum || out.var.terms.iter().any(|t| !t.shape.is_piecewise_linear());
-            let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
-            Some(if quadrature { 1024.0 } else { 256.0 })
-        }
-    }
-}
-
-/// One sample spacing of a sampled bisector's grid (`W / (N - 1)`), else 0: how far an
-/// `f32` rounding can move a result that is one of the samples (see the crate docs).
-fn sample_step(sys: &System, o: usize) -> f64 {
-    match sys.output_ops(o).defuzzifier {
-        Defuzzifier::Bisector(Some(sampling)) if sampling.n > 1 => {
-            sys.outputs[o].var.universe.width() / f64::from(sampling.n - 1)
-        }
-        _ => 0.0,
-    }
 }
 
 /// One system: its file, its name, and its f32 `infer` on a slice.

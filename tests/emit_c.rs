@@ -5,7 +5,9 @@
 //! - `f64` to 1e-12, at points inside and outside the universes, the terms' parameters,
 //!   the bounds, ±inf and NaN (as `codegen_agree`);
 //! - `f32` (inputs rounded to `float`, compared with the interpreter at those inputs) within
-//!   [`F32_TOL`] of each output's universe width;
+//!   the bound `fuzzy!(.., float = f32)` meets (`integration_tests::f32_bound`, derived in
+//!   `tests/codegen_f32.rs`: `K · 2⁻²⁴ · W`, divided by the largest strength where it is
+//!   below 1, `W` for maximum-based defuzzifiers);
 //! - `q15` and `q31` within the bound the generator states for each output (see
 //!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
 //!
@@ -16,6 +18,7 @@
 use fuzzy_dsl::emit_c::{emit_system, fixed, Number};
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::System;
+use integration_tests::f32_bound::{f32_factor, sample_step, U32};
 use integration_tests::points::{self, Rng};
 use integration_tests::workspace_root;
 use std::fmt::Write as _;
@@ -23,16 +26,17 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// The `f32` tolerance, relative to the output's universe width (measured worst: see the
-/// snapshot; single precision has 24 bits, the closed form loses a few to cancellation).
-const F32_TOL: f64 = 1e-5;
-
 /// The codegen fixtures (those of `codegen_agree`).
 const FIXTURES: &[&str] = &[
     "rules/self_tuning.fz",
     "tests/fixtures/grid_variants.fz",
     "tests/fixtures/general.fz",
     "tests/fixtures/shapes.fz",
+    "tests/fixtures/structure.fz",
+    "tests/fixtures/norms.fz",
+    "tests/fixtures/hedges.fz",
+    "tests/fixtures/activation.fz",
+    "tests/fixtures/functions.fz",
     "tests/fixtures/grid3.fz",
     "tests/fixtures/grid4.fz",
 ];
@@ -56,7 +60,7 @@ fn compile(cc: &str, dir: &Path, sources: &[&str], exe: &str) {
         .current_dir(dir)
         .args(["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2"])
         .args(sources)
-        .args(["-o", exe])
+        .args(["-o", exe, "-lm"])
         .output()
         .expect("the C compiler runs");
     assert!(
@@ -180,14 +184,16 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     assert_eq!(got.len(), POINTS * no, "{}: one result per point", sys.name);
     let bounds: Vec<Option<f64>> = match number {
         Number::F64 => vec![Some(1e-12); no],
-        Number::F32 => sys
-            .outputs
-            .iter()
-            .map(|o| Some(F32_TOL * o.var.universe.width()))
+        Number::F32 => (0..no)
+            .map(|o| {
+                let w = sys.outputs[o].var.universe.width();
+                Some(f32_factor(sys, o).map_or(w, |k| k * U32 * w + sample_step(sys, o)))
+            })
             .collect(),
         Number::Q15 | Number::Q31 => fixed::error_bounds(sys, number).map_err(|e| e.to_string())?,
     };
     let mut ev = Evaluator::new(sys);
+    let mut sets = Evaluator::general(sys);
     let mut worst = vec![0.0f64; no];
     for k in 0..POINTS {
         let x = &phys_in[k * ni..(k + 1) * ni];
@@ -207,6 +213,20 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
                 d
             };
             if let Some(b) = bounds[o] {
+                // f32: where the plain bound is exceeded, the bound at this point (divided
+                // by the largest strength concluding the output when it is below 1).
+                let b = match (number, f32_factor(sys, o)) {
+                    (Number::F32, Some(k)) if d > b => {
+                        let w = u.width();
+                        let s = sets
+                            .implied_sets(o, x)
+                            .unwrap()
+                            .iter()
+                            .fold(0.0f64, |m, set| m.max(set.strength));
+                        (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
+                    }
+                    _ => b,
+                };
                 assert!(
                     d <= b + 1e-12,
                     "{} ({}) output {} at {x:?} (C inputs {:?}): C {g:e}, interpreter {:e}, error {d:e} > bound {b:e}",

@@ -131,3 +131,42 @@ pub mod points {
         }
     }
 }
+
+/// The bound of an `f32` result against the `f64` interpreter, `K · 2⁻²⁴ · W` (derived in
+/// `tests/codegen_f32.rs`'s docs), shared by the `fuzzy!(.., float = f32)` test and the C
+/// emitter's.
+pub mod f32_bound {
+    use fuzzy_dsl::model::{Aggregation, Defuzzifier, System};
+
+    /// The unit roundoff of `f32`.
+    pub const U32: f64 = 1.0 / (1u64 << 24) as f64;
+
+    /// `K` of an output's bound `K · 2⁻²⁴ · W` (see `tests/codegen_f32.rs`), `None` when the bound is
+    /// the whole width (maximum-based defuzzifiers).
+    pub fn f32_factor(sys: &System, o: usize) -> Option<f64> {
+        let (ops, out) = (sys.output_ops(o), &sys.outputs[o]);
+        let d = ops.defuzzifier;
+        match d {
+            Defuzzifier::MeanOfMaximum(_) | Defuzzifier::SmallestOfMaximum(_) | Defuzzifier::LargestOfMaximum(_) => {
+                None
+            }
+            _ => {
+                let smooth = ops.aggregation == Aggregation::ProbSum
+                    || out.var.terms.iter().any(|t| !t.shape.is_piecewise_linear());
+                let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
+                Some(if quadrature { 1024.0 } else { 256.0 })
+            }
+        }
+    }
+
+    /// One sample spacing of a sampled bisector's grid (`W / (N - 1)`), else 0: how far an
+    /// `f32` rounding can move a result that is one of the samples (see `tests/codegen_f32.rs`).
+    pub fn sample_step(sys: &System, o: usize) -> f64 {
+        match sys.output_ops(o).defuzzifier {
+            Defuzzifier::Bisector(Some(sampling)) if sampling.n > 1 => {
+                sys.outputs[o].var.universe.width() / f64::from(sampling.n - 1)
+            }
+            _ => 0.0,
+        }
+    }
+}

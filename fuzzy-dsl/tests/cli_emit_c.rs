@@ -57,9 +57,11 @@ fn cli_writes_the_emitter_files() {
     }
 }
 
-/// A system outside the grid strategy is refused with a clear message and nothing written.
+/// A system the C emitter does not cover yet (`smooth_out` of `general.fz`: smooth output
+/// terms with the exact centroid, the adaptive quadrature) is refused with a message naming
+/// the system, the output and the construct, and nothing is written.
 #[test]
-fn cli_refuses_a_general_system_cleanly() {
+fn cli_refuses_an_unsupported_system_cleanly() {
     let dir = out_dir("emit_c_refused").join("out");
     let out = Command::new(env!("CARGO_BIN_EXE_fz"))
         .args(["emit", "c"])
@@ -70,6 +72,10 @@ fn cli_refuses_a_general_system_cleanly() {
         .expect("fz runs");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("system `tipper` is not a grid"), "{err}");
+    assert!(err.contains("system `smooth_out` cannot be emitted as f64"), "{err}");
+    assert!(
+        err.contains("the exact defuzzifier of `y` on the adaptive-quadrature path"),
+        "{err}"
+    );
     assert!(!dir.exists(), "nothing is written when a system is refused");
 }

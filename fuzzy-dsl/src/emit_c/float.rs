@@ -7,7 +7,7 @@ use crate::plan::{peaks, Grid};
 use std::fmt::Write as _;
 
 /// A floating-point literal of the element type (shortest round-trip form).
-fn lit(x: f64, number: Number) -> String {
+pub(crate) fn lit(x: f64, number: Number) -> String {
     match number {
         Number::F32 => format!("{:?}f", x as f32),
         _ => format!("{x:?}"),

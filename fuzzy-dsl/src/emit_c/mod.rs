@@ -1,10 +1,16 @@
 //! `fz emit c`: checked model → dependency-free C99 (a header and a source file per system).
 //!
-//! The C code mirrors the Rust code generator's grid strategy (see
+//! For a grid system the C code mirrors the Rust code generator's grid strategy (see
 //! [`crate::codegen`]): the active terms of each input are located by comparisons against
 //! constant peaks, only the `2^n` firing cells are evaluated, and each output's centroid is
 //! computed in closed form by straight-line code. No allocation, no library calls (no
 //! `libm`: the grid path needs none), `const` tables only.
+//!
+//! Every other system goes, in `f64` and `f32`, through the general strategy (`general.rs`):
+//! straight-line memberships and rule strengths, then a C port of the kernel's algorithms
+//! written once (`runtime.c`), of which each source file gets the functions it calls;
+//! `<math.h>` only where a shape or hedge needs it. What it does not cover yet is refused
+//! ([`EmitCError::Construct`]).
 //!
 //! # The API
 //!
@@ -43,6 +49,7 @@
 
 pub mod fixed;
 mod float;
+mod general;
 
 use crate::model::*;
 use crate::plan::Grid;
@@ -164,6 +171,16 @@ pub enum EmitCError {
         /// What is missing.
         why: String,
     },
+    /// A construct the C general strategy does not have yet.
+    #[error("system `{system}` cannot be emitted as {number}: the C emitter does not support {construct} yet")]
+    Construct {
+        /// The system.
+        system: String,
+        /// The number type asked for.
+        number: &'static str,
+        /// What is missing.
+        construct: String,
+    },
     /// A name is a C keyword or uses the generated code's prefix.
     #[error(
         "`{name}` in system `{system}` is a C keyword or starts with the reserved prefix `fz_`; rename it to emit C"
@@ -188,15 +205,23 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
-    let (grid, plans) = prepare(sys, number)?;
     let base = format!("{}{}", sys.name, number.suffix());
-    let source = match number {
-        Number::F64 | Number::F32 => float::source(sys, &grid, &plans, number),
-        Number::Q15 | Number::Q31 => {
-            fixed::source(sys, &grid, &plans, number).map_err(|why| refusal(sys, number, why))?
+    let float = matches!(number, Number::F64 | Number::F32);
+    let (source, plans, general) = match prepare(sys, number) {
+        Ok((grid, plans)) => {
+            let source = match number {
+                Number::F64 | Number::F32 => float::source(sys, &grid, &plans, number),
+                Number::Q15 | Number::Q31 => {
+                    fixed::source(sys, &grid, &plans, number).map_err(|why| refusal(sys, number, why))?
+                }
+            };
+            (source, plans, false)
         }
+        // Outside the grid strategy: the general one (floating point only).
+        Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
+        Err(e) => return Err(e),
     };
-    let header = header(sys, number, &plans);
+    let header = header(sys, number, &plans, general);
     Ok(CFiles {
         header_name: format!("{base}.h"),
         header,
@@ -504,7 +529,7 @@ fn max_plan(out: &Output, imp: Implication, q: &[f64], h: &[f64]) -> OutPlan {
 }
 
 /// The header: the output struct, the function, and the documentation of the scaling.
-fn header(sys: &System, number: Number, plans: &[OutPlan]) -> String {
+fn header(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> String {
     let sfx = number.suffix();
     let ty = number.c_type();
     let name = &sys.name;
@@ -537,9 +562,16 @@ fn header(sys: &System, number: Number, plans: &[OutPlan]) -> String {
     }
     h.push_str(" *\n");
     match number {
-        Number::F64 | Number::F32 => h.push_str(
-            " * Inputs outside their universe are clipped to it (+-inf become the bounds); if any\n * input is NaN every output is its default. Needs IEEE comparisons: do not compile with\n * -ffast-math. No allocation, no library calls.\n",
-        ),
+        Number::F64 | Number::F32 => {
+            h.push_str(
+            " * Inputs outside their universe are clipped to it (+-inf become the bounds); if any\n * input is NaN every output is its default. Needs IEEE comparisons: do not compile with\n * -ffast-math.",
+        );
+            h.push_str(if general {
+                " No allocation; the only library calls are <math.h>'s\n * where a shape or hedge needs them (link with -lm).\n"
+            } else {
+                " No allocation, no library calls.\n"
+            });
+        }
         Number::Q15 | Number::Q31 => h.push_str(&fixed::header_doc(sys, number, plans)),
     }
     h.push_str(" */\n");
@@ -580,14 +612,49 @@ pub(crate) fn weighted(sys: &System, grid: &Grid, o: usize) -> bool {
 mod tests {
     use super::*;
 
+    fn system(src: &str) -> System {
+        let (model, _) = crate::load("t.fz", src).unwrap();
+        model.systems[0].clone()
+    }
+
     #[test]
-    fn a_general_system_is_refused_with_its_name() {
-        let (model, _) = crate::load(
-            "t.fz",
-            "system s { input a in [0, 1] { p = gaussian(0.5, 0.1) }\n output y in [0, 1] = triangles(l, h)\n if a is p then y is h }",
-        )
-        .unwrap();
-        let e = emit_system(&model.systems[0], Number::F64).unwrap_err();
+    fn a_general_system_goes_through_the_general_strategy() {
+        let sys = system(
+            "system s { input a in [0, 1] { p = gaussian(0.5, 0.1) q = triangle(0, 0.2, 0.6) }\n output y in [0, 1] = triangles(l, h)\n if a is very p or not a is q then y is h with 0.5\n if a is q then y is l }",
+        );
+        for number in [Number::F64, Number::F32] {
+            let f = emit_system(&sys, number).unwrap();
+            assert!(f.source.contains("The general strategy"), "{}", f.source);
+            // The gaussian needs exp, so <math.h>; the hedge is `very` (no sqrt).
+            assert!(f.source.contains("#include <math.h>"));
+            assert!(f.source.contains("static fz_real fz_h_very("));
+            assert!(!f.source.contains("fz_h_somewhat"));
+            assert!(f.source.contains("fz_pwl("));
+        }
+        // Fixed point stays on the grid strategy only.
+        let e = emit_system(&sys, Number::Q15).unwrap_err();
         assert!(e.to_string().contains("system `s` is not a grid"), "{e}");
+    }
+
+    #[test]
+    fn a_general_system_without_a_c_form_is_refused_with_its_name() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] { g = gaussian(0.5, 0.1) }\n if a is lo then y is g }",
+        );
+        let e = emit_system(&sys, Number::F64).unwrap_err();
+        let text = e.to_string();
+        assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
+        assert!(text.contains("`y` on the adaptive-quadrature path"), "{text}");
+    }
+
+    #[test]
+    fn calls_matches_whole_names_only() {
+        assert!(general_calls("x = fz_max(a, b);", "fz_max"));
+        assert!(!general_calls("x = fz_fmax(a, b);", "fz_max"));
+        assert!(!general_calls("fz_max", "fz_max"));
+    }
+
+    fn general_calls(text: &str, name: &str) -> bool {
+        general::calls(text, name)
     }
 }

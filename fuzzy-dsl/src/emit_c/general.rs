@@ -1,0 +1,728 @@
+//! The general strategy in `double` and `float` C: every membership and every rule's firing
+//! strength in straight-line code (as the Rust generator's general strategy, see
+//! `codegen/general.rs`), then a C port of the kernel's algorithms (`fuzzy-kernel`).
+//!
+//! # The runtime
+//!
+//! The kernel's algorithms are written once in C, in `runtime.c` next to this file, in
+//! sections (`/*@ name */`, each defining the function `name` and what only it needs):
+//! the T- and S-norms, the hedges, the shapes' helpers, `kernel::activate`, the
+//! piecewise-linear closed-form defuzzifiers (`pwl.rs`: special points, segments, upper
+//! envelope, centroid, bisector, maxima) and the sampled ones (`sampled.rs`). Each `.c`
+//! file gets, as `static` functions over its element type `fz_real`, exactly the sections
+//! its code calls (transitively), so it stays self-contained (the API is still `S.h`, `S.c`)
+//! and warning-free; three functions are written per system, with a `case` for each shape
+//! the system uses only: `fz_mf_at` (`Mf::at`), `fz_mf_piece` (`Mf::linear_piece`) and
+//! `fz_mf_special` (`Mf::special_points`). `<math.h>` (and so `-lm`) is included only when
+//! the code calls a `libm` function: `sqrt` for the `somewhat`/`seldom` hedges and the
+//! exact bisector, `exp`, `pow`, `cos` for the smooth shapes that need them.
+//!
+//! The C follows the kernel operation for operation (the same folds, comparisons and
+//! order of sums), so with IEEE arithmetic and no contraction (`-std=c99` does not
+//! contract; do not use `-ffast-math`) `double` gives the interpreter's bits, up to the
+//! last-bit differences of the C library's `exp`/`pow`/`cos` against the `libm` crate.
+//!
+//! # Not yet in C
+//!
+//! Refused, naming the construct: rules reading outputs (chained systems), Tsukamoto
+//! outputs, `lock_previous`/`lock_range`, function terms, and Mamdani outputs on the
+//! adaptive-quadrature path (smooth terms, or a non-piecewise-linear implication or
+//! aggregation, with an exact defuzzifier).
+
+use super::{EmitCError, Number};
+use crate::model::*;
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+/// The C runtime, in sections (see the module docs).
+const RUNTIME: &str = include_str!("runtime.c");
+
+fn lit(x: f64, number: Number) -> String {
+    super::float::lit(x, number)
+}
+
+/// The sections of [`RUNTIME`], in order: `(name, text)`.
+fn sections() -> Vec<(&'static str, &'static str)> {
+    let mut out = Vec::new();
+    let mut rest = RUNTIME;
+    while let Some(start) = rest.find("/*@ ") {
+        let after = &rest[start + 4..];
+        let Some(end) = after.find(" */") else { break };
+        let name = &after[..end];
+        let body = &after[end + 3..];
+        let next = body.find("/*@ ").unwrap_or(body.len());
+        out.push((name, &body[..next]));
+        rest = &body[next..];
+    }
+    out
+}
+
+/// Whether `text` calls `name` (the name followed by `(`, not part of a longer name).
+pub(crate) fn calls(text: &str, name: &str) -> bool {
+    let pat = format!("{name}(");
+    text.match_indices(&pat).any(|(i, _)| {
+        i == 0 || {
+            let c = text.as_bytes()[i - 1];
+            !(c.is_ascii_alphanumeric() || c == b'_')
+        }
+    })
+}
+
+/// The C enumerator of a T-norm.
+fn tnorm(t: fuzzy_kernel::TNorm) -> &'static str {
+    use fuzzy_kernel::TNorm::*;
+    match t {
+        Min => "FZ_T_MIN",
+        Product => "FZ_T_PRODUCT",
+        BoundedDifference => "FZ_T_BOUNDED_DIFFERENCE",
+        DrasticProduct => "FZ_T_DRASTIC_PRODUCT",
+        EinsteinProduct => "FZ_T_EINSTEIN_PRODUCT",
+        HamacherProduct => "FZ_T_HAMACHER_PRODUCT",
+        NilpotentMin => "FZ_T_NILPOTENT_MIN",
+    }
+}
+
+/// The C enumerator of an S-norm.
+fn snorm(s: fuzzy_kernel::SNorm) -> &'static str {
+    use fuzzy_kernel::SNorm::*;
+    match s {
+        Max => "FZ_S_MAX",
+        ProbSum => "FZ_S_PROBSUM",
+        BoundedSum => "FZ_S_BOUNDED_SUM",
+        DrasticSum => "FZ_S_DRASTIC_SUM",
+        EinsteinSum => "FZ_S_EINSTEIN_SUM",
+        HamacherSum => "FZ_S_HAMACHER_SUM",
+        NilpotentMax => "FZ_S_NILPOTENT_MAX",
+        NormalizedSum => "FZ_S_NORMALIZED_SUM",
+        Sum => "FZ_S_SUM",
+    }
+}
+
+fn kind(k: fuzzy_kernel::Kind) -> &'static str {
+    use fuzzy_kernel::Kind::*;
+    match k {
+        Centroid => "FZ_K_CENTROID",
+        Bisector => "FZ_K_BISECTOR",
+        Smallest => "FZ_K_SMALLEST",
+        Largest => "FZ_K_LARGEST",
+        Mean => "FZ_K_MEAN",
+    }
+}
+
+/// The types and enumerators every general `.c` file starts with.
+const TYPES: &str = "enum { FZ_T_MIN, FZ_T_PRODUCT, FZ_T_BOUNDED_DIFFERENCE, FZ_T_DRASTIC_PRODUCT, FZ_T_EINSTEIN_PRODUCT, FZ_T_HAMACHER_PRODUCT, FZ_T_NILPOTENT_MIN };
+enum { FZ_S_MAX, FZ_S_PROBSUM, FZ_S_BOUNDED_SUM, FZ_S_DRASTIC_SUM, FZ_S_EINSTEIN_SUM, FZ_S_HAMACHER_SUM, FZ_S_NILPOTENT_MAX, FZ_S_NORMALIZED_SUM, FZ_S_SUM };
+enum { FZ_K_CENTROID, FZ_K_BISECTOR, FZ_K_SMALLEST, FZ_K_LARGEST, FZ_K_MEAN };
+enum { FZ_G_MIDPOINT, FZ_G_LINSPACE };
+enum { FZ_A_FIRST, FZ_A_LAST, FZ_A_HIGHEST, FZ_A_LOWEST, FZ_A_PROPORTIONAL, FZ_A_THRESHOLD };
+/* A term: its shape (FZ_MF_...), parameters in the kernel's order, and for `points` the
+ * n (x, membership) pairs. */
+typedef struct { int kind; fz_real p[4]; const fz_real *pts; int n; } fz_mf;
+/* An implied set: the consequent term and its strength (kernel::ImpliedSet). */
+typedef struct { int term; fz_real strength; } fz_set;
+";
+
+/// The C of `Mf::at` for one shape (parameters `p[0..4]`, input `x`), setting `v`.
+fn at_case(name: &str) -> &'static str {
+    match name {
+        "Tri" => "v = fz_triangle(p[0], p[1], p[2], x);",
+        "Trap" => "if (p[1] <= x && x <= p[2]) v = FZ_C(1);\n        else if (p[0] < x && x < p[1]) v = (x - p[0]) / (p[1] - p[0]);\n        else if (p[2] < x && x < p[3]) v = (p[3] - x) / (p[3] - p[2]);\n        else v = FZ_C(0);",
+        "Gauss" => "v = fz_gauss(p[0], p[1], x);",
+        "Bell" => "v = FZ_C(1) / (FZ_C(1) + FZ_POW(fz_abs((x - p[2]) / p[0]), FZ_C(2) * p[1]));",
+        "Sig" => "v = fz_sigmoid(p[0], p[1], x);",
+        "Gauss2" => "v = (x < p[0] ? fz_gauss(p[0], p[1], x) : FZ_C(1)) * (x > p[2] ? fz_gauss(p[2], p[3], x) : FZ_C(1));",
+        "DSig" => "v = fz_abs(fz_sigmoid(p[0], p[1], x) - fz_sigmoid(p[2], p[3], x));",
+        "PSig" => "v = fz_sigmoid(p[0], p[1], x) * fz_sigmoid(p[2], p[3], x);",
+        "S" => "v = fz_s_shape(p[0], p[1], x);",
+        "Z" => "v = fz_z_shape(p[0], p[1], x);",
+        "Pi" => "v = fz_s_shape(p[0], p[1], x) * fz_z_shape(p[2], p[3], x);",
+        "Ramp" => "v = fz_ramp(p[0], p[1], x);",
+        "Rect" => "v = p[0] <= x && x <= p[1] ? FZ_C(1) : FZ_C(0);",
+        "Binary" => "v = (p[1] > p[0] && x >= p[0]) || (p[1] < p[0] && x <= p[0]) ? FZ_C(1) : FZ_C(0);",
+        "Cos" => "v = fz_abs(x - p[0]) <= FZ_C(0.5) * p[1] ? FZ_C(0.5) * (FZ_C(1) + FZ_COS(FZ_C(2) * FZ_PI * (x - p[0]) / p[1])) : FZ_C(0);",
+        "Spike" => "v = FZ_EXP(-fz_abs(FZ_C(10) * (x - p[0]) / p[1]));",
+        "Concave" => "if (p[0] <= p[1] && x < p[1]) v = (p[1] - p[0]) / (FZ_C(2) * p[1] - p[0] - x);\n        else if (p[0] > p[1] && x > p[1]) v = (p[0] - p[1]) / (p[0] - FZ_C(2) * p[1] + x);\n        else v = FZ_C(1);",
+        "SemiEllipse" => "{\n            fz_real r = FZ_C(0.5) * (p[1] - p[0]), t = x - (p[0] + r);\n            v = p[0] <= x && x <= p[1] ? FZ_SQRT(r * r - t * t) / r : FZ_C(0);\n        }",
+        "Arc" => "{\n            fz_real r = p[1] - p[0], t = x - p[1];\n            int on = (p[0] < p[1] && p[0] <= x && x <= p[1]) || (p[0] > p[1] && p[1] <= x && x <= p[0]);\n            if (on) v = FZ_SQRT(r * r - t * t) / fz_abs(r);\n            else if ((p[0] < p[1] && x > p[1]) || (p[0] > p[1] && x < p[1])) v = FZ_C(1);\n            else v = FZ_C(0);\n        }",
+        "Pts" => "v = fz_points_at(m->pts, m->n, x);",
+        "Single" => "v = x == p[0] ? FZ_C(1) : FZ_C(0);",
+        _ => "v = FZ_C(0);",
+    }
+}
+
+/// The C of `Mf::linear_piece` for a piecewise-linear shape (setting `a`, `b` and
+/// returning early for the constant pieces), `None` for the others.
+fn piece_case(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "Tri" => "if (p[0] < mid && mid < p[2]) {\n            if (mid <= p[1]) { a = (lo - p[0]) / (p[1] - p[0]); b = (hi - p[0]) / (p[1] - p[0]); }\n            else { a = (p[2] - lo) / (p[2] - p[1]); b = (p[2] - hi) / (p[2] - p[1]); }\n        }",
+        "Trap" => "if (p[0] < mid && mid < p[3]) {\n            if (mid < p[1]) { a = (lo - p[0]) / (p[1] - p[0]); b = (hi - p[0]) / (p[1] - p[0]); }\n            else if (mid <= p[2]) { *f0 = FZ_C(1); *f1 = FZ_C(1); return; }\n            else { a = (p[3] - lo) / (p[3] - p[2]); b = (p[3] - hi) / (p[3] - p[2]); }\n        }",
+        "Ramp" => "if ((p[0] < mid && mid < p[1]) || (p[1] < mid && mid < p[0])) { a = (lo - p[0]) / (p[1] - p[0]); b = (hi - p[0]) / (p[1] - p[0]); }\n        else if ((p[0] < p[1] && mid > p[1]) || (p[0] > p[1] && mid < p[1])) { *f0 = FZ_C(1); *f1 = FZ_C(1); return; }\n        else { *f0 = FZ_C(0); *f1 = FZ_C(0); return; }",
+        "Rect" => "if (p[0] < mid && mid < p[1]) { *f0 = FZ_C(1); *f1 = FZ_C(1); return; }",
+        "Binary" => "if ((p[1] > p[0] && mid > p[0]) || (p[1] < p[0] && mid < p[0])) { *f0 = FZ_C(1); *f1 = FZ_C(1); return; }",
+        "Pts" => "fz_points_piece(m->pts, m->n, lo, hi, &a, &b);",
+        _ => return None,
+    })
+}
+
+/// The C of `Mf::special_points` for a piecewise-linear shape (`FZ_PUSH(y)`; `clip` is
+/// set), `None` for the others.
+fn special_case(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "Tri" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]); FZ_PUSH(p[2]);\n        if (clip) {\n            if (p[1] > p[0]) FZ_PUSH(p[0] + w * (p[1] - p[0]));\n            if (p[2] > p[1]) FZ_PUSH(p[2] - w * (p[2] - p[1]));\n        }",
+        "Trap" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]); FZ_PUSH(p[2]); FZ_PUSH(p[3]);\n        if (clip) {\n            if (p[1] > p[0]) FZ_PUSH(p[0] + w * (p[1] - p[0]));\n            if (p[3] > p[2]) FZ_PUSH(p[3] - w * (p[3] - p[2]));\n        }",
+        "Ramp" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]);\n        if (clip) FZ_PUSH(p[0] + w * (p[1] - p[0]));",
+        "Rect" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]);",
+        "Binary" => "FZ_PUSH(p[0]);",
+        "Pts" => "{\n            int i;\n            for (i = 0; i < m->n; i++) FZ_PUSH(m->pts[2 * i]);\n            if (clip) {\n                for (i = 0; i + 1 < m->n; i++) {\n                    fz_real x0 = m->pts[2 * i], y0 = m->pts[2 * i + 1], x1 = m->pts[2 * i + 2], y1 = m->pts[2 * i + 3];\n                    if (x0 < x1 && ((y0 < w && y1 > w) || (y0 > w && y1 < w))) FZ_PUSH(x0 + (w - y0) / (y1 - y0) * (x1 - x0));\n                }\n            }\n        }",
+        _ => return None,
+    })
+}
+
+fn mf_enum(name: &str) -> String {
+    format!("FZ_MF_{}", name.to_uppercase())
+}
+
+/// The shapes' enumerator (every shape of the kernel, in the order of `Mf`).
+const SHAPES: &[&str] = &[
+    "Tri",
+    "Trap",
+    "Gauss",
+    "Bell",
+    "Sig",
+    "Gauss2",
+    "DSig",
+    "PSig",
+    "S",
+    "Z",
+    "Pi",
+    "Ramp",
+    "Rect",
+    "Binary",
+    "Cos",
+    "Spike",
+    "Concave",
+    "SemiEllipse",
+    "Arc",
+    "Pts",
+    "Single",
+    "None",
+];
+
+/// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special` over the shapes `used`, as runtime sections.
+fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 3] {
+    let mut s = String::new();
+    s.push_str("/* Membership of x (Mf::at; NaN becomes 0). */\nstatic fz_real fz_mf_at(const fz_mf *m, fz_real x)\n{\n    const fz_real *p = m->p;\n    fz_real v;\n    (void)p;\n    (void)x;\n    switch (m->kind) {\n");
+    for n in used {
+        let _ = writeln!(s, "    case {}:\n        {}\n        break;", mf_enum(n), at_case(n));
+    }
+    s.push_str("    default:\n        v = FZ_C(0);\n        break;\n    }\n    return v != v ? FZ_C(0) : v;\n}\n");
+    let at = std::mem::take(&mut s);
+    let pieces: Vec<(&str, &str)> = used.iter().filter_map(|n| Some((*n, piece_case(n)?))).collect();
+    s.push_str("/* The values just right of lo and just left of hi on the straight piece over (lo, hi)\n * (Mf::linear_piece), clamped into [0, 1]. */\nstatic void fz_mf_piece(const fz_mf *m, fz_real lo, fz_real hi, fz_real *f0, fz_real *f1)\n{\n    const fz_real *p = m->p;\n    fz_real mid = FZ_C(0.5) * (lo + hi), a = FZ_C(0), b = FZ_C(0);\n    (void)p;\n    (void)mid;\n    switch (m->kind) {\n");
+    for (n, c) in &pieces {
+        let _ = writeln!(s, "    case {}:\n        {c}\n        break;", mf_enum(n));
+    }
+    s.push_str("    default:\n        break;\n    }\n    *f0 = fz_clamp01(a);\n    *f1 = fz_clamp01(b);\n}\n");
+    let piece = std::mem::take(&mut s);
+    s.push_str("/* Push the special points of the implied set T(w, m) (Mf::special_points). */\nstatic void fz_mf_special(const fz_mf *m, int imp, fz_real w, fz_real *out, int cap, int *n)\n{\n    const fz_real *p = m->p;\n    int clip = imp == FZ_T_MIN && w < FZ_C(1) && w > FZ_C(0);\n    (void)p;\n    (void)clip;\n    (void)out;\n    (void)cap;\n    (void)n;\n#define FZ_PUSH(y) fz_push(out, cap, n, (y))\n    switch (m->kind) {\n");
+    for n in used {
+        if let Some(c) = special_case(n) {
+            let _ = writeln!(s, "    case {}:\n        {c}\n        break;", mf_enum(n));
+        }
+    }
+    s.push_str("    default:\n        break;\n    }\n#undef FZ_PUSH\n}\n");
+    [("fz_mf_at", at), ("fz_mf_piece", piece), ("fz_mf_special", s)]
+}
+
+/// Refuse the constructs the C general path does not have yet.
+fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
+    let construct = |what: String| EmitCError::Construct {
+        system: sys.name.clone(),
+        number: number.name(),
+        construct: what,
+    };
+    if sys.reads_outputs() {
+        return Err(construct(
+            "rules that read outputs (`if <output> is ...`, a chained system)".into(),
+        ));
+    }
+    for (o, out) in sys.outputs.iter().enumerate() {
+        let name = &out.var.name;
+        if out.ops.lock_previous || out.ops.lock_range {
+            return Err(construct(format!(
+                "`lock_previous`/`lock_range` on output `{name}` (state between inferences)"
+            )));
+        }
+        if let Some(t) = out.var.terms.iter().find(|t| matches!(t.shape, Shape::Function { .. })) {
+            return Err(construct(format!(
+                "the function term `{}` of `{name}` (an expression)",
+                t.name
+            )));
+        }
+        if sys.is_tsukamoto(o) {
+            return Err(construct(format!("the Tsukamoto output `{name}` (monotone terms)")));
+        }
+        let ops = sys.output_ops(o);
+        let mamdani = !ops.defuzzifier.is_sugeno() && !out.var.terms.iter().any(|t| t.shape.is_sugeno());
+        if mamdani
+            && ops.defuzzifier.resolution().is_none()
+            && !crate::interpret::closed_form(out, ops.implication, ops.aggregation)
+        {
+            return Err(construct(format!(
+                "the exact defuzzifier of `{name}` on the adaptive-quadrature path (smooth terms, or an implication or aggregation that is not piecewise linear)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// `(rule, term, hedges)` of every consequent on output `o`, in rule order.
+fn consequents(sys: &System, o: usize) -> Vec<(usize, usize, Hedges)> {
+    let nt = sys.outputs[o].var.terms.len();
+    let mut v = Vec::new();
+    for (r, rule) in sys.rules.iter().enumerate() {
+        for c in &rule.consequents {
+            if c.output == o && c.term < nt {
+                v.push((r, c.term, c.hedges));
+            }
+        }
+    }
+    v
+}
+
+fn hedge(h: fuzzy_kernel::Hedge, x: String) -> String {
+    use fuzzy_kernel::Hedge::*;
+    match h {
+        Not => format!("(FZ_C(1) - {x})"),
+        Very => format!("fz_h_very({x})"),
+        Somewhat => format!("fz_h_somewhat({x})"),
+        Extremely => format!("fz_h_extremely({x})"),
+        Seldom => format!("fz_h_seldom({x})"),
+    }
+}
+
+/// The antecedent as a C expression, folding as the interpreter does.
+fn antecedent(sys: &System, a: &Antecedent) -> String {
+    match a {
+        Antecedent::Is { input, term } => {
+            if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
+                format!("mu_{input}_{term}")
+            } else {
+                "FZ_C(0)".into()
+            }
+        }
+        // Refused before (`check`).
+        Antecedent::Output { .. } => "FZ_C(0)".into(),
+        Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a)),
+        Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a)),
+        Antecedent::Any { .. } => "FZ_C(1)".into(),
+        Antecedent::And(list) => fold(
+            list.iter().map(|p| antecedent(sys, p)),
+            &format!("fz_tnorm({}, ", tnorm(sys.ops.and)),
+            "FZ_C(1)",
+        ),
+        Antecedent::Or(list) => fold(
+            list.iter().map(|p| antecedent(sys, p)),
+            &format!("fz_snorm({}, ", snorm(sys.ops.or)),
+            "FZ_C(0)",
+        ),
+    }
+}
+
+fn fold(parts: impl Iterator<Item = String>, call: &str, empty: &str) -> String {
+    let mut acc: Option<String> = None;
+    for p in parts {
+        acc = Some(match acc {
+            None => p,
+            Some(a) => format!("{call}{a}, {p})"),
+        });
+    }
+    acc.unwrap_or_else(|| empty.to_string())
+}
+
+fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
+    match a {
+        Antecedent::Is { input, term } => {
+            out.insert((*input, *term));
+        }
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
+        Antecedent::Output { .. } | Antecedent::Any { .. } => {}
+    }
+}
+
+/// `f->w[r]` under the consequent's hedges (the last written first), 0 when a gated
+/// activation method did not choose the rule (the interpreter's `hedged`).
+fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> String {
+    let h = hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .fold(format!("f->w[{r}]"), |x, &h| hedge(h, x));
+    if gated && !hedges.is_empty() {
+        format!("(f->on[{r}] ? {h} : FZ_C(0))")
+    } else {
+        h
+    }
+}
+
+/// A table of terms as `fz_mf` initialisers (and the `points` arrays it refers to).
+fn term_table(name: &str, terms: &[Term], number: Number, used: &mut BTreeSet<&'static str>, tables: &mut String) {
+    let l = |x: f64| lit(x, number);
+    let mut items = Vec::new();
+    for (k, t) in terms.iter().enumerate() {
+        let m = t.shape.to_mf();
+        let (kind, params, n) = m.parts();
+        let shape = SHAPES.iter().copied().find(|s| *s == kind).unwrap_or("None");
+        used.insert(shape);
+        let ps: Vec<String> = (0..4).map(|i| if i < n { l(params[i]) } else { l(0.0) }).collect();
+        let (pts, np) = match m {
+            fuzzy_kernel::Mf::Pts(points) if !points.is_empty() => {
+                let v: Vec<String> = points.iter().flat_map(|&(x, y)| [l(x), l(y)]).collect();
+                let _ = writeln!(
+                    tables,
+                    "static const fz_real {name}_PTS_{k}[{}] = {{{}}};",
+                    v.len(),
+                    v.join(", ")
+                );
+                (format!("{name}_PTS_{k}"), points.len())
+            }
+            _ => ("0".to_string(), 0),
+        };
+        items.push(format!(
+            "    {{{}, {{{}}}, {pts}, {np}}} /* {} */",
+            mf_enum(shape),
+            ps.join(", "),
+            t.name
+        ));
+    }
+    let _ = writeln!(
+        tables,
+        "static const fz_mf {name}[{}] = {{\n{}\n}};",
+        terms.len().max(1),
+        if items.is_empty() {
+            format!("    {{FZ_MF_NONE, {{{z}, {z}, {z}, {z}}}, 0, 0}}", z = l(0.0))
+        } else {
+            items.join(",\n")
+        }
+    );
+}
+
+/// The C source of a system on the general path, in `double` or `float`.
+pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError> {
+    check(sys, number)?;
+    let ty = number.c_type();
+    let sfx = number.suffix();
+    let name = &sys.name;
+    let l = |x: f64| lit(x, number);
+    let n = sys.inputs.len();
+    let nr = sys.rules.len();
+    let gated = sys.ops.activation != Activation::General;
+    let mut used_shapes = BTreeSet::new();
+    let mut tables = String::new();
+    let mut tests = BTreeSet::new();
+    for r in &sys.rules {
+        collect_tests(&r.antecedent, &mut tests);
+    }
+    for v in &sys.inputs {
+        let names: Vec<&str> = v.terms.iter().map(|t| t.name.as_str()).collect();
+        let _ = writeln!(tables, "/* The terms of `{}` ({}). */", v.name, names.join(", "));
+        term_table(
+            &format!("IN_{}_TERMS", v.name),
+            &v.terms,
+            number,
+            &mut used_shapes,
+            &mut tables,
+        );
+    }
+
+    // What the outputs need: the clipped inputs, every rule's strength (and choice).
+    let mut fire = String::new();
+    for (i, v) in sys.inputs.iter().enumerate() {
+        let (lo, hi, a) = (l(v.universe.lo), l(v.universe.hi), &v.name);
+        let _ = writeln!(fire, "    fz_f.x[{i}] = {a} < {lo} ? {lo} : ({a} > {hi} ? {hi} : {a});");
+    }
+    for &(i, t) in &tests {
+        let Some(v) = sys.inputs.get(i) else { continue };
+        if t < v.terms.len() {
+            let _ = writeln!(
+                fire,
+                "    const fz_real mu_{i}_{t} = fz_mf_at(&IN_{}_TERMS[{t}], fz_f.x[{i}]);",
+                v.name
+            );
+        }
+    }
+    for (r, rule) in sys.rules.iter().enumerate() {
+        let a = antecedent(sys, &rule.antecedent);
+        let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
+    }
+    if gated {
+        let (m, k, cmp, t) = match sys.ops.activation {
+            Activation::First { n, threshold } => ("FZ_A_FIRST", n, 0, threshold),
+            Activation::Last { n, threshold } => ("FZ_A_LAST", n, 0, threshold),
+            Activation::Highest { n } => ("FZ_A_HIGHEST", n, 0, 0.0),
+            Activation::Lowest { n } => ("FZ_A_LOWEST", n, 0, 0.0),
+            Activation::Proportional => ("FZ_A_PROPORTIONAL", 0, 0, 0.0),
+            Activation::Threshold { op, threshold } => {
+                let c = match op {
+                    Comparator::Less => 0,
+                    Comparator::LessEqual => 1,
+                    Comparator::Equal => 2,
+                    Comparator::NotEqual => 3,
+                    Comparator::GreaterEqual => 4,
+                    Comparator::Greater => 5,
+                };
+                ("FZ_A_THRESHOLD", 0, c, threshold)
+            }
+            Activation::General => ("FZ_A_THRESHOLD", 0, 0, 0.0),
+        };
+        let _ = writeln!(
+            fire,
+            "    fz_activate({m}, {k}u, {cmp}, {}, fz_f.w, fz_f.on, {nr});",
+            l(t)
+        );
+    }
+
+    let mut body = String::new();
+    for (o, out) in sys.outputs.iter().enumerate() {
+        output(sys, o, out, number, &mut used_shapes, &mut tables, &mut body);
+    }
+
+    let mut code = String::new();
+    code.push_str("/* What the outputs need from the inputs. */\ntypedef struct {\n");
+    let _ = writeln!(code, "    fz_real x[{}]; /* the clipped inputs */", n.max(1));
+    let _ = writeln!(
+        code,
+        "    fz_real w[{}]; /* every rule's firing strength, weight included, in rule order */",
+        nr.max(1)
+    );
+    if gated {
+        let _ = writeln!(
+            code,
+            "    unsigned char on[{}]; /* whether the activation method chose each rule */",
+            nr.max(1)
+        );
+    }
+    code.push_str("} fz_fired;\n\n");
+    code.push_str(&body);
+    let params: Vec<String> = sys.inputs.iter().map(|v| format!("{ty} {}", v.name)).collect();
+    let params = if params.is_empty() {
+        "void".to_string()
+    } else {
+        params.join(", ")
+    };
+    let _ = writeln!(
+        code,
+        "void {name}_infer{sfx}({}, {name}_output{sfx} *fz_out)\n{{",
+        params
+    );
+    code.push_str("    fz_fired fz_f;\n");
+    let nan: Vec<String> = sys.inputs.iter().map(|v| format!("{0} != {0}", v.name)).collect();
+    if !nan.is_empty() {
+        let _ = writeln!(code, "    if ({}) {{", nan.join(" || "));
+        for o in &sys.outputs {
+            let _ = writeln!(code, "        fz_out->{} = {};", o.var.name, l(o.default));
+        }
+        code.push_str("        return;\n    }\n");
+    }
+    if n == 0 {
+        code.push_str("    fz_f.x[0] = FZ_C(0);\n");
+    }
+    if nr == 0 {
+        code.push_str("    fz_f.w[0] = FZ_C(0);\n");
+    }
+    code.push_str(&fire);
+    for o in &sys.outputs {
+        let _ = writeln!(code, "    fz_out->{0} = out_{0}(&fz_f);", o.var.name);
+    }
+    code.push_str("}\n");
+
+    // The runtime sections the code needs, in the file's order (the shape functions
+    // written for this system go before the defuzzifiers that call them).
+    let mfs = mf_functions(&used_shapes);
+    let mut secs: Vec<(&str, String)> = Vec::new();
+    for (sname, stext) in sections() {
+        if sname == "fz_aggregate_at" {
+            secs.extend(mfs.iter().cloned());
+        }
+        secs.push((sname, stext.to_string()));
+    }
+    let mut need = vec![false; secs.len()];
+    let mut text = format!("{code}{tables}");
+    loop {
+        let mut more = false;
+        for (k, (sname, stext)) in secs.iter().enumerate() {
+            if !need[k] && calls(&text, sname) {
+                need[k] = true;
+                text.push_str(stext);
+                more = true;
+            }
+        }
+        if !more {
+            break;
+        }
+    }
+    let runtime: String = secs
+        .iter()
+        .zip(&need)
+        .filter(|(_, n)| **n)
+        .map(|((_, t), _)| t.as_str())
+        .collect();
+    let libm = ["FZ_SQRT(", "FZ_EXP(", "FZ_POW(", "FZ_COS("]
+        .iter()
+        .any(|f| runtime.contains(f) || code.contains(f));
+    let f = if number == Number::F32 { "f" } else { "" };
+
+    let mut src = String::new();
+    let _ = writeln!(
+        src,
+        "/* {name}{sfx}.c: fuzzy system `{name}` as C99 ({}), generated by `fz emit c`. Do not edit.\n * The general strategy: every membership and rule strength, then a C port of the\n * fuzzy-kernel's algorithms (static functions below, the ones this system needs). */",
+        number.name()
+    );
+    let _ = writeln!(src, "#include \"{name}{sfx}.h\"");
+    if libm {
+        src.push_str("#include <math.h> /* link with -lm */\n");
+    }
+    let _ = writeln!(src, "\ntypedef {ty} fz_real;\n#define FZ_C(x) ((fz_real)(x))");
+    if libm {
+        let _ = writeln!(
+            src,
+            "#define FZ_SQRT(x) sqrt{f}(x)\n#define FZ_EXP(x) exp{f}(x)\n#define FZ_POW(x, y) pow{f}(x, y)\n#define FZ_COS(x) cos{f}(x)"
+        );
+    }
+    let _ = writeln!(src, "#define FZ_PI FZ_C(3.141592653589793)\n");
+    src.push_str(TYPES);
+    let enums: Vec<String> = SHAPES.iter().map(|n| mf_enum(n)).collect();
+    let _ = writeln!(src, "enum {{ {} }};", enums.join(", "));
+    src.push_str(&runtime);
+    src.push('\n');
+    src.push_str(&tables);
+    src.push('\n');
+    src.push_str(&code);
+    Ok(src)
+}
+
+/// The tables and function `out_<name>` of one output.
+fn output(
+    sys: &System,
+    o: usize,
+    out: &Output,
+    number: Number,
+    used: &mut BTreeSet<&'static str>,
+    tables: &mut String,
+    body: &mut String,
+) {
+    let l = |x: f64| lit(x, number);
+    let gated = sys.ops.activation != Activation::General;
+    let name = &out.var.name;
+    let default = l(out.default);
+    let cons = consequents(sys, o);
+    let ops = sys.output_ops(o);
+    let terms = &out.var.terms;
+    let all_sugeno = terms.iter().all(|t| t.shape.is_sugeno());
+    let any_sugeno = terms.iter().any(|t| t.shape.is_sugeno());
+    let _ = writeln!(
+        body,
+        "/* `{name}`. */\nstatic fz_real out_{name}(const fz_fired *f)\n{{"
+    );
+    let invalid = if ops.defuzzifier.is_sugeno() {
+        !all_sugeno
+    } else {
+        any_sugeno
+    };
+    if invalid || cons.is_empty() {
+        let _ = writeln!(body, "    (void)f;\n    return {default};\n}}\n");
+        return;
+    }
+    if ops.defuzzifier.is_sugeno() {
+        let n_in = sys.inputs.len();
+        let _ = writeln!(body, "    fz_real sw = FZ_C(0), swz = FZ_C(0), w, v;");
+        for &(r, t, ref h) in &cons {
+            let w = hedged_strength(r, h, gated);
+            let z = match &terms[t].shape {
+                Shape::Singleton { x } => l(*x),
+                Shape::Constant { c } => l(*c),
+                Shape::Linear { coeffs } => {
+                    let parts: String = (0..n_in.min(coeffs.len()))
+                        .map(|i| format!(" + {} * f->x[{i}]", l(coeffs[i])))
+                        .collect();
+                    format!("(FZ_C(0){parts} + {})", l(coeffs.get(n_in).copied().unwrap_or(0.0)))
+                }
+                _ => "(FZ_C(0) / FZ_C(0))".into(),
+            };
+            let _ = writeln!(
+                body,
+                "    w = {w};\n    if (w > FZ_C(0)) {{\n        sw += w;\n        swz += w * {z};\n    }}"
+            );
+        }
+        let result = if ops.defuzzifier == Defuzzifier::WeightedAverage {
+            "swz / sw"
+        } else {
+            "swz"
+        };
+        let _ = writeln!(
+            body,
+            "    if (!(sw > FZ_C(0))) {{\n        return {default};\n    }}\n    v = {result};\n    return v - v == FZ_C(0) ? v : {default};\n}}\n"
+        );
+        return;
+    }
+    let nt = terms.len();
+    let tab = format!("OUT_{name}_TERMS");
+    let names: Vec<&str> = terms.iter().map(|t| t.name.as_str()).collect();
+    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+    term_table(&tab, terms, number, used, tables);
+    let k = if ops.aggregation == Aggregation::Max {
+        let _ = writeln!(
+            body,
+            "    fz_set sets[{nt}];\n    fz_real v = FZ_C(0), w;\n    int has, i;"
+        );
+        let _ = writeln!(
+            body,
+            "    for (i = 0; i < {nt}; i++) {{\n        sets[i].term = i;\n        sets[i].strength = FZ_C(0);\n    }}"
+        );
+        for &(r, t, ref h) in &cons {
+            let w = hedged_strength(r, h, gated);
+            let _ = writeln!(
+                body,
+                "    w = {w};\n    if (w > sets[{t}].strength) sets[{t}].strength = w;"
+            );
+        }
+        nt
+    } else {
+        let _ = writeln!(
+            body,
+            "    fz_set sets[{}];\n    fz_real v = FZ_C(0);\n    int has;",
+            cons.len()
+        );
+        for (i, &(r, t, ref h)) in cons.iter().enumerate() {
+            let w = hedged_strength(r, h, gated);
+            let _ = writeln!(body, "    sets[{i}].term = {t};\n    sets[{i}].strength = {w};");
+        }
+        cons.len()
+    };
+    let (lo, hi) = (l(out.var.universe.lo), l(out.var.universe.hi));
+    let imp = tnorm(ops.implication);
+    let agg = snorm(ops.aggregation);
+    let kd = kind(ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean));
+    match ops.defuzzifier.resolution() {
+        Some(Sampling { n, grid }) => {
+            let g = match grid {
+                Grid::Midpoint => "FZ_G_MIDPOINT",
+                Grid::Linspace => "FZ_G_LINSPACE",
+            };
+            let _ = writeln!(
+                body,
+                "    has = fz_sampled({tab}, {nt}, sets, {k}, {imp}, {agg}, {lo}, {hi}, {n}u, {g}, {kd}, &v);"
+            );
+        }
+        None => {
+            let s = crate::interpret::scratch_sizes(out, ops, k);
+            let (p, li, sp) = (s.points.max(1), s.lines.max(1), s.splits.max(1));
+            let _ = writeln!(
+                body,
+                "    {{\n        fz_real points[{p}], lines[2 * {li}], splits[{sp}];\n        has = fz_pwl({tab}, {nt}, sets, {k}, {imp}, {agg}, {lo}, {hi}, {kd}, points, {p}, lines, {li}, splits, {sp}, &v);\n    }}"
+            );
+        }
+    }
+    let _ = writeln!(body, "    return fz_finish(has, v, {lo}, {hi}, {default});\n}}\n");
+}

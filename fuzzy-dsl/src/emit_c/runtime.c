@@ -1,0 +1,564 @@
+/*@ fz_max */
+/* The larger, ignoring a NaN operand (Rust's f64::max, IEEE maxNum). */
+static fz_real fz_max(fz_real a, fz_real b)
+{
+    if (a != a) return b;
+    if (b != b) return a;
+    return a < b ? b : a;
+}
+/*@ fz_min */
+/* The smaller, ignoring a NaN operand (Rust's f64::min). */
+static fz_real fz_min(fz_real a, fz_real b)
+{
+    if (a != a) return b;
+    if (b != b) return a;
+    return b < a ? b : a;
+}
+/*@ fz_abs */
+static fz_real fz_abs(fz_real x) { return x < FZ_C(0) ? -x : x; }
+/*@ fz_finite */
+/* Neither NaN nor infinite. */
+static int fz_finite(fz_real x) { return x - x == FZ_C(0); }
+/*@ fz_tnorm */
+/* A T-norm (and, implication), exactly the kernel's TNorm::apply. */
+static fz_real fz_tnorm(int t, fz_real a, fz_real b)
+{
+    switch (t) {
+    case FZ_T_MIN: return b < a ? b : a;
+    case FZ_T_PRODUCT: return a * b;
+    case FZ_T_BOUNDED_DIFFERENCE: return fz_max(FZ_C(0), a + b - FZ_C(1));
+    case FZ_T_DRASTIC_PRODUCT: return fz_max(a, b) == FZ_C(1) ? fz_min(a, b) : FZ_C(0);
+    case FZ_T_EINSTEIN_PRODUCT: return (a * b) / (FZ_C(2) - (a + b - a * b));
+    case FZ_T_HAMACHER_PRODUCT: return a + b != FZ_C(0) ? (a * b) / (a + b - a * b) : FZ_C(0);
+    default: return a + b > FZ_C(1) ? fz_min(a, b) : FZ_C(0); /* nilpotent minimum */
+    }
+}
+/*@ fz_snorm */
+/* An S-norm (or, aggregation), exactly the kernel's SNorm::apply. */
+static fz_real fz_snorm(int s, fz_real a, fz_real b)
+{
+    switch (s) {
+    case FZ_S_MAX: return fz_max(a, b);
+    case FZ_S_PROBSUM: return a + b - a * b;
+    case FZ_S_BOUNDED_SUM: return fz_min(FZ_C(1), a + b);
+    case FZ_S_DRASTIC_SUM: return fz_min(a, b) == FZ_C(0) ? fz_max(a, b) : FZ_C(1);
+    case FZ_S_EINSTEIN_SUM: return (a + b) / (FZ_C(1) + a * b);
+    case FZ_S_HAMACHER_SUM:
+        return a * b != FZ_C(1) ? (a + b - FZ_C(2) * a * b) / (FZ_C(1) - a * b) : FZ_C(1);
+    case FZ_S_NILPOTENT_MAX: return a + b < FZ_C(1) ? fz_max(a, b) : FZ_C(1);
+    case FZ_S_NORMALIZED_SUM: return (a + b) / fz_max(FZ_C(1), a + b);
+    default: return a + b; /* unbounded sum */
+    }
+}
+/*@ fz_accumulate */
+/* One more strength folded into an output term's activation degree (kernel::accumulate). */
+static fz_real fz_accumulate(int agg, fz_real acc, fz_real w)
+{
+    return w > FZ_C(0) ? fz_snorm(agg, acc, w) : acc;
+}
+/*@ fz_h_very */
+static fz_real fz_h_very(fz_real x) { return x * x; }
+/*@ fz_h_somewhat */
+static fz_real fz_h_somewhat(fz_real x) { return FZ_SQRT(x); }
+/*@ fz_h_extremely */
+static fz_real fz_h_extremely(fz_real x)
+{
+    fz_real y;
+    if (x <= FZ_C(0.5)) return FZ_C(2) * (x * x);
+    y = FZ_C(1) - x;
+    return FZ_C(1) - FZ_C(2) * (y * y);
+}
+/*@ fz_h_seldom */
+static fz_real fz_h_seldom(fz_real x)
+{
+    if (x <= FZ_C(0.5)) return FZ_SQRT(FZ_C(0.5) * x);
+    return FZ_C(1) - FZ_SQRT(FZ_C(0.5) * (FZ_C(1) - x));
+}
+/*@ fz_triangle */
+static fz_real fz_triangle(fz_real a, fz_real b, fz_real c, fz_real x)
+{
+    if (x == b) return FZ_C(1);
+    if (a < x && x < b) return (x - a) / (b - a);
+    if (b < x && x < c) return (c - x) / (c - b);
+    return FZ_C(0);
+}
+/*@ fz_ramp */
+static fz_real fz_ramp(fz_real start, fz_real end, fz_real x)
+{
+    int rising = start < end;
+    if ((rising && x >= end) || (!rising && x <= end)) return FZ_C(1);
+    if ((rising && x > start) || (!rising && x < start)) return (x - start) / (end - start);
+    return FZ_C(0);
+}
+/*@ fz_gauss */
+static fz_real fz_gauss(fz_real mean, fz_real sigma, fz_real x)
+{
+    fz_real z = (x - mean) / sigma;
+    return FZ_EXP(-FZ_C(0.5) * z * z);
+}
+/*@ fz_sigmoid */
+static fz_real fz_sigmoid(fz_real slope, fz_real center, fz_real x)
+{
+    return FZ_C(1) / (FZ_C(1) + FZ_EXP(-slope * (x - center)));
+}
+/*@ fz_middle */
+static fz_real fz_middle(fz_real a, fz_real b) { return FZ_C(0.5) * a + FZ_C(0.5) * b; }
+/*@ fz_s_shape */
+static fz_real fz_s_shape(fz_real a, fz_real b, fz_real x)
+{
+    fz_real t;
+    if (x <= a) return FZ_C(0);
+    if (x >= b) return FZ_C(1);
+    if (x <= fz_middle(a, b)) {
+        t = (x - a) / (b - a);
+        return FZ_C(2) * t * t;
+    }
+    t = (x - b) / (b - a);
+    return FZ_C(1) - FZ_C(2) * t * t;
+}
+/*@ fz_z_shape */
+static fz_real fz_z_shape(fz_real a, fz_real b, fz_real x)
+{
+    fz_real t;
+    if (x <= a) return FZ_C(1);
+    if (x >= b) return FZ_C(0);
+    if (x <= fz_middle(a, b)) {
+        t = (x - a) / (b - a);
+        return FZ_C(1) - FZ_C(2) * t * t;
+    }
+    t = (x - b) / (b - a);
+    return FZ_C(2) * t * t;
+}
+/*@ fz_line */
+static fz_real fz_line(fz_real x0, fz_real y0, fz_real x1, fz_real y1, fz_real x)
+{
+    return y0 + (y1 - y0) * ((x - x0) / (x1 - x0));
+}
+/*@ fz_points_at */
+/* `points` membership: pts holds n (x, m) pairs, x non-decreasing. */
+static fz_real fz_points_at(const fz_real *pts, int n, fz_real x)
+{
+    int lo = 0, hi = n, at, i, hit = 0;
+    fz_real best = FZ_C(0);
+    if (n == 0) return FZ_C(0);
+    if (x < pts[0]) return pts[1];
+    if (x > pts[2 * (n - 1)]) return pts[2 * (n - 1) + 1];
+    while (lo < hi) { /* the first point with x_i >= x */
+        int mid = lo + (hi - lo) / 2;
+        if (pts[2 * mid] < x) lo = mid + 1; else hi = mid;
+    }
+    at = lo;
+    for (i = at; i < n && pts[2 * i] == x; i++) {
+        best = hit ? fz_max(best, pts[2 * i + 1]) : pts[2 * i + 1];
+        hit = 1;
+    }
+    if (hit) return best;
+    if (at >= 1 && at < n && pts[2 * (at - 1)] < x && x < pts[2 * at])
+        return fz_line(pts[2 * (at - 1)], pts[2 * (at - 1) + 1], pts[2 * at], pts[2 * at + 1], x);
+    return FZ_C(0);
+}
+/*@ fz_points_piece */
+static void fz_points_piece(const fz_real *pts, int n, fz_real p, fz_real q, fz_real *f0, fz_real *f1)
+{
+    fz_real m = FZ_C(0.5) * (p + q);
+    int i;
+    *f0 = FZ_C(0);
+    *f1 = FZ_C(0);
+    if (n == 0) return;
+    if (m < pts[0]) { *f0 = pts[1]; *f1 = pts[1]; return; }
+    if (m >= pts[2 * (n - 1)]) { *f0 = pts[2 * (n - 1) + 1]; *f1 = *f0; return; }
+    for (i = 0; i + 1 < n; i++) {
+        fz_real xi = pts[2 * i], yi = pts[2 * i + 1], xj = pts[2 * i + 2], yj = pts[2 * i + 3];
+        if (xi <= m && m < xj) {
+            *f0 = fz_line(xi, yi, xj, yj, p);
+            *f1 = fz_line(xi, yi, xj, yj, q);
+            return;
+        }
+    }
+}
+/*@ fz_clamp01 */
+static fz_real fz_clamp01(fz_real v)
+{
+    if (v > FZ_C(1)) return FZ_C(1);
+    if (v > FZ_C(0)) return v;
+    return FZ_C(0);
+}
+/*@ fz_push */
+/* Append x to the list v (capacity cap, length *n) if it is finite and there is room. */
+static void fz_push(fz_real *v, int cap, int *n, fz_real x)
+{
+    if (fz_finite(x) && *n < cap) v[(*n)++] = x;
+}
+/*@ fz_sort_dedup */
+/* Sort v[0..*n) ascending and remove duplicates (insertion sort: the lists are short). */
+static void fz_sort_dedup(fz_real *v, int *n)
+{
+    int i, j, k = 0;
+    for (i = 1; i < *n; i++) {
+        fz_real x = v[i];
+        for (j = i; j > 0 && v[j - 1] > x; j--) v[j] = v[j - 1];
+        v[j] = x;
+    }
+    for (i = 0; i < *n; i++) {
+        if (k == 0 || v[i] != v[k - 1]) v[k++] = v[i];
+    }
+    *n = k;
+}
+/*@ fz_aggregate_at */
+/* The aggregated membership at y of the implied sets (kernel::aggregate_at). */
+static fz_real fz_aggregate_at(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, fz_real y)
+{
+    fz_real acc = FZ_C(0);
+    int i;
+    for (i = 0; i < ns; i++) {
+        if (!(sets[i].strength > FZ_C(0)) || sets[i].term >= nt) continue;
+        acc = fz_snorm(agg, acc, fz_tnorm(imp, sets[i].strength, fz_mf_at(&terms[sets[i].term], y)));
+    }
+    return acc;
+}
+/*@ fz_special_points */
+/* lo, hi and every set's special points within [lo, hi], sorted and distinct (kernel's
+ * special_points); returns how many. */
+static int fz_special_points(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, fz_real lo,
+                             fz_real hi, fz_real *out, int cap)
+{
+    int n = 0, i, k = 0;
+    fz_push(out, cap, &n, lo);
+    fz_push(out, cap, &n, hi);
+    for (i = 0; i < ns; i++) {
+        if (!(sets[i].strength > FZ_C(0)) || sets[i].term >= nt) continue;
+        fz_mf_special(&terms[sets[i].term], imp, sets[i].strength, out, cap, &n);
+    }
+    for (i = 0; i < n; i++) {
+        if (out[i] >= lo && out[i] <= hi) out[k++] = out[i];
+    }
+    n = k;
+    fz_sort_dedup(out, &n);
+    return n;
+}
+/*@ fz_pick */
+static fz_real fz_pick(int kind, fz_real som, fz_real lom)
+{
+    if (kind == FZ_K_SMALLEST) return som;
+    if (kind == FZ_K_LARGEST) return lom;
+    return FZ_C(0.5) * (som + lom);
+}
+/*@ fz_pwl */
+/* The visitor of the aggregate's straight segments. */
+typedef struct {
+    int kind, found, has_last;
+    fz_real area, moment, m, target, cum, x, last, thr, som, lom;
+} fz_acc;
+
+static void fz_visit(fz_acc *a, int pass, fz_real x0, fz_real x1, fz_real f0, fz_real f1);
+
+/* The upper envelope of the lines vals on [p, q], split at their crossings (kernel's envelope). */
+static void fz_envelope(const fz_real *vals, int nv, fz_real p, fz_real q, fz_real *splits, int cap, fz_acc *acc,
+                        int pass)
+{
+    int n = 0, a, b, i;
+    fz_real x0, f0;
+    if (cap > 0) splits[n++] = p;
+    if (n < cap) splits[n++] = q;
+    for (a = 0; a < nv; a++) {
+        for (b = a + 1; b < nv; b++) {
+            fz_real d0 = vals[2 * a] - vals[2 * b], d1 = vals[2 * a + 1] - vals[2 * b + 1];
+            if ((d0 < FZ_C(0) && d1 > FZ_C(0)) || (d0 > FZ_C(0) && d1 < FZ_C(0))) {
+                fz_real x = p + (q - p) * (d0 / (d0 - d1));
+                if (x > p && x < q && n < cap) splits[n++] = x;
+            }
+        }
+    }
+    if (n > 3) {
+        fz_sort_dedup(splits, &n);
+    } else if (n == 3) {
+        fz_real t = splits[1];
+        splits[1] = splits[2];
+        splits[2] = t;
+    }
+    x0 = p;
+    f0 = FZ_C(0);
+    for (i = 0; i < n; i++) {
+        fz_real x1 = splits[i], t = (x1 - p) / (q - p), f1 = FZ_C(0);
+        int j;
+        for (j = 0; j < nv; j++) f1 = fz_max(f1, (FZ_C(1) - t) * vals[2 * j] + t * vals[2 * j + 1]);
+        if (i == 0) {
+            f0 = f1;
+            continue;
+        }
+        if (x1 > x0) fz_visit(acc, pass, x0, x1, f0, f1);
+        x0 = x1;
+        f0 = f1;
+    }
+}
+
+/* Every straight segment of the aggregate over [lo, hi], left to right (kernel's segments). */
+static void fz_segments(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, const fz_real *bps,
+                        int nb, fz_real *lines, int lcap, fz_real *splits, int scap, fz_acc *acc, int pass)
+{
+    int i, s;
+    for (i = 1; i < nb; i++) {
+        fz_real p = bps[i - 1], q = bps[i];
+        int nv = 0;
+        if (q <= p) continue;
+        for (s = 0; s < ns; s++) {
+            fz_real f0, f1, g0, g1;
+            if (!(sets[s].strength > FZ_C(0)) || sets[s].term >= nt) continue;
+            fz_mf_piece(&terms[sets[s].term], p, q, &f0, &f1);
+            g0 = fz_tnorm(imp, sets[s].strength, f0);
+            g1 = fz_tnorm(imp, sets[s].strength, f1);
+            if ((g0 > FZ_C(0) || g1 > FZ_C(0)) && nv < lcap) {
+                lines[2 * nv] = g0;
+                lines[2 * nv + 1] = g1;
+                nv++;
+            }
+        }
+        if (nv == 0) continue;
+        if (nv == 1) {
+            fz_real g0 = lines[0], g1 = lines[1];
+            if (agg == FZ_S_BOUNDED_SUM || agg == FZ_S_NORMALIZED_SUM)
+                fz_visit(acc, pass, p, q, fz_min(g0, FZ_C(1)), fz_min(g1, FZ_C(1)));
+            else if (agg == FZ_S_MAX || agg == FZ_S_SUM)
+                fz_visit(acc, pass, p, q, g0, g1);
+            continue;
+        }
+        if (agg == FZ_S_SUM || agg == FZ_S_BOUNDED_SUM || agg == FZ_S_NORMALIZED_SUM) {
+            fz_real s0 = FZ_C(0), s1 = FZ_C(0), one = FZ_C(1);
+            int j;
+            for (j = 0; j < nv; j++) {
+                s0 += lines[2 * j];
+                s1 += lines[2 * j + 1];
+            }
+            if (agg == FZ_S_SUM) {
+                fz_visit(acc, pass, p, q, s0, s1);
+            } else if ((s0 < one && s1 > one) || (s0 > one && s1 < one)) {
+                fz_real x = p + (q - p) * ((one - s0) / (s1 - s0));
+                if (x > p && x < q) {
+                    fz_visit(acc, pass, p, x, fz_min(s0, one), one);
+                    fz_visit(acc, pass, x, q, one, fz_min(s1, one));
+                } else {
+                    fz_visit(acc, pass, p, q, fz_min(s0, one), fz_min(s1, one));
+                }
+            } else {
+                fz_visit(acc, pass, p, q, fz_min(s0, one), fz_min(s1, one));
+            }
+        } else if (agg == FZ_S_MAX) {
+            fz_envelope(lines, nv, p, q, splits, scap, acc, pass);
+        }
+    }
+}
+
+/* Pass 0 sums area and moment and finds the maximum; pass 1 finds the bisector; pass 2
+ * the smallest and largest maximising points (kernel's pwl::defuzzify). */
+static void fz_visit(fz_acc *a, int pass, fz_real x0, fz_real x1, fz_real f0, fz_real f1)
+{
+    fz_real h = x1 - x0;
+    fz_real ar = h * (f0 + f1) * FZ_C(0.5);
+    if (pass == 0) {
+        a->area += ar;
+        a->moment += h / FZ_C(6) * (f0 * (FZ_C(2) * x0 + x1) + f1 * (x0 + FZ_C(2) * x1));
+        a->m = fz_max(fz_max(a->m, f0), f1);
+    } else if (pass == 1) {
+        a->last = x1;
+        a->has_last = 1;
+        if (a->found) return;
+        if (a->cum + ar >= a->target) {
+            fz_real t = a->target - a->cum, k, disc, den, d;
+            a->found = 1;
+            if (t <= FZ_C(0)) {
+                a->x = x0;
+                return;
+            }
+            k = (f1 - f0) / h;
+            disc = fz_max(f0 * f0 + FZ_C(2) * k * t, FZ_C(0));
+            den = f0 + FZ_SQRT(disc);
+            d = den > FZ_C(0) ? FZ_C(2) * t / den : h;
+            d = d < FZ_C(0) ? FZ_C(0) : (d > h ? h : d);
+            a->x = x0 + d;
+            return;
+        }
+        a->cum += ar;
+    } else {
+        if (f0 >= a->thr) {
+            a->som = fz_min(a->som, x0);
+            a->lom = fz_max(a->lom, x0);
+        }
+        if (f1 >= a->thr) {
+            a->som = fz_min(a->som, x1);
+            a->lom = fz_max(a->lom, x1);
+        }
+    }
+}
+
+/* Exact defuzzification of a piecewise-linear aggregate; 0 when it has no value. */
+static int fz_pwl(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, fz_real lo, fz_real hi,
+                  int kind, fz_real *points, int pcap, fz_real *lines, int lcap, fz_real *splits, int scap,
+                  fz_real *out)
+{
+    fz_acc a;
+    int nb = fz_special_points(terms, nt, sets, ns, imp, lo, hi, points, pcap);
+    a.kind = kind;
+    a.found = 0;
+    a.has_last = 0;
+    a.area = a.moment = a.m = a.cum = a.x = a.last = a.target = a.thr = FZ_C(0);
+    a.som = FZ_C(1) / FZ_C(0);
+    a.lom = -a.som;
+    fz_segments(terms, nt, sets, ns, imp, agg, points, nb, lines, lcap, splits, scap, &a, 0);
+    if (kind == FZ_K_CENTROID) {
+        if (!(a.area > FZ_C(0))) return 0;
+        *out = a.moment / a.area;
+        return 1;
+    }
+    if (kind == FZ_K_BISECTOR) {
+        if (!(a.area > FZ_C(0))) return 0;
+        a.target = FZ_C(0.5) * a.area;
+        fz_segments(terms, nt, sets, ns, imp, agg, points, nb, lines, lcap, splits, scap, &a, 1);
+        if (a.found) {
+            *out = a.x;
+            return 1;
+        }
+        *out = a.last;
+        return a.has_last;
+    }
+    if (!(a.m > FZ_C(0))) return 0;
+    a.thr = a.m - FZ_C(1e-12) * fz_max(a.m, FZ_C(1));
+    fz_segments(terms, nt, sets, ns, imp, agg, points, nb, lines, lcap, splits, scap, &a, 2);
+    if (!(a.som <= a.lom)) return 0;
+    *out = fz_pick(kind, a.som, a.lom);
+    return 1;
+}
+/*@ fz_grid_point */
+/* The i-th of n sample points of [lo, hi] (kernel's Grid::point). */
+static fz_real fz_grid_point(int grid, fz_real lo, fz_real hi, unsigned n, unsigned i)
+{
+    if (grid == FZ_G_MIDPOINT) return lo + ((fz_real)i + FZ_C(0.5)) * ((hi - lo) / (fz_real)n);
+    if (i == 0) return lo;
+    if (i + 1 >= n) return hi;
+    return lo + (fz_real)i * (hi - lo) / (fz_real)(n - 1);
+}
+/*@ fz_sampled */
+/* Defuzzification on n samples (kernel's sampled::defuzzify); 0 when it has no value. */
+static int fz_sampled(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, fz_real lo,
+                      fz_real hi, unsigned n, int grid, int kind, fz_real *out)
+{
+    unsigned i;
+    if (n == 0 || (grid == FZ_G_LINSPACE && n < 2)) return 0;
+    if (kind == FZ_K_CENTROID) {
+        fz_real s = FZ_C(0), sy = FZ_C(0);
+        for (i = 0; i < n; i++) {
+            fz_real y = fz_grid_point(grid, lo, hi, n, i);
+            fz_real v = fz_aggregate_at(terms, nt, sets, ns, imp, agg, y);
+            s += v;
+            sy += y * v;
+        }
+        if (!(s > FZ_C(0))) return 0;
+        *out = sy / s;
+        return 1;
+    }
+    if (kind == FZ_K_BISECTOR) {
+        fz_real total = FZ_C(0), half, cum = FZ_C(0);
+        for (i = 0; i < n; i++) total += fz_aggregate_at(terms, nt, sets, ns, imp, agg, fz_grid_point(grid, lo, hi, n, i));
+        if (!(total > FZ_C(0))) return 0;
+        half = FZ_C(0.5) * total;
+        for (i = 0; i < n; i++) {
+            fz_real y = fz_grid_point(grid, lo, hi, n, i);
+            cum += fz_aggregate_at(terms, nt, sets, ns, imp, agg, y);
+            if (cum >= half) {
+                *out = y;
+                return 1;
+            }
+        }
+        *out = fz_grid_point(grid, lo, hi, n, n - 1);
+        return 1;
+    }
+    {
+        fz_real m = FZ_C(0), thr, som = FZ_C(0), lom = FZ_C(0);
+        int any = 0;
+        for (i = 0; i < n; i++) m = fz_max(m, fz_aggregate_at(terms, nt, sets, ns, imp, agg, fz_grid_point(grid, lo, hi, n, i)));
+        if (!(m > FZ_C(0))) return 0;
+        thr = m - FZ_C(1e-12) * fz_max(m, FZ_C(1));
+        for (i = 0; i < n; i++) {
+            fz_real y = fz_grid_point(grid, lo, hi, n, i);
+            if (fz_aggregate_at(terms, nt, sets, ns, imp, agg, y) >= thr) {
+                if (!any) som = y;
+                any = 1;
+                lom = y;
+            }
+        }
+        if (!any) return 0;
+        *out = fz_pick(kind, som, lom);
+        return 1;
+    }
+}
+/*@ fz_finish */
+/* The last step of a Mamdani output: clamp into [lo, hi], the default for no value or a
+ * value that is not finite (kernel::finish). */
+static fz_real fz_finish(int has, fz_real v, fz_real lo, fz_real hi, fz_real def)
+{
+    if (!has) return def;
+    v = v < lo ? lo : (v > hi ? hi : v);
+    return fz_finite(v) ? v : def;
+}
+/*@ fz_activate */
+/* The activation method over every rule's strength (kernel::activate). */
+static void fz_activate(int method, unsigned k, int cmp, fz_real t, fz_real *w, unsigned char *on, int n)
+{
+    int i;
+    switch (method) {
+    case FZ_A_FIRST:
+    case FZ_A_LAST: {
+        unsigned count = 0;
+        int j;
+        for (i = 0; i < n; i++) on[i] = 0;
+        for (j = 0; j < n; j++) {
+            i = method == FZ_A_FIRST ? j : n - 1 - j;
+            if (count < k && w[i] > FZ_C(0) && w[i] >= t) {
+                on[i] = 1;
+                count++;
+            }
+        }
+        break;
+    }
+    case FZ_A_HIGHEST:
+    case FZ_A_LOWEST: {
+        unsigned r;
+        for (i = 0; i < n; i++) on[i] = 0;
+        for (r = 0; r < k; r++) {
+            int best = -1;
+            for (i = 0; i < n; i++) {
+                if (on[i] || !(w[i] > FZ_C(0))) continue;
+                if (best < 0 || (method == FZ_A_HIGHEST ? w[i] > w[best] : w[i] < w[best])) best = i;
+            }
+            if (best < 0) break;
+            on[best] = 1;
+        }
+        break;
+    }
+    case FZ_A_PROPORTIONAL: {
+        fz_real sum = FZ_C(0);
+        for (i = 0; i < n; i++) {
+            on[i] = w[i] > FZ_C(0);
+            if (on[i]) sum += w[i];
+        }
+        for (i = 0; i < n; i++) {
+            if (on[i]) w[i] = w[i] / sum;
+        }
+        break;
+    }
+    default: /* threshold */
+        for (i = 0; i < n; i++) {
+            switch (cmp) {
+            case 0: on[i] = w[i] < t; break;
+            case 1: on[i] = w[i] <= t; break;
+            case 2: on[i] = w[i] == t; break;
+            case 3: on[i] = w[i] != t; break;
+            case 4: on[i] = w[i] >= t; break;
+            default: on[i] = w[i] > t; break;
+            }
+        }
+        break;
+    }
+    for (i = 0; i < n; i++) {
+        if (!on[i]) w[i] = FZ_C(0);
+    }
+}
