@@ -41,8 +41,6 @@ const FIXTURES: &[&str] = &[
     "tests/fixtures/grid4.fz",
 ];
 
-const POINTS: usize = 100_000;
-
 /// The C compiler (`CC`, else `cc`), if one runs here.
 fn compiler() -> Option<String> {
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
@@ -154,9 +152,12 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
 
     let ni = sys.inputs.len();
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ sys.name.len() as u64);
-    let mut c_in = Vec::with_capacity(POINTS * ni);
-    let mut phys_in = Vec::with_capacity(POINTS * ni);
-    for _ in 0..POINTS {
+    // 100,000 points, fewer for the systems on the interpreter's slow smooth paths
+    // (`points::reduced`, in every build so the snapshot does not depend on it).
+    let n_points = points::reduced(&sys.name);
+    let mut c_in = Vec::with_capacity(n_points * ni);
+    let mut phys_in = Vec::with_capacity(n_points * ni);
+    for _ in 0..n_points {
         for i in 0..ni {
             let u = sys.inputs[i].universe;
             match number {
@@ -181,7 +182,7 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     }
     let no = sys.outputs.len();
     let got = run(&dir.join(&exe), &c_in, no);
-    assert_eq!(got.len(), POINTS * no, "{}: one result per point", sys.name);
+    assert_eq!(got.len(), n_points * no, "{}: one result per point", sys.name);
     let bounds: Vec<Option<f64>> = match number {
         Number::F64 => vec![Some(1e-12); no],
         Number::F32 => (0..no)
@@ -195,7 +196,7 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     let mut ev = Evaluator::new(sys);
     let mut sets = Evaluator::general(sys);
     let mut worst = vec![0.0f64; no];
-    for k in 0..POINTS {
+    for k in 0..n_points {
         let x = &phys_in[k * ni..(k + 1) * ni];
         let want = ev.evaluate(x).unwrap().to_vec();
         for o in 0..no {

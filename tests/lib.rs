@@ -83,11 +83,24 @@ pub mod points {
         if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
             return n;
         }
+        if cfg!(debug_assertions) {
+            reduced(system)
+        } else {
+            100_000
+        }
+    }
+
+    /// The debug build's [`count`] (in every build; `FUZZY_AGREE_POINTS` aside): for tests
+    /// whose snapshot must not depend on the build.
+    pub fn reduced(system: &str) -> usize {
+        if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
+            return n;
+        }
         match system {
-            "smooth_som" if cfg!(debug_assertions) => 5_000,
-            "shapes_smooth" if cfg!(debug_assertions) => 20_000,
-            "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
-            "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" if cfg!(debug_assertions) => 10_000,
+            "smooth_som" => 5_000,
+            "shapes_smooth" => 20_000,
+            "hybrid" | "chained" => 20_000,
+            "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" => 10_000,
             _ => 100_000,
         }
     }

@@ -15,19 +15,22 @@
 //! the system uses only: `fz_mf_at` (`Mf::at`), `fz_mf_piece` (`Mf::linear_piece`) and
 //! `fz_mf_special` (`Mf::special_points`). `<math.h>` (and so `-lm`) is included only when
 //! the code calls a `libm` function: `sqrt` for the `somewhat`/`seldom` hedges and the
-//! exact bisector, `exp`, `pow`, `cos` for the smooth shapes that need them.
+//! exact bisector, `exp`, `pow`, `cos`, `log`, `acos` for the smooth shapes that need them.
 //!
 //! The C follows the kernel operation for operation (the same folds, comparisons and
 //! order of sums), so with IEEE arithmetic and no contraction (`-std=c99` does not
 //! contract; do not use `-ffast-math`) `double` gives the interpreter's bits, up to the
 //! last-bit differences of the C library's `exp`/`pow`/`cos` against the `libm` crate.
 //!
+//! The smooth path (`smooth.rs`) is ported too: special points of every shape, the kinks
+//! of `max` and the saturating aggregations found by sampling and bisection, adaptive
+//! Gauss–Kronrod 7-15 quadrature for centroid and bisector, the sampled-plus-golden-section
+//! maximum search; scratch arrays on the stack, sized as the interpreter sizes them.
+//!
 //! # Not yet in C
 //!
 //! Refused, naming the construct: rules reading outputs (chained systems), Tsukamoto
-//! outputs, `lock_previous`/`lock_range`, function terms, and Mamdani outputs on the
-//! adaptive-quadrature path (smooth terms, or a non-piecewise-linear implication or
-//! aggregation, with an exact defuzzifier).
+//! outputs, `lock_previous`/`lock_range` (state), and function terms (expressions).
 
 use super::{EmitCError, Number};
 use crate::model::*;
@@ -174,6 +177,21 @@ fn special_case(name: &str) -> Option<&'static str> {
         "Rect" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]);",
         "Binary" => "FZ_PUSH(p[0]);",
         "Pts" => "{\n            int i;\n            for (i = 0; i < m->n; i++) FZ_PUSH(m->pts[2 * i]);\n            if (clip) {\n                for (i = 0; i + 1 < m->n; i++) {\n                    fz_real x0 = m->pts[2 * i], y0 = m->pts[2 * i + 1], x1 = m->pts[2 * i + 2], y1 = m->pts[2 * i + 3];\n                    if (x0 < x1 && ((y0 < w && y1 > w) || (y0 > w && y1 < w))) FZ_PUSH(x0 + (w - y0) / (y1 - y0) * (x1 - x0));\n                }\n            }\n        }",
+        "Gauss" => "FZ_PUSH(p[0]); FZ_PUSH(p[0] - p[1]); FZ_PUSH(p[0] + p[1]);\n        if (clip) {\n            fz_real t = p[1] * FZ_SQRT(-FZ_C(2) * FZ_LOG(w));\n            FZ_PUSH(p[0] - t);\n            FZ_PUSH(p[0] + t);\n        }",
+        "Bell" => "FZ_PUSH(p[2]); FZ_PUSH(p[2] - p[0]); FZ_PUSH(p[2] + p[0]);\n        if (clip) {\n            fz_real t = p[0] * FZ_POW(FZ_C(1) / w - FZ_C(1), FZ_C(1) / (FZ_C(2) * p[1]));\n            FZ_PUSH(p[2] - t);\n            FZ_PUSH(p[2] + t);\n        }",
+        "Sig" => "FZ_PUSH(p[1]);\n        if (p[0] != FZ_C(0)) {\n            FZ_PUSH(p[1] - FZ_C(2) / p[0]);\n            FZ_PUSH(p[1] + FZ_C(2) / p[0]);\n            if (clip) FZ_PUSH(p[1] - FZ_LOG(FZ_C(1) / w - FZ_C(1)) / p[0]);\n        }",
+        "Gauss2" => "FZ_PUSH(p[0]); FZ_PUSH(p[2]); FZ_PUSH(p[0] - p[1]); FZ_PUSH(p[2] + p[3]);\n        if (clip) {\n            fz_real t = FZ_SQRT(-FZ_C(2) * FZ_LOG(w));\n            FZ_PUSH(p[0] - p[1] * t);\n            FZ_PUSH(p[2] + p[3] * t);\n        }",
+        "DSig" => "FZ_PUSH(p[1]);\n        if (p[0] != FZ_C(0)) { FZ_PUSH(p[1] - FZ_C(2) / p[0]); FZ_PUSH(p[1] + FZ_C(2) / p[0]); }\n        FZ_PUSH(p[3]);\n        if (p[2] != FZ_C(0)) { FZ_PUSH(p[3] - FZ_C(2) / p[2]); FZ_PUSH(p[3] + FZ_C(2) / p[2]); }\n        if (p[0] != p[2]) FZ_PUSH((p[0] * p[1] - p[2] * p[3]) / (p[0] - p[2]));",
+        "PSig" => "FZ_PUSH(p[1]);\n        if (p[0] != FZ_C(0)) { FZ_PUSH(p[1] - FZ_C(2) / p[0]); FZ_PUSH(p[1] + FZ_C(2) / p[0]); }\n        FZ_PUSH(p[3]);\n        if (p[2] != FZ_C(0)) { FZ_PUSH(p[3] - FZ_C(2) / p[2]); FZ_PUSH(p[3] + FZ_C(2) / p[2]); }",
+        "S" => "fz_spline_points(p[0], p[1], 0, clip, w, out, cap, n);",
+        "Z" => "fz_spline_points(p[0], p[1], 1, clip, w, out, cap, n);",
+        "Pi" => "fz_spline_points(p[0], p[1], 0, clip, w, out, cap, n);\n        fz_spline_points(p[2], p[3], 1, clip, w, out, cap, n);",
+        "Cos" => "FZ_PUSH(p[0]); FZ_PUSH(p[0] - FZ_C(0.5) * p[1]); FZ_PUSH(p[0] + FZ_C(0.5) * p[1]);\n        if (clip) {\n            fz_real t = p[1] * FZ_ACOS(FZ_C(2) * w - FZ_C(1)) / (FZ_C(2) * FZ_PI);\n            FZ_PUSH(p[0] - t);\n            FZ_PUSH(p[0] + t);\n        }",
+        "Spike" => "{\n            fz_real tenth = p[1] / FZ_C(10);\n            FZ_PUSH(p[0]); FZ_PUSH(p[0] - tenth); FZ_PUSH(p[0] + tenth);\n            if (clip) {\n                fz_real t = -FZ_LOG(w) * tenth;\n                FZ_PUSH(p[0] - t);\n                FZ_PUSH(p[0] + t);\n            }\n        }",
+        "Concave" => "FZ_PUSH(p[1]); FZ_PUSH(p[0]); FZ_PUSH(FZ_C(2) * p[0] - p[1]);\n        if (clip) FZ_PUSH(FZ_C(2) * p[1] - p[0] - (p[1] - p[0]) / w);",
+        "SemiEllipse" => "{\n            fz_real r = FZ_C(0.5) * (p[1] - p[0]);\n            FZ_PUSH(p[0]); FZ_PUSH(p[0] + r); FZ_PUSH(p[1]);\n            if (clip) {\n                fz_real t = r * FZ_SQRT(FZ_C(1) - w * w);\n                FZ_PUSH(p[0] + r - t);\n                FZ_PUSH(p[0] + r + t);\n            }\n        }",
+        "Arc" => "FZ_PUSH(p[0]); FZ_PUSH(p[1]);\n        if (clip) FZ_PUSH(p[1] - (p[1] - p[0]) * FZ_SQRT(FZ_C(1) - w * w));",
+        "Single" => "FZ_PUSH(p[0]);",
         _ => return None,
     })
 }
@@ -261,16 +279,6 @@ fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
         }
         if sys.is_tsukamoto(o) {
             return Err(construct(format!("the Tsukamoto output `{name}` (monotone terms)")));
-        }
-        let ops = sys.output_ops(o);
-        let mamdani = !ops.defuzzifier.is_sugeno() && !out.var.terms.iter().any(|t| t.shape.is_sugeno());
-        if mamdani
-            && ops.defuzzifier.resolution().is_none()
-            && !crate::interpret::closed_form(out, ops.implication, ops.aggregation)
-        {
-            return Err(construct(format!(
-                "the exact defuzzifier of `{name}` on the adaptive-quadrature path (smooth terms, or an implication or aggregation that is not piecewise linear)"
-            )));
         }
     }
     Ok(())
@@ -568,7 +576,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         .filter(|(_, n)| **n)
         .map(|((_, t), _)| t.as_str())
         .collect();
-    let libm = ["FZ_SQRT(", "FZ_EXP(", "FZ_POW(", "FZ_COS("]
+    let libm = ["FZ_SQRT(", "FZ_EXP(", "FZ_POW(", "FZ_COS(", "FZ_LOG(", "FZ_ACOS("]
         .iter()
         .any(|f| runtime.contains(f) || code.contains(f));
     let f = if number == Number::F32 { "f" } else { "" };
@@ -587,10 +595,18 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     if libm {
         let _ = writeln!(
             src,
-            "#define FZ_SQRT(x) sqrt{f}(x)\n#define FZ_EXP(x) exp{f}(x)\n#define FZ_POW(x, y) pow{f}(x, y)\n#define FZ_COS(x) cos{f}(x)"
+            "#define FZ_SQRT(x) sqrt{f}(x)\n#define FZ_EXP(x) exp{f}(x)\n#define FZ_POW(x, y) pow{f}(x, y)\n#define FZ_COS(x) cos{f}(x)\n#define FZ_LOG(x) log{f}(x)\n#define FZ_ACOS(x) acos{f}(x)"
         );
     }
-    let _ = writeln!(src, "#define FZ_PI FZ_C(3.141592653589793)\n");
+    let eps = if number == Number::F32 {
+        "1.1920929e-7"
+    } else {
+        "2.220446049250313e-16"
+    };
+    let _ = writeln!(
+        src,
+        "#define FZ_PI FZ_C(3.141592653589793)\n#define FZ_EPS FZ_C({eps})\n"
+    );
     src.push_str(TYPES);
     let enums: Vec<String> = SHAPES.iter().map(|n| mf_enum(n)).collect();
     let _ = writeln!(src, "enum {{ {} }};", enums.join(", "));
@@ -713,6 +729,14 @@ fn output(
             let _ = writeln!(
                 body,
                 "    has = fz_sampled({tab}, {nt}, sets, {k}, {imp}, {agg}, {lo}, {hi}, {n}u, {g}, {kd}, &v);"
+            );
+        }
+        None if !crate::interpret::closed_form(out, ops.implication, ops.aggregation) => {
+            let s = crate::interpret::scratch_sizes(out, ops, k);
+            let (p, q) = (s.points.max(1), s.pieces.max(1));
+            let _ = writeln!(
+                body,
+                "    {{\n        fz_real points[{p}];\n        fz_piece pieces[{q}];\n        has = fz_smooth({tab}, {nt}, sets, {k}, {imp}, {agg}, {lo}, {hi}, {kd}, points, {p}, pieces, {q}, &v);\n    }}"
             );
         }
         None => {

@@ -639,12 +639,23 @@ mod tests {
     #[test]
     fn a_general_system_without_a_c_form_is_refused_with_its_name() {
         let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] { g = gaussian(0.5, 0.1) }\n if a is lo then y is g }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] { f = function(\"2 * a\") }\n defuzzifier = weighted_average\n if a is lo then y is f }",
         );
         let e = emit_system(&sys, Number::F64).unwrap_err();
         let text = e.to_string();
         assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(text.contains("`y` on the adaptive-quadrature path"), "{text}");
+        assert!(text.contains("the function term `f` of `y`"), "{text}");
+    }
+
+    #[test]
+    fn smooth_outputs_take_the_quadrature_and_libm() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] { g = gaussian(0.3, 0.1) h = bell(0.2, 2, 0.7) }\n if a is lo then y is g\n if a is hi then y is h }",
+        );
+        let f = emit_system(&sys, Number::F32).unwrap();
+        assert!(f.source.contains("fz_smooth("), "{}", f.source);
+        assert!(f.source.contains("#define FZ_EXP(x) expf(x)"));
+        assert!(!f.source.contains("static int fz_pwl("));
     }
 
     #[test]

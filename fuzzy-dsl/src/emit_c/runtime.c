@@ -204,6 +204,20 @@ static void fz_sort_dedup(fz_real *v, int *n)
     }
     *n = k;
 }
+/*@ fz_spline_points */
+/* The special points of an s-shaped (z = 0) or z-shaped spline on [a, b] (kernel's
+ * spline_points). */
+static void fz_spline_points(fz_real a, fz_real b, int z, int clip, fz_real w, fz_real *out, int cap, int *n)
+{
+    fz_push(out, cap, n, a);
+    fz_push(out, cap, n, fz_middle(a, b));
+    fz_push(out, cap, n, b);
+    if (clip) {
+        fz_real v = z ? FZ_C(1) - w : w;
+        if (v <= FZ_C(0.5)) fz_push(out, cap, n, a + (b - a) * FZ_SQRT(FZ_C(0.5) * v));
+        else fz_push(out, cap, n, b - (b - a) * FZ_SQRT(FZ_C(0.5) * (FZ_C(1) - v)));
+    }
+}
 /*@ fz_aggregate_at */
 /* The aggregated membership at y of the implied sets (kernel::aggregate_at). */
 static fz_real fz_aggregate_at(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, fz_real y)
@@ -560,5 +574,307 @@ static void fz_activate(int method, unsigned k, int cmp, fz_real t, fz_real *w, 
     }
     for (i = 0; i < n; i++) {
         if (!on[i]) w[i] = FZ_C(0);
+    }
+}
+/*@ fz_smooth */
+/* The aggregate of an output's implied sets, for the smooth path. */
+typedef struct {
+    const fz_mf *terms;
+    const fz_set *sets;
+    int nt, ns, imp, agg;
+} fz_aggr;
+
+/* One subinterval of the adaptive quadrature with its Kronrod estimates and errors. */
+typedef struct {
+    fz_real a, b, i0, i1, e0, e1;
+} fz_piece;
+
+static fz_real fz_at(const fz_aggr *g, fz_real y)
+{
+    return fz_aggregate_at(g->terms, g->nt, g->sets, g->ns, g->imp, g->agg, y);
+}
+
+/* The label whose changes are the aggregate's kinks (kernel's top_term, or whether a
+ * saturating aggregation reached 1). */
+static int fz_label(const fz_aggr *g, fz_real y)
+{
+    if (g->agg == FZ_S_MAX) {
+        fz_real best = FZ_C(0);
+        int arg = -1, i;
+        for (i = 0; i < g->ns; i++) {
+            fz_real v;
+            if (!(g->sets[i].strength > FZ_C(0)) || g->sets[i].term >= g->nt) continue;
+            v = fz_tnorm(g->imp, g->sets[i].strength, fz_mf_at(&g->terms[g->sets[i].term], y));
+            if (v > best) {
+                best = v;
+                arg = g->sets[i].term;
+            }
+        }
+        return arg;
+    }
+    return fz_at(g, y) >= FZ_C(1);
+}
+
+/* Bisection for the end of the region from lo where the label is l0 (kernel's crossing). */
+static fz_real fz_crossing(const fz_aggr *g, fz_real lo, int l0, fz_real hi)
+{
+    int k;
+    for (k = 0; k < 100; k++) {
+        fz_real mid = FZ_C(0.5) * (lo + hi);
+        if (!(mid > lo && mid < hi)) break;
+        if (fz_label(g, mid) == l0) lo = mid; else hi = mid;
+    }
+    return hi;
+}
+
+/* Add the kinks where the label changes, CROSS_SAMPLES = 8 samples per interval
+ * (kernel's add_crossings). */
+static void fz_add_crossings(const fz_aggr *g, fz_real *pts, int cap, int *np)
+{
+    int n = *np, i, k;
+    for (i = 1; i < n; i++) {
+        fz_real a = pts[i - 1], b = pts[i], step = (b - a) / FZ_C(8), y0 = a;
+        int l0 = fz_label(g, a);
+        for (k = 1; k <= 8; k++) {
+            fz_real y1 = k == 8 ? b : a + (fz_real)k * step;
+            int l1 = fz_label(g, y1);
+            if (l1 != l0 && *np < cap) pts[(*np)++] = fz_crossing(g, y0, l0, y1);
+            y0 = y1;
+            l0 = l1;
+        }
+    }
+    if (*np > n) fz_sort_dedup(pts, np);
+}
+
+static const fz_real FZ_XGK[8] = {0.9914553711208126, 0.9491079123427585, 0.8648644233597691, 0.7415311855993944,
+                                  0.5860872354676911, 0.4058451513773972, 0.2077849550078985, 0.0};
+static const fz_real FZ_WGK[8] = {0.02293532201052922, 0.06309209262997855, 0.10479001032225018, 0.14065325971552592,
+                                  0.1690047266392679, 0.1903505780647854, 0.2044329400752989, 0.20948214108472783};
+static const fz_real FZ_WG[4] = {0.1294849661688697, 0.2797053914892767, 0.3818300505051189, 0.4179591836734694};
+
+/* Gauss-Kronrod 7-15 on [a, b] for the integrals of f and y f at once (kernel's gk15). */
+static fz_piece fz_gk15(const fz_aggr *g, fz_real a, fz_real b)
+{
+    fz_real c = FZ_C(0.5) * (a + b), h = FZ_C(0.5) * (b - a), fc = fz_at(g, c);
+    fz_real k0 = FZ_WGK[7] * fc, k1 = FZ_WGK[7] * fc * c, g0 = FZ_WG[3] * fc, g1 = FZ_WG[3] * fc * c;
+    fz_piece p;
+    int j;
+    for (j = 0; j < 7; j++) {
+        fz_real dx = h * FZ_XGK[j], yl = c - dx, yr = c + dx, fl = fz_at(g, yl), fr = fz_at(g, yr);
+        fz_real s0 = fl + fr, s1 = fl * yl + fr * yr;
+        k0 += FZ_WGK[j] * s0;
+        k1 += FZ_WGK[j] * s1;
+        if (j % 2 == 1) {
+            g0 += FZ_WG[j / 2] * s0;
+            g1 += FZ_WG[j / 2] * s1;
+        }
+    }
+    p.a = a;
+    p.b = b;
+    p.i0 = k0 * h;
+    p.i1 = k1 * h;
+    p.e0 = fz_abs((k0 - g0) * h);
+    p.e1 = fz_abs((k1 - g1) * h);
+    return p;
+}
+
+/* Globally adaptive quadrature over [pts[0], pts[n - 1]] (kernel's integrate): returns the
+ * number of subintervals, left in pieces sorted. */
+static int fz_integrate(const fz_aggr *g, const fz_real *pts, int np, fz_piece *pieces, int cap, fz_real *area,
+                        fz_real *moment)
+{
+    int n = 0, i;
+    fz_real abs_tol = FZ_C(1e-10), rel_tol = fz_max(FZ_C(1e-13), FZ_C(16) * FZ_EPS);
+    for (i = 1; i < np; i++) {
+        if (pts[i] > pts[i - 1] && n < cap) pieces[n++] = fz_gk15(g, pts[i - 1], pts[i]);
+    }
+    for (;;) {
+        fz_real t0 = FZ_C(0), t1 = FZ_C(0), e0 = FZ_C(0), e1 = FZ_C(0), tol0, tol1, worst_err = FZ_C(0), mid;
+        int worst = -1;
+        fz_piece p;
+        for (i = 0; i < n; i++) {
+            t0 += pieces[i].i0;
+            t1 += pieces[i].i1;
+            e0 += pieces[i].e0;
+            e1 += pieces[i].e1;
+        }
+        tol0 = fz_max(abs_tol, rel_tol * fz_abs(t0));
+        tol1 = fz_max(abs_tol, rel_tol * fz_abs(t1));
+        if ((e0 <= tol0 && e1 <= tol1) || n >= cap) break;
+        for (i = 0; i < n; i++) {
+            fz_real m = FZ_C(0.5) * (pieces[i].a + pieces[i].b), err;
+            if (!(m > pieces[i].a && m < pieces[i].b)) continue;
+            err = fz_max(pieces[i].e0 / tol0, pieces[i].e1 / tol1);
+            if (err > worst_err) {
+                worst_err = err;
+                worst = i;
+            }
+        }
+        if (worst < 0) break;
+        p = pieces[worst];
+        mid = FZ_C(0.5) * (p.a + p.b);
+        pieces[worst] = fz_gk15(g, p.a, mid);
+        pieces[n++] = fz_gk15(g, mid, p.b);
+    }
+    for (i = 1; i < n; i++) { /* sort by a */
+        fz_piece x = pieces[i];
+        int j;
+        for (j = i; j > 0 && pieces[j - 1].a > x.a; j--) pieces[j] = pieces[j - 1];
+        pieces[j] = x;
+    }
+    *area = FZ_C(0);
+    *moment = FZ_C(0);
+    for (i = 0; i < n; i++) {
+        *area += pieces[i].i0;
+        *moment += pieces[i].i1;
+    }
+    return n;
+}
+
+/* Golden-section search for a maximum on [a, b]; ties keep the left part. */
+static fz_real fz_golden(const fz_aggr *g, fz_real a, fz_real b, fz_real *fy)
+{
+    fz_real gr = FZ_C(0.6180339887498948), c = b - gr * (b - a), d = a + gr * (b - a), fc = fz_at(g, c),
+            fd = fz_at(g, d);
+    int k;
+    for (k = 0; k < 100; k++) {
+        if (!(c > a && d > c && b > d)) break;
+        if (fc >= fd) {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - gr * (b - a);
+            fc = fz_at(g, c);
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + gr * (b - a);
+            fd = fz_at(g, d);
+        }
+    }
+    if (fc >= fd) {
+        *fy = fc;
+        return c;
+    }
+    *fy = fd;
+    return d;
+}
+
+/* From y towards limit, the farthest point found by bisection where f stays >= f(y). */
+static fz_real fz_extend(const fz_aggr *g, fz_real y, fz_real limit)
+{
+    fz_real v = fz_at(g, y), inside = y, outside = limit;
+    int k;
+    if (limit == y || fz_at(g, limit) >= v) return y;
+    for (k = 0; k < 100; k++) {
+        fz_real mid = FZ_C(0.5) * (inside + outside);
+        if (mid == inside || mid == outside) break;
+        if (fz_at(g, mid) >= v) inside = mid; else outside = mid;
+    }
+    return inside;
+}
+
+/* One pass over the maximum search's candidates (kernel's maxima): pass 0 the maximum
+ * into *m; pass 1 the smallest and largest candidate >= thr. */
+static void fz_candidates(const fz_aggr *g, const fz_real *pts, int np, fz_real lo, fz_real hi, int pass, fz_real *m,
+                          fz_real thr, fz_real *som, fz_real *lom)
+{
+    const int samples = 10000;
+    fz_real step = (hi - lo) / (fz_real)samples, l = FZ_C(0), v, y;
+    int i, refined = 0;
+#define FZ_Y_AT(i) ((i) == samples ? hi : lo + (fz_real)(i) * step)
+#define FZ_TAKE(yy, vv)                                                                                              \
+    do {                                                                                                             \
+        fz_real ty = (yy), tv = (vv);                                                                                \
+        if (pass == 0) {                                                                                             \
+            *m = fz_max(*m, tv);                                                                                     \
+        } else if (tv >= thr) {                                                                                      \
+            *som = fz_min(*som, ty);                                                                                 \
+            *lom = fz_max(*lom, ty);                                                                                 \
+        }                                                                                                            \
+    } while (0)
+    for (i = 0; i < np; i++) FZ_TAKE(pts[i], fz_at(g, pts[i]));
+    y = FZ_Y_AT(0);
+    v = fz_at(g, y);
+    FZ_TAKE(y, v);
+    for (i = 1; i <= samples; i++) {
+        fz_real r;
+        y = FZ_Y_AT(i);
+        r = fz_at(g, y);
+        FZ_TAKE(y, r);
+        if (i >= 2 && v > FZ_C(0) && v >= l && v >= r && (v > l || v > r) && refined < 256) {
+            fz_real fy, gy;
+            refined++;
+            gy = fz_golden(g, FZ_Y_AT(i - 2), FZ_Y_AT(i), &fy);
+            FZ_TAKE(gy, fy);
+        }
+        l = v;
+        v = r;
+    }
+#undef FZ_Y_AT
+#undef FZ_TAKE
+}
+
+/* Numeric defuzzification of the aggregate (kernel's smooth::defuzzify); 0 when it has no
+ * value. */
+static int fz_smooth(const fz_mf *terms, int nt, const fz_set *sets, int ns, int imp, int agg, fz_real lo,
+                     fz_real hi, int kind, fz_real *pts, int pcap, fz_piece *pieces, int qcap, fz_real *out)
+{
+    fz_aggr g;
+    int np, n, i;
+    fz_real area, moment, width;
+    g.terms = terms;
+    g.nt = nt;
+    g.sets = sets;
+    g.ns = ns;
+    g.imp = imp;
+    g.agg = agg;
+    np = fz_special_points(terms, nt, sets, ns, imp, lo, hi, pts, pcap);
+    if (agg == FZ_S_MAX || agg == FZ_S_BOUNDED_SUM || agg == FZ_S_NORMALIZED_SUM || agg == FZ_S_NILPOTENT_MAX ||
+        agg == FZ_S_DRASTIC_SUM)
+        fz_add_crossings(&g, pts, pcap, &np);
+    if (kind == FZ_K_CENTROID || kind == FZ_K_BISECTOR) {
+        n = fz_integrate(&g, pts, np, pieces, qcap, &area, &moment);
+        width = np > 0 ? pts[np - 1] - pts[0] : FZ_C(0);
+        if (!(area > FZ_C(0) && area > FZ_C(1e-13) * width)) return 0;
+        if (kind == FZ_K_CENTROID) {
+            *out = moment / area;
+            return 1;
+        }
+        {
+            fz_real target = FZ_C(0.5) * area, cum = FZ_C(0);
+            for (i = 0; i < n; i++) {
+                if (cum + pieces[i].i0 >= target) {
+                    fz_real a = pieces[i].a, b = pieces[i].b;
+                    int k;
+                    for (k = 0; k < 200; k++) {
+                        fz_real mid = FZ_C(0.5) * (a + b);
+                        if (!(mid > a && mid < b)) break;
+                        if (cum + fz_gk15(&g, pieces[i].a, mid).i0 >= target) b = mid; else a = mid;
+                    }
+                    *out = b;
+                    return 1;
+                }
+                cum += pieces[i].i0;
+            }
+            if (n == 0) return 0;
+            *out = pieces[n - 1].b;
+            return 1;
+        }
+    }
+    {
+        fz_real m = FZ_C(0), thr, som = FZ_C(1) / FZ_C(0), lom = -som, step = (hi - lo) / FZ_C(10000);
+        (void)pieces;
+        (void)qcap;
+        fz_candidates(&g, pts, np, lo, hi, 0, &m, FZ_C(0), &som, &lom);
+        if (!(m > FZ_C(0))) return 0;
+        thr = m - FZ_C(1e-12) * fz_max(m, FZ_C(1));
+        fz_candidates(&g, pts, np, lo, hi, 1, &m, thr, &som, &lom);
+        if (som > lom || som != som || lom != lom) return 0;
+        som = fz_extend(&g, som, fz_max(som - step, lo));
+        lom = fz_extend(&g, lom, fz_min(lom + step, hi));
+        *out = fz_pick(kind, fz_min(som, lom), fz_max(lom, som));
+        return 1;
     }
 }
