@@ -11,9 +11,9 @@
 //! envelope, centroid, bisector, maxima) and the sampled ones (`sampled.rs`). Each `.c`
 //! file gets, as `static` functions over its element type `fz_real`, exactly the sections
 //! its code calls (transitively), so it stays self-contained (the API is still `S.h`, `S.c`)
-//! and warning-free; three functions are written per system, with a `case` for each shape
-//! the system uses only: `fz_mf_at` (`Mf::at`), `fz_mf_piece` (`Mf::linear_piece`) and
-//! `fz_mf_special` (`Mf::special_points`). `<math.h>` (and so `-lm`) is included only when
+//! and warning-free; four functions are written per system, with a `case` for each shape
+//! the system uses only: `fz_mf_at` (`Mf::at`), `fz_mf_piece` (`Mf::linear_piece`),
+//! `fz_mf_special` (`Mf::special_points`) and `fz_mf_tsukamoto` (`Mf::tsukamoto`). `<math.h>` (and so `-lm`) is included only when
 //! the code calls a `libm` function: `sqrt` for the `somewhat`/`seldom` hedges and the
 //! exact bisector, `exp`, `pow`, `cos`, `log`, `acos` for the smooth shapes that need them.
 //!
@@ -29,8 +29,11 @@
 //!
 //! # Not yet in C
 //!
-//! Refused, naming the construct: rules reading outputs (chained systems), Tsukamoto
-//! outputs, `lock_previous`/`lock_range` (state), and function terms (expressions).
+//! Chained systems (rules reading outputs: the activation degrees folded before the rules
+//! that read them, in `rule_order`) and Tsukamoto outputs (`Mf::tsukamoto`) are covered.
+//! Function terms are written by [`crate::expr::Expr::c`] in `double` over `<math.h>`
+//! (for `f32` from the widened inputs, then rounded, as `fuzzy!` does). Refused, naming the
+//! construct: `lock_previous`/`lock_range` (state between inferences).
 
 use super::{EmitCError, Number};
 use crate::model::*;
@@ -40,8 +43,13 @@ use std::fmt::Write as _;
 /// The C runtime, in sections (see the module docs).
 const RUNTIME: &str = include_str!("runtime.c");
 
+/// A literal of the element type; NaN (a `default nan`) as `0 / 0`.
 fn lit(x: f64, number: Number) -> String {
-    super::float::lit(x, number)
+    if x.is_nan() {
+        "(FZ_C(0) / FZ_C(0))".into()
+    } else {
+        super::float::lit(x, number)
+    }
 }
 
 /// The sections of [`RUNTIME`], in order: `(name, text)`.
@@ -196,6 +204,19 @@ fn special_case(name: &str) -> Option<&'static str> {
     })
 }
 
+/// The C of `Mf::tsukamoto` for a monotone shape (returning), `None` for the others.
+fn tsukamoto_case(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "Ramp" => "return p[0] + (p[1] - p[0]) * w;",
+        "Sig" => "return p[1] + FZ_LOG(FZ_C(1) / w - FZ_C(1)) / -p[0];",
+        "S" => "if (w <= FZ_C(0.5)) return p[0] + (p[1] - p[0]) * FZ_SQRT(w / FZ_C(2));\n        return p[1] - (p[1] - p[0]) * FZ_SQRT((FZ_C(1) - w) / FZ_C(2));",
+        "Z" => "if (w <= FZ_C(0.5)) return p[1] - (p[1] - p[0]) * FZ_SQRT(w / FZ_C(2));\n        return p[0] + (p[1] - p[0]) * FZ_SQRT((FZ_C(1) - w) / FZ_C(2));",
+        "Concave" => "return (p[0] - p[1]) / w + FZ_C(2) * p[1] - p[0];",
+        "Arc" => "{\n            fz_real r = p[1] - p[0], root = FZ_SQRT(r * r - (w * r) * (w * r));\n            return p[0] < p[1] ? p[1] - root : p[1] + root;\n        }",
+        _ => return None,
+    })
+}
+
 fn mf_enum(name: &str) -> String {
     format!("FZ_MF_{}", name.to_uppercase())
 }
@@ -227,7 +248,7 @@ const SHAPES: &[&str] = &[
 ];
 
 /// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special` over the shapes `used`, as runtime sections.
-fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 3] {
+fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 4] {
     let mut s = String::new();
     s.push_str("/* Membership of x (Mf::at; NaN becomes 0). */\nstatic fz_real fz_mf_at(const fz_mf *m, fz_real x)\n{\n    const fz_real *p = m->p;\n    fz_real v;\n    (void)p;\n    (void)x;\n    switch (m->kind) {\n");
     for n in used {
@@ -249,7 +270,20 @@ fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 3] {
         }
     }
     s.push_str("    default:\n        break;\n    }\n#undef FZ_PUSH\n}\n");
-    [("fz_mf_at", at), ("fz_mf_piece", piece), ("fz_mf_special", s)]
+    let special = std::mem::take(&mut s);
+    s.push_str("/* Where a monotone term reaches membership w (Mf::tsukamoto); NaN for the others. */\nstatic fz_real fz_mf_tsukamoto(const fz_mf *m, fz_real w)\n{\n    const fz_real *p = m->p;\n    switch (m->kind) {\n");
+    for n in used {
+        if let Some(c) = tsukamoto_case(n) {
+            let _ = writeln!(s, "    case {}:\n        {c}", mf_enum(n));
+        }
+    }
+    s.push_str("    default:\n        (void)p;\n        (void)w;\n        return FZ_C(0) / FZ_C(0);\n    }\n}\n");
+    [
+        ("fz_mf_at", at),
+        ("fz_mf_piece", piece),
+        ("fz_mf_special", special),
+        ("fz_mf_tsukamoto", s),
+    ]
 }
 
 /// Refuse the constructs the C general path does not have yet.
@@ -259,26 +293,12 @@ fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
         number: number.name(),
         construct: what,
     };
-    if sys.reads_outputs() {
-        return Err(construct(
-            "rules that read outputs (`if <output> is ...`, a chained system)".into(),
-        ));
-    }
-    for (o, out) in sys.outputs.iter().enumerate() {
+    for out in &sys.outputs {
         let name = &out.var.name;
         if out.ops.lock_previous || out.ops.lock_range {
             return Err(construct(format!(
                 "`lock_previous`/`lock_range` on output `{name}` (state between inferences)"
             )));
-        }
-        if let Some(t) = out.var.terms.iter().find(|t| matches!(t.shape, Shape::Function { .. })) {
-            return Err(construct(format!(
-                "the function term `{}` of `{name}` (an expression)",
-                t.name
-            )));
-        }
-        if sys.is_tsukamoto(o) {
-            return Err(construct(format!("the Tsukamoto output `{name}` (monotone terms)")));
         }
     }
     Ok(())
@@ -319,8 +339,13 @@ fn antecedent(sys: &System, a: &Antecedent) -> String {
                 "FZ_C(0)".into()
             }
         }
-        // Refused before (`check`).
-        Antecedent::Output { .. } => "FZ_C(0)".into(),
+        Antecedent::Output { output, term } => {
+            if sys.outputs.get(*output).is_some_and(|o| *term < o.var.terms.len()) {
+                format!("deg_{output}_{term}")
+            } else {
+                "FZ_C(0)".into()
+            }
+        }
         Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a)),
         Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a)),
         Antecedent::Any { .. } => "FZ_C(1)".into(),
@@ -460,9 +485,33 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             );
         }
     }
-    for (r, rule) in sys.rules.iter().enumerate() {
-        let a = antecedent(sys, &rule.antecedent);
-        let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
+    if sys.reads_outputs() {
+        // A chained system: the rules in `rule_order` (those concluding an output before
+        // those reading it), each preceded by the activation degrees it reads, folded with
+        // kernel::accumulate from 0 over the concluding rules in rule order.
+        for r in 0..nr {
+            let _ = writeln!(fire, "    fz_f.w[{r}] = FZ_C(0);");
+        }
+        let mut done = BTreeSet::new();
+        for r in sys.rule_order() {
+            for (o, t) in sys.rules[r].antecedent.output_reads() {
+                if t >= sys.outputs.get(o).map_or(0, |out| out.var.terms.len()) || !done.insert((o, t)) {
+                    continue;
+                }
+                let agg = snorm(sys.output_ops(o).aggregation);
+                let acc = sys.concluding(o, t).into_iter().fold("FZ_C(0)".to_string(), |acc, q| {
+                    format!("fz_accumulate({agg}, {acc}, fz_f.w[{q}])")
+                });
+                let _ = writeln!(fire, "    const fz_real deg_{o}_{t} = {acc};");
+            }
+            let a = antecedent(sys, &sys.rules[r].antecedent);
+            let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(sys.rules[r].weight));
+        }
+    } else {
+        for (r, rule) in sys.rules.iter().enumerate() {
+            let a = antecedent(sys, &rule.antecedent);
+            let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
+        }
     }
     if gated {
         let (m, k, cmp, t) = match sys.ops.activation {
@@ -578,7 +627,11 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         .collect();
     let libm = ["FZ_SQRT(", "FZ_EXP(", "FZ_POW(", "FZ_COS(", "FZ_LOG(", "FZ_ACOS("]
         .iter()
-        .any(|f| runtime.contains(f) || code.contains(f));
+        .any(|f| runtime.contains(f) || code.contains(f))
+        || sys
+            .outputs
+            .iter()
+            .any(|o| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. })));
     let f = if number == Number::F32 { "f" } else { "" };
 
     let mut src = String::new();
@@ -641,6 +694,10 @@ fn output(
         body,
         "/* `{name}`. */\nstatic fz_real out_{name}(const fz_fired *f)\n{{"
     );
+    if sys.is_tsukamoto(o) && !cons.is_empty() {
+        tsukamoto(sys, o, out, &cons, number, used, tables, body);
+        return;
+    }
     let invalid = if ops.defuzzifier.is_sugeno() {
         !all_sugeno
     } else {
@@ -663,6 +720,16 @@ fn output(
                         .map(|i| format!(" + {} * f->x[{i}]", l(coeffs[i])))
                         .collect();
                     format!("(FZ_C(0){parts} + {})", l(coeffs.get(n_in).copied().unwrap_or(0.0)))
+                }
+                // In `double` (the interpreter's `Formula::eval`), rounded to `float` for f32.
+                Shape::Function { formula } => {
+                    let widen = |v: String| match number {
+                        Number::F32 => format!("(double){v}"),
+                        _ => v,
+                    };
+                    let mut vars: Vec<String> = (0..n_in).map(|i| widen(format!("f->x[{i}]"))).collect();
+                    vars.push(widen("w".into()));
+                    format!("((fz_real){})", formula.expr.c(&vars))
                 }
                 _ => "(FZ_C(0) / FZ_C(0))".into(),
             };
@@ -749,4 +816,57 @@ fn output(
         }
     }
     let _ = writeln!(body, "    return fz_finish(has, v, {lo}, {hi}, {default});\n}}\n");
+}
+
+/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree folded with
+/// `kernel::accumulate` over its rules in rule order, in order of first conclusion, then
+/// `kernel::tsukamoto` (the weighted average or sum of the terms' inverses).
+#[allow(clippy::too_many_arguments)]
+fn tsukamoto(
+    sys: &System,
+    o: usize,
+    out: &Output,
+    cons: &[(usize, usize, Hedges)],
+    number: Number,
+    used: &mut BTreeSet<&'static str>,
+    tables: &mut String,
+    body: &mut String,
+) {
+    let l = |x: f64| lit(x, number);
+    let name = &out.var.name;
+    let ops = sys.output_ops(o);
+    let agg = snorm(ops.aggregation);
+    let tab = format!("OUT_{name}_TERMS");
+    let names: Vec<&str> = out.var.terms.iter().map(|t| t.name.as_str()).collect();
+    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+    term_table(&tab, &out.var.terms, number, used, tables);
+    let mut order: Vec<usize> = Vec::new();
+    for &(_, t, _) in cons {
+        if !order.contains(&t) {
+            order.push(t);
+        }
+    }
+    let _ = writeln!(body, "    fz_real swz = FZ_C(0), sw = FZ_C(0), d, v;");
+    for t in order {
+        let acc = cons
+            .iter()
+            .filter(|&&(_, u, _)| u == t)
+            .fold("FZ_C(0)".to_string(), |acc, &(r, _, _)| {
+                format!("fz_accumulate({agg}, {acc}, f->w[{r}])")
+            });
+        let _ = writeln!(
+            body,
+            "    d = {acc};\n    swz += d * fz_mf_tsukamoto(&{tab}[{t}], d);\n    sw += d;"
+        );
+    }
+    let result = if ops.defuzzifier == Defuzzifier::WeightedAverage {
+        "swz / sw"
+    } else {
+        "swz"
+    };
+    let _ = writeln!(
+        body,
+        "    (void)sw;\n    v = {result};\n    return fz_finite(v) ? v : {};\n}}\n",
+        l(out.default)
+    );
 }

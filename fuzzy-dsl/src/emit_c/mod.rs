@@ -639,12 +639,27 @@ mod tests {
     #[test]
     fn a_general_system_without_a_c_form_is_refused_with_its_name() {
         let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] { f = function(\"2 * a\") }\n defuzzifier = weighted_average\n if a is lo then y is f }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 with lock_previous = triangles(l, h)\n if a is lo then y is h }",
         );
         let e = emit_system(&sys, Number::F64).unwrap_err();
         let text = e.to_string();
         assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(text.contains("the function term `f` of `y`"), "{text}");
+        assert!(text.contains("`lock_previous`/`lock_range` on output `y`"), "{text}");
+    }
+
+    #[test]
+    fn function_terms_are_written_as_c_expressions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [-1, 1] { f = function(\"sin(a) ^ 2 - (a < 0.5)\") }\n defuzzifier = weighted_average\n if a is lo then y is f }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        assert!(
+            f.source
+                .contains("((fz_real)(pow(sin(f->x[0]), 2.0) - (f->x[0] < 0.5 ? 1.0 : 0.0)))"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("#include <math.h>"));
     }
 
     #[test]

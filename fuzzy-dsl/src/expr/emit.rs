@@ -1,6 +1,6 @@
 //! The code generator: [`Expr::emit`] writes a plain Rust `f64` expression.
 
-use super::{BinOp, Const, Expr, Kind, UnOp};
+use super::{BinOp, Const, Expr, Func, Kind, UnOp};
 use proc_macro2::{Ident, Literal, Span as TokenSpan, TokenStream};
 use quote::quote;
 
@@ -149,5 +149,64 @@ fn number(v: f64) -> (TokenStream, Level) {
     } else {
         let lit = Literal::f64_unsuffixed(v);
         (quote!(#lit), Level::Atom)
+    }
+}
+
+impl Expr {
+    /// The expression as a C99 `double` expression over `vars` (C expressions of type
+    /// `double`, in the order of [`Expr::eval`]'s variables), fully parenthesised so C
+    /// evaluates the tree [`Expr::eval`] does; the functions are `<math.h>`'s of the same
+    /// names as the `libm` crate's ([`Func::libm_name`]), comparisons and logic give `1.0`
+    /// or `0.0`. For `fz emit c`.
+    pub fn c(&self, vars: &[String]) -> String {
+        let num = |v: f64| {
+            if v.is_nan() {
+                "(0.0 / 0.0)".to_string()
+            } else if v.is_infinite() {
+                if v > 0.0 { "HUGE_VAL" } else { "(-HUGE_VAL)" }.to_string()
+            } else {
+                format!("{v:?}")
+            }
+        };
+        let bool01 = |c: String| format!("({c} ? 1.0 : 0.0)");
+        match &self.kind {
+            Kind::Number(v) => num(*v),
+            Kind::Const(Const::Pi) => num(core::f64::consts::PI),
+            Kind::Const(Const::Inf) => num(f64::INFINITY),
+            Kind::Const(Const::Nan) => num(f64::NAN),
+            Kind::Var { index, .. } => vars.get(*index).cloned().unwrap_or_else(|| num(f64::NAN)),
+            Kind::Unary(UnOp::Neg, a) => format!("(-{})", a.c(vars)),
+            Kind::Unary(UnOp::Not, a) => bool01(format!("{} == 0.0", a.c(vars))),
+            Kind::Binary(op, a, b) => {
+                let (a, b) = (a.c(vars), b.c(vars));
+                match op {
+                    BinOp::Add => format!("({a} + {b})"),
+                    BinOp::Sub => format!("({a} - {b})"),
+                    BinOp::Mul => format!("({a} * {b})"),
+                    BinOp::Div => format!("({a} / {b})"),
+                    BinOp::Rem => format!("fmod({a}, {b})"),
+                    BinOp::Pow => format!("pow({a}, {b})"),
+                    BinOp::Lt => bool01(format!("{a} < {b}")),
+                    BinOp::Le => bool01(format!("{a} <= {b}")),
+                    BinOp::Gt => bool01(format!("{a} > {b}")),
+                    BinOp::Ge => bool01(format!("{a} >= {b}")),
+                    BinOp::Eq => bool01(format!("{a} == {b}")),
+                    BinOp::Ne => bool01(format!("{a} != {b}")),
+                    BinOp::And => bool01(format!("({a} != 0.0) & ({b} != 0.0)")),
+                    BinOp::Or => bool01(format!("({a} != 0.0) | ({b} != 0.0)")),
+                }
+            }
+            Kind::Call(f, args) => {
+                let a = args.first().map_or_else(|| num(f64::NAN), |a| a.c(vars));
+                let name = f.libm_name();
+                match f {
+                    Func::Atan2 | Func::Hypot | Func::Max | Func::Min => {
+                        let b = args.get(1).map_or_else(|| num(f64::NAN), |b| b.c(vars));
+                        format!("{name}({a}, {b})")
+                    }
+                    _ => format!("{name}({a})"),
+                }
+            }
+        }
     }
 }
