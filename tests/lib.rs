@@ -83,11 +83,24 @@ pub mod points {
         if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
             return n;
         }
+        if cfg!(debug_assertions) {
+            reduced(system)
+        } else {
+            100_000
+        }
+    }
+
+    /// The debug build's [`count`] (in every build; `FUZZY_AGREE_POINTS` aside): for tests
+    /// whose snapshot must not depend on the build.
+    pub fn reduced(system: &str) -> usize {
+        if let Some(n) = std::env::var("FUZZY_AGREE_POINTS").ok().and_then(|s| s.parse().ok()) {
+            return n;
+        }
         match system {
-            "smooth_som" | "function_memberships" if cfg!(debug_assertions) => 5_000,
-            "shapes_smooth" if cfg!(debug_assertions) => 20_000,
-            "hybrid" | "chained" if cfg!(debug_assertions) => 20_000,
-            "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" if cfg!(debug_assertions) => 10_000,
+            "smooth_som" | "function_memberships" => 5_000,
+            "shapes_smooth" => 20_000,
+            "hybrid" | "chained" => 20_000,
+            "fuzzylite_smooth" | "einstein_hamacher" | "hedged_smooth" => 10_000,
             _ => 100_000,
         }
     }
@@ -128,6 +141,45 @@ pub mod points {
             93..=94 => f64::INFINITY,
             95..=96 => f64::NEG_INFINITY,
             _ => lo + (rng.below(9) as f64) * w / 8.0,
+        }
+    }
+}
+
+/// The bound of an `f32` result against the `f64` interpreter, `K · 2⁻²⁴ · W` (derived in
+/// `tests/codegen_f32.rs`'s docs), shared by the `fuzzy!(.., float = f32)` test and the C
+/// emitter's.
+pub mod f32_bound {
+    use fuzzy_dsl::model::{Aggregation, Defuzzifier, System};
+
+    /// The unit roundoff of `f32`.
+    pub const U32: f64 = 1.0 / (1u64 << 24) as f64;
+
+    /// `K` of an output's bound `K · 2⁻²⁴ · W` (see `tests/codegen_f32.rs`), `None` when the bound is
+    /// the whole width (maximum-based defuzzifiers).
+    pub fn f32_factor(sys: &System, o: usize) -> Option<f64> {
+        let (ops, out) = (sys.output_ops(o), &sys.outputs[o]);
+        let d = ops.defuzzifier;
+        match d {
+            Defuzzifier::MeanOfMaximum(_) | Defuzzifier::SmallestOfMaximum(_) | Defuzzifier::LargestOfMaximum(_) => {
+                None
+            }
+            _ => {
+                let smooth = ops.aggregation == Aggregation::ProbSum
+                    || out.var.terms.iter().any(|t| !t.shape.is_piecewise_linear());
+                let quadrature = !d.is_sugeno() && d.resolution().is_none() && smooth;
+                Some(if quadrature { 1024.0 } else { 256.0 })
+            }
+        }
+    }
+
+    /// One sample spacing of a sampled bisector's grid (`W / (N - 1)`), else 0: how far an
+    /// `f32` rounding can move a result that is one of the samples (see `tests/codegen_f32.rs`).
+    pub fn sample_step(sys: &System, o: usize) -> f64 {
+        match sys.output_ops(o).defuzzifier {
+            Defuzzifier::Bisector(Some(sampling)) if sampling.n > 1 => {
+                sys.outputs[o].var.universe.width() / f64::from(sampling.n - 1)
+            }
+            _ => 0.0,
         }
     }
 }
