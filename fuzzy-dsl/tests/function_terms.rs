@@ -91,18 +91,28 @@ proptest! {
     }
 }
 
-/// What does not handle function terms says so by name: the C emitter, and `fz trace`
-/// shows the formula.
+/// The C emitter writes Sugeno function terms as C expressions (their agreement with the
+/// interpreter is `tests/emit_c.rs`'s) and refuses a function used as a membership function
+/// by name; `fz trace` shows the formula.
 #[test]
-fn the_c_emitter_refuses_function_terms_by_name() {
+fn the_c_emitter_writes_sugeno_functions_and_names_what_it_refuses() {
     let src = "system s {\n input a in [0, 10] = triangles(low, high)\n output y in [-1, 1] {\n  sinc = function(\"sin(a) / a\")\n  one = constant(1)\n }\n if a is low then y is sinc\n if a is high then y is one\n}\n";
     let (c, _) = fuzzy_dsl::load("s.fz", src).unwrap();
-    let Err(e) = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::F64) else {
-        panic!("the C emitter accepted a function term");
+    let files = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::F64)
+        .unwrap_or_else(|e| panic!("a Sugeno function term is emitted: {e}"));
+    assert!(
+        files.source.contains("sin("),
+        "the formula is in the C source:\n{}",
+        files.source
+    );
+    let membership = "system s {\n input a in [0, 10] {\n  near = function(\"max(0, 1 - abs(x - 5) / 5)\")\n }\n output y in [0, 1] = triangles(lo, hi)\n if a is near then y is hi\n}\n";
+    let (m, _) = fuzzy_dsl::load("m.fz", membership).unwrap();
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(&m.systems[0], fuzzy_dsl::emit_c::Number::F64) else {
+        panic!("the C emitter accepted a function membership");
     };
     let e = e.to_string();
     assert!(
-        e.contains("the function term `sinc` of `y` is an expression; the C emitter does not write expressions yet"),
+        e.contains("the function term `near` of `a` as a membership function"),
         "{e}"
     );
     let (m, _) = fuzzy_dsl::load("functions.fz", FZ).unwrap();
