@@ -447,55 +447,54 @@ fn eval(
 ) -> Result<(), CliError> {
     let model = load(path, opts)?;
     if let Some(tree) = system.and_then(|n| model.tree(n)) {
-        return eval_tree(&model, tree, at, input);
+        let ins: Vec<&str> = tree.inputs.iter().map(|v| v.name.as_str()).collect();
+        let outs: Vec<&str> = tree.outputs.iter().map(|o| o.name.as_str()).collect();
+        return eval_run(
+            EvalTarget {
+                owner: &tree.name,
+                ins: &ins,
+                outs: &outs,
+            },
+            at,
+            input,
+            |point| interpret::evaluate_tree(&model, tree, point).map_err(|e| e.to_string()),
+            |rows, buf| fuzzy_dsl::batch::eval_csv_tree(&model, tree, rows, buf),
+        );
     }
     let sys = pick_system(&model, system, "eval")?;
-    // The output is kept until the whole input has been evaluated, so a command that fails
-    // writes nothing on stdout.
-    let mut buf = Vec::new();
-    match (at, input) {
-        (Some(_), Some(_)) => {
-            return Err(CliError::Usage(
-                "give either --at or an input table, not both".to_string(),
-            ))
-        }
-        (Some(spec), None) => {
-            let point = parse_point(sys, spec)?;
-            let outputs = interpret::evaluate(sys, &point).map_err(|e| CliError::Usage(e.to_string()))?;
-            let header = sys
-                .inputs
-                .iter()
-                .map(|v| v.name.as_str())
-                .chain(sys.outputs.iter().map(|o| o.var.name.as_str()));
-            let row: Vec<String> = point.iter().chain(&outputs).map(|x| show::number(*x)).collect();
-            let mut out = csv::Writer::from_writer(&mut buf);
-            let csv_err = |e: csv::Error| CliError::Write(io::Error::other(e));
-            out.write_record(header).map_err(csv_err)?;
-            out.write_record(&row).map_err(csv_err)?;
-            out.flush()?;
-        }
-        (None, Some(file)) if file.as_os_str() != "-" => {
-            let f = std::fs::File::open(file).map_err(|source| CliError::Read {
-                path: file.display().to_string(),
-                source,
-            })?;
-            fuzzy_dsl::batch::eval_csv(sys, io::BufReader::new(f), &mut buf).map_err(CliError::Csv)?;
-        }
-        (None, _) => {
-            fuzzy_dsl::batch::eval_csv(sys, io::stdin().lock(), &mut buf).map_err(CliError::Csv)?;
-        }
-    }
-    io::stdout().write_all(&buf)?;
-    io::stdout().flush()?;
-    Ok(())
+    let ins: Vec<&str> = sys.inputs.iter().map(|v| v.name.as_str()).collect();
+    let outs: Vec<&str> = sys.outputs.iter().map(|o| o.var.name.as_str()).collect();
+    eval_run(
+        EvalTarget {
+            owner: &sys.name,
+            ins: &ins,
+            outs: &outs,
+        },
+        at,
+        input,
+        |point| interpret::evaluate(sys, point).map_err(|e| e.to_string()),
+        |rows, buf| fuzzy_dsl::batch::eval_csv(sys, rows, buf),
+    )
 }
 
-/// `fz eval --system TREE`: the tree's inputs in, the inputs then the tree's outputs out.
-fn eval_tree(
-    model: &Model,
-    tree: &fuzzy_dsl::model::Tree,
+/// What `fz eval` evaluates (a system or a tree): its name and the names of its inputs
+/// and outputs, in order.
+struct EvalTarget<'a> {
+    owner: &'a str,
+    ins: &'a [&'a str],
+    outs: &'a [&'a str],
+}
+
+/// `fz eval` of one point (`--at`: a header and one row) or of a CSV table (a file, or
+/// stdin for `-` or none), with `point` and `table` the evaluation of each. The output is
+/// kept until the whole input has been evaluated, so a command that fails writes nothing
+/// on stdout.
+fn eval_run(
+    target: EvalTarget<'_>,
     at: Option<&str>,
     input: Option<&Path>,
+    point: impl FnOnce(&[f64]) -> Result<Vec<f64>, String>,
+    table: impl FnOnce(&mut dyn io::Read, &mut Vec<u8>) -> Result<u64, fuzzy_dsl::batch::CsvError>,
 ) -> Result<(), CliError> {
     let mut buf = Vec::new();
     match (at, input) {
@@ -505,14 +504,10 @@ fn eval_tree(
             ))
         }
         (Some(spec), None) => {
-            let names: Vec<&str> = tree.inputs.iter().map(|v| v.name.as_str()).collect();
-            let point = parse_named_point(&tree.name, &names, spec)?;
-            let outputs = interpret::evaluate_tree(model, tree, &point).map_err(|e| CliError::Usage(e.to_string()))?;
-            let header = names
-                .iter()
-                .copied()
-                .chain(tree.outputs.iter().map(|o| o.name.as_str()));
-            let row: Vec<String> = point.iter().chain(&outputs).map(|x| show::number(*x)).collect();
+            let x = parse_named_point(target.owner, target.ins, spec)?;
+            let outputs = point(&x).map_err(CliError::Usage)?;
+            let header = target.ins.iter().chain(target.outs);
+            let row: Vec<String> = x.iter().chain(&outputs).map(|v| show::number(*v)).collect();
             let mut out = csv::Writer::from_writer(&mut buf);
             let csv_err = |e: csv::Error| CliError::Write(io::Error::other(e));
             out.write_record(header).map_err(csv_err)?;
@@ -524,10 +519,10 @@ fn eval_tree(
                 path: file.display().to_string(),
                 source,
             })?;
-            fuzzy_dsl::batch::eval_csv_tree(model, tree, io::BufReader::new(f), &mut buf).map_err(CliError::Csv)?;
+            table(&mut io::BufReader::new(f), &mut buf).map_err(CliError::Csv)?;
         }
         (None, _) => {
-            fuzzy_dsl::batch::eval_csv_tree(model, tree, io::stdin().lock(), &mut buf).map_err(CliError::Csv)?;
+            table(&mut io::stdin().lock(), &mut buf).map_err(CliError::Csv)?;
         }
     }
     io::stdout().write_all(&buf)?;
