@@ -2,6 +2,7 @@
 
 use fuzzy_dsl::interpret;
 use integration_tests::{reference_grid, workspace_root};
+use rayon::prelude::*;
 
 fn paper_source() -> String {
     std::fs::read_to_string(workspace_root().join("rules/self_tuning.fz")).expect("rules/self_tuning.fz")
@@ -47,10 +48,11 @@ fn paper_system_matches_brute_force_at_random_points() {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    for _ in 0..20 {
-        let (e, de) = (next() * 2.4 - 1.2, next() * 2.4 - 1.2);
+    let points: Vec<(f64, f64)> = (0..20).map(|_| (next() * 2.4 - 1.2, next() * 2.4 - 1.2)).collect();
+    // The brute force takes most of this binary's time unoptimised: the points in parallel.
+    let wants: Vec<[f64; 2]> = points.par_iter().map(|&(e, de)| brute_force(e, de)).collect();
+    for (&(e, de), want) in points.iter().zip(wants) {
         let got = interpret::evaluate(sys, &[e, de]).expect("two inputs");
-        let want = brute_force(e, de);
         assert!(
             (got[0] - want[0]).abs() < 1e-9,
             "rules/self_tuning.fz: u({e}, {de}) = {}, expected {} (brute force from the printed Table 1); {PAPER_NOTE}",
@@ -114,9 +116,10 @@ fn brute_force(e: f64, de: f64) -> [f64; 2] {
         let (mut num, mut den) = (0.0, 0.0);
         for i in 0..n {
             let y = lo + (i as f64 + 0.5) * h;
-            let mu = (0..7)
-                .map(|t| level[t].min(tri(y, lo + t as f64 * half, half)))
-                .fold(0.0, f64::max);
+            let mut mu = 0.0f64;
+            for (t, l) in level.iter().enumerate() {
+                mu = mu.max(l.min(tri(y, lo + t as f64 * half, half)));
+            }
             num += y * mu;
             den += mu;
         }
