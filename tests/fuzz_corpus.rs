@@ -1,38 +1,18 @@
 //! Replays every file of the fuzzing corpus (`fuzz/corpus/<target>/`) through the same
 //! pipeline as its cargo-fuzz target, on stable, so CI checks the corpus and every
-//! reproducer in it without nightly. See fuzz/README.md.
+//! reproducer in it without nightly. See fuzz/README.md. The `scenario` corpus is
+//! replayed by hybrid-sim's own test (`hybrid-sim/tests/fuzz_corpus.rs`), so that this
+//! crate does not depend on hybrid-sim.
 
 #[path = "../fuzz/src/lib.rs"]
 mod pipeline;
-#[path = "../fuzz/src/scenario.rs"]
-mod scenario;
+#[path = "../fuzz/src/replay.rs"]
+mod replay;
 
 use fuzzy_dsl::interop::Format;
-use std::path::PathBuf;
-
-fn corpus(target: &str) -> Vec<(PathBuf, Vec<u8>)> {
-    let dir = integration_tests::workspace_root().join("fuzz/corpus").join(target);
-    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .map(|e| e.expect("directory entry").path())
-        .filter(|p| p.is_file())
-        .collect();
-    files.sort();
-    assert!(files.len() >= 5, "{}: a seed corpus", dir.display());
-    files
-        .into_iter()
-        .map(|p| {
-            let bytes = std::fs::read(&p).expect("readable corpus file");
-            (p, bytes)
-        })
-        .collect()
-}
 
 fn replay(target: &str, run: impl Fn(&[u8])) {
-    for (path, bytes) in corpus(target) {
-        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&bytes)));
-        assert!(outcome.is_ok(), "{target}: {} fails its pipeline", path.display());
-    }
+    replay::replay(&integration_tests::workspace_root(), target, run);
 }
 
 #[test]
@@ -53,9 +33,4 @@ fn load_fcl_corpus() {
 #[test]
 fn eval_csv_corpus() {
     replay("eval_csv", pipeline::csv_pipeline);
-}
-
-#[test]
-fn scenario_corpus() {
-    replay("scenario", scenario::scenario_pipeline);
 }
