@@ -39,7 +39,8 @@ pub enum SNorm {
     DrasticSum,
     /// `(a + b) / (1 + a b)` (`EinsteinSum`).
     EinsteinSum,
-    /// `(a + b - 2 a b) / (1 - a b)`, 1 when `a b == 1` (`HamacherSum`).
+    /// `(a + b - 2 a b) / (1 - a b)`, 1 when `a b == 1` (`HamacherSum`; computed as
+    /// `1 - (1 - a)(1 - b) / (1 - a b)`, see [`SNorm::apply`]).
     HamacherSum,
     /// `max(a, b)` if `a + b < 1`, else 1 (`NilpotentMaximum`).
     NilpotentMax,
@@ -157,7 +158,8 @@ impl TNorm {
 }
 
 impl SNorm {
-    /// `a ⊕ b`, exactly pyfuzzylite's formula, operation for operation.
+    /// `a ⊕ b`, exactly pyfuzzylite's formula, operation for operation, but for `HamacherSum`
+    /// (the same function, rewritten without its cancellation near `a = b = 1`).
     #[inline(always)]
     pub fn apply<F: Float>(self, a: F, b: F) -> F {
         match self {
@@ -172,9 +174,14 @@ impl SNorm {
                 }
             }
             SNorm::EinsteinSum => (a + b) / (F::ONE + a * b),
+            // pyfuzzylite's `(a + b - 2ab) / (1 - ab)` rewritten as `1 - (1-a)(1-b) / (1-ab)`,
+            // the same function: near `a = b = 1` pyfuzzylite's numerator cancels (in f32,
+            // `S(1, 0.99999875)` gives 1.0476 where the exact value is 1, as for every `S(1, b)`),
+            // this form keeps `1 - a` and `1 - b` exact there (away from 1 the two agree to the
+            // last bits).
             SNorm::HamacherSum => {
                 if a * b != F::ONE {
-                    (a + b - F::TWO * a * b) / (F::ONE - a * b)
+                    F::ONE - ((F::ONE - a) * (F::ONE - b)) / (F::ONE - a * b)
                 } else {
                     F::ONE
                 }
@@ -512,8 +519,32 @@ pub(crate) fn special_points<F: Float>(
 
 #[cfg(test)]
 mod tests {
-    use super::{inverse_tsukamoto, tsukamoto};
+    use super::{inverse_tsukamoto, tsukamoto, SNorm};
     use crate::Mf;
+
+    /// The Hamacher sum is pyfuzzylite's formula away from 1 and does not cancel near it:
+    /// `S(1, b) = 1` for every `b` in f32 too, where `(a + b - 2ab) / (1 - ab)` gives 1.0476
+    /// at `b = 0.99999875` (`1 + b` rounds; found by `codegen_f32` in the release build).
+    #[test]
+    fn hamacher_sum_is_fuzzylites_and_exact_near_one() {
+        let grid = (0..=40).map(|k| k as f64 / 40.0);
+        for a in grid.clone() {
+            for b in grid.clone() {
+                let want = if a * b != 1.0 {
+                    (a + b - 2.0 * a * b) / (1.0 - a * b)
+                } else {
+                    1.0
+                };
+                // 1e-12: pyfuzzylite's own rounding near 1 (`S(0.9, 1)` = 1 - 1.1e-15 there).
+                assert!((SNorm::HamacherSum.apply(a, b) - want).abs() < 1e-12, "S({a}, {b})");
+            }
+        }
+        for k in 1..=1000 {
+            let b = 1.0f32 - k as f32 * (f32::EPSILON / 2.0);
+            assert_eq!(SNorm::HamacherSum.apply(1.0f32, b), 1.0, "S(1, {b})");
+            assert_eq!(SNorm::HamacherSum.apply(b, 1.0f32), 1.0, "S({b}, 1)");
+        }
+    }
 
     /// Inverse Tsukamoto weighs each term's membership at its degree; Tsukamoto the point
     /// where the term reaches it (on the same ramp: `z = w` against `z = w`, then apart).

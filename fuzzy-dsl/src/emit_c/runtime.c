@@ -44,7 +44,8 @@ static fz_real fz_snorm(int s, fz_real a, fz_real b)
     case FZ_S_DRASTIC_SUM: return fz_min(a, b) == FZ_C(0) ? fz_max(a, b) : FZ_C(1);
     case FZ_S_EINSTEIN_SUM: return (a + b) / (FZ_C(1) + a * b);
     case FZ_S_HAMACHER_SUM:
-        return a * b != FZ_C(1) ? (a + b - FZ_C(2) * a * b) / (FZ_C(1) - a * b) : FZ_C(1);
+        /* (a + b - 2ab) / (1 - ab) as the kernel computes it, without the cancellation near 1 */
+        return a * b != FZ_C(1) ? FZ_C(1) - ((FZ_C(1) - a) * (FZ_C(1) - b)) / (FZ_C(1) - a * b) : FZ_C(1);
     case FZ_S_NILPOTENT_MAX: return a + b < FZ_C(1) ? fz_max(a, b) : FZ_C(1);
     case FZ_S_NORMALIZED_SUM: return (a + b) / fz_max(FZ_C(1), a + b);
     default: return a + b; /* unbounded sum */
