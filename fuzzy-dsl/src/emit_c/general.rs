@@ -32,8 +32,13 @@
 //! Chained systems (rules reading outputs: the activation degrees folded before the rules
 //! that read them, in `rule_order`) and Tsukamoto outputs (`Mf::tsukamoto`) are covered.
 //! Function terms are written by [`crate::expr::Expr::c`] in `double` over `<math.h>`
-//! (for `f32` from the widened inputs, then rounded, as `fuzzy!` does). Refused, naming the
-//! construct: `lock_previous`/`lock_range` (state between inferences).
+//! (for `f32` from the widened inputs, then rounded, as `fuzzy!` does): a Sugeno term's
+//! value inline, a membership function's (`Mf::Fn`) as a case of `fz_formula(k, c, x)`, `c`
+//! what the formula reads (the clipped inputs `f->x`); an output with such terms builds its
+//! term table in its function (`FZ_MF_FN` entries pointing at `f->x`), and the smooth path
+//! cuts the universe into `FN_SPLITS` parts and looks for where each function set becomes
+//! positive and crosses its strength, as the kernel. Refused, naming the construct: see
+//! `check`.
 
 use super::{EmitCError, Number};
 use crate::model::*;
@@ -127,7 +132,8 @@ enum { FZ_K_CENTROID, FZ_K_BISECTOR, FZ_K_SMALLEST, FZ_K_LARGEST, FZ_K_MEAN };
 enum { FZ_G_MIDPOINT, FZ_G_LINSPACE };
 enum { FZ_A_FIRST, FZ_A_LAST, FZ_A_HIGHEST, FZ_A_LOWEST, FZ_A_PROPORTIONAL, FZ_A_THRESHOLD };
 /* A term: its shape (FZ_MF_...), parameters in the kernel's order, and for `points` the
- * n (x, membership) pairs. */
+ * n (x, membership) pairs; for a function term (FZ_MF_FN) pts is what its formula reads
+ * (the clipped inputs, then the earlier outputs' values) and n its number in fz_formula. */
 typedef struct { int kind; fz_real p[4]; const fz_real *pts; int n; } fz_mf;
 /* An implied set: the consequent term and its strength (kernel::ImpliedSet). */
 typedef struct { int term; fz_real strength; } fz_set;
@@ -157,6 +163,7 @@ fn at_case(name: &str) -> &'static str {
         "Arc" => "{\n            fz_real r = p[1] - p[0], t = x - p[1];\n            int on = (p[0] < p[1] && p[0] <= x && x <= p[1]) || (p[0] > p[1] && p[1] <= x && x <= p[0]);\n            if (on) v = FZ_SQRT(r * r - t * t) / fz_abs(r);\n            else if ((p[0] < p[1] && x > p[1]) || (p[0] > p[1] && x < p[1])) v = FZ_C(1);\n            else v = FZ_C(0);\n        }",
         "Pts" => "v = fz_points_at(m->pts, m->n, x);",
         "Single" => "v = x == p[0] ? FZ_C(1) : FZ_C(0);",
+        "Fn" => "v = fz_formula(m->n, m->pts, x);",
         _ => "v = FZ_C(0);",
     }
 }
@@ -244,12 +251,21 @@ const SHAPES: &[&str] = &[
     "Arc",
     "Pts",
     "Single",
+    "Fn",
     "None",
 ];
 
-/// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special` over the shapes `used`, as runtime sections.
-fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 4] {
+/// `fz_formula` over the membership formulas `formulas` (in their numbering), then
+/// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special`, `fz_mf_tsukamoto` over the shapes `used`, as
+/// runtime sections.
+fn mf_functions(used: &BTreeSet<&'static str>, formulas: &[String]) -> [(&'static str, String); 5] {
     let mut s = String::new();
+    s.push_str("/* The function terms' formulas as membership functions of x (Mf::Fn): c holds the clipped\n * inputs, then the earlier outputs' values; NaN becomes 0 (Mf::at). */\nstatic fz_real fz_formula(int k, const fz_real *c, fz_real x)\n{\n    fz_real v;\n    (void)c;\n    (void)x;\n    switch (k) {\n");
+    for (k, f) in formulas.iter().enumerate() {
+        let _ = writeln!(s, "    case {k}:\n        v = {f};\n        break;");
+    }
+    s.push_str("    default:\n        v = FZ_C(0);\n        break;\n    }\n    return v != v ? FZ_C(0) : v;\n}\n");
+    let formula = std::mem::take(&mut s);
     s.push_str("/* Membership of x (Mf::at; NaN becomes 0). */\nstatic fz_real fz_mf_at(const fz_mf *m, fz_real x)\n{\n    const fz_real *p = m->p;\n    fz_real v;\n    (void)p;\n    (void)x;\n    switch (m->kind) {\n");
     for n in used {
         let _ = writeln!(s, "    case {}:\n        {}\n        break;", mf_enum(n), at_case(n));
@@ -279,6 +295,7 @@ fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 4] {
     }
     s.push_str("    default:\n        (void)p;\n        (void)w;\n        return FZ_C(0) / FZ_C(0);\n    }\n}\n");
     [
+        ("fz_formula", formula),
         ("fz_mf_at", at),
         ("fz_mf_piece", piece),
         ("fz_mf_special", special),
@@ -362,19 +379,6 @@ fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
             return Err(construct(format!(
                 "a function term of `{}` reading the output `{}` (an earlier output's value)",
                 out.var.name, sys.outputs[j].var.name
-            )));
-        }
-    }
-    let vars = sys.inputs.iter().chain(sys.outputs.iter().map(|o| &o.var));
-    for v in vars {
-        if let Some(t) = v
-            .terms
-            .iter()
-            .find(|t| matches!(t.shape, Shape::Function { membership: true, .. }))
-        {
-            return Err(construct(format!(
-                "the function term `{}` of `{}` as a membership function",
-                t.name, v.name
             )));
         }
     }
@@ -476,11 +480,66 @@ fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> String {
     }
 }
 
-/// A table of terms as `fz_mf` initialisers (and the `points` arrays it refers to).
-fn term_table(name: &str, terms: &[Term], number: Number, used: &mut BTreeSet<&'static str>, tables: &mut String) {
+/// The membership formulas of a system's function terms (`fz_formula`'s cases), each a C
+/// expression over `c` (the clipped inputs, then the earlier outputs) and `x`.
+struct Formulas {
+    list: Vec<String>,
+    n_in: usize,
+    number: Number,
+}
+
+impl Formulas {
+    /// The number of `formula` as a membership function reading the first `outputs`
+    /// outputs: in `double` (the interpreter's `Formula::eval`), for `f32` from the widened
+    /// values, then rounded (as `fuzzy!` does).
+    fn add(&mut self, formula: &crate::shapes::Formula, outputs: usize) -> usize {
+        let widen = |v: String| match self.number {
+            Number::F32 => format!("(double){v}"),
+            _ => v,
+        };
+        let mut vars: Vec<String> = (0..self.n_in).map(|i| widen(format!("c[{i}]"))).collect();
+        vars.push(widen("x".into()));
+        vars.extend((0..outputs).map(|j| widen(format!("c[{}]", self.n_in + j))));
+        self.list.push(format!("(fz_real){}", formula.expr.c(&vars)));
+        self.list.len() - 1
+    }
+}
+
+/// A table of terms as `fz_mf` initialisers (the `points` arrays it refers to go to
+/// `tables`): `static const`, or with `fns` (the formulas and how many outputs they may
+/// read) and a function term among `terms`, a local of the output's function whose
+/// function terms read `f->x` (the table is then returned for the function's body).
+fn term_table(
+    name: &str,
+    terms: &[Term],
+    number: Number,
+    used: &mut BTreeSet<&'static str>,
+    fns: Option<(&mut Formulas, usize)>,
+    tables: &mut String,
+) -> (String, bool) {
     let l = |x: f64| lit(x, number);
+    let local = fns.is_some() && terms.iter().any(|t| t.shape.is_function_membership());
+    let mut fns = fns;
     let mut items = Vec::new();
     for (k, t) in terms.iter().enumerate() {
+        if let (
+            Shape::Function {
+                formula,
+                membership: true,
+            },
+            Some((f, outputs)),
+        ) = (&t.shape, fns.as_mut())
+        {
+            used.insert("Fn");
+            let i = f.add(formula, *outputs);
+            items.push(format!(
+                "        {{{}, {{{z}, {z}, {z}, {z}}}, f->x, {i}}} /* {} */",
+                mf_enum("Fn"),
+                t.name,
+                z = l(0.0)
+            ));
+            continue;
+        }
         let m = t.shape.to_mf();
         let (kind, params, n) = m.parts();
         let shape = SHAPES.iter().copied().find(|s| *s == kind).unwrap_or("None");
@@ -500,22 +559,24 @@ fn term_table(name: &str, terms: &[Term], number: Number, used: &mut BTreeSet<&'
             _ => ("0".to_string(), 0),
         };
         items.push(format!(
-            "    {{{}, {{{}}}, {pts}, {np}}} /* {} */",
+            "{}{{{}, {{{}}}, {pts}, {np}}} /* {} */",
+            if local { "        " } else { "    " },
             mf_enum(shape),
             ps.join(", "),
             t.name
         ));
     }
-    let _ = writeln!(
-        tables,
-        "static const fz_mf {name}[{}] = {{\n{}\n}};",
-        terms.len().max(1),
-        if items.is_empty() {
-            format!("    {{FZ_MF_NONE, {{{z}, {z}, {z}, {z}}}, 0, 0}}", z = l(0.0))
-        } else {
-            items.join(",\n")
-        }
-    );
+    let items = if items.is_empty() {
+        format!("    {{FZ_MF_NONE, {{{z}, {z}, {z}, {z}}}, 0, 0}}", z = l(0.0))
+    } else {
+        items.join(",\n")
+    };
+    let n = terms.len().max(1);
+    if local {
+        (format!("    const fz_mf {name}[{n}] = {{\n{items}\n    }};\n"), true)
+    } else {
+        (format!("static const fz_mf {name}[{n}] = {{\n{items}\n}};\n"), false)
+    }
 }
 
 /// The C source of a system on the general path, in `double` or `float`.
@@ -537,14 +598,21 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     for v in &sys.inputs {
         let names: Vec<&str> = v.terms.iter().map(|t| t.name.as_str()).collect();
         let _ = writeln!(tables, "/* The terms of `{}` ({}). */", v.name, names.join(", "));
-        term_table(
+        let (decl, _) = term_table(
             &format!("IN_{}_TERMS", v.name),
             &v.terms,
             number,
             &mut used_shapes,
+            None,
             &mut tables,
         );
+        tables.push_str(&decl);
     }
+    let mut formulas = Formulas {
+        list: Vec::new(),
+        n_in: n,
+        number,
+    };
 
     // What the outputs need: the clipped inputs, every rule's strength (and choice).
     let mut fire = String::new();
@@ -554,7 +622,14 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     }
     for &(i, t) in &tests {
         let Some(v) = sys.inputs.get(i) else { continue };
-        if t < v.terms.len() {
+        if let Some(Shape::Function { formula, .. }) = v.terms.get(t).map(|t| &t.shape) {
+            // A membership function of the input's value over every clipped input.
+            let k = formulas.add(formula, 0);
+            let _ = writeln!(
+                fire,
+                "    const fz_real mu_{i}_{t} = fz_formula({k}, fz_f.x, fz_f.x[{i}]);"
+            );
+        } else if t < v.terms.len() {
             let _ = writeln!(
                 fire,
                 "    const fz_real mu_{i}_{t} = fz_mf_at(&IN_{}_TERMS[{t}], fz_f.x[{i}]);",
@@ -619,7 +694,16 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 
     let mut body = String::new();
     for (o, out) in sys.outputs.iter().enumerate() {
-        output(sys, o, out, number, &mut used_shapes, &mut tables, &mut body);
+        output(
+            sys,
+            o,
+            out,
+            number,
+            &mut used_shapes,
+            &mut formulas,
+            &mut tables,
+            &mut body,
+        );
     }
 
     let mut code = String::new();
@@ -697,7 +781,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 
     // The runtime sections the code needs, in the file's order (the shape functions
     // written for this system go before the defuzzifiers that call them).
-    let mfs = mf_functions(&used_shapes);
+    let mfs = mf_functions(&used_shapes, &formulas.list);
     let mut secs: Vec<(&str, String)> = Vec::new();
     for (sname, stext) in sections() {
         if sname == "fz_aggregate_at" {
@@ -730,9 +814,10 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         .iter()
         .any(|f| runtime.contains(f) || code.contains(f))
         || sys
-            .outputs
+            .inputs
             .iter()
-            .any(|o| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. })));
+            .chain(sys.outputs.iter().map(|o| &o.var))
+            .any(|v| v.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. })));
     let f = if number == Number::F32 { "f" } else { "" };
 
     let mut src = String::new();
@@ -773,12 +858,14 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 }
 
 /// The tables and function `out_<name>` of one output.
+#[allow(clippy::too_many_arguments)]
 fn output(
     sys: &System,
     o: usize,
     out: &Output,
     number: Number,
     used: &mut BTreeSet<&'static str>,
+    formulas: &mut Formulas,
     tables: &mut String,
     body: &mut String,
 ) {
@@ -878,10 +965,22 @@ fn output(
         return;
     }
     let nt = terms.len();
-    let tab = format!("OUT_{name}_TERMS");
     let names: Vec<&str> = terms.iter().map(|t| t.name.as_str()).collect();
-    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
-    term_table(&tab, terms, number, used, tables);
+    let local = terms.iter().any(|t| t.shape.is_function_membership());
+    // With function terms the table is the function's: their formulas read `f->x`.
+    let tab = if local {
+        "terms".to_string()
+    } else {
+        format!("OUT_{name}_TERMS")
+    };
+    let (decl, _) = term_table(&tab, terms, number, used, Some((formulas, o)), tables);
+    if local {
+        let _ = writeln!(body, "    /* The terms of `{name}` ({}). */", names.join(", "));
+        body.push_str(&decl);
+    } else {
+        let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+        tables.push_str(&decl);
+    }
     let k = if ops.aggregation == Aggregation::Max {
         let _ = writeln!(
             body,
@@ -966,7 +1065,8 @@ fn tsukamoto(
     let tab = format!("OUT_{name}_TERMS");
     let names: Vec<&str> = out.var.terms.iter().map(|t| t.name.as_str()).collect();
     let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
-    term_table(&tab, &out.var.terms, number, used, tables);
+    let (decl, _) = term_table(&tab, &out.var.terms, number, used, None, tables);
+    tables.push_str(&decl);
     let mut order: Vec<usize> = Vec::new();
     for &(_, t, _) in cons {
         if !order.contains(&t) {

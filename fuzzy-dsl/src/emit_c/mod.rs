@@ -668,15 +668,41 @@ mod tests {
     #[test]
     fn a_general_system_without_a_c_form_is_refused_with_its_name() {
         let sys = system(
-            "system s { input a in [0, 1] { lo = function(\"1 - x\")\n hi = ramp(0, 1) }\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is h }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n output z in [0, 1] default 0 with defuzzifier = weighted_average { k = function(\"y / 2\") }\n if a is lo then y is h, z is k }",
         );
         let e = emit_system(&sys, Number::F64).unwrap_err();
         let text = e.to_string();
         assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(
-            text.contains("the function term `lo` of `a` as a membership function"),
-            "{text}"
+        assert!(text.contains("a function term of `z` reading the output `y`"), "{text}");
+    }
+
+    #[test]
+    fn function_terms_as_memberships_call_their_formulas() {
+        let sys = system(
+            "system s { input a in [0, 1] { lo = function(\"1 - x\")\n hi = ramp(0, 1) }\n output y in [0, 1] default 0 { l = function(\"x * a\")\n h = ramp(0, 1) }\n if a is lo then y is l\n if a is hi then y is h }",
         );
+        let f = emit_system(&sys, Number::F32).unwrap();
+        // The input's term at its value, the output's in a table of the function's own
+        // (its formula reads the inputs), through the smooth path.
+        assert!(
+            f.source
+                .contains("const fz_real mu_0_0 = fz_formula(0, fz_f.x, fz_f.x[0]);"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("v = (fz_real)(1.0 - (double)x);"), "{}", f.source);
+        assert!(
+            f.source.contains("v = (fz_real)((double)x * (double)c[0]);"),
+            "{}",
+            f.source
+        );
+        assert!(
+            f.source
+                .contains("{FZ_MF_FN, {0.0f, 0.0f, 0.0f, 0.0f}, f->x, 1} /* l */"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("fz_smooth(terms, 2,"), "{}", f.source);
     }
 
     #[test]

@@ -598,6 +598,7 @@ typedef struct {
     const fz_mf *terms;
     const fz_set *sets;
     int nt, ns, imp, agg;
+    int label, set; /* what fz_label asks: 0 the aggregate's, 1 or 2 of set `set` (a function term) */
 } fz_aggr;
 
 /* One subinterval of the adaptive quadrature with its Kronrod estimates and errors. */
@@ -611,9 +612,12 @@ static fz_real fz_at(const fz_aggr *g, fz_real y)
 }
 
 /* The label whose changes are the aggregate's kinks (kernel's top_term, or whether a
- * saturating aggregation reached 1). */
+ * saturating aggregation reached 1); for a function term's set (label 1, 2) whether the
+ * term is positive, or reaches the set's strength. */
 static int fz_label(const fz_aggr *g, fz_real y)
 {
+    if (g->label == 1) return fz_mf_at(&g->terms[g->sets[g->set].term], y) > FZ_C(0);
+    if (g->label == 2) return fz_mf_at(&g->terms[g->sets[g->set].term], y) >= g->sets[g->set].strength;
     if (g->agg == FZ_S_MAX) {
         fz_real best = FZ_C(0);
         int arg = -1, i;
@@ -876,7 +880,33 @@ static int fz_smooth(const fz_mf *terms, int nt, const fz_set *sets, int ns, int
     g.ns = ns;
     g.imp = imp;
     g.agg = agg;
+    g.label = 0;
+    g.set = 0;
     np = fz_special_points(terms, nt, sets, ns, imp, lo, hi, pts, pcap);
+    /* A function term has no special points: the universe cut into FN_SPLITS = 32 equal
+     * parts, then where each such set becomes positive and (min implication) crosses its
+     * strength (kernel's smooth::defuzzify). */
+    for (i = 0; i < ns; i++) {
+        if (sets[i].strength > FZ_C(0) && sets[i].term < nt && terms[sets[i].term].kind == FZ_MF_FN) break;
+    }
+    if (i < ns) {
+        int k;
+        for (k = 1; k < 32; k++) {
+            if (np < pcap) pts[np++] = lo + (hi - lo) * ((fz_real)k / FZ_C(32));
+        }
+        fz_sort_dedup(pts, &np);
+        for (i = 0; i < ns; i++) {
+            if (!(sets[i].strength > FZ_C(0)) || sets[i].term >= nt || terms[sets[i].term].kind != FZ_MF_FN) continue;
+            g.set = i;
+            g.label = 1;
+            fz_add_crossings(&g, pts, pcap, &np);
+            if (imp == FZ_T_MIN) {
+                g.label = 2;
+                fz_add_crossings(&g, pts, pcap, &np);
+            }
+        }
+        g.label = 0;
+    }
     if (agg == FZ_S_MAX || agg == FZ_S_BOUNDED_SUM || agg == FZ_S_NORMALIZED_SUM || agg == FZ_S_NILPOTENT_MAX ||
         agg == FZ_S_DRASTIC_SUM)
         fz_add_crossings(&g, pts, pcap, &np);
