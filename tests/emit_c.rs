@@ -7,7 +7,8 @@
 //! - `f32` (inputs rounded to `float`, compared with the interpreter at those inputs) within
 //!   the bound `fuzzy!(.., float = f32)` meets (`integration_tests::f32_bound`, derived in
 //!   `tests/codegen_f32.rs`: `K · 2⁻²⁴ · W`, divided by the largest strength where it is
-//!   below 1, `W` for maximum-based defuzzifiers);
+//!   below 1, `W` for maximum-based defuzzifiers, plus the bounds of the outputs an output's
+//!   formulas read);
 //! - `q15` and `q31` within the bound the generator states for each output (see
 //!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
 //!
@@ -194,14 +195,21 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     let no = sys.outputs.len();
     let got = run(&dir.join(&exe), &c_in, no);
     assert_eq!(got.len(), n_points * no, "{}: one result per point", sys.name);
+    // The earlier outputs each output's formulas read: for f32 their bounds are added to its
+    // own (as `codegen_f32` does).
+    let reads: Vec<Vec<usize>> = (0..no).map(|o| sys.formula_reads(o)).collect();
     let bounds: Vec<Option<f64>> = match number {
         Number::F64 => vec![Some(1e-12); no],
-        Number::F32 => (0..no)
-            .map(|o| {
+        Number::F32 => {
+            let mut b: Vec<f64> = Vec::with_capacity(no);
+            for o in 0..no {
                 let w = sys.outputs[o].var.universe.width();
-                Some(f32_factor(sys, o).map_or(w, |k| k * U32 * w + sample_step(sys, o)))
-            })
-            .collect(),
+                let own = f32_factor(sys, o).map_or(w, |k| k * U32 * w + sample_step(sys, o));
+                let read: f64 = reads[o].iter().map(|&j| b[j]).sum();
+                b.push(own + read);
+            }
+            b.into_iter().map(Some).collect()
+        }
         Number::Q15 | Number::Q31 => fixed::error_bounds(sys, number).map_err(|e| e.to_string())?,
     };
     let mut ev = Evaluator::new(sys);
@@ -210,6 +218,7 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     for k in 0..n_points {
         let x = &phys_in[k * ni..(k + 1) * ni];
         let want = ev.evaluate(x).unwrap().to_vec();
+        let mut at: Option<Vec<f64>> = None;
         for o in 0..no {
             let u = sys.outputs[o].var.universe;
             let g = got[k * no + o];
@@ -227,17 +236,10 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             if let Some(b) = bounds[o] {
                 // f32: where the plain bound is exceeded, the bound at this point (divided
                 // by the largest strength concluding the output when it is below 1).
-                let b = match (number, f32_factor(sys, o)) {
-                    (Number::F32, Some(k)) if d > b => {
-                        let w = u.width();
-                        let s = sets
-                            .implied_sets(o, x)
-                            .unwrap()
-                            .iter()
-                            .fold(0.0f64, |m, set| m.max(set.strength));
-                        (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
-                    }
-                    _ => b,
+                let b = if number == Number::F32 && d > b {
+                    at.get_or_insert_with(|| f32_bounds_at(sys, &mut sets, x, &reads))[o]
+                } else {
+                    b
                 };
                 assert!(
                     d <= b + 1e-12,
@@ -253,6 +255,30 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         }
     }
     Ok((worst, bounds))
+}
+
+/// Every output's f32 bound at `x` (as `codegen_f32`): `K u W / min(1, s)`, at most `W`,
+/// `s` the largest strength concluding the output, plus the bounds of the outputs its
+/// formulas read.
+fn f32_bounds_at(sys: &System, sets: &mut Evaluator, x: &[f64], reads: &[Vec<usize>]) -> Vec<f64> {
+    let mut b: Vec<f64> = Vec::with_capacity(sys.outputs.len());
+    for (o, out) in sys.outputs.iter().enumerate() {
+        let w = out.var.universe.width();
+        let own = match f32_factor(sys, o) {
+            None => w,
+            Some(k) => {
+                let s = sets
+                    .implied_sets(o, x)
+                    .unwrap()
+                    .iter()
+                    .fold(0.0f64, |m, set| m.max(set.strength));
+                (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
+            }
+        };
+        let read: f64 = reads[o].iter().map(|&j| b[j]).sum();
+        b.push(own + read);
+    }
+    b
 }
 
 fn out_dir(name: &str) -> PathBuf {

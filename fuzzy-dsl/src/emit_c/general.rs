@@ -375,12 +375,6 @@ fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
                 out.var.name
             )));
         }
-        if let Some(&j) = sys.formula_reads(o).first() {
-            return Err(construct(format!(
-                "a function term of `{}` reading the output `{}` (an earlier output's value)",
-                out.var.name, sys.outputs[j].var.name
-            )));
-        }
     }
     Ok(())
 }
@@ -708,7 +702,17 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 
     let mut code = String::new();
     code.push_str("/* What the outputs need from the inputs. */\ntypedef struct {\n");
-    let _ = writeln!(code, "    fz_real x[{}]; /* the clipped inputs */", n.max(1));
+    if sys.formulas_read_outputs() {
+        // Outputs are computed in declaration order, each settled before a later formula
+        // reads it (the interpreter's order).
+        let _ = writeln!(
+            code,
+            "    fz_real x[{}]; /* the clipped inputs, then each output's settled value */",
+            n + sys.outputs.len()
+        );
+    } else {
+        let _ = writeln!(code, "    fz_real x[{}]; /* the clipped inputs */", n.max(1));
+    }
     let _ = writeln!(
         code,
         "    fz_real w[{}]; /* every rule's firing strength, weight included, in rule order */",
@@ -762,11 +766,15 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         code.push_str("    fz_f.w[0] = FZ_C(0);\n");
     }
     code.push_str(&fire);
-    for o in &sys.outputs {
+    let read: BTreeSet<usize> = (0..sys.outputs.len()).flat_map(|o| sys.formula_reads(o)).collect();
+    for (j, o) in sys.outputs.iter().enumerate() {
         if settled(o) {
             code.push_str(&settle(o, &format!("out_{}(&fz_f)", o.var.name), number, "    "));
         } else {
             let _ = writeln!(code, "    fz_out->{0} = out_{0}(&fz_f);", o.var.name);
+        }
+        if read.contains(&j) {
+            let _ = writeln!(code, "    fz_f.x[{}] = fz_out->{};", n + j, o.var.name);
         }
     }
     code.push_str("}\n");
@@ -915,6 +923,7 @@ fn output(
                 };
                 let mut vars: Vec<String> = (0..n_in).map(|i| widen(format!("f->x[{i}]"))).collect();
                 vars.push(widen("w".into()));
+                vars.extend((0..o).map(|j| widen(format!("f->x[{}]", n_in + j))));
                 format!("((fz_real){})", formula.expr.c(&vars))
             }
             _ => "(FZ_C(0) / FZ_C(0))".into(),

@@ -668,12 +668,30 @@ mod tests {
     #[test]
     fn a_general_system_without_a_c_form_is_refused_with_its_name() {
         let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n output z in [0, 1] default 0 with defuzzifier = weighted_average { k = function(\"y / 2\") }\n if a is lo then y is h, z is k }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is l\n rules b with and = product, activation = highest(1) { if a is lo and a is hi then y is h\n if a is hi then y is l } }",
         );
         let e = emit_system(&sys, Number::F64).unwrap_err();
         let text = e.to_string();
         assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(text.contains("a function term of `z` reading the output `y`"), "{text}");
+        assert!(
+            text.contains("the rule block `b` (rule blocks with operators of their own)"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn formulas_read_the_settled_earlier_outputs() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n output z in [0, 1] default 0 with defuzzifier = weighted_average { k = function(\"y / 2\") }\n if a is lo then y is h, z is k }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        assert!(
+            f.source
+                .contains("    fz_f.x[1] = fz_out->y;\n    fz_out->z = out_z(&fz_f);"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("((fz_real)(f->x[1] / 2.0))"), "{}", f.source);
     }
 
     #[test]
