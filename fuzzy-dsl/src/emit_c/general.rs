@@ -355,12 +355,6 @@ fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
         number: number.name(),
         construct: what,
     };
-    if let Some(b) = sys.blocks.iter().find(|b| !b.name.is_empty()) {
-        return Err(construct(format!(
-            "the rule block `{}` (rule blocks with operators of their own)",
-            b.name
-        )));
-    }
     for (o, out) in sys.outputs.iter().enumerate() {
         let hedged = |r: &crate::model::Rule| r.consequents.iter().any(|c| c.output == o && !c.hedges.is_empty());
         if sys.is_tsukamoto(o) && sys.rules.iter().any(hedged) {
@@ -405,7 +399,8 @@ fn hedge(h: fuzzy_kernel::Hedge, x: String) -> String {
 }
 
 /// The antecedent as a C expression, folding as the interpreter does.
-fn antecedent(sys: &System, a: &Antecedent) -> String {
+/// `norms`: the AND and OR of the rule's block ([`System::rule_norms`]).
+fn antecedent(sys: &System, a: &Antecedent, norms: (AndOp, OrOp)) -> String {
     match a {
         Antecedent::Is { input, term } => {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
@@ -421,17 +416,17 @@ fn antecedent(sys: &System, a: &Antecedent) -> String {
                 "FZ_C(0)".into()
             }
         }
-        Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a)),
-        Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a)),
+        Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a, norms)),
+        Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a, norms)),
         Antecedent::Any { .. } => "FZ_C(1)".into(),
         Antecedent::And(list) => fold(
-            list.iter().map(|p| antecedent(sys, p)),
-            &format!("fz_tnorm({}, ", tnorm(sys.ops.and)),
+            list.iter().map(|p| antecedent(sys, p, norms)),
+            &format!("fz_tnorm({}, ", tnorm(norms.0)),
             "FZ_C(1)",
         ),
         Antecedent::Or(list) => fold(
-            list.iter().map(|p| antecedent(sys, p)),
-            &format!("fz_snorm({}, ", snorm(sys.ops.or)),
+            list.iter().map(|p| antecedent(sys, p, norms)),
+            &format!("fz_snorm({}, ", snorm(norms.1)),
             "FZ_C(0)",
         ),
     }
@@ -582,7 +577,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     let l = |x: f64| lit(x, number);
     let n = sys.inputs.len();
     let nr = sys.rules.len();
-    let gated = sys.ops.activation != Activation::General;
+    let gated = sys.gated();
     let mut used_shapes = BTreeSet::new();
     let mut tables = String::new();
     let mut tests = BTreeSet::new();
@@ -650,17 +645,23 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
                 });
                 let _ = writeln!(fire, "    const fz_real deg_{o}_{t} = {acc};");
             }
-            let a = antecedent(sys, &sys.rules[r].antecedent);
+            let a = antecedent(sys, &sys.rules[r].antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(sys.rules[r].weight));
         }
     } else {
         for (r, rule) in sys.rules.iter().enumerate() {
-            let a = antecedent(sys, &rule.antecedent);
+            let a = antecedent(sys, &rule.antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
         }
     }
-    if gated {
-        let (m, k, cmp, t) = match sys.ops.activation {
+    if sys.has_blocks() {
+        // Each block's activation method on its rules (the rules of the others fire).
+        for r in 0..nr {
+            let _ = writeln!(fire, "    fz_f.on[{r}] = 1;");
+        }
+    }
+    for (rules, act) in sys.activations().into_iter().filter(|(_, a)| *a != Activation::General) {
+        let (m, k, cmp, t) = match act {
             Activation::First { n, threshold } => ("FZ_A_FIRST", n, 0, threshold),
             Activation::Last { n, threshold } => ("FZ_A_LAST", n, 0, threshold),
             Activation::Highest { n } => ("FZ_A_HIGHEST", n, 0, 0.0),
@@ -679,11 +680,13 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             }
             Activation::General => ("FZ_A_THRESHOLD", 0, 0, 0.0),
         };
-        let _ = writeln!(
-            fire,
-            "    fz_activate({m}, {k}u, {cmp}, {}, fz_f.w, fz_f.on, {nr});",
-            l(t)
-        );
+        let (lo, len) = (rules.start, rules.len());
+        let (w, on) = if lo == 0 {
+            ("fz_f.w".to_string(), "fz_f.on".to_string())
+        } else {
+            (format!("fz_f.w + {lo}"), format!("fz_f.on + {lo}"))
+        };
+        let _ = writeln!(fire, "    fz_activate({m}, {k}u, {cmp}, {}, {w}, {on}, {len});", l(t));
     }
 
     let mut body = String::new();
@@ -878,7 +881,7 @@ fn output(
     body: &mut String,
 ) {
     let l = |x: f64| lit(x, number);
-    let gated = sys.ops.activation != Activation::General;
+    let gated = sys.gated();
     let name = &out.var.name;
     let default = core_default(out, number);
     let cons = consequents(sys, o);

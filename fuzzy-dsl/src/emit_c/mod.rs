@@ -668,15 +668,12 @@ mod tests {
     #[test]
     fn a_general_system_without_a_c_form_is_refused_with_its_name() {
         let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is l\n rules b with and = product, activation = highest(1) { if a is lo and a is hi then y is h\n if a is hi then y is l } }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 with defuzzifier = weighted_average(inverse_tsukamoto) { l = triangle(0, 0.2, 0.6)\n h = function(\"x * a\") }\n output t in [0, 1] default 0 with defuzzifier = weighted_average { u = ramp(0, 1) }\n if a is lo then y is very l, t is very u\n if a is hi then y is h }",
         );
         let e = emit_system(&sys, Number::F64).unwrap_err();
         let text = e.to_string();
         assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(
-            text.contains("the rule block `b` (rule blocks with operators of their own)"),
-            "{text}"
-        );
+        assert!(text.contains("inverse Tsukamoto inference on output `y`"), "{text}");
     }
 
     #[test]
@@ -692,6 +689,27 @@ mod tests {
             f.source
         );
         assert!(f.source.contains("((fz_real)(f->x[1] / 2.0))"), "{}", f.source);
+    }
+
+    #[test]
+    fn rule_blocks_have_their_own_norms_and_activation() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is l\n rules b with and = product, activation = highest(1) { if a is lo and a is hi then y is h\n if a is hi then y is l } }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        assert!(
+            f.source
+                .contains("fz_f.w[1] = fz_tnorm(FZ_T_PRODUCT, mu_0_0, mu_0_1) * 1.0;"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("fz_f.on[0] = 1;"), "{}", f.source);
+        assert!(
+            f.source
+                .contains("fz_activate(FZ_A_HIGHEST, 1u, 0, 0.0, fz_f.w + 1, fz_f.on + 1, 2);"),
+            "{}",
+            f.source
+        );
     }
 
     #[test]
