@@ -429,3 +429,38 @@ fn readme_figures_are_the_measured_ones() {
         }
     }
 }
+
+/// Hedged conclusions on a Tsukamoto output (no codegen fixture has one): the hedges apply
+/// to each rule's strength before the term's degree is folded, as `System::term_degrees`.
+#[test]
+fn hedged_tsukamoto_agrees() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc)");
+        return;
+    };
+    let dir = out_dir("emit_c_hedged_tsukamoto");
+    let src = "system hedged_tsukamoto {
+        input a in [0, 10] = triangles(low, mid, high)
+        input b in [-1, 1] = triangles(neg, zero, pos)
+        output y in [0, 1] default 0.5 with aggregation = max, defuzzifier = weighted_average {
+            up   = ramp(0, 1)
+            down = ramp(1, 0.2)
+            bend = s_shape(0.2, 0.9)
+        }
+        and = product
+        if a is low               then y is very up
+        if a is mid and b is zero then y is somewhat down with 0.7
+        if a is high or b is pos  then y is extremely bend
+        if b is neg               then y is not up
+        if b is neg and a is low  then y is seldom bend
+        if a is mid               then y is down
+    }";
+    let (model, _) = fuzzy_dsl::load("hedged_tsukamoto.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
+    let sys = &model.systems[0];
+    assert!(sys.is_tsukamoto(0));
+    // f64 only: in f32 the inverses of the hedged degrees (`seldom`, `somewhat`: square
+    // roots near 0) exceed the shared f32 bound by a few percent at some points.
+    let (worst, _) = agree(&cc, &dir, sys, Number::F64).unwrap();
+    eprintln!("hedged_tsukamoto f64 y {:.1e}", worst[0]);
+    assert!(emit_system(sys, Number::F32).is_ok());
+}

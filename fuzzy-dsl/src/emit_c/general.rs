@@ -348,28 +348,10 @@ fn settle(out: &Output, value: &str, number: Number, indent: &str) -> String {
     s
 }
 
-/// Refuse the constructs the C general path does not have yet.
-fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
-    let construct = |what: String| EmitCError::Construct {
-        system: sys.name.clone(),
-        number: number.name(),
-        construct: what,
-    };
-    for (o, out) in sys.outputs.iter().enumerate() {
-        let hedged = |r: &crate::model::Rule| r.consequents.iter().any(|c| c.output == o && !c.hedges.is_empty());
-        if sys.is_tsukamoto(o) && sys.rules.iter().any(hedged) {
-            return Err(construct(format!(
-                "a hedged conclusion on Tsukamoto output `{}` (the hedges apply to the term's degree)",
-                out.var.name
-            )));
-        }
-        if sys.is_inverse_tsukamoto(o) {
-            return Err(construct(format!(
-                "inverse Tsukamoto inference on output `{}` (`weighted_average(inverse_tsukamoto)`)",
-                out.var.name
-            )));
-        }
-    }
+/// Refuse the constructs the C general path does not have yet: none at the moment (every
+/// construct of a checked system is emitted); the place for a new construct's refusal
+/// ([`EmitCError::Construct`]).
+fn check(_sys: &System, _number: Number) -> Result<(), EmitCError> {
     Ok(())
 }
 
@@ -893,11 +875,13 @@ fn output(
         body,
         "/* `{name}`. */\nstatic fz_real out_{name}(const fz_fired *f)\n{{"
     );
-    if sys.is_tsukamoto(o) && !cons.is_empty() {
-        tsukamoto(sys, o, out, &cons, number, used, tables, body);
+    if (sys.is_tsukamoto(o) || (sys.is_inverse_tsukamoto(o) && !any_sugeno)) && !cons.is_empty() {
+        tsukamoto(sys, o, out, &cons, number, used, formulas, tables, body);
         return;
     }
-    let invalid = if ops.defuzzifier.is_sugeno() {
+    let invalid = if sys.is_inverse_tsukamoto(o) {
+        true
+    } else if ops.defuzzifier.is_sugeno() {
         !all_sugeno
     } else {
         any_sugeno
@@ -1057,9 +1041,13 @@ fn output(
     let _ = writeln!(body, "    return fz_finish(has, v, {lo}, {hi}, {default});\n}}\n");
 }
 
-/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree folded with
-/// `kernel::accumulate` over its rules in rule order, in order of first conclusion, then
-/// `kernel::tsukamoto` (the weighted average or sum of the terms' inverses).
+/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree, its rules'
+/// strengths under the conclusions' hedges folded with `kernel::accumulate` in rule order,
+/// in order of first conclusion (`System::term_degrees`), then `kernel::tsukamoto` (the
+/// weighted average or sum of the terms' inverses). An inverse Tsukamoto output
+/// ([`System::is_inverse_tsukamoto`]) the same with `kernel::inverse_tsukamoto`: each
+/// term's membership at its degree (function terms through `fz_formula`, the table then
+/// the function's own).
 #[allow(clippy::too_many_arguments)]
 fn tsukamoto(
     sys: &System,
@@ -1068,17 +1056,31 @@ fn tsukamoto(
     cons: &[(usize, usize, Hedges)],
     number: Number,
     used: &mut BTreeSet<&'static str>,
+    formulas: &mut Formulas,
     tables: &mut String,
     body: &mut String,
 ) {
     let name = &out.var.name;
     let ops = sys.output_ops(o);
     let agg = snorm(ops.aggregation);
-    let tab = format!("OUT_{name}_TERMS");
+    let gated = sys.gated();
+    let inverse = sys.is_inverse_tsukamoto(o);
     let names: Vec<&str> = out.var.terms.iter().map(|t| t.name.as_str()).collect();
-    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
-    let (decl, _) = term_table(&tab, &out.var.terms, number, used, None, tables);
-    tables.push_str(&decl);
+    let local = inverse && out.var.terms.iter().any(|t| t.shape.is_function_membership());
+    let tab = if local {
+        "terms".to_string()
+    } else {
+        format!("OUT_{name}_TERMS")
+    };
+    let fns = if inverse { Some((formulas, o)) } else { None };
+    let (decl, _) = term_table(&tab, &out.var.terms, number, used, fns, tables);
+    if local {
+        let _ = writeln!(body, "    /* The terms of `{name}` ({}). */", names.join(", "));
+        body.push_str(&decl);
+    } else {
+        let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+        tables.push_str(&decl);
+    }
     let mut order: Vec<usize> = Vec::new();
     for &(_, t, _) in cons {
         if !order.contains(&t) {
@@ -1090,19 +1092,21 @@ fn tsukamoto(
         let acc = cons
             .iter()
             .filter(|&&(_, u, _)| u == t)
-            .fold("FZ_C(0)".to_string(), |acc, &(r, _, _)| {
-                format!("fz_accumulate({agg}, {acc}, f->w[{r}])")
+            .fold("FZ_C(0)".to_string(), |acc, &(r, _, ref h)| {
+                format!("fz_accumulate({agg}, {acc}, {})", hedged_strength(r, h, gated))
             });
-        let _ = writeln!(
-            body,
-            "    d = {acc};\n    swz += d * fz_mf_tsukamoto(&{tab}[{t}], d);\n    sw += d;"
-        );
+        let z = if inverse {
+            format!("fz_mf_at(&{tab}[{t}], d)")
+        } else {
+            format!("fz_mf_tsukamoto(&{tab}[{t}], d)")
+        };
+        let _ = writeln!(body, "    d = {acc};\n    swz += d * {z};\n    sw += d;");
     }
-    let result = if ops.defuzzifier == Defuzzifier::WeightedAverage {
-        "swz / sw"
-    } else {
-        "swz"
-    };
+    let average = matches!(
+        ops.defuzzifier,
+        Defuzzifier::WeightedAverage | Defuzzifier::InverseTsukamoto { average: true }
+    );
+    let result = if average { "swz / sw" } else { "swz" };
     let _ = writeln!(
         body,
         "    (void)sw;\n    v = {result};\n    return fz_finite(v) ? v : {};\n}}\n",

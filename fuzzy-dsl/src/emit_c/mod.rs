@@ -666,17 +666,6 @@ mod tests {
     }
 
     #[test]
-    fn a_general_system_without_a_c_form_is_refused_with_its_name() {
-        let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 with defuzzifier = weighted_average(inverse_tsukamoto) { l = triangle(0, 0.2, 0.6)\n h = function(\"x * a\") }\n output t in [0, 1] default 0 with defuzzifier = weighted_average { u = ramp(0, 1) }\n if a is lo then y is very l, t is very u\n if a is hi then y is h }",
-        );
-        let e = emit_system(&sys, Number::F64).unwrap_err();
-        let text = e.to_string();
-        assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
-        assert!(text.contains("inverse Tsukamoto inference on output `y`"), "{text}");
-    }
-
-    #[test]
     fn formulas_read_the_settled_earlier_outputs() {
         let sys = system(
             "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n output z in [0, 1] default 0 with defuzzifier = weighted_average { k = function(\"y / 2\") }\n if a is lo then y is h, z is k }",
@@ -707,6 +696,33 @@ mod tests {
         assert!(
             f.source
                 .contains("fz_activate(FZ_A_HIGHEST, 1u, 0, 0.0, fz_f.w + 1, fz_f.on + 1, 2);"),
+            "{}",
+            f.source
+        );
+    }
+
+    #[test]
+    fn inverse_tsukamoto_and_hedged_tsukamoto_conclusions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 with defuzzifier = weighted_average(inverse_tsukamoto) { l = triangle(0, 0.2, 0.6)\n h = function(\"x * a\") }\n output t in [0, 1] default 0 with defuzzifier = weighted_average { u = ramp(0, 1) }\n if a is lo then y is very l, t is very u\n if a is hi then y is h }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        // Inverse: each term's membership at its degree, the function term's table local.
+        assert!(f.source.contains("swz += d * fz_mf_at(&terms[1], d);"), "{}", f.source);
+        assert!(
+            f.source.contains("{FZ_MF_FN, {0.0, 0.0, 0.0, 0.0}, f->x, 0} /* h */"),
+            "{}",
+            f.source
+        );
+        assert!(
+            f.source
+                .contains("d = fz_accumulate(FZ_S_MAX, FZ_C(0), fz_h_very(f->w[0]));"),
+            "{}",
+            f.source
+        );
+        // Tsukamoto: the hedge on the strength before the degree is folded.
+        assert!(
+            f.source.contains("swz += d * fz_mf_tsukamoto(&OUT_t_TERMS[0], d);"),
             "{}",
             f.source
         );
