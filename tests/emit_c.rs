@@ -202,10 +202,10 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         Number::F64 => vec![Some(1e-12); no],
         Number::F32 => {
             let mut b: Vec<f64> = Vec::with_capacity(no);
-            for o in 0..no {
+            for (o, read) in reads.iter().enumerate() {
                 let w = sys.outputs[o].var.universe.width();
                 let own = f32_factor(sys, o).map_or(w, |k| k * U32 * w + sample_step(sys, o));
-                let read: f64 = reads[o].iter().map(|&j| b[j]).sum();
+                let read: f64 = read.iter().map(|&j| b[j]).sum();
                 b.push(own + read);
             }
             b.into_iter().map(Some).collect()
