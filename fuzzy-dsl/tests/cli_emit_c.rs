@@ -57,14 +57,14 @@ fn cli_writes_the_emitter_files() {
     }
 }
 
-/// A system the C emitter does not cover yet (`functions.fz`'s `function_memberships`: function
-/// terms as membership functions) is refused with a message naming the system, the term and
-/// the construct, and nothing is written.
+/// A system the C emitter does not cover (`functions.fz`'s `functions` in fixed point: it
+/// sets operators per output) is refused with a message naming the system and the construct,
+/// and nothing is written.
 #[test]
 fn cli_refuses_an_unsupported_system_cleanly() {
     let dir = out_dir("emit_c_refused").join("out");
     let out = Command::new(env!("CARGO_BIN_EXE_fz"))
-        .args(["emit", "c"])
+        .args(["emit", "c", "--number", "q15"])
         .arg(root().join("tests/fixtures/functions.fz"))
         .arg("--out")
         .arg(&dir)
@@ -72,10 +72,6 @@ fn cli_refuses_an_unsupported_system_cleanly() {
         .expect("fz runs");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains("system `function_memberships` cannot be emitted as f64"),
-        "{err}"
-    );
-    assert!(err.contains("the function term `near` of `d`"), "{err}");
+    assert!(err.contains("system `functions` sets operators per output"), "{err}");
     assert!(!dir.exists(), "nothing is written when a system is refused");
 }
