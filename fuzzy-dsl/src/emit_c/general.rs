@@ -32,8 +32,13 @@
 //! Chained systems (rules reading outputs: the activation degrees folded before the rules
 //! that read them, in `rule_order`) and Tsukamoto outputs (`Mf::tsukamoto`) are covered.
 //! Function terms are written by [`crate::expr::Expr::c`] in `double` over `<math.h>`
-//! (for `f32` from the widened inputs, then rounded, as `fuzzy!` does). Refused, naming the
-//! construct: `lock_previous`/`lock_range` (state between inferences).
+//! (for `f32` from the widened inputs, then rounded, as `fuzzy!` does): a Sugeno term's
+//! value inline, a membership function's (`Mf::Fn`) as a case of `fz_formula(k, c, x)`, `c`
+//! what the formula reads (the clipped inputs `f->x`); an output with such terms builds its
+//! term table in its function (`FZ_MF_FN` entries pointing at `f->x`), and the smooth path
+//! cuts the universe into `FN_SPLITS` parts and looks for where each function set becomes
+//! positive and crosses its strength, as the kernel. Refused, naming the construct: see
+//! `check`.
 
 use super::{EmitCError, Number};
 use crate::model::*;
@@ -127,7 +132,8 @@ enum { FZ_K_CENTROID, FZ_K_BISECTOR, FZ_K_SMALLEST, FZ_K_LARGEST, FZ_K_MEAN };
 enum { FZ_G_MIDPOINT, FZ_G_LINSPACE };
 enum { FZ_A_FIRST, FZ_A_LAST, FZ_A_HIGHEST, FZ_A_LOWEST, FZ_A_PROPORTIONAL, FZ_A_THRESHOLD };
 /* A term: its shape (FZ_MF_...), parameters in the kernel's order, and for `points` the
- * n (x, membership) pairs. */
+ * n (x, membership) pairs; for a function term (FZ_MF_FN) pts is what its formula reads
+ * (the clipped inputs, then the earlier outputs' values) and n its number in fz_formula. */
 typedef struct { int kind; fz_real p[4]; const fz_real *pts; int n; } fz_mf;
 /* An implied set: the consequent term and its strength (kernel::ImpliedSet). */
 typedef struct { int term; fz_real strength; } fz_set;
@@ -157,6 +163,7 @@ fn at_case(name: &str) -> &'static str {
         "Arc" => "{\n            fz_real r = p[1] - p[0], t = x - p[1];\n            int on = (p[0] < p[1] && p[0] <= x && x <= p[1]) || (p[0] > p[1] && p[1] <= x && x <= p[0]);\n            if (on) v = FZ_SQRT(r * r - t * t) / fz_abs(r);\n            else if ((p[0] < p[1] && x > p[1]) || (p[0] > p[1] && x < p[1])) v = FZ_C(1);\n            else v = FZ_C(0);\n        }",
         "Pts" => "v = fz_points_at(m->pts, m->n, x);",
         "Single" => "v = x == p[0] ? FZ_C(1) : FZ_C(0);",
+        "Fn" => "v = fz_formula(m->n, m->pts, x);",
         _ => "v = FZ_C(0);",
     }
 }
@@ -244,12 +251,21 @@ const SHAPES: &[&str] = &[
     "Arc",
     "Pts",
     "Single",
+    "Fn",
     "None",
 ];
 
-/// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special` over the shapes `used`, as runtime sections.
-fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 4] {
+/// `fz_formula` over the membership formulas `formulas` (in their numbering), then
+/// `fz_mf_at`, `fz_mf_piece`, `fz_mf_special`, `fz_mf_tsukamoto` over the shapes `used`, as
+/// runtime sections.
+fn mf_functions(used: &BTreeSet<&'static str>, formulas: &[String]) -> [(&'static str, String); 5] {
     let mut s = String::new();
+    s.push_str("/* The function terms' formulas as membership functions of x (Mf::Fn): c holds the clipped\n * inputs, then the earlier outputs' values; NaN becomes 0 (Mf::at). */\nstatic fz_real fz_formula(int k, const fz_real *c, fz_real x)\n{\n    fz_real v;\n    (void)c;\n    (void)x;\n    switch (k) {\n");
+    for (k, f) in formulas.iter().enumerate() {
+        let _ = writeln!(s, "    case {k}:\n        v = {f};\n        break;");
+    }
+    s.push_str("    default:\n        v = FZ_C(0);\n        break;\n    }\n    return v != v ? FZ_C(0) : v;\n}\n");
+    let formula = std::mem::take(&mut s);
     s.push_str("/* Membership of x (Mf::at; NaN becomes 0). */\nstatic fz_real fz_mf_at(const fz_mf *m, fz_real x)\n{\n    const fz_real *p = m->p;\n    fz_real v;\n    (void)p;\n    (void)x;\n    switch (m->kind) {\n");
     for n in used {
         let _ = writeln!(s, "    case {}:\n        {}\n        break;", mf_enum(n), at_case(n));
@@ -279,6 +295,7 @@ fn mf_functions(used: &BTreeSet<&'static str>) -> [(&'static str, String); 4] {
     }
     s.push_str("    default:\n        (void)p;\n        (void)w;\n        return FZ_C(0) / FZ_C(0);\n    }\n}\n");
     [
+        ("fz_formula", formula),
         ("fz_mf_at", at),
         ("fz_mf_piece", piece),
         ("fz_mf_special", special),
@@ -331,53 +348,10 @@ fn settle(out: &Output, value: &str, number: Number, indent: &str) -> String {
     s
 }
 
-/// Refuse the constructs the C general path does not have yet.
-fn check(sys: &System, number: Number) -> Result<(), EmitCError> {
-    let construct = |what: String| EmitCError::Construct {
-        system: sys.name.clone(),
-        number: number.name(),
-        construct: what,
-    };
-    if let Some(b) = sys.blocks.iter().find(|b| !b.name.is_empty()) {
-        return Err(construct(format!(
-            "the rule block `{}` (rule blocks with operators of their own)",
-            b.name
-        )));
-    }
-    for (o, out) in sys.outputs.iter().enumerate() {
-        let hedged = |r: &crate::model::Rule| r.consequents.iter().any(|c| c.output == o && !c.hedges.is_empty());
-        if sys.is_tsukamoto(o) && sys.rules.iter().any(hedged) {
-            return Err(construct(format!(
-                "a hedged conclusion on Tsukamoto output `{}` (the hedges apply to the term's degree)",
-                out.var.name
-            )));
-        }
-        if sys.is_inverse_tsukamoto(o) {
-            return Err(construct(format!(
-                "inverse Tsukamoto inference on output `{}` (`weighted_average(inverse_tsukamoto)`)",
-                out.var.name
-            )));
-        }
-        if let Some(&j) = sys.formula_reads(o).first() {
-            return Err(construct(format!(
-                "a function term of `{}` reading the output `{}` (an earlier output's value)",
-                out.var.name, sys.outputs[j].var.name
-            )));
-        }
-    }
-    let vars = sys.inputs.iter().chain(sys.outputs.iter().map(|o| &o.var));
-    for v in vars {
-        if let Some(t) = v
-            .terms
-            .iter()
-            .find(|t| matches!(t.shape, Shape::Function { membership: true, .. }))
-        {
-            return Err(construct(format!(
-                "the function term `{}` of `{}` as a membership function",
-                t.name, v.name
-            )));
-        }
-    }
+/// Refuse the constructs the C general path does not have yet: none at the moment (every
+/// construct of a checked system is emitted); the place for a new construct's refusal
+/// ([`EmitCError::Construct`]).
+fn check(_sys: &System, _number: Number) -> Result<(), EmitCError> {
     Ok(())
 }
 
@@ -407,7 +381,8 @@ fn hedge(h: fuzzy_kernel::Hedge, x: String) -> String {
 }
 
 /// The antecedent as a C expression, folding as the interpreter does.
-fn antecedent(sys: &System, a: &Antecedent) -> String {
+/// `norms`: the AND and OR of the rule's block ([`System::rule_norms`]).
+fn antecedent(sys: &System, a: &Antecedent, norms: (AndOp, OrOp)) -> String {
     match a {
         Antecedent::Is { input, term } => {
             if sys.inputs.get(*input).is_some_and(|v| *term < v.terms.len()) {
@@ -423,17 +398,17 @@ fn antecedent(sys: &System, a: &Antecedent) -> String {
                 "FZ_C(0)".into()
             }
         }
-        Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a)),
-        Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a)),
+        Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a, norms)),
+        Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a, norms)),
         Antecedent::Any { .. } => "FZ_C(1)".into(),
         Antecedent::And(list) => fold(
-            list.iter().map(|p| antecedent(sys, p)),
-            &format!("fz_tnorm({}, ", tnorm(sys.ops.and)),
+            list.iter().map(|p| antecedent(sys, p, norms)),
+            &format!("fz_tnorm({}, ", tnorm(norms.0)),
             "FZ_C(1)",
         ),
         Antecedent::Or(list) => fold(
-            list.iter().map(|p| antecedent(sys, p)),
-            &format!("fz_snorm({}, ", snorm(sys.ops.or)),
+            list.iter().map(|p| antecedent(sys, p, norms)),
+            &format!("fz_snorm({}, ", snorm(norms.1)),
             "FZ_C(0)",
         ),
     }
@@ -476,11 +451,66 @@ fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> String {
     }
 }
 
-/// A table of terms as `fz_mf` initialisers (and the `points` arrays it refers to).
-fn term_table(name: &str, terms: &[Term], number: Number, used: &mut BTreeSet<&'static str>, tables: &mut String) {
+/// The membership formulas of a system's function terms (`fz_formula`'s cases), each a C
+/// expression over `c` (the clipped inputs, then the earlier outputs) and `x`.
+struct Formulas {
+    list: Vec<String>,
+    n_in: usize,
+    number: Number,
+}
+
+impl Formulas {
+    /// The number of `formula` as a membership function reading the first `outputs`
+    /// outputs: in `double` (the interpreter's `Formula::eval`), for `f32` from the widened
+    /// values, then rounded (as `fuzzy!` does).
+    fn add(&mut self, formula: &crate::shapes::Formula, outputs: usize) -> usize {
+        let widen = |v: String| match self.number {
+            Number::F32 => format!("(double){v}"),
+            _ => v,
+        };
+        let mut vars: Vec<String> = (0..self.n_in).map(|i| widen(format!("c[{i}]"))).collect();
+        vars.push(widen("x".into()));
+        vars.extend((0..outputs).map(|j| widen(format!("c[{}]", self.n_in + j))));
+        self.list.push(format!("(fz_real){}", formula.expr.c(&vars)));
+        self.list.len() - 1
+    }
+}
+
+/// A table of terms as `fz_mf` initialisers (the `points` arrays it refers to go to
+/// `tables`): `static const`, or with `fns` (the formulas and how many outputs they may
+/// read) and a function term among `terms`, a local of the output's function whose
+/// function terms read `f->x` (the table is then returned for the function's body).
+fn term_table(
+    name: &str,
+    terms: &[Term],
+    number: Number,
+    used: &mut BTreeSet<&'static str>,
+    fns: Option<(&mut Formulas, usize)>,
+    tables: &mut String,
+) -> (String, bool) {
     let l = |x: f64| lit(x, number);
+    let local = fns.is_some() && terms.iter().any(|t| t.shape.is_function_membership());
+    let mut fns = fns;
     let mut items = Vec::new();
     for (k, t) in terms.iter().enumerate() {
+        if let (
+            Shape::Function {
+                formula,
+                membership: true,
+            },
+            Some((f, outputs)),
+        ) = (&t.shape, fns.as_mut())
+        {
+            used.insert("Fn");
+            let i = f.add(formula, *outputs);
+            items.push(format!(
+                "        {{{}, {{{z}, {z}, {z}, {z}}}, f->x, {i}}} /* {} */",
+                mf_enum("Fn"),
+                t.name,
+                z = l(0.0)
+            ));
+            continue;
+        }
         let m = t.shape.to_mf();
         let (kind, params, n) = m.parts();
         let shape = SHAPES.iter().copied().find(|s| *s == kind).unwrap_or("None");
@@ -500,22 +530,24 @@ fn term_table(name: &str, terms: &[Term], number: Number, used: &mut BTreeSet<&'
             _ => ("0".to_string(), 0),
         };
         items.push(format!(
-            "    {{{}, {{{}}}, {pts}, {np}}} /* {} */",
+            "{}{{{}, {{{}}}, {pts}, {np}}} /* {} */",
+            if local { "        " } else { "    " },
             mf_enum(shape),
             ps.join(", "),
             t.name
         ));
     }
-    let _ = writeln!(
-        tables,
-        "static const fz_mf {name}[{}] = {{\n{}\n}};",
-        terms.len().max(1),
-        if items.is_empty() {
-            format!("    {{FZ_MF_NONE, {{{z}, {z}, {z}, {z}}}, 0, 0}}", z = l(0.0))
-        } else {
-            items.join(",\n")
-        }
-    );
+    let items = if items.is_empty() {
+        format!("    {{FZ_MF_NONE, {{{z}, {z}, {z}, {z}}}, 0, 0}}", z = l(0.0))
+    } else {
+        items.join(",\n")
+    };
+    let n = terms.len().max(1);
+    if local {
+        (format!("    const fz_mf {name}[{n}] = {{\n{items}\n    }};\n"), true)
+    } else {
+        (format!("static const fz_mf {name}[{n}] = {{\n{items}\n}};\n"), false)
+    }
 }
 
 /// The C source of a system on the general path, in `double` or `float`.
@@ -527,7 +559,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     let l = |x: f64| lit(x, number);
     let n = sys.inputs.len();
     let nr = sys.rules.len();
-    let gated = sys.ops.activation != Activation::General;
+    let gated = sys.gated();
     let mut used_shapes = BTreeSet::new();
     let mut tables = String::new();
     let mut tests = BTreeSet::new();
@@ -537,14 +569,21 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     for v in &sys.inputs {
         let names: Vec<&str> = v.terms.iter().map(|t| t.name.as_str()).collect();
         let _ = writeln!(tables, "/* The terms of `{}` ({}). */", v.name, names.join(", "));
-        term_table(
+        let (decl, _) = term_table(
             &format!("IN_{}_TERMS", v.name),
             &v.terms,
             number,
             &mut used_shapes,
+            None,
             &mut tables,
         );
+        tables.push_str(&decl);
     }
+    let mut formulas = Formulas {
+        list: Vec::new(),
+        n_in: n,
+        number,
+    };
 
     // What the outputs need: the clipped inputs, every rule's strength (and choice).
     let mut fire = String::new();
@@ -554,7 +593,14 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     }
     for &(i, t) in &tests {
         let Some(v) = sys.inputs.get(i) else { continue };
-        if t < v.terms.len() {
+        if let Some(Shape::Function { formula, .. }) = v.terms.get(t).map(|t| &t.shape) {
+            // A membership function of the input's value over every clipped input.
+            let k = formulas.add(formula, 0);
+            let _ = writeln!(
+                fire,
+                "    const fz_real mu_{i}_{t} = fz_formula({k}, fz_f.x, fz_f.x[{i}]);"
+            );
+        } else if t < v.terms.len() {
             let _ = writeln!(
                 fire,
                 "    const fz_real mu_{i}_{t} = fz_mf_at(&IN_{}_TERMS[{t}], fz_f.x[{i}]);",
@@ -581,17 +627,23 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
                 });
                 let _ = writeln!(fire, "    const fz_real deg_{o}_{t} = {acc};");
             }
-            let a = antecedent(sys, &sys.rules[r].antecedent);
+            let a = antecedent(sys, &sys.rules[r].antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(sys.rules[r].weight));
         }
     } else {
         for (r, rule) in sys.rules.iter().enumerate() {
-            let a = antecedent(sys, &rule.antecedent);
+            let a = antecedent(sys, &rule.antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
         }
     }
-    if gated {
-        let (m, k, cmp, t) = match sys.ops.activation {
+    if sys.has_blocks() {
+        // Each block's activation method on its rules (the rules of the others fire).
+        for r in 0..nr {
+            let _ = writeln!(fire, "    fz_f.on[{r}] = 1;");
+        }
+    }
+    for (rules, act) in sys.activations().into_iter().filter(|(_, a)| *a != Activation::General) {
+        let (m, k, cmp, t) = match act {
             Activation::First { n, threshold } => ("FZ_A_FIRST", n, 0, threshold),
             Activation::Last { n, threshold } => ("FZ_A_LAST", n, 0, threshold),
             Activation::Highest { n } => ("FZ_A_HIGHEST", n, 0, 0.0),
@@ -610,21 +662,42 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             }
             Activation::General => ("FZ_A_THRESHOLD", 0, 0, 0.0),
         };
-        let _ = writeln!(
-            fire,
-            "    fz_activate({m}, {k}u, {cmp}, {}, fz_f.w, fz_f.on, {nr});",
-            l(t)
-        );
+        let (lo, len) = (rules.start, rules.len());
+        let (w, on) = if lo == 0 {
+            ("fz_f.w".to_string(), "fz_f.on".to_string())
+        } else {
+            (format!("fz_f.w + {lo}"), format!("fz_f.on + {lo}"))
+        };
+        let _ = writeln!(fire, "    fz_activate({m}, {k}u, {cmp}, {}, {w}, {on}, {len});", l(t));
     }
 
     let mut body = String::new();
     for (o, out) in sys.outputs.iter().enumerate() {
-        output(sys, o, out, number, &mut used_shapes, &mut tables, &mut body);
+        output(
+            sys,
+            o,
+            out,
+            number,
+            &mut used_shapes,
+            &mut formulas,
+            &mut tables,
+            &mut body,
+        );
     }
 
     let mut code = String::new();
     code.push_str("/* What the outputs need from the inputs. */\ntypedef struct {\n");
-    let _ = writeln!(code, "    fz_real x[{}]; /* the clipped inputs */", n.max(1));
+    if sys.formulas_read_outputs() {
+        // Outputs are computed in declaration order, each settled before a later formula
+        // reads it (the interpreter's order).
+        let _ = writeln!(
+            code,
+            "    fz_real x[{}]; /* the clipped inputs, then each output's settled value */",
+            n + sys.outputs.len()
+        );
+    } else {
+        let _ = writeln!(code, "    fz_real x[{}]; /* the clipped inputs */", n.max(1));
+    }
     let _ = writeln!(
         code,
         "    fz_real w[{}]; /* every rule's firing strength, weight included, in rule order */",
@@ -678,11 +751,15 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         code.push_str("    fz_f.w[0] = FZ_C(0);\n");
     }
     code.push_str(&fire);
-    for o in &sys.outputs {
+    let read: BTreeSet<usize> = (0..sys.outputs.len()).flat_map(|o| sys.formula_reads(o)).collect();
+    for (j, o) in sys.outputs.iter().enumerate() {
         if settled(o) {
             code.push_str(&settle(o, &format!("out_{}(&fz_f)", o.var.name), number, "    "));
         } else {
             let _ = writeln!(code, "    fz_out->{0} = out_{0}(&fz_f);", o.var.name);
+        }
+        if read.contains(&j) {
+            let _ = writeln!(code, "    fz_f.x[{}] = fz_out->{};", n + j, o.var.name);
         }
     }
     code.push_str("}\n");
@@ -697,7 +774,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 
     // The runtime sections the code needs, in the file's order (the shape functions
     // written for this system go before the defuzzifiers that call them).
-    let mfs = mf_functions(&used_shapes);
+    let mfs = mf_functions(&used_shapes, &formulas.list);
     let mut secs: Vec<(&str, String)> = Vec::new();
     for (sname, stext) in sections() {
         if sname == "fz_aggregate_at" {
@@ -730,9 +807,10 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         .iter()
         .any(|f| runtime.contains(f) || code.contains(f))
         || sys
-            .outputs
+            .inputs
             .iter()
-            .any(|o| o.var.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. })));
+            .chain(sys.outputs.iter().map(|o| &o.var))
+            .any(|v| v.terms.iter().any(|t| matches!(t.shape, Shape::Function { .. })));
     let f = if number == Number::F32 { "f" } else { "" };
 
     let mut src = String::new();
@@ -773,17 +851,19 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 }
 
 /// The tables and function `out_<name>` of one output.
+#[allow(clippy::too_many_arguments)]
 fn output(
     sys: &System,
     o: usize,
     out: &Output,
     number: Number,
     used: &mut BTreeSet<&'static str>,
+    formulas: &mut Formulas,
     tables: &mut String,
     body: &mut String,
 ) {
     let l = |x: f64| lit(x, number);
-    let gated = sys.ops.activation != Activation::General;
+    let gated = sys.gated();
     let name = &out.var.name;
     let default = core_default(out, number);
     let cons = consequents(sys, o);
@@ -795,11 +875,13 @@ fn output(
         body,
         "/* `{name}`. */\nstatic fz_real out_{name}(const fz_fired *f)\n{{"
     );
-    if sys.is_tsukamoto(o) && !cons.is_empty() {
-        tsukamoto(sys, o, out, &cons, number, used, tables, body);
+    if (sys.is_tsukamoto(o) || (sys.is_inverse_tsukamoto(o) && !any_sugeno)) && !cons.is_empty() {
+        tsukamoto(sys, o, out, &cons, number, used, formulas, tables, body);
         return;
     }
-    let invalid = if ops.defuzzifier.is_sugeno() {
+    let invalid = if sys.is_inverse_tsukamoto(o) {
+        true
+    } else if ops.defuzzifier.is_sugeno() {
         !all_sugeno
     } else {
         any_sugeno
@@ -828,6 +910,7 @@ fn output(
                 };
                 let mut vars: Vec<String> = (0..n_in).map(|i| widen(format!("f->x[{i}]"))).collect();
                 vars.push(widen("w".into()));
+                vars.extend((0..o).map(|j| widen(format!("f->x[{}]", n_in + j))));
                 format!("((fz_real){})", formula.expr.c(&vars))
             }
             _ => "(FZ_C(0) / FZ_C(0))".into(),
@@ -878,10 +961,22 @@ fn output(
         return;
     }
     let nt = terms.len();
-    let tab = format!("OUT_{name}_TERMS");
     let names: Vec<&str> = terms.iter().map(|t| t.name.as_str()).collect();
-    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
-    term_table(&tab, terms, number, used, tables);
+    let local = terms.iter().any(|t| t.shape.is_function_membership());
+    // With function terms the table is the function's: their formulas read `f->x`.
+    let tab = if local {
+        "terms".to_string()
+    } else {
+        format!("OUT_{name}_TERMS")
+    };
+    let (decl, _) = term_table(&tab, terms, number, used, Some((formulas, o)), tables);
+    if local {
+        let _ = writeln!(body, "    /* The terms of `{name}` ({}). */", names.join(", "));
+        body.push_str(&decl);
+    } else {
+        let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+        tables.push_str(&decl);
+    }
     let k = if ops.aggregation == Aggregation::Max {
         let _ = writeln!(
             body,
@@ -946,9 +1041,13 @@ fn output(
     let _ = writeln!(body, "    return fz_finish(has, v, {lo}, {hi}, {default});\n}}\n");
 }
 
-/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree folded with
-/// `kernel::accumulate` over its rules in rule order, in order of first conclusion, then
-/// `kernel::tsukamoto` (the weighted average or sum of the terms' inverses).
+/// A Tsukamoto output ([`System::is_tsukamoto`]): each concluded term's degree, its rules'
+/// strengths under the conclusions' hedges folded with `kernel::accumulate` in rule order,
+/// in order of first conclusion (`System::term_degrees`), then `kernel::tsukamoto` (the
+/// weighted average or sum of the terms' inverses). An inverse Tsukamoto output
+/// ([`System::is_inverse_tsukamoto`]) the same with `kernel::inverse_tsukamoto`: each
+/// term's membership at its degree (function terms through `fz_formula`, the table then
+/// the function's own).
 #[allow(clippy::too_many_arguments)]
 fn tsukamoto(
     sys: &System,
@@ -957,16 +1056,31 @@ fn tsukamoto(
     cons: &[(usize, usize, Hedges)],
     number: Number,
     used: &mut BTreeSet<&'static str>,
+    formulas: &mut Formulas,
     tables: &mut String,
     body: &mut String,
 ) {
     let name = &out.var.name;
     let ops = sys.output_ops(o);
     let agg = snorm(ops.aggregation);
-    let tab = format!("OUT_{name}_TERMS");
+    let gated = sys.gated();
+    let inverse = sys.is_inverse_tsukamoto(o);
     let names: Vec<&str> = out.var.terms.iter().map(|t| t.name.as_str()).collect();
-    let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
-    term_table(&tab, &out.var.terms, number, used, tables);
+    let local = inverse && out.var.terms.iter().any(|t| t.shape.is_function_membership());
+    let tab = if local {
+        "terms".to_string()
+    } else {
+        format!("OUT_{name}_TERMS")
+    };
+    let fns = if inverse { Some((formulas, o)) } else { None };
+    let (decl, _) = term_table(&tab, &out.var.terms, number, used, fns, tables);
+    if local {
+        let _ = writeln!(body, "    /* The terms of `{name}` ({}). */", names.join(", "));
+        body.push_str(&decl);
+    } else {
+        let _ = writeln!(tables, "/* The terms of `{name}` ({}). */", names.join(", "));
+        tables.push_str(&decl);
+    }
     let mut order: Vec<usize> = Vec::new();
     for &(_, t, _) in cons {
         if !order.contains(&t) {
@@ -978,19 +1092,21 @@ fn tsukamoto(
         let acc = cons
             .iter()
             .filter(|&&(_, u, _)| u == t)
-            .fold("FZ_C(0)".to_string(), |acc, &(r, _, _)| {
-                format!("fz_accumulate({agg}, {acc}, f->w[{r}])")
+            .fold("FZ_C(0)".to_string(), |acc, &(r, _, ref h)| {
+                format!("fz_accumulate({agg}, {acc}, {})", hedged_strength(r, h, gated))
             });
-        let _ = writeln!(
-            body,
-            "    d = {acc};\n    swz += d * fz_mf_tsukamoto(&{tab}[{t}], d);\n    sw += d;"
-        );
+        let z = if inverse {
+            format!("fz_mf_at(&{tab}[{t}], d)")
+        } else {
+            format!("fz_mf_tsukamoto(&{tab}[{t}], d)")
+        };
+        let _ = writeln!(body, "    d = {acc};\n    swz += d * {z};\n    sw += d;");
     }
-    let result = if ops.defuzzifier == Defuzzifier::WeightedAverage {
-        "swz / sw"
-    } else {
-        "swz"
-    };
+    let average = matches!(
+        ops.defuzzifier,
+        Defuzzifier::WeightedAverage | Defuzzifier::InverseTsukamoto { average: true }
+    );
+    let result = if average { "swz / sw" } else { "swz" };
     let _ = writeln!(
         body,
         "    (void)sw;\n    v = {result};\n    return fz_finite(v) ? v : {};\n}}\n",

@@ -666,17 +666,95 @@ mod tests {
     }
 
     #[test]
-    fn a_general_system_without_a_c_form_is_refused_with_its_name() {
+    fn formulas_read_the_settled_earlier_outputs() {
         let sys = system(
-            "system s { input a in [0, 1] { lo = function(\"1 - x\")\n hi = ramp(0, 1) }\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is h }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n output z in [0, 1] default 0 with defuzzifier = weighted_average { k = function(\"y / 2\") }\n if a is lo then y is h, z is k }",
         );
-        let e = emit_system(&sys, Number::F64).unwrap_err();
-        let text = e.to_string();
-        assert!(text.contains("system `s` cannot be emitted as f64"), "{text}");
+        let f = emit_system(&sys, Number::F64).unwrap();
         assert!(
-            text.contains("the function term `lo` of `a` as a membership function"),
-            "{text}"
+            f.source
+                .contains("    fz_f.x[1] = fz_out->y;\n    fz_out->z = out_z(&fz_f);"),
+            "{}",
+            f.source
         );
+        assert!(f.source.contains("((fz_real)(f->x[1] / 2.0))"), "{}", f.source);
+    }
+
+    #[test]
+    fn rule_blocks_have_their_own_norms_and_activation() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is lo then y is l\n rules b with and = product, activation = highest(1) { if a is lo and a is hi then y is h\n if a is hi then y is l } }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        assert!(
+            f.source
+                .contains("fz_f.w[1] = fz_tnorm(FZ_T_PRODUCT, mu_0_0, mu_0_1) * 1.0;"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("fz_f.on[0] = 1;"), "{}", f.source);
+        assert!(
+            f.source
+                .contains("fz_activate(FZ_A_HIGHEST, 1u, 0, 0.0, fz_f.w + 1, fz_f.on + 1, 2);"),
+            "{}",
+            f.source
+        );
+    }
+
+    #[test]
+    fn inverse_tsukamoto_and_hedged_tsukamoto_conclusions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 with defuzzifier = weighted_average(inverse_tsukamoto) { l = triangle(0, 0.2, 0.6)\n h = function(\"x * a\") }\n output t in [0, 1] default 0 with defuzzifier = weighted_average { u = ramp(0, 1) }\n if a is lo then y is very l, t is very u\n if a is hi then y is h }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        // Inverse: each term's membership at its degree, the function term's table local.
+        assert!(f.source.contains("swz += d * fz_mf_at(&terms[1], d);"), "{}", f.source);
+        assert!(
+            f.source.contains("{FZ_MF_FN, {0.0, 0.0, 0.0, 0.0}, f->x, 0} /* h */"),
+            "{}",
+            f.source
+        );
+        assert!(
+            f.source
+                .contains("d = fz_accumulate(FZ_S_MAX, FZ_C(0), fz_h_very(f->w[0]));"),
+            "{}",
+            f.source
+        );
+        // Tsukamoto: the hedge on the strength before the degree is folded.
+        assert!(
+            f.source.contains("swz += d * fz_mf_tsukamoto(&OUT_t_TERMS[0], d);"),
+            "{}",
+            f.source
+        );
+    }
+
+    #[test]
+    fn function_terms_as_memberships_call_their_formulas() {
+        let sys = system(
+            "system s { input a in [0, 1] { lo = function(\"1 - x\")\n hi = ramp(0, 1) }\n output y in [0, 1] default 0 { l = function(\"x * a\")\n h = ramp(0, 1) }\n if a is lo then y is l\n if a is hi then y is h }",
+        );
+        let f = emit_system(&sys, Number::F32).unwrap();
+        // The input's term at its value, the output's in a table of the function's own
+        // (its formula reads the inputs), through the smooth path.
+        assert!(
+            f.source
+                .contains("const fz_real mu_0_0 = fz_formula(0, fz_f.x, fz_f.x[0]);"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("v = (fz_real)(1.0 - (double)x);"), "{}", f.source);
+        assert!(
+            f.source.contains("v = (fz_real)((double)x * (double)c[0]);"),
+            "{}",
+            f.source
+        );
+        assert!(
+            f.source
+                .contains("{FZ_MF_FN, {0.0f, 0.0f, 0.0f, 0.0f}, f->x, 1} /* l */"),
+            "{}",
+            f.source
+        );
+        assert!(f.source.contains("fz_smooth(terms, 2,"), "{}", f.source);
     }
 
     #[test]
