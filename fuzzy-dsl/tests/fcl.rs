@@ -43,6 +43,10 @@ fn strip_spans(m: &Model) -> String {
         }
         s.rules.iter_mut().for_each(|r| r.span = zero);
         s.tables.iter_mut().for_each(|t| t.span = zero);
+        for b in &mut s.blocks {
+            b.span = zero;
+            b.disabled_rules.iter_mut().for_each(|r| r.span = zero);
+        }
     }
     format!("{m:?}")
 }
@@ -337,11 +341,6 @@ fn other_refusals_are_located() {
         ("TERM cheap    := (0, 0) (5, 1) (10, 0);", "TERM cheap := blob 1 2;", "the shape `blob` is not supported"),
         ("END_VAR\n\nFUZZIFY", "END_VAR\nVAR x : REAL; END_VAR\nFUZZIFY", "local variables"),
         ("THEN tip IS generous;", "THEN tip IS generous WITH 0.5, tip IS cheap WITH 0.4;", "different weights"),
-        (
-            "END_RULEBLOCK",
-            "END_RULEBLOCK\nRULEBLOCK No2\n    AND : PROD;\n    RULE 4 : IF food IS rancid THEN tip IS average;\nEND_RULEBLOCK",
-            "rule blocks with different `AND` operators are not supported",
-        ),
         ("METHOD : COG;", "METHOD : COG;\n    ACCU : BSUM;", "different accumulation methods"),
         ("FUZZIFY food", "FUZZIFY fod", "`FUZZIFY fod` names an undeclared variable"),
     ];
@@ -507,8 +506,157 @@ fn fixtures_round_trip_through_export() {
         let m = fcl(name, &data(name));
         let text = export(&m, Format::Fcl).unwrap();
         let again = fcl(name, &text);
-        assert_eq!(strip_spans(&m), strip_spans(&again), "{name}:\n{text}");
+        assert_eq!(strip_spans(&acts_written(&m)), strip_spans(&again), "{name}:\n{text}");
     }
+}
+
+/// `m` with every rule block's implication set as the FCL export writes it: `ACT` on every
+/// block concluding about Mamdani outputs (their implication), which reads back as set.
+fn acts_written(m: &Model) -> Model {
+    let mut m = m.clone();
+    for s in &mut m.systems {
+        let sys = s.clone();
+        for b in &mut s.blocks {
+            let rules = if b.enabled {
+                sys.rules.get(b.rules.clone()).unwrap_or(&[])
+            } else {
+                &b.disabled_rules[..]
+            };
+            let imp = rules
+                .iter()
+                .flat_map(|r| &r.consequents)
+                .find(|c| !sys.outputs[c.output].is_sugeno())
+                .map(|c| sys.output_ops(c.output).implication);
+            b.implication = b.implication.or(imp);
+        }
+    }
+    m
+}
+
+fn reference_rows(name: &str) -> Vec<Vec<f64>> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite");
+    let csv = std::fs::read_to_string(dir.join(name)).unwrap();
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect()
+}
+
+/// Several RULEBLOCKs, each a rule block of its own (`rules NAME with ...`): AND, OR and
+/// ACT per block, a block without ACT about a Sugeno output, a disabled block
+/// (`ENABLED : FALSE`), a Mamdani output two blocks conclude. Reference values: pyfuzzylite
+/// 8.0.6 on C++ fuzzylite 6's FLL export of the file (`tests/data/fuzzylite/
+/// fcl_rule_blocks.fll`, centroids on 10⁶ samples, `tools/fuzzylite_reference.py`), 281
+/// points. The export writes one RULEBLOCK per block and reads back to the same model and
+/// values.
+#[test]
+fn several_rule_blocks_keep_their_operators_and_match_pyfuzzylite() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzzylite");
+    let text = std::fs::read_to_string(dir.join("fcl_rule_blocks.fcl")).unwrap();
+    let m = fcl("fcl_rule_blocks.fcl", &text);
+    let s = &m.systems[0];
+    let names: Vec<&str> = s.blocks.iter().map(|b| b.name.as_str()).collect();
+    assert_eq!(names, ["cruise", "braking", "spare", "gentle"]);
+    let [cruise, braking, spare, gentle] = [0, 1, 2, 3].map(|k| &s.blocks[k]);
+    assert_eq!((cruise.and, cruise.or), (AndOp::Min, OrOp::Max));
+    assert_eq!((braking.and, braking.or), (AndOp::Product, OrOp::ProbSum));
+    assert_eq!((gentle.and, gentle.or), (AndOp::EinsteinProduct, OrOp::EinsteinSum));
+    assert_eq!(braking.implication, Some(Implication::Min));
+    assert_eq!(gentle.implication, None, "no ACT: the block sets no implication");
+    assert!(!spare.enabled && spare.disabled_rules.len() == 1 && spare.rules.is_empty());
+    assert_eq!(s.rules.len(), 8);
+    let check = |s: &System, what: &str| {
+        let mut worst = 0.0f64;
+        let rows = reference_rows("fcl_rule_blocks.expected.csv");
+        for v in &rows {
+            let got = evaluate(s, &v[..2]).unwrap();
+            for (o, out) in s.outputs.iter().enumerate() {
+                let range = out.var.universe.hi - out.var.universe.lo;
+                let d = (got[o] - v[2 + o]).abs() / range;
+                worst = worst.max(d);
+                assert!(d <= 1e-9, "{what} at {:?}: `{}` is {} in fz, {} in pyfuzzylite", &v[..2], out.var.name, got[o], v[2 + o]);
+            }
+        }
+        assert_eq!(rows.len(), 281);
+        eprintln!("fcl_rule_blocks ({what}): worst difference {worst:.1e} of the range");
+    };
+    check(s, "imported");
+    let out = export(&m, Format::Fcl).unwrap();
+    for want in [
+        "RULEBLOCK cruise\n    AND : MIN;\n    OR : MAX;\n    ACT : MIN;",
+        "RULEBLOCK braking\n    AND : PROD;\n    OR : ASUM;\n    ACT : MIN;",
+        "RULEBLOCK spare\n    ENABLED : FALSE;\n",
+        "RULEBLOCK gentle\n    AND : EPROD;\n    OR : ESUM;\n\n",
+        "METHOD : COG;\n    ACCU : MAX;",
+        "METHOD : COGS;\n    DEFAULT := 5;",
+    ] {
+        assert!(out.contains(want), "{want}\n{out}");
+    }
+    let again = fcl("again.fcl", &out);
+    assert_eq!(strip_spans(&acts_written(&m)), strip_spans(&again), "{out}");
+    check(&again.systems[0], "exported and read back");
+}
+
+/// `.fz` → `.fcl` → `.fz`: a system with named rule blocks of different operators, a
+/// disabled block, rules outside any block, and outputs with their own methods and
+/// accumulations gives the same values; what FCL cannot express is refused by name.
+#[test]
+fn fz_rule_blocks_round_trip_through_fcl() {
+    let src = "system hybrid {
+        input a in [0, 10] = triangles(lo, mid, hi)
+        input b in [0, 10] = triangles(lo, mid, hi)
+        output y in [0, 1] default 0 with aggregation = probor {
+            small = triangle(0, 0, 0.6)
+            big = triangle(0.4, 1, 1)
+        }
+        output z in [0, 100] default 50 with defuzzifier = weighted_average {
+            low = singleton(10)
+            high = singleton(90)
+        }
+        output w in [0, 1] default 0 with defuzzifier = bisector {
+            small = triangle(0, 0, 0.6)
+            big = triangle(0.4, 1, 1)
+        }
+        if a is lo then y is small
+        rules sharp with and = product, or = probor, implication = product {
+            if a is hi and b is hi then y is big, w is big
+            if a is mid or b is lo then z is high with 0.7
+        }
+        rules soft with and = einstein_product, or = bounded_sum {
+            if a is lo and b is not hi then z is low, w is small
+            if b is mid then y is big with 0.5
+        }
+        rules off disabled {
+            if b is hi then w is small
+        }
+    }";
+    let m = fz(src);
+    let text = export(&m, Format::Fcl).unwrap();
+    // `sharp` implies `y` and `w` with the product: so does the block of the other rules.
+    assert!(text.contains("RULEBLOCK rules\n    AND : MIN;\n    OR : MAX;\n    ACT : PROD;"), "{text}");
+    assert!(text.contains("RULEBLOCK off\n    ENABLED : FALSE;"), "{text}");
+    assert!(text.contains("METHOD : COA;\n    ACCU : MAX;"), "{text}");
+    assert!(text.contains("METHOD : COG;\n    ACCU : ASUM;"), "{text}");
+    let back = fcl("hybrid.fcl", &text);
+    let again = fz(&fuzzy_dsl::show::model_text(&back));
+    let (a, b) = (&m.systems[0], &again.systems[0]);
+    let names = |s: &System| s.blocks.iter().map(|b| (b.name.clone(), b.and, b.or, b.enabled)).collect::<Vec<_>>();
+    assert_eq!(names(b)[1..], names(a)[1..]);
+    assert_eq!(b.blocks[0].name, "rules", "the rules outside any block: `RULEBLOCK rules`");
+    let n = 20;
+    for i in 0..=n {
+        for j in 0..=n {
+            let x = [10.0 * i as f64 / n as f64, 10.0 * j as f64 / n as f64];
+            assert_eq!(evaluate(a, &x).unwrap(), evaluate(b, &x).unwrap(), "at {x:?}");
+        }
+    }
+    // FCL fires every rule of a block: another activation method is refused by name.
+    let gated = src.replace("rules soft with", "rules soft with activation = highest(1),");
+    let e = export(&fz(&gated), Format::Fcl).unwrap_err().to_string();
+    assert!(e.contains("the activation method `highest(1)` of rule block `soft`"), "{e}");
+    let unbounded = src.replace("or = bounded_sum", "or = sum");
+    let e = export(&fz(&unbounded), Format::Fcl).unwrap_err().to_string();
+    assert!(e.contains("`or = sum` of rule block `soft`"), "{e}");
 }
 
 #[test]

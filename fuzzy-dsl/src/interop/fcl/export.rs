@@ -60,10 +60,10 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
-    if let Some(flat) = s.merged_blocks().map_err(refuse)? {
-        return system_fcl(&flat);
-    }
+    // Named rule blocks: one RULEBLOCK each (fuzzylite's FCL), see `blocks_fcl`.
+    let named = s.has_blocks();
     let names = std::iter::once(&s.name)
+        .chain(s.blocks.iter().map(|b| &b.name))
         .chain(s.inputs.iter().map(|v| &v.name))
         .chain(s.outputs.iter().map(|o| &o.var.name))
         .chain(s.inputs.iter().flat_map(|v| v.terms.iter().map(|t| &t.name)))
@@ -73,7 +73,8 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
         }
     }
-    if let Some(r) = s.rules.iter().find(|r| !r.antecedent.output_reads().is_empty()) {
+    let every_rule = || s.rules.iter().chain(s.blocks.iter().flat_map(|b| &b.disabled_rules));
+    if let Some(r) = every_rule().find(|r| !r.antecedent.output_reads().is_empty()) {
         return Err(refuse(format!(
             "the rule `{}` (it reads an output; this exporter writes rules on inputs only)",
             crate::show::rule_text(s, r)
@@ -105,6 +106,18 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             },
             ..out.ops
         };
+        // With named blocks, each output's METHOD and ACCU are in its DEFUZZIFY block, and
+        // its implication is its blocks' ACT (checked in `blocks_fcl`).
+        let ops = if named {
+            OutputOps {
+                aggregation: None,
+                defuzzifier: None,
+                implication: None,
+                ..ops
+            }
+        } else {
+            ops
+        };
         ops != OutputOps::default()
     };
     if let Some((_, o)) = s.outputs.iter().enumerate().find(|&(i, o)| other_own(i, o)) {
@@ -113,7 +126,7 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             o.var.name
         )));
     }
-    if let Some(r) = s.rules.iter().find(|r| r.has_hedges()) {
+    if let Some(r) = every_rule().find(|r| r.has_hedges()) {
         return Err(refuse(format!(
             "the hedges of `{}` (IEC 61131-7 has none; .fll has them)",
             crate::show::rule_text(s, r)
@@ -121,27 +134,37 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
     }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
-    if ops.activation != Activation::General {
+    if let Some(b) = s.blocks.iter().find(|b| b.activation != Activation::General) {
+        return Err(refuse(format!(
+            "the activation method `{}` of rule block `{}` (FCL fires every rule of a block, as fuzzylite's FclImporter reads it; .fll has activation methods)",
+            crate::norms::activation_text(b.activation).0,
+            block_name(s, b)
+        )));
+    }
+    if !named && ops.activation != Activation::General {
         return Err(refuse(format!(
             "`activation = {}` (IEC 61131-7 fires every rule; .fll has it)",
             crate::norms::activation_text(ops.activation).0
         )));
     }
-    let method = match ops.defuzzifier {
-        Defuzzifier::Centroid(None) => "COG",
-        Defuzzifier::Bisector(None) => "COA",
-        Defuzzifier::SmallestOfMaximum(None) => "LM",
-        Defuzzifier::LargestOfMaximum(None) => "RM",
-        Defuzzifier::MeanOfMaximum(None) => "MM",
-        Defuzzifier::WeightedAverage => "COGS",
-        Defuzzifier::WeightedSum => return Err(refuse("the weighted-sum defuzzifier".into())),
-        d => {
-            return Err(refuse(format!(
-                "the sampled defuzzifier `{}` (FCL fixes no sample count)",
-                crate::show::defuzzifier_text(d)
-            )))
-        }
+    let method_of = |d: Defuzzifier| {
+        Ok(match d {
+            Defuzzifier::Centroid(None) => "COG",
+            Defuzzifier::Bisector(None) => "COA",
+            Defuzzifier::SmallestOfMaximum(None) => "LM",
+            Defuzzifier::LargestOfMaximum(None) => "RM",
+            Defuzzifier::MeanOfMaximum(None) => "MM",
+            Defuzzifier::WeightedAverage => "COGS",
+            Defuzzifier::WeightedSum => return Err(refuse("the weighted-sum defuzzifier".into())),
+            d => {
+                return Err(refuse(format!(
+                    "the sampled defuzzifier `{}` (FCL fixes no sample count)",
+                    crate::show::defuzzifier_text(d)
+                )))
+            }
+        })
     };
+    let method = method_of(ops.defuzzifier)?;
     let mut out = format!("FUNCTION_BLOCK {}\n\n", s.name);
     out.push_str("VAR_INPUT\n");
     for v in &s.inputs {
@@ -173,6 +196,26 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
     for (i, o) in s.outputs.iter().enumerate() {
         let _ = write!(out, "\nDEFUZZIFY {}\n", o.var.name);
         variable_fcl(&mut out, &o.var, &refuse)?;
+        if named {
+            // As fuzzylite's FclExporter: each output's METHOD and ACCU in its DEFUZZIFY
+            // block; a Sugeno output without an aggregation of its own gets none (the
+            // activations add up: the plain weighted average).
+            let own = s.output_ops(i);
+            let _ = writeln!(out, "    METHOD : {};", method_of(own.defuzzifier)?);
+            let accu = if o.is_sugeno() {
+                own_accu(i)
+            } else {
+                Some(own.aggregation)
+            };
+            if let Some(a) = accu {
+                // fuzzylite's word for the algebraic sum (its FclImporter has no PROBOR).
+                let word = if a == Aggregation::ProbSum { "ASUM" } else { accu_word(a) };
+                let _ = writeln!(out, "    ACCU : {word};");
+            }
+            let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
+            out.push_str("END_DEFUZZIFY\n");
+            continue;
+        }
         let _ = writeln!(out, "    METHOD : {method};");
         // With some output's own ACCU, every output's is in its block (NSUM: the sum).
         if grouping {
@@ -180,6 +223,11 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         }
         let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
         out.push_str("END_DEFUZZIFY\n");
+    }
+    if named {
+        blocks_fcl(s, &mut out).map_err(refuse)?;
+        out.push_str("\nEND_FUNCTION_BLOCK\n");
+        return Ok(out);
     }
     let and = super::tnorm_word(ops.and);
     let or = super::snorm_word(ops.or).ok_or_else(|| {
@@ -198,16 +246,23 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         out,
         "\nRULEBLOCK rules\n    AND : {and};\n    OR : {or};\n    ACT : {act};\n{accu}\n"
     );
-    for (i, r) in s.rules.iter().enumerate() {
+    rules_fcl(s, &s.rules, &mut out).map_err(refuse)?;
+    out.push_str("END_RULEBLOCK\n\nEND_FUNCTION_BLOCK\n");
+    Ok(out)
+}
+
+/// The `RULE` lines of `rules`, numbered from 1.
+fn rules_fcl(s: &System, rules: &[Rule], out: &mut String) -> Result<(), String> {
+    for (i, r) in rules.iter().enumerate() {
         let cond = condition_fcl(&r.antecedent, &s.inputs, true);
         // FCL parenthesises an AND inside an OR, which `.fz` need not: the print can nest
         // deeper than its source, and past the limit no importer reads it back.
         if crate::limits::check_nesting(&format!("IF {cond} THEN"), crate::limits::Syntax::Fcl).is_err() {
-            return Err(refuse(format!(
+            return Err(format!(
                 "rule {}: as FCL its condition nests deeper than the limit of {} levels",
                 i + 1,
                 crate::limits::MAX_NESTING
-            )));
+            ));
         }
         let cons: Vec<String> = r
             .consequents
@@ -224,8 +279,71 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         };
         let _ = writeln!(out, "    RULE {} : IF {cond} THEN {}{weight};", i + 1, cons.join(", "));
     }
-    out.push_str("END_RULEBLOCK\n\nEND_FUNCTION_BLOCK\n");
-    Ok(out)
+    Ok(())
+}
+
+/// A block's FCL name: its own, or for the rules outside any block the first of `rules`,
+/// `rules_`, ... no block takes.
+fn block_name<'s>(s: &'s System, b: &'s RuleBlock) -> &'s str {
+    if !b.name.is_empty() {
+        return &b.name;
+    }
+    let taken = |n: &str| s.blocks.iter().any(|b| b.name == n);
+    ["rules", "rules_", "rules__"]
+        .into_iter()
+        .find(|n| !taken(n))
+        .unwrap_or("rules___")
+}
+
+/// One `RULEBLOCK` per rule block, as fuzzylite's FclExporter writes them: its name, `AND`,
+/// `OR`, `ACT` (the block's implication, else that of the Mamdani outputs it concludes
+/// about, which must agree; none for a block about Sugeno outputs only), `ENABLED : FALSE`
+/// for a disabled block (fuzzylite's FclImporter reads it), and its rules. The
+/// accumulation is each output's (`ACCU` in its DEFUZZIFY block).
+fn blocks_fcl(s: &System, out: &mut String) -> Result<(), String> {
+    for b in &s.blocks {
+        let name = block_name(s, b);
+        let rules: &[Rule] = if b.enabled {
+            s.rules.get(b.rules.clone()).unwrap_or(&[])
+        } else {
+            &b.disabled_rules
+        };
+        let mut imps = rules
+            .iter()
+            .flat_map(|r| r.consequents.iter())
+            .filter(|c| !s.outputs[c.output].is_sugeno())
+            .map(|c| s.output_ops(c.output).implication);
+        let act = match b.implication {
+            Some(i) => Some(i),
+            None => {
+                let first = imps.next();
+                if imps.any(|i| Some(i) != first) {
+                    return Err(format!(
+                        "the rule block `{name}` (its outputs have different implications; FCL sets one ACT per rule block)"
+                    ));
+                }
+                first
+            }
+        };
+        let or = super::snorm_word(b.or).ok_or_else(|| {
+            format!(
+                "`or = {}` of rule block `{name}` (FCL's OR has no unbounded sum)",
+                crate::norms::snorm(b.or).fz
+            )
+        })?;
+        let _ = write!(out, "\nRULEBLOCK {name}\n");
+        if !b.enabled {
+            out.push_str("    ENABLED : FALSE;\n");
+        }
+        let _ = writeln!(out, "    AND : {};\n    OR : {or};", super::tnorm_word(b.and));
+        if let Some(i) = act {
+            let _ = writeln!(out, "    ACT : {};", super::tnorm_word(i));
+        }
+        out.push('\n');
+        rules_fcl(s, rules, out)?;
+        out.push_str("END_RULEBLOCK\n");
+    }
+    Ok(())
 }
 
 /// Whether some rule concludes the same (output, term) as an earlier one.

@@ -169,6 +169,10 @@ struct RuleBlock {
     or: Option<Ident>,
     act: Option<Ident>,
     accu: Option<Ident>,
+    /// `ENABLED : FALSE;`: where `FALSE` is written.
+    disabled: Option<Span>,
+    /// The `RULEBLOCK` keyword.
+    span: Span,
     rules: Vec<ast::RuleDecl>,
 }
 
@@ -353,10 +357,27 @@ impl Block {
     }
 
     fn rule_block(&mut self, p: P) -> RuleBlock {
-        let mut rb = RuleBlock::default();
+        let mut rb = RuleBlock {
+            span: keyword_span(&p),
+            ..RuleBlock::default()
+        };
         for c in children(p) {
             match c.as_rule() {
                 Rule::ident => rb.name = Some(ident(&c)),
+                Rule::enabled_def => {
+                    if let Some(n) = children(c).next() {
+                        if n.as_str().eq_ignore_ascii_case("FALSE") {
+                            rb.disabled = Some(span(&n));
+                        } else if !n.as_str().eq_ignore_ascii_case("TRUE") {
+                            self.error(
+                                format!("`ENABLED : {}` is not a boolean", n.as_str()),
+                                span(&n),
+                                "expected TRUE or FALSE",
+                                "write `ENABLED : TRUE;` or `ENABLED : FALSE;` (a disabled rule block is kept, never evaluated)",
+                            );
+                        }
+                    }
+                }
                 Rule::operator_def => {
                     let mut it = children(c);
                     let (Some(key), Some(val)) = (it.next(), it.next()) else {
@@ -490,14 +511,48 @@ impl Block {
             }
         }
         let rule_blocks = std::mem::take(&mut self.rule_blocks);
-        self.operators(&rule_blocks, &defuzzify, name.span, &mut items);
+        // Several rule blocks (or a disabled one): each stays a block of its own, with its
+        // AND, OR and ACT, as fuzzylite's FclImporter reads them.
+        let named = rule_blocks.len() > 1 || rule_blocks.iter().any(|b| b.disabled.is_some());
+        let block_settings = self.operators(&rule_blocks, &defuzzify, name.span, named, &mut items);
         for (output, item) in std::mem::take(&mut self.per_output) {
             if let (Some(v), Item::Setting(s)) = (super::super::output_decl(&mut items, &output), item) {
                 v.settings.push(s);
             }
         }
-        for rb in rule_blocks {
-            items.extend(rb.rules.into_iter().map(Item::Rule));
+        if named {
+            let mut names: Vec<String> = Vec::new();
+            for (k, (rb, settings)) in rule_blocks.into_iter().zip(block_settings).enumerate() {
+                let at = rb.name.as_ref().map_or(rb.span, |n| n.span);
+                let mut block_name = match &rb.name {
+                    Some(n) if !crate::keywords::is_fz(&n.name) => n.name.clone(),
+                    _ => format!("block{}", k + 1),
+                };
+                while names.contains(&block_name) {
+                    block_name.push('_');
+                }
+                names.push(block_name.clone());
+                items.push(Item::Block(ast::BlockDecl {
+                    name: Ident {
+                        name: block_name,
+                        span: at,
+                    },
+                    disabled: rb.disabled,
+                    settings: settings
+                        .into_iter()
+                        .filter_map(|i| match i {
+                            Item::Setting(s) => Some(s),
+                            _ => None,
+                        })
+                        .collect(),
+                    items: rb.rules.into_iter().map(Item::Rule).collect(),
+                    span: at,
+                }));
+            }
+        } else {
+            for rb in rule_blocks {
+                items.extend(rb.rules.into_iter().map(Item::Rule));
+            }
         }
         ast::SystemDecl {
             name,
@@ -657,7 +712,17 @@ impl Block {
     /// their `ACT` (one system implication when the blocks agree on the Mamdani outputs
     /// they conclude, else each output's own), and each output's method and accumulation.
     /// `items` holds the variables already; settings of one output go into its declaration.
-    fn operators(&mut self, blocks: &[RuleBlock], outs: &[VarBlock], at: Span, items: &mut Vec<Item>) {
+    /// With `named` blocks, each block keeps its own `AND`, `OR` and `ACT`: they are
+    /// returned, one list of settings per block, and the system gets none of them.
+    fn operators(
+        &mut self,
+        blocks: &[RuleBlock],
+        outs: &[VarBlock],
+        at: Span,
+        named: bool,
+        items: &mut Vec<Item>,
+    ) -> Vec<Vec<Item>> {
+        let mut per_block = Vec::new();
         // (fz key, value, span) per block, effective values with duals and defaults applied.
         let mut chosen: Vec<(&'static str, &'static str, Span, String)> = Vec::new();
         let mut block_accu: Option<(Ident, &'static str)> = None;
@@ -699,7 +764,14 @@ impl Block {
                     "OR",
                 ),
             ];
-            for (key, value, span, fcl) in entries {
+            if named {
+                let mut own: Vec<Item> = entries.iter().map(|e| setting(e.0, e.1, e.2)).collect();
+                if let (Some(v), Some(id)) = (act, &rb.act) {
+                    own.push(setting("implication", v, id.span));
+                }
+                per_block.push(own);
+            }
+            for (key, value, span, fcl) in entries.into_iter().filter(|_| !named) {
                 match chosen.iter().find(|c| c.0 == key) {
                     Some(first) if first.1 != value => {
                         let (first_value, first_fcl) = (first.1, first.3.clone());
@@ -735,11 +807,13 @@ impl Block {
         for (key, value, span, _) in &chosen {
             items.push(setting(key, value, *span));
         }
-        if !chosen.iter().any(|c| c.0 == "and") {
+        if !named && !chosen.iter().any(|c| c.0 == "and") {
             items.push(setting("and", "min", at));
             items.push(setting("or", "max", at));
         }
-        self.implications(&acts, blocks, at, items);
+        if !named {
+            self.implications(&acts, blocks, at, items);
+        }
         self.accumulations(outs, &weighted_outputs, block_accu, blocks, items);
         // One system setting when every output's METHOD agrees, else each output's own
         // (`output y ... with defuzzifier = ...`).
@@ -763,6 +837,7 @@ impl Block {
                     .map(|(name, span, d)| (name, setting("defuzzifier", d, span))),
             );
         }
+        per_block
     }
 
     /// The implication: one system setting when every rule block concluding about Mamdani

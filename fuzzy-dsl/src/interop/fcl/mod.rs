@@ -26,9 +26,10 @@
 //! | `ACT : MIN / PROD;` | `implication = min / product` |
 //! | `ACCU : MAX / BSUM / NSUM;` (in `RULEBLOCK` per the standard, or in `DEFUZZIFY` as fuzzylite writes it; a block's applies to every output without its own, and the two must agree) | each output's aggregation: `aggregation = max / bounded_sum / sum` for the system when the Mamdani outputs agree, else `with aggregation = ...` per output; also jFuzzyLogic's `SUM` (`sum`) and `PROBOR` (`probor`). Written back the same; `aggregation = normalized_sum` is written `BSUM` (the same values), `or = sum` is refused (FCL's OR has no unbounded sum) |
 //! | no `ACCU` | `MAX` (IEC 61131-7's default) on a Mamdani output; on a `COGS` output none, as fuzzylite's FclImporter leaves the aggregation unset: the activations add up, the plain weighted average (`sum` on a Tsukamoto output) |
-//! | `ACT` of a rule block | the implication of the Mamdani outputs its rules conclude (COGS outputs take none): the system's when the blocks agree, else each output's own (`with implication = ...`), as the FLL importer places fuzzylite's per-block implications; an output concluded by blocks of different `ACT` is refused at the later `ACT` |
+//! | several `RULEBLOCK name ... END_RULEBLOCK`s, or one with `ENABLED : FALSE;` (fuzzylite's FclImporter reads it) | one rule block each, `rules name with and = ..., or = ..., implication = ... { ... }` (fuzzylite's `RuleBlock`s, as the FLL importer keeps them): its own `AND` and `OR` (the De Morgan dual of the one given alone), its `ACT` as the block's implication (none without `ACT`), `ENABLED : FALSE` as `disabled`; a block without a name, or named by a `.fz` keyword, is `blockN`. An output concluded by blocks of different `ACT` is an error at the later `ACT` (an output has one implication) |
+//! | `ACT` of the one rule block | the implication of the Mamdani outputs its rules conclude (COGS outputs take none) |
 //! | `WITH w` after the last conclusion | the rule's weight (jFuzzyLogic's and fuzzylite's reading; the same `WITH` on every conclusion is accepted too) |
-//! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; several rule blocks are merged when their operators agree; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
+//! | `RULE 1 : IF a IS x AND (b IS NOT y OR NOT c IS z) THEN o IS t, p IS u WITH w;` | `if ... then o is t, p is u with w` (`AND` binds tighter than `OR`; the block's name, the `RULE n :` label and the closing `;` may be left out, as fuzzylite does) |
 //!
 //! Why `NSUM` is exact: the normalised sum divides the summed sets by `max(1, height)`, a
 //! constant for given inputs, and every defuzzifier here (COG, COA, LM, RM, MM, COGS) gives
@@ -50,10 +51,10 @@
 //! `VAR` blocks, `OPTION` blocks, `DEFAULT := NC`, `AND : BDIF`, `OR : BSUM`, unknown
 //! operators and methods, `COG` on singleton outputs (write `COGS`), an output whose own
 //! `ACCU` differs from its rule blocks' (or rule blocks whose `ACCU` differ), different
-//! weights for the conclusions of one rule, rule blocks whose `AND` or `OR` differ, an
-//! output concluded by rule blocks of different `ACT`,
-//! `ENABLED : FALSE`, `LOCK` other than `NONE`, unknown shapes. Everything else the model
-//! cannot express is reported by the checker.
+//! weights for the conclusions of one rule, an output concluded by rule blocks of
+//! different `ACT` (by the checker), `ENABLED : FALSE` on a variable, `ENABLED` other than
+//! `TRUE`/`FALSE` on a rule block, `LOCK` other than `NONE`, unknown shapes. Everything
+//! else the model cannot express is reported by the checker.
 //!
 //! Not meaningful for FCL: [`ImportOptions::native_sampling`] — the standard fixes no sample
 //! count for its defuzzifiers, so the exact defuzzifiers are always used (tools such as
@@ -76,7 +77,20 @@
 //! average; one whose outputs group their terms' activations by their own aggregation
 //! ([`crate::model::System::sugeno_aggregation`]) gets each output's `ACCU` in its
 //! `DEFUZZIFY` block (`NSUM` for those without) and none in the `RULEBLOCK`. Other operators
-//! of one output alone (hybrid systems, per-output implications) are refused. Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
+//! of one output alone (hybrid systems, per-output implications) are refused.
+//!
+//! A system with named rule blocks is written as fuzzylite's FclExporter writes an engine
+//! with several `RuleBlock`s: one `RULEBLOCK` per block, in order (the rules outside any
+//! block as `RULEBLOCK rules`), each with its `AND`, `OR` and `ACT` (the block's
+//! implication, else that of the Mamdani outputs it concludes about, which must agree; no
+//! `ACT` for a block about Sugeno outputs only) and `ENABLED : FALSE;` when disabled; each
+//! output's `METHOD` and `ACCU` in its `DEFUZZIFY` block (fuzzylite's place for the
+//! aggregation, so outputs may differ in both; `ASUM` for `probor`, as fuzzylite writes it;
+//! no `ACCU` on a Sugeno output without an aggregation of its own: its activations add up).
+//! Refused there, by block name: an activation method other than `general` (FCL fires
+//! every rule of a block; fuzzylite's FclImporter sets `General`), `or = sum`.
+//!
+//! Refused with an [`ExportError`]: linear Sugeno terms, the weighted sum, sampled
 //! defuzzifiers such as `centroid(101, linspace)` (FCL has no sample count), and names that
 //! are FCL keywords.
 
