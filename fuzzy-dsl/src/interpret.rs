@@ -436,8 +436,9 @@ pub struct Evaluator<'s> {
     on: Vec<bool>,
     /// Per rule: the AND and OR of its block ([`System::rule_norms`]).
     norms: Vec<(AndOp, OrOp)>,
-    /// Each block's rules with its activation method, for the methods other than `general`.
-    activations: Vec<(std::ops::Range<usize>, Activation)>,
+    /// Each block's rules with its activation method, for the methods other than `general`,
+    /// and the rule after which it applies ([`System::activation_points`]).
+    activations: Vec<(usize, std::ops::Range<usize>, Activation)>,
     act: Vec<f64>,
     sets: Vec<ImpliedSet>,
     /// Every input's terms as the kernel evaluates them, in the order of `mu`.
@@ -620,11 +621,7 @@ impl<'s> Evaluator<'s> {
             strengths: vec![0.0; system.rules.len()],
             on: vec![true; system.rules.len()],
             norms: (0..system.rules.len()).map(|r| system.rule_norms(r)).collect(),
-            activations: system
-                .activations()
-                .into_iter()
-                .filter(|(_, a)| *a != Activation::General)
-                .collect(),
+            activations: system.activation_points(),
             act: vec![0.0; max_terms],
             sets: Vec::with_capacity(system.rules.len()),
             in_mf,
@@ -790,10 +787,12 @@ impl<'s> Evaluator<'s> {
                 }
             };
             self.strengths[r] = value * weight;
-        }
-        for (rules, act) in &self.activations {
-            if let (Some(w), Some(on)) = (self.strengths.get_mut(rules.clone()), self.on.get_mut(rules.clone())) {
-                fuzzy_kernel::activate(*act, w, on);
+            // A gated block's method, once its last rule is known: the rules evaluated
+            // after read the degrees it leaves (fuzzylite's block order).
+            for (_, rules, act) in self.activations.iter().filter(|a| a.0 == r) {
+                if let (Some(w), Some(on)) = (self.strengths.get_mut(rules.clone()), self.on.get_mut(rules.clone())) {
+                    fuzzy_kernel::activate(*act, w, on);
+                }
             }
         }
         Ok(())

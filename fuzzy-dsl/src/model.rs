@@ -322,22 +322,46 @@ impl System {
     /// The order rules are evaluated in: every rule that concludes an output before every
     /// rule that reads it, otherwise in source order (a stable sort by depth, where a rule
     /// reading no output has depth 0 and one reading outputs is one deeper than the deepest
-    /// rule concluding them). `0..rules.len()` when no rule reads an output. With a cycle
-    /// (which the checker refuses) the rules on it keep their source order.
+    /// rule concluding them). A rule concluding an output in a block with an activation
+    /// method other than `general` counts, for the readers outside that block, as deep as
+    /// the block's deepest rule: the method chooses once all the block's rules are known,
+    /// and those readers read the degrees it leaves ([`System::activation_points`], as
+    /// fuzzylite reads the terms a block activated). `0..rules.len()` when no rule reads an
+    /// output. With a cycle (which the checker refuses) the rules on it keep their source
+    /// order.
     pub fn rule_order(&self) -> Vec<usize> {
         let n = self.rules.len();
         let reads: Vec<Vec<(usize, usize)>> = self.rules.iter().map(|r| r.antecedent.output_reads()).collect();
         if reads.iter().all(Vec::is_empty) {
             return (0..n).collect();
         }
+        // The gated block of each rule (an index into `activations()`), if any.
+        let gated: Vec<Option<usize>> = {
+            let acts = self.activations();
+            (0..n)
+                .map(|r| {
+                    acts.iter()
+                        .position(|(rules, a)| rules.contains(&r) && *a != Activation::General)
+                })
+                .collect()
+        };
+        let n_blocks = gated.iter().flatten().max().map_or(0, |&k| k + 1);
         // Relax depths at most `n` times (enough for any acyclic chain of rules).
         let mut depth = vec![0usize; n];
         for _ in 0..n {
-            let mut out_depth = vec![0usize; self.outputs.len()];
+            let mut block_depth = vec![0usize; n_blocks];
+            for (r, k) in gated.iter().enumerate() {
+                if let Some(&k) = k.as_ref() {
+                    block_depth[k] = block_depth[k].max(depth[r]);
+                }
+            }
+            // Per output: the depth it has for readers in each gated block, and for the
+            // others (`None`).
+            let mut out_depth: Vec<Vec<(Option<usize>, usize)>> = vec![Vec::new(); self.outputs.len()];
             for (r, rule) in self.rules.iter().enumerate() {
                 for c in &rule.consequents {
                     if let Some(d) = out_depth.get_mut(c.output) {
-                        *d = (*d).max(depth[r] + 1);
+                        d.push((gated[r], depth[r] + 1));
                     }
                 }
             }
@@ -345,7 +369,11 @@ impl System {
             for (r, rs) in reads.iter().enumerate() {
                 let d = rs
                     .iter()
-                    .map(|&(o, _)| out_depth.get(o).copied().unwrap_or(0))
+                    .flat_map(|&(o, _)| out_depth.get(o).into_iter().flatten())
+                    .map(|&(k, d)| match k {
+                        Some(k) if gated[r] != Some(k) => block_depth[k] + 1,
+                        _ => d,
+                    })
                     .max()
                     .unwrap_or(0);
                 if d > depth[r] && d <= n {
@@ -437,6 +465,31 @@ impl System {
             .iter()
             .filter(|b| b.enabled)
             .map(|b| (b.rules.clone(), b.activation))
+            .collect()
+    }
+
+    /// Where each activation method other than `general` applies: for every enabled block
+    /// with such a method and some rules, the rule of the block that comes last in
+    /// [`System::rule_order`] (the method applies right after it), the block's rules and
+    /// its method, in block order. Rules evaluated later read the degrees the method leaves
+    /// (0 for the rules it does not choose), as fuzzylite evaluates each block, its
+    /// activation method included, before the next; a rule reading a term its own gated
+    /// block concludes reads the strengths before the method.
+    pub fn activation_points(&self) -> Vec<(usize, std::ops::Range<usize>, Activation)> {
+        let order = self.rule_order();
+        let mut pos = vec![0usize; self.rules.len()];
+        for (i, &r) in order.iter().enumerate() {
+            if let Some(p) = pos.get_mut(r) {
+                *p = i;
+            }
+        }
+        self.activations()
+            .into_iter()
+            .filter(|(rules, a)| *a != Activation::General && !rules.is_empty())
+            .filter_map(|(rules, a)| {
+                let last = rules.clone().filter(|&r| r < pos.len()).max_by_key(|&r| pos[r])?;
+                Some((last, rules, a))
+            })
             .collect()
     }
 

@@ -337,12 +337,36 @@ fn no_change_default_is_located() {
 fn other_refusals_are_located() {
     let tipper = data("tipper.fcl");
     let cases: &[(&str, &str, &str)] = &[
-        ("food    : REAL;", "food    : INT;", "variables of type `INT` are not supported"),
-        ("TERM cheap    := (0, 0) (5, 1) (10, 0);", "TERM cheap := blob 1 2;", "the shape `blob` is not supported"),
-        ("END_VAR\n\nFUZZIFY", "END_VAR\nVAR x : REAL; END_VAR\nFUZZIFY", "local variables"),
-        ("THEN tip IS generous;", "THEN tip IS generous WITH 0.5, tip IS cheap WITH 0.4;", "different weights"),
-        ("METHOD : COG;", "METHOD : COG;\n    ACCU : BSUM;", "different accumulation methods"),
-        ("FUZZIFY food", "FUZZIFY fod", "`FUZZIFY fod` names an undeclared variable"),
+        (
+            "food    : REAL;",
+            "food    : INT;",
+            "variables of type `INT` are not supported",
+        ),
+        (
+            "TERM cheap    := (0, 0) (5, 1) (10, 0);",
+            "TERM cheap := blob 1 2;",
+            "the shape `blob` is not supported",
+        ),
+        (
+            "END_VAR\n\nFUZZIFY",
+            "END_VAR\nVAR x : REAL; END_VAR\nFUZZIFY",
+            "local variables",
+        ),
+        (
+            "THEN tip IS generous;",
+            "THEN tip IS generous WITH 0.5, tip IS cheap WITH 0.4;",
+            "different weights",
+        ),
+        (
+            "METHOD : COG;",
+            "METHOD : COG;\n    ACCU : BSUM;",
+            "different accumulation methods",
+        ),
+        (
+            "FUZZIFY food",
+            "FUZZIFY fod",
+            "`FUZZIFY fod` names an undeclared variable",
+        ),
     ];
     for (from, to, want) in cases {
         assert!(tipper.contains(from), "{from}");
@@ -574,7 +598,14 @@ fn several_rule_blocks_keep_their_operators_and_match_pyfuzzylite() {
                 let range = out.var.universe.hi - out.var.universe.lo;
                 let d = (got[o] - v[2 + o]).abs() / range;
                 worst = worst.max(d);
-                assert!(d <= 1e-9, "{what} at {:?}: `{}` is {} in fz, {} in pyfuzzylite", &v[..2], out.var.name, got[o], v[2 + o]);
+                assert!(
+                    d <= 1e-9,
+                    "{what} at {:?}: `{}` is {} in fz, {} in pyfuzzylite",
+                    &v[..2],
+                    out.var.name,
+                    got[o],
+                    v[2 + o]
+                );
             }
         }
         assert_eq!(rows.len(), 281);
@@ -633,16 +664,27 @@ fn fz_rule_blocks_round_trip_through_fcl() {
     let m = fz(src);
     let text = export(&m, Format::Fcl).unwrap();
     // `sharp` implies `y` and `w` with the product: so does the block of the other rules.
-    assert!(text.contains("RULEBLOCK rules\n    AND : MIN;\n    OR : MAX;\n    ACT : PROD;"), "{text}");
+    assert!(
+        text.contains("RULEBLOCK rules\n    AND : MIN;\n    OR : MAX;\n    ACT : PROD;"),
+        "{text}"
+    );
     assert!(text.contains("RULEBLOCK off\n    ENABLED : FALSE;"), "{text}");
     assert!(text.contains("METHOD : COA;\n    ACCU : MAX;"), "{text}");
     assert!(text.contains("METHOD : COG;\n    ACCU : ASUM;"), "{text}");
     let back = fcl("hybrid.fcl", &text);
     let again = fz(&fuzzy_dsl::show::model_text(&back));
     let (a, b) = (&m.systems[0], &again.systems[0]);
-    let names = |s: &System| s.blocks.iter().map(|b| (b.name.clone(), b.and, b.or, b.enabled)).collect::<Vec<_>>();
+    let names = |s: &System| {
+        s.blocks
+            .iter()
+            .map(|b| (b.name.clone(), b.and, b.or, b.enabled))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(names(b)[1..], names(a)[1..]);
-    assert_eq!(b.blocks[0].name, "rules", "the rules outside any block: `RULEBLOCK rules`");
+    assert_eq!(
+        b.blocks[0].name, "rules",
+        "the rules outside any block: `RULEBLOCK rules`"
+    );
     let n = 20;
     for i in 0..=n {
         for j in 0..=n {
@@ -653,7 +695,10 @@ fn fz_rule_blocks_round_trip_through_fcl() {
     // FCL fires every rule of a block: another activation method is refused by name.
     let gated = src.replace("rules soft with", "rules soft with activation = highest(1),");
     let e = export(&fz(&gated), Format::Fcl).unwrap_err().to_string();
-    assert!(e.contains("the activation method `highest(1)` of rule block `soft`"), "{e}");
+    assert!(
+        e.contains("the activation method `highest(1)` of rule block `soft`"),
+        "{e}"
+    );
     let unbounded = src.replace("or = bounded_sum", "or = sum");
     let e = export(&fz(&unbounded), Format::Fcl).unwrap_err().to_string();
     assert!(e.contains("`or = sum` of rule block `soft`"), "{e}");

@@ -639,6 +639,35 @@ fn chained_outputs_match_pyfuzzylite() {
     assert!(e.contains("reading `first` above a rule that concludes it"), "{e}");
 }
 
+/// A rule reading terms that blocks with activation methods conclude reads them after the
+/// methods (fuzzylite evaluates each block, its activation method included, before the
+/// next): `tests/data/fuzzylite/gated_chain.fll` (our own), where `warning` reads `force is
+/// firm` (concluded by a `Proportional` block and a `Highest 1` one) and `force is hard`;
+/// reference values from pyfuzzylite 8.0.6 (centroids on 10⁶ samples), 281 points. At
+/// `speed = 90, gap = 15` Highest keeps only `hard` in `braking` and Proportional makes the
+/// one firing `cruise` rule 1: `force is firm` reads 1, where the rules' strengths say 0.28.
+#[test]
+fn chained_reads_follow_the_activation_methods_as_in_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/gated_chain.fll")).unwrap();
+    let m = fll(&text);
+    let s = &m.systems[0];
+    let order = s.rule_order();
+    let warning = s.blocks.iter().find(|b| b.name == "warning").unwrap();
+    let braking = s.blocks.iter().find(|b| b.name == "braking").unwrap();
+    let first_reader = order.iter().position(|r| warning.rules.contains(r)).unwrap();
+    let last_braking = order.iter().rposition(|r| braking.rules.contains(r)).unwrap();
+    assert!(last_braking < first_reader, "{order:?}");
+    let points = s.activation_points();
+    assert_eq!(points.len(), 2, "{points:?}");
+    assert_matches_pyfuzzylite("gated_chain", 281, 1e-9);
+    // The generated code's general strategy and the interpreter's agree on it too
+    // (`blocks` in tests/codegen_agree.rs); here, the strengths the reader sees.
+    let mut ev = fuzzy_dsl::interpret::Evaluator::new(s);
+    let w = ev.firing_strengths(&[90.0, 15.0]).unwrap().to_vec();
+    let r = warning.rules.start; // `if force is firm then alarm is on with 0.5`
+    assert!((w[r] - 0.5).abs() < 1e-12, "{w:?}");
+}
+
 /// Rule blocks with operators of their own (`tests/data/fuzzylite/rule_blocks.fll`, our own
 /// engine): conjunction, disjunction, implication and activation per block (`General`,
 /// `Highest 2`, `Proportional`), two blocks concluding one output, a later block reading an

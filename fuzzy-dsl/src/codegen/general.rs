@@ -38,10 +38,19 @@ fn degree_ident(output: usize, term: usize) -> Ident {
 /// A chained system's firing strengths: one `let __w<r>` per rule in
 /// [`System::rule_order`], each preceded by the activation degrees it reads, folded with
 /// `kernel::accumulate` from 0 over the concluding rules in source order (as the
-/// interpreter folds them); then the strengths in rule order.
-fn chained_strengths(sys: &System, strengths: &[TokenStream], ft: FloatType) -> (TokenStream, Vec<Ident>) {
+/// interpreter folds them); each activation method other than `general` applied after its
+/// block's last rule there ([`System::activation_points`]), shadowing the block's strengths
+/// and setting its `__on<r>` (the other rules fire); then the strengths in rule order, and
+/// whether each rule fires.
+fn chained_strengths(
+    sys: &System,
+    strengths: &[TokenStream],
+    ft: FloatType,
+) -> (TokenStream, Vec<Ident>, Vec<TokenStream>) {
     let (ty, zero) = (ft.ty(), ft.zero());
     let ws: Vec<Ident> = (0..sys.rules.len()).map(|r| format_ident!("__w{}", r)).collect();
+    let mut ons: Vec<TokenStream> = vec![quote!(true); sys.rules.len()];
+    let points = sys.activation_points();
     let mut body = TokenStream::new();
     let mut done = BTreeSet::new();
     for r in sys.rule_order() {
@@ -60,8 +69,24 @@ fn chained_strengths(sys: &System, strengths: &[TokenStream], ft: FloatType) -> 
         }
         let (w, s) = (&ws[r], &strengths[r]);
         body.extend(quote!(let #w: #ty = #s;));
+        for (_, rules, a) in points.iter().filter(|p| p.0 == r) {
+            let act = activation(*a);
+            let n = usize_lit(rules.len());
+            let mine = &ws[rules.clone()];
+            let on: Vec<Ident> = rules.clone().map(|q| format_ident!("__on{}", q)).collect();
+            for (q, id) in rules.clone().zip(&on) {
+                ons[q] = quote!(#id);
+            }
+            body.extend(quote! {
+                let mut __a: [#ty; #n] = [#(#mine),*];
+                let mut __o = [true; #n];
+                kernel::activate(#act, &mut __a, &mut __o);
+                let [#(#mine),*] = __a;
+                let [#(#on),*] = __o;
+            });
+        }
     }
-    (body, ws)
+    (body, ws, ons)
 }
 
 fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
@@ -285,9 +310,11 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
     } else {
         (TokenStream::new(), TokenStream::new())
     };
+    let mut chained_on = None;
     let strengths: Vec<TokenStream> = if sys.reads_outputs() {
-        let (lets, ws) = chained_strengths(sys, &strengths, ft);
+        let (lets, ws, ons) = chained_strengths(sys, &strengths, ft);
         body.extend(lets);
+        chained_on = Some(ons);
         ws.iter().map(|w| quote!(#w)).collect()
     } else {
         strengths
@@ -302,7 +329,13 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
             w: [#t; #nr],
         })
     } else {
-        if sys.has_blocks() {
+        if let Some(ons) = chained_on {
+            // The activation methods are applied already, among the rules (see
+            // `chained_strengths`).
+            body.extend(quote! {
+                __Fired { #xinit w: [#(#strengths),*], on: [#(#ons),*] }
+            });
+        } else if sys.has_blocks() {
             // Each block's activation method on its rules (the others fire).
             let acts = sys
                 .activations()

@@ -73,6 +73,13 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             return Err(refuse(format!("the name `{n}` (an FCL keyword)")));
         }
     }
+    if let Some(b) = s.blocks.iter().find(|b| b.activation != Activation::General) {
+        return Err(refuse(format!(
+            "the activation method `{}` of rule block `{}` (FCL fires every rule of a block, as fuzzylite's FclImporter reads it; .fll has activation methods)",
+            crate::norms::activation_text(b.activation).0,
+            block_name(s, b)
+        )));
+    }
     let every_rule = || s.rules.iter().chain(s.blocks.iter().flat_map(|b| &b.disabled_rules));
     if let Some(r) = every_rule().find(|r| !r.antecedent.output_reads().is_empty()) {
         return Err(refuse(format!(
@@ -134,13 +141,6 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
     }
     let sugeno = s.is_sugeno();
     let ops = s.ops;
-    if let Some(b) = s.blocks.iter().find(|b| b.activation != Activation::General) {
-        return Err(refuse(format!(
-            "the activation method `{}` of rule block `{}` (FCL fires every rule of a block, as fuzzylite's FclImporter reads it; .fll has activation methods)",
-            crate::norms::activation_text(b.activation).0,
-            block_name(s, b)
-        )));
-    }
     if !named && ops.activation != Activation::General {
         return Err(refuse(format!(
             "`activation = {}` (IEC 61131-7 fires every rule; .fll has it)",
@@ -209,7 +209,11 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
             };
             if let Some(a) = accu {
                 // fuzzylite's word for the algebraic sum (its FclImporter has no PROBOR).
-                let word = if a == Aggregation::ProbSum { "ASUM" } else { accu_word(a) };
+                let word = if a == Aggregation::ProbSum {
+                    "ASUM"
+                } else {
+                    accu_word(a)
+                };
                 let _ = writeln!(out, "    ACCU : {word};");
             }
             let _ = writeln!(out, "    DEFAULT := {};", num(o.default));
