@@ -13,11 +13,19 @@ mod q15 {
     pub mod variants {
         fuzzy_macros::fuzzy_fixed!("fixtures/grid_sum.fz", q15);
     }
+    pub mod more {
+        fuzzy_macros::fuzzy_fixed!("fixtures/grid_fixed.fz", q15);
+        fuzzy_macros::fuzzy_fixed!("fixtures/grid_wsum.fz", q15);
+    }
 }
 mod q31 {
     fuzzy_macros::fuzzy_fixed!("../rules/self_tuning.fz", q31);
     pub mod variants {
         fuzzy_macros::fuzzy_fixed!("fixtures/grid_sum.fz", q31);
+    }
+    pub mod more {
+        fuzzy_macros::fuzzy_fixed!("fixtures/grid_fixed.fz", q31);
+        fuzzy_macros::fuzzy_fixed!("fixtures/grid_wsum.fz", q31);
     }
 }
 
@@ -157,4 +165,53 @@ fn grid_sum_q15_and_q31() {
             vec![o.y.into(), o.z.into()]
         },
     );
+}
+
+/// The systems of `fixtures/grid_fixed.fz` and `fixtures/grid_wsum.fz`: max aggregation
+/// with product implication, Sugeno weighted average and sum (linear terms, `lock_range`),
+/// per-output operators.
+#[test]
+fn grid_fixed_systems_q15_and_q31() {
+    macro_rules! both {
+        ($file:literal, $sys:ident, |$o:ident| $outs:expr) => {{
+            use q15::more::$sys as m;
+            check(
+                $file,
+                stringify!($sys),
+                15,
+                &m::ERROR_BOUNDS,
+                &m::INPUT_SCALING,
+                &m::OUTPUT_SCALING,
+                |q| {
+                    let $o = m::infer(q[0] as i16, q[1] as i16);
+                    $outs.iter().map(|&v: &i16| i64::from(v)).collect()
+                },
+            );
+            use q31::more::$sys as n;
+            check(
+                $file,
+                stringify!($sys),
+                31,
+                &n::ERROR_BOUNDS,
+                &n::INPUT_SCALING,
+                &n::OUTPUT_SCALING,
+                |q| {
+                    let $o = n::infer(q[0] as i32, q[1] as i32);
+                    $outs.iter().map(|&v: &i32| i64::from(v)).collect()
+                },
+            );
+        }};
+    }
+    both!("fixtures/grid_fixed.fz", grid_product, |o| [o.y]);
+    both!("fixtures/grid_fixed.fz", grid_sugeno, |o| [o.y]);
+    both!("fixtures/grid_fixed.fz", grid_own_ops, |o| [o.u, o.v]);
+    both!("fixtures/grid_wsum.fz", grid_wsum, |o| [o.s, o.c, o.y]);
+    // Every output of these has a bound but grid_product's (an empty cell).
+    assert_eq!(q15::more::grid_product::ERROR_BOUNDS, [None]);
+    for b in q15::more::grid_wsum::ERROR_BOUNDS
+        .iter()
+        .chain(&q31::more::grid_sugeno::ERROR_BOUNDS)
+    {
+        assert!(b.is_some_and(|b| b > 0.0 && b < 1e-2), "{b:?}");
+    }
 }

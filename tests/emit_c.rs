@@ -27,7 +27,7 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// The codegen fixtures (those of `codegen_agree`).
+/// The codegen fixtures (those of `codegen_agree`), and one for fixed point.
 const FIXTURES: &[&str] = &[
     "rules/self_tuning.fz",
     "tests/fixtures/grid_variants.fz",
@@ -40,6 +40,8 @@ const FIXTURES: &[&str] = &[
     "tests/fixtures/functions.fz",
     "tests/fixtures/grid3.fz",
     "tests/fixtures/grid4.fz",
+    // Not a codegen_agree fixture: the fixed-point scheme's per-output operators.
+    "tests/fixtures/grid_wsum.fz",
 ];
 
 /// The C compiler (`CC`, else `cc`), if one runs here.

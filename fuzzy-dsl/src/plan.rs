@@ -55,11 +55,26 @@ impl Grid {
     /// `probor`, `general` activation): the specialised code of both the generator and the interpreter (and the C
     /// emitter) is written for those.
     pub(crate) fn detect(sys: &System) -> Option<Grid> {
+        Grid::detect_with(sys, false)
+    }
+
+    /// As [`Grid::detect`], but outputs may set operators of their own (`with ...`), each
+    /// among the classic ones: the fixed-point emitter plans every output with its own.
+    pub(crate) fn detect_per_output(sys: &System) -> Option<Grid> {
+        Grid::detect_with(sys, true)
+    }
+
+    fn detect_with(sys: &System, per_output: bool) -> Option<Grid> {
         let n = sys.inputs.len();
-        // The grid strategies assume one set of operators for every output, no Tsukamoto
-        // output and no function term (their tables hold numbers, not formulas).
-        if !classic_operators(&sys.ops)
-            || sys.has_output_ops()
+        // The grid strategies assume one set of operators for every output (or, per
+        // output, classic ones), no Tsukamoto output and no function term (their tables
+        // hold numbers, not formulas).
+        let ops_ok = if per_output {
+            (0..sys.outputs.len()).all(|o| classic_operators(&sys.output_ops(o))) && classic_operators(&sys.ops)
+        } else {
+            classic_operators(&sys.ops) && !sys.has_output_ops()
+        };
+        if !ops_ok
             || sys.has_blocks()
             || (0..sys.outputs.len()).any(|o| sys.is_tsukamoto(o) || sys.is_inverse_tsukamoto(o))
         {

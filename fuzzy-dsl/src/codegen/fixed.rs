@@ -10,8 +10,8 @@
 //! `mid + hw * q / 2^B`) and `ERROR_BOUNDS` (per output, in output units; `None` where a cell
 //! has no rule for the output).
 
-use crate::emit_c::fixed::{fixed_plan, norm, Fx};
-use crate::emit_c::{corner_terms, prepare, refusal, weighted, EmitCError, Number, Piece};
+use crate::emit_c::fixed::{fixed_plan, norm, weighted, FPiece, Fx};
+use crate::emit_c::{corner_terms, prepare, refusal, EmitCError, Number};
 use crate::model::*;
 use proc_macro2::TokenStream;
 use std::fmt::Write as _;
@@ -111,6 +111,15 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
         max = top - 1,
         min = -top
     );
+    let sat = format!(
+        "(if q > {max} {{ {max} }} else if q < {min} {{ {min} }} else {{ q }}) as {io}",
+        max = top - 1,
+        min = -top
+    );
+    let _ = writeln!(
+        s,
+        "#[inline(always)]\nfn fz_rshift(v: i64, s: u32) -> i64 {{ let h = 1i64 << (s - 1); if v >= 0 {{ (v + h) >> s }} else {{ -((-v + h) >> s) }} }}\n#[inline(always)]\nfn fz_wavg(num: i64, den: i64, g: i32, dflt: {io}) -> {io} {{\n    if den <= 0 {{ return dflt; }}\n    let d = if g > 0 {{ den * (1i64 << g) }} else {{ den }};\n    let mut q = (2 * num + if num >= 0 {{ d }} else {{ -d }}) / (2 * d);\n    if g < 0 {{ q *= 1i64 << -g; }}\n    {sat}\n}}\n#[inline(always)]\nfn fz_wsum(num: i64, den: i64, off: i64, s: u32, dflt: {io}) -> {io} {{\n    if den <= 0 {{ return dflt; }}\n    let q = fz_rshift(num + off, s);\n    {sat}\n}}"
+    );
     // Inputs.
     let mut fire = String::new();
     for (i, (v, p)) in sys.inputs.iter().zip(&plan.inputs).enumerate() {
@@ -152,9 +161,10 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
         .collect();
     let _ = writeln!(
         fire,
-        "let fz_base = {};\nlet fz_s: [{uty}; {nc}] = [{}];",
+        "let fz_base = {};\nlet fz_s: [{uty}; {nc}] = [{}];\nlet fz_xs: [i64; {n}] = [{}];",
         base.join(" + "),
-        strengths.join(", ")
+        strengths.join(", "),
+        (0..n).map(|i| format!("fz_x{i} as i64")).collect::<Vec<_>>().join(", ")
     );
     // Outputs.
     let mut fns = String::new();
@@ -162,7 +172,7 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
         let oname = &out.var.name;
         let _ = writeln!(
             fns,
-            "#[inline(always)]\n#[allow(unused_variables)]\nfn out_{oname}(base: usize, s: &[{uty}; {nc}]) -> {io} {{"
+            "#[inline(always)]\n#[allow(unused_variables)]\nfn out_{oname}(base: usize, s: &[{uty}; {nc}], x: &[i64; {n}]) -> {io} {{"
         );
         let Some(of) = &plan.outputs[o] else {
             let _ = writeln!(fns, "DEFAULT.{oname}\n}}");
@@ -208,6 +218,44 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
                 f = fx.f
             )
         };
+        if let Some(sg) = &of.sugeno {
+            let i64s = |v: &[i64]| v.iter().map(|x| format!("{x}i64")).collect::<Vec<_>>().join(", ");
+            let _ = writeln!(s, "static OUT_{oname}_K0: [i64; {}] = [{}];", sg.k0.len(), i64s(&sg.k0));
+            if let Some(k) = &sg.k {
+                let rows: Vec<String> = k.iter().map(|r| format!("[{}]", i64s(r))).collect();
+                let _ = writeln!(
+                    s,
+                    "static OUT_{oname}_K: [[i64; {n}]; {}] = [{}];",
+                    k.len(),
+                    rows.join(", ")
+                );
+            }
+            fns.push_str("let mut num = 0i64;\nlet mut den = 0i64;\n");
+            for j in 0..nc {
+                let (t, st) = corner(j);
+                let z = if sg.k.is_some() {
+                    let terms: String = (0..n).map(|i| format!(" + OUT_{oname}_K[t][{i}] * x[{i}]")).collect();
+                    format!("fz_rshift(OUT_{oname}_K0[t]{terms}, {})", sg.shift)
+                } else {
+                    format!("OUT_{oname}_K0[t]")
+                };
+                let _ = writeln!(
+                    fns,
+                    "let t = {t};\nlet w = ({st}) as i64;\nlet z = {z};\nnum += w * z;\nden += w;"
+                );
+            }
+            if sg.average {
+                let _ = writeln!(fns, "fz_wavg(num, den, {}, DEFAULT.{oname})\n}}", sg.g);
+            } else {
+                let _ = writeln!(
+                    fns,
+                    "fz_wsum(num, den, {}i64, {}, DEFAULT.{oname})\n}}",
+                    sg.offset,
+                    fx.f as i32 + sg.g
+                );
+            }
+            continue;
+        }
         if let Some((ka, km, ks)) = &of.sum {
             let tab = |sx: &str, v: &[i64]| {
                 let vs: Vec<String> = v.iter().map(|x| x.to_string()).collect();
@@ -215,7 +263,7 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
             };
             s.push_str(&tab("AREA", ka));
             s.push_str(&tab("MOMENT", km));
-            let min_imp = sys.ops.implication == Implication::Min;
+            let min_imp = of.imp == Implication::Min;
             if min_imp {
                 s.push_str(&tab("SKEW", ks));
             }
@@ -247,26 +295,42 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
             for (_, p) in of.area.iter().chain(&of.moment) {
                 used.insert(*p);
             }
+            let mut pairs = std::collections::BTreeSet::new();
             for p in &used {
+                if let FPiece::R(k) | FPiece::Rt(k) = p {
+                    if pairs.insert(*k) {
+                        // The pair's one division: t = l_k / (l_k + l_k+1), rounded.
+                        let _ = writeln!(
+                            fns,
+                            "let ts{k} = l[{k}] + l[{k1}];\nlet tt{k}: {uty} = if ts{k} > 0 {{ ((l[{k}] << {f}) + (ts{k} >> 1)) / ts{k} }} else {{ 0 }};\nlet rr{k} = fz_mul(l[{k1}], tt{k});",
+                            k1 = k + 1,
+                            f = fx.f
+                        );
+                    }
+                }
                 let _ = match p {
-                    Piece::A(j) => writeln!(fns, "let a{j} = ({}) as i64;", pa(&format!("l[{j}]"))),
-                    Piece::Sm(j) => writeln!(fns, "let sm{j} = ({}) as i64;", psm(&format!("l[{j}]"))),
-                    Piece::C(k) => writeln!(
+                    FPiece::A(j) => writeln!(fns, "let a{j} = ({}) as i64;", pa(&format!("l[{j}]"))),
+                    FPiece::Sm(j) => writeln!(fns, "let sm{j} = ({}) as i64;", psm(&format!("l[{j}]"))),
+                    FPiece::C(k) => writeln!(
                         fns,
                         "let cc{k} = fz_min(fz_min(l[{k}], l[{}]), {half_f});\nlet c{k} = ((cc{k} * ({one} - cc{k}) + {half_f}) >> {}) as i64;",
                         k + 1,
                         fx.f
                     ),
-                    Piece::Cm(_) => unreachable!("product implication is refused by the plan"),
+                    FPiece::L(j) => writeln!(fns, "let l{j} = l[{j}] as i64;"),
+                    FPiece::R(k) => writeln!(fns, "let r{k} = rr{k} as i64;"),
+                    FPiece::Rt(k) => writeln!(fns, "let rt{k} = fz_mul(rr{k}, tt{k}) as i64;"),
                 };
             }
-            let pname = |p: &Piece| match p {
-                Piece::A(j) => format!("a{j}"),
-                Piece::Sm(j) => format!("sm{j}"),
-                Piece::C(k) => format!("c{k}"),
-                Piece::Cm(k) => format!("cm{k}"),
+            let pname = |p: &FPiece| match p {
+                FPiece::A(j) => format!("a{j}"),
+                FPiece::Sm(j) => format!("sm{j}"),
+                FPiece::C(k) => format!("c{k}"),
+                FPiece::L(j) => format!("l{j}"),
+                FPiece::R(k) => format!("r{k}"),
+                FPiece::Rt(k) => format!("rt{k}"),
             };
-            let sum = |v: &[(i64, Piece)]| -> String {
+            let sum = |v: &[(i64, FPiece)]| -> String {
                 v.iter()
                     .map(|(k, p)| format!("({k}i64) * {}", pname(p)))
                     .collect::<Vec<_>>()
@@ -280,7 +344,7 @@ fn system_text(sys: &System, number: Number) -> Result<String, EmitCError> {
     let calls: Vec<String> = sys
         .outputs
         .iter()
-        .map(|o| format!("{0}: out_{0}(fz_base, &fz_s)", o.var.name))
+        .map(|o| format!("{0}: out_{0}(fz_base, &fz_s, &fz_xs)", o.var.name))
         .collect();
     let _ = writeln!(
         s,

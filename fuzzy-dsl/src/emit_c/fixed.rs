@@ -27,7 +27,9 @@
 //! precomputed (no division); the lower one is `2^F` minus it, so the two sum to one
 //! exactly. `min` is exact, products round to nearest. The closed-form centroid (see
 //! `docs/codegen.md`) accumulates integer coefficients times its pieces in `int64_t`; the
-//! one division per output is the centroid's `moment / area`. Every intermediate is
+//! one division per output is the centroid's `moment / area` (product implication with
+//! max aggregation adds one per pair of neighbouring output terms, the apex of their
+//! overlap; a Sugeno weighted sum needs none, a weighted average one). Every intermediate is
 //! range-checked by the generator (no overflow for any input; the checks are in this
 //! module), every final value saturated. q15 needs 32-bit multiplies and a 64-bit
 //! accumulator and divide; q31 64-bit multiplies.
@@ -52,10 +54,47 @@
 //! 4. plus one unit of the output's last place (rounding of the quotient, saturation at
 //!    `hi`), all scaled by `hw`.
 //!
+//! Product implication (max aggregation): the pieces are the levels `l_j` (error `e_s`) and,
+//! per pair of neighbours, the overlap `r = l_k l_k+1 / (l_k + l_k+1)` and `r t` with
+//! `t = l_k / (l_k + l_k+1)`; both are 1-Lipschitz in the levels in the max norm (the
+//! partial derivatives' magnitudes sum to `(a² + b²) / (a + b)² ≤ 1`, resp. at most 1), and
+//! computing them (`t` rounded, `r = l_k+1 t`, `r t`, each product rounded) adds one and two
+//! units of `2^-F`. One implied set at level `l` has area `(h_j-1 + h_j) l / 2`.
+//!
+//! Every output may set its own implication, aggregation and defuzzifier (`with ...`), each
+//! planned as above; `lock_range` is the saturation (Mamdani values lie in the universe
+//! anyway); `lock_previous` (state) and Sugeno outputs with an aggregation of their own are
+//! refused by name.
+//!
+//! # Sugeno outputs
+//!
+//! Each term's value, in units of the output's half-width `hw` (for the weighted average
+//! also minus its middle), is linear in the normalised inputs `u_i = q_i / 2^B`:
+//! `Z_t = K0_t + Σ K_ti u_i`. The generator stores `K0_t` at scale `2^(B+c)` and `K_ti` at
+//! `2^c` (`c` as large as keeps `Σ` below `2^62`) and rounds the sum to the values' scale
+//! `2^(B+g)` (`g` guard bits, as many as keep `Σ w Z` below `2^61`; negative for q31), so
+//! `|Z̃_t - Z_t| ≤ e_z = 2^-(B+c)/2 + n 2^-c / 2 + 2^-(B+g) / 2`. The weights `w_j` are
+//! the firing strengths times the rule weights (error `e_w = e_s`, F bits).
+//!
+//! - **Weighted average** `y = Σ w Z / Σ w`: `ỹ - y = Σ w̃ (Z̃ - y) / Σ w̃`, and since
+//!   `Σ w (Z - y) = 0`, `|ỹ - y| ≤ e_z + 2^n e_w S / (D - 2^n e_w)`, with `S` the spread of
+//!   the used terms' values over the inputs' box (at its corners) and `D` the lower bound of
+//!   the exact `Σ w` from the partition argument: `w_min / 2` (min AND), `w_min` (product
+//!   AND: the corners' products sum to 1). Plus the quotient's rounding and the saturation.
+//! - **Weighted sum** `y = Σ w Z - mid / hw`: no division, a rounding shift;
+//!   `|ỹ - y| ≤ 2^n e_w max|Z| + (D_max + 2^n e_w) e_z` plus the roundings, with
+//!   `D_max = w_max` (product AND) or `2^(n-1) w_max` (min AND, each corner's min is at
+//!   most the first input's membership).
+//!
+//! The exact value must lie in the universe for saturation not to change it: the generator
+//! checks the terms' reach (the average is a convex combination of them; the sum within
+//! `[D_max min(0, Z), D_max max(0, Z)]`) and refuses an output that can leave it, naming
+//! the value, unless it sets `lock_range` (the interpreter then clips, as saturation does).
+//!
 //! Where a cell has no rule for an output (or weight 0) the output jumps to its default
 //! where nothing fires, and no bound holds near that boundary; the header says so.
 
-use super::{corner_terms, Number, OutPlan, Piece};
+use super::{corner_terms, EmitCError, Number, OutPlan};
 use crate::model::*;
 use crate::plan::{peaks, Grid};
 use std::fmt::Write as _;
@@ -166,17 +205,60 @@ fn input_plan(v: &Variable, fx: Fx) -> Result<InputPlan, Refusal> {
     }
 }
 
+/// One piece of the integer closed form of a max aggregate (scale `2^F`, values in
+/// `[0, 2]`), per term `j` or neighbour pair `k`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum FPiece {
+    /// Min implication: `a' = l (2 - l)` of term `j`.
+    A(usize),
+    /// Min implication: `sm' = l (3 - l²)` of term `j`.
+    Sm(usize),
+    /// Min implication: `c' = c (1 - c)`, `c = min(l_k, l_k+1, 1/2)`.
+    C(usize),
+    /// Product implication: the level `l_j` itself.
+    L(usize),
+    /// Product implication: `r = l_k l_k+1 / (l_k + l_k+1)` (the overlap's area / (h_k / 2)),
+    /// computed as `l_k+1 t` with `t = l_k / (l_k + l_k+1)`, the pair's one division.
+    R(usize),
+    /// Product implication: `r t` (the overlap's moment about its segment's start, with `r`).
+    Rt(usize),
+}
+
 /// The integer form of one output's closed-form centroid.
 pub(crate) struct OutFixed {
     /// Pieces with their coefficient (integer, scale `2^c`) for the area and the moment.
-    pub(crate) area: Vec<(i64, Piece)>,
-    pub(crate) moment: Vec<(i64, Piece)>,
+    pub(crate) area: Vec<(i64, FPiece)>,
+    pub(crate) moment: Vec<(i64, FPiece)>,
     /// Sum aggregation: per-term integer tables (area, moment, skew) instead.
     pub(crate) sum: Option<(Vec<i64>, Vec<i64>, Vec<i64>)>,
+    /// The output's implication.
+    pub(crate) imp: Implication,
     /// Right shift from scale `2^(c + F)` to the division's scale.
     pub(crate) pre: u32,
+    /// A Sugeno output: its integer tables instead of the centroid's.
+    pub(crate) sugeno: Option<SugenoFixed>,
     /// The stated bound in output units, if one holds.
     pub(crate) bound: Option<f64>,
+}
+
+/// The integer form of a Sugeno output (weighted average or weighted sum). Each term's value
+/// `z_t(x) = c_t + Σ a_ti x_i`, over the output's half-width `hw` (and, for the average,
+/// minus its middle: the average of normalised values is the normalised average), is
+/// `K0_t + Σ K_ti u_i` in the inputs' normalised coordinates `u_i = q_i / 2^B`.
+pub(crate) struct SugenoFixed {
+    /// Per term (plus the empty slot): `K0_t` at scale `2^(B + c)`, or (no linear term) the
+    /// whole value at scale `2^(B + g)`.
+    pub(crate) k0: Vec<i64>,
+    /// Per term (plus the empty slot), per input: `K_ti` at scale `2^c`, if a term is linear.
+    pub(crate) k: Option<Vec<Vec<i64>>>,
+    /// `c - g`: the rounding right shift from a linear term's sum to scale `2^(B + g)`.
+    pub(crate) shift: u32,
+    /// Guard bits `g` of the term values (scale `2^(B + g)`; negative: coarser than `2^-B`).
+    pub(crate) g: i32,
+    /// Weighted average (else weighted sum).
+    pub(crate) average: bool,
+    /// Weighted sum: `-mid / hw` at scale `2^(B + g + F)`, added before the final shift.
+    pub(crate) offset: i64,
 }
 
 /// The largest coefficient scale `2^c` with `|K| < 2^31` and no overflow of the sum.
@@ -231,6 +313,35 @@ fn strength_error(sys: &System, inputs: &[InputPlan], weighted: bool, fx: Fx) ->
     s
 }
 
+/// Whether output `o`'s cells carry weights (any weight other than 1, or Sugeno), with the
+/// output's own defuzzifier.
+pub(crate) fn weighted(sys: &System, grid: &Grid, o: usize) -> bool {
+    sys.output_ops(o).defuzzifier.is_sugeno()
+        || grid.by_output[o].iter().any(|c| matches!(c, Some((_, w)) if *w != 1.0))
+}
+
+/// The output settings fixed point refuses, by name (before the grid is looked for).
+pub(crate) fn check_output_ops(sys: &System, number: Number) -> Result<(), EmitCError> {
+    for (o, out) in sys.outputs.iter().enumerate() {
+        let why = if out.ops.lock_previous {
+            Some("`lock_previous` (a state) has no fixed-point form yet")
+        } else if sys.sugeno_aggregation(o).is_some() {
+            Some("a Sugeno output with an aggregation of its own (terms grouped before the weighted mean) has no fixed-point form yet")
+        } else {
+            None
+        };
+        if let Some(why) = why {
+            return Err(EmitCError::Output {
+                system: sys.name.clone(),
+                output: out.var.name.clone(),
+                number: number.name(),
+                why: why.into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 fn out_fixed(
     sys: &System,
     grid: &Grid,
@@ -241,35 +352,52 @@ fn out_fixed(
 ) -> Result<Option<OutFixed>, Refusal> {
     let out = &sys.outputs[o];
     let u = out.var.universe;
-    let hw = 0.5 * u.width();
     let lsb = 1.0 / fx.one();
-    let weighted = super::weighted(sys, grid, o);
+    let weighted = weighted(sys, grid, o);
     let e_s = strength_error(sys, inputs, weighted, fx);
-    let q: Vec<f64> = peaks(&out.var).iter().map(|&x| norm(u, x, 0)).collect();
-    let nt = q.len();
-    let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
     let top = 60 - fx.b;
     match plan {
         OutPlan::Constant => Ok(None),
+        OutPlan::Sugeno {
+            consts,
+            coeffs,
+            average,
+        } => sugeno_fixed(sys, grid, o, consts, coeffs.as_deref(), *average, e_s, fx).map(Some),
         OutPlan::MaxCentroid { imp, sm, .. } => {
-            if *imp != Implication::Min {
-                return Err("max aggregation with product implication has no fixed-point form yet".into());
-            }
-            // Normalised coefficients of a' = l(2 - l), sm' = l(3 - l²), c' = c(1 - c).
+            let q: Vec<f64> = peaks(&out.var).iter().map(|&x| norm(u, x, 0)).collect();
+            let nt = q.len();
+            let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
             let (mut area, mut moment) = (vec![], vec![]);
+            let min_imp = *imp == Implication::Min;
             for j in 0..nt {
                 let hl = if j > 0 { h[j - 1] } else { 0.0 };
                 let hr = if j + 1 < nt { h[j] } else { 0.0 };
                 let ql = if j > 0 { q[j - 1] } else { 0.0 };
-                area.push(((hl + hr) / 2.0, Piece::A(j)));
-                moment.push(((hl * ql + hr * q[j] + hr * hr) / 2.0, Piece::A(j)));
-                if sm[j] {
-                    moment.push(((hl * hl - hr * hr) / 6.0, Piece::Sm(j)));
+                if min_imp {
+                    // Normalised coefficients of a' = l(2 - l), sm' = l(3 - l²), c' = c(1 - c).
+                    area.push(((hl + hr) / 2.0, FPiece::A(j)));
+                    moment.push(((hl * ql + hr * q[j] + hr * hr) / 2.0, FPiece::A(j)));
+                    if sm[j] {
+                        moment.push(((hl * hl - hr * hr) / 6.0, FPiece::Sm(j)));
+                    }
+                } else {
+                    // The scaled triangle l·T_j: area (hl + hr) l / 2, its moment.
+                    area.push((0.5 * (hl + hr), FPiece::L(j)));
+                    moment.push((hl * (0.5 * ql + hl / 3.0) + hr * (0.5 * q[j] + hr / 6.0), FPiece::L(j)));
                 }
             }
             for k in 0..nt - 1 {
-                area.push((-h[k], Piece::C(k)));
-                moment.push((-h[k] * (q[k] + 0.5 * h[k]), Piece::C(k)));
+                if min_imp {
+                    area.push((-h[k], FPiece::C(k)));
+                    moment.push((-h[k] * (q[k] + 0.5 * h[k]), FPiece::C(k)));
+                } else {
+                    // The overlap min(a T_k, b T_k+1) is a triangle on the segment of height
+                    // a b / (a + b) = r, apex at t = a / (a + b): area h r / 2, moment
+                    // h r (q_k + h (1 + t) / 3) / 2.
+                    area.push((-0.5 * h[k], FPiece::R(k)));
+                    moment.push((-(0.5 * h[k] * q[k] + h[k] * h[k] / 6.0), FPiece::R(k)));
+                    moment.push((-(h[k] * h[k] / 6.0), FPiece::Rt(k)));
+                }
             }
             let all = area.iter().chain(&moment);
             let max_coef = all.clone().map(|(c, _)| c.abs()).fold(0.0, f64::max);
@@ -279,7 +407,7 @@ fn out_fixed(
                 .sum::<f64>()
                 .max(moment.iter().map(|(c, _)| c.abs()).sum::<f64>());
             let c = coeff_scale(max_coef, sum_coef, area.len().max(moment.len()), fx);
-            let k = |v: &[(f64, Piece)]| -> Vec<(i64, Piece)> {
+            let k = |v: &[(f64, FPiece)]| -> Vec<(i64, FPiece)> {
                 v.iter()
                     .map(|(x, p)| ((x * 2f64.powi(c as i32)).round() as i64, *p))
                     .filter(|(x, _)| *x != 0)
@@ -287,34 +415,48 @@ fn out_fixed(
             };
             let pre = (c + fx.f).saturating_sub(top);
             let quant = 2f64.powi(-(c as i32)) + 0.5 * 2f64.powi(-((c + fx.f - pre) as i32));
-            let piece_err = |p: &Piece| match p {
-                Piece::A(_) => 2.0 * e_s + 0.5 * lsb,
-                Piece::Sm(_) => 3.0 * e_s + lsb,
-                _ => e_s + 0.5 * lsb,
+            // Each piece's error: the levels' (`max` keeps e_s) times its Lipschitz constant
+            // (a': 2, sm': 3, c', l, r and r t: 1, see the module doc), plus its own rounding.
+            let piece_err = |p: &FPiece| match p {
+                FPiece::A(_) => 2.0 * e_s + 0.5 * lsb,
+                FPiece::Sm(_) => 3.0 * e_s + lsb,
+                FPiece::C(_) => e_s + 0.5 * lsb,
+                FPiece::L(_) => e_s,
+                FPiece::R(_) => e_s + lsb,
+                FPiece::Rt(_) => e_s + 2.0 * lsb,
             };
-            let e_of = |v: &[(f64, Piece)]| v.iter().map(|(x, p)| x.abs() * piece_err(p) + quant).sum::<f64>();
+            let e_of = |v: &[(f64, FPiece)]| v.iter().map(|(x, p)| x.abs() * piece_err(p) + quant).sum::<f64>();
             let (e_a, e_m) = (e_of(&area), e_of(&moment));
             let bound = bound(sys, grid, o, fx, |l| {
-                // One implied set at level l: (hl + hr)(l - l²/2), the smallest over terms.
+                // One implied set at level l, the smallest over terms: (hl + hr)(l - l²/2)
+                // clipped, (hl + hr) l / 2 scaled.
                 let a_min = (0..nt)
                     .map(|j| {
                         let hl = if j > 0 { h[j - 1] } else { 0.0 };
                         let hr = if j + 1 < nt { h[j] } else { 0.0 };
-                        (hl + hr) * (l - 0.5 * l * l)
+                        if min_imp {
+                            (hl + hr) * (l - 0.5 * l * l)
+                        } else {
+                            0.5 * (hl + hr) * l
+                        }
                     })
                     .fold(f64::INFINITY, f64::min);
                 (e_a, e_m, a_min)
             });
-            let _ = hw;
             Ok(Some(OutFixed {
                 area: k(&area),
                 moment: k(&moment),
                 sum: None,
+                imp: *imp,
                 pre,
+                sugeno: None,
                 bound,
             }))
         }
         OutPlan::SumCentroid { imp, .. } => {
+            let q: Vec<f64> = peaks(&out.var).iter().map(|&x| norm(u, x, 0)).collect();
+            let nt = q.len();
+            let h: Vec<f64> = q.windows(2).map(|w| w[1] - w[0]).collect();
             // Per term, normalised: area and moment of the implied set per piece.
             let (mut ca, mut cm, mut cs) = (vec![], vec![], vec![]);
             for j in 0..nt {
@@ -368,12 +510,190 @@ fn out_fixed(
                 area: vec![],
                 moment: vec![],
                 sum: Some((ki(&ca), ki(&cm), ki(&cs))),
+                imp: *imp,
                 pre,
+                sugeno: None,
                 bound,
             }))
         }
-        OutPlan::Sugeno { .. } => Err("Sugeno outputs have no fixed-point form yet".into()),
     }
+}
+
+/// The integer plan of a Sugeno output and its bound (see the module doc, "Sugeno").
+#[allow(clippy::too_many_arguments)]
+fn sugeno_fixed(
+    sys: &System,
+    grid: &Grid,
+    o: usize,
+    consts: &[f64],
+    coeffs: Option<&[Vec<f64>]>,
+    average: bool,
+    e_w: f64,
+    fx: Fx,
+) -> Result<OutFixed, Refusal> {
+    let out = &sys.outputs[o];
+    let name = &out.var.name;
+    let u = out.var.universe;
+    let (mid_o, hw_o) = (0.5 * (u.lo + u.hi), 0.5 * u.width());
+    let n = sys.inputs.len();
+    let nc = grid.corners() as f64;
+    let b = fx.b as i32;
+    let f = fx.f as i32;
+    // Each term's normalised constant and input coefficients.
+    let shift_mid = if average { mid_o / hw_o } else { 0.0 };
+    let rows: Vec<(f64, Vec<f64>)> = consts
+        .iter()
+        .enumerate()
+        .map(|(t, &c0)| {
+            let a = coeffs.map_or(vec![0.0; n], |c| c[t].clone());
+            let k0 = (c0
+                + a.iter()
+                    .zip(&sys.inputs)
+                    .map(|(a, v)| a * 0.5 * (v.universe.lo + v.universe.hi))
+                    .sum::<f64>())
+                / hw_o
+                - shift_mid;
+            let k = a
+                .iter()
+                .zip(&sys.inputs)
+                .map(|(a, v)| a * 0.5 * v.universe.width() / hw_o)
+                .collect();
+            (k0, k)
+        })
+        .collect();
+    let reach = |(k0, k): &(f64, Vec<f64>)| {
+        let r: f64 = k.iter().map(|x| x.abs()).sum();
+        (k0 - r, k0 + r)
+    };
+    if rows
+        .iter()
+        .any(|(k0, k)| !k0.is_finite() || k.iter().any(|x| !x.is_finite()))
+    {
+        return Err(format!(
+            "the terms of `{name}` have coefficients too large for fixed point"
+        ));
+    }
+    // The values the used terms reach over the inputs' box (linear: at its corners).
+    let cells = &grid.by_output[o];
+    let used: Vec<usize> = {
+        let mut v: Vec<usize> = cells.iter().filter_map(|c| c.map(|(t, _)| t)).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let (zmin, zmax) = used
+        .iter()
+        .map(|&t| reach(&rows[t]))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), (lo, hi)| {
+            (a.min(lo), b.max(hi))
+        });
+    let (zmin, zmax) = if used.is_empty() { (0.0, 0.0) } else { (zmin, zmax) };
+    let w_max = cells.iter().map(|c| c.map_or(0.0, |(_, w)| w)).fold(0.0, f64::max);
+    // The largest total weight: Σ over the corners of the strengths is 1 for product AND
+    // (the memberships of each input sum to 1), at most 2^(n-1) for min.
+    let d_max = w_max
+        * match sys.ops.and {
+            AndOp::Min => 2f64.powi(n as i32 - 1),
+            _ => 1.0,
+        };
+    let (lo, hi) = if average {
+        (zmin, zmax)
+    } else {
+        (
+            (d_max * zmin).min(0.0) - mid_o / hw_o,
+            (d_max * zmax).max(0.0) - mid_o / hw_o,
+        )
+    };
+    if (lo < -1.0 - 1e-9 || hi > 1.0 + 1e-9) && !out.ops.lock_range {
+        let reach = if lo < -1.0 - 1e-9 { lo } else { hi };
+        return Err(format!(
+            "the {} of `{name}` can reach {} outside its universe [{}, {}], which fixed point cannot represent; widen the universe or set `lock_range` (saturation is then the clip)",
+            if average { "terms" } else { "weighted sum" },
+            crate::show::number(mid_o + hw_o * reach),
+            crate::show::number(u.lo),
+            crate::show::number(u.hi)
+        ));
+    }
+    // Scales: term values at 2^(B + g), weights at 2^F, Σ w z < 2^61.
+    let r_used = zmin.abs().max(zmax.abs()).max(1.0);
+    let acc = nc * r_used + (mid_o / hw_o).abs() * f64::from(!average as u8);
+    let g = (61 - b - f - acc.log2().ceil() as i32).min(16);
+    if g < -8 {
+        return Err(format!(
+            "the terms of `{name}` reach values too large for {}-bit accumulation",
+            64
+        ));
+    }
+    let r_all = rows
+        .iter()
+        .map(|(k0, k)| k0.abs() + k.iter().map(|x| x.abs()).sum::<f64>())
+        .fold(2f64.powi(-20), f64::max);
+    let c = (61 - b - r_all.log2().ceil() as i32).min(50);
+    if c <= g {
+        return Err(format!("the terms of `{name}` reach values too large for fixed point"));
+    }
+    let linear = coeffs.is_some();
+    let k0: Vec<i64> = rows
+        .iter()
+        .map(|(k0, _)| (k0 * 2f64.powi(b + if linear { c } else { g })).round() as i64)
+        .collect();
+    let k = coeffs.map(|_| {
+        rows.iter()
+            .map(|(_, k)| k.iter().map(|x| (x * 2f64.powi(c)).round() as i64).collect())
+            .collect()
+    });
+    let offset = if average {
+        0
+    } else {
+        (-mid_o / hw_o * 2f64.powi(b + g + f)).round() as i64
+    };
+    // The error of a term value: the coefficients' rounding and the shift's.
+    let e_z = if linear {
+        0.5 * 2f64.powi(-(b + c)) + n as f64 * 0.5 * 2f64.powi(-c) + 0.5 * 2f64.powi(-(b + g))
+    } else {
+        0.5 * 2f64.powi(-(b + g))
+    } + 1e-12 * r_all;
+    let ulp = 2f64.powi(-b);
+    let w_min = cells
+        .iter()
+        .map(|c| c.map_or(0.0, |(_, w)| w))
+        .fold(f64::INFINITY, f64::min);
+    let d_min = match sys.ops.and {
+        AndOp::Min => w_min / 2.0,
+        _ => w_min,
+    };
+    let slack = d_min - nc * e_w;
+    let bound = (w_min > 0.0 && slack > 0.0).then(|| {
+        let e = if average {
+            e_z + nc * e_w * (zmax - zmin) / slack + 0.5 * 2f64.powi(-(b + g.min(0))) + ulp
+        } else {
+            let p = used
+                .iter()
+                .map(|&t| {
+                    let (lo, hi) = reach(&rows[t]);
+                    lo.abs().max(hi.abs())
+                })
+                .fold(0.0, f64::max);
+            nc * e_w * p + (d_max + nc * e_w) * e_z + 0.5 * 2f64.powi(-(b + g + f)) + 0.5 * ulp + ulp
+        };
+        e * hw_o
+    });
+    Ok(OutFixed {
+        area: vec![],
+        moment: vec![],
+        sum: None,
+        imp: Implication::Min,
+        pre: 0,
+        sugeno: Some(SugenoFixed {
+            k0,
+            k,
+            shift: (c - g) as u32,
+            g,
+            average,
+            offset,
+        }),
+        bound,
+    })
 }
 
 /// Everything the fixed-point code needs, or why it cannot be had.
@@ -414,7 +734,7 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan]) -> Str
     let mut h = String::new();
     let _ = writeln!(
         h,
-        " * Fixed point ({}): an integer q stands for x = mid + hw * q / 2^{} (mid, hw below);\n * every integer is inside the universe (nothing to clip, no NaN); a centroid at the\n * upper bound saturates to 2^{} - 1. Integer-only; one 64-bit division per output.\n *",
+        " * Fixed point ({}): an integer q stands for x = mid + hw * q / 2^{} (mid, hw below);\n * every integer is inside the universe (nothing to clip, no NaN); a centroid at the\n * upper bound saturates to 2^{} - 1. Integer-only; at most one 64-bit division per output\n * (plus one per neighbouring pair of terms with product implication and max aggregation).\n *",
         number.name(),
         fx.b,
         fx.b
@@ -429,7 +749,7 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan]) -> Str
             crate::show::number(0.5 * (u.hi - u.lo))
         );
     }
-    let grid = Grid::detect(sys);
+    let grid = Grid::detect_per_output(sys);
     let bounds = grid.and_then(|g| fixed_plan(sys, &g, plans, number).ok());
     for (o, out) in sys.outputs.iter().enumerate() {
         let u = out.var.universe;
@@ -534,6 +854,21 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
         })
         .collect();
     let _ = writeln!(fire, "    fz_f.base = {};", base.join(" + "));
+    // The inputs themselves, for the linear Sugeno terms.
+    let linear_x = plan.outputs.iter().any(|o| {
+        matches!(
+            o,
+            Some(OutFixed {
+                sugeno: Some(SugenoFixed { k: Some(_), .. }),
+                ..
+            })
+        )
+    });
+    if linear_x {
+        for i in 0..n {
+            let _ = writeln!(fire, "    fz_f.x[{i}] = fz_x{i};");
+        }
+    }
     let half_f = ul(one / 2);
     let mul = |a: &str, b: &str| format!("fz_mul({a}, {b})");
     for j in 0..nc {
@@ -572,7 +907,7 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             cells.len(),
             tv.join(", ")
         );
-        let weighted = super::weighted(sys, grid, o);
+        let weighted = weighted(sys, grid, o);
         if weighted {
             let wv: Vec<String> = cells
                 .iter()
@@ -614,6 +949,54 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             )
         };
         let kl = |k: i64| format!("{k}LL");
+        if let Some(sg) = &of.sugeno {
+            let i64s = |v: &[i64]| v.iter().map(|&x| kl(x)).collect::<Vec<_>>().join(", ");
+            let _ = writeln!(
+                tables,
+                "/* Each term of `{oname}` (and the empty slot): constant part, scale 2^{}. */\nstatic const int64_t OUT_{oname}_K0[{}] = {{{}}};",
+                fx.b as i32 + sg.g + sg.shift as i32,
+                sg.k0.len(),
+                i64s(&sg.k0)
+            );
+            if let Some(k) = &sg.k {
+                let rows: Vec<String> = k.iter().map(|r| format!("{{{}}}", i64s(r))).collect();
+                let _ = writeln!(
+                    tables,
+                    "/* Input coefficients of each term of `{oname}`, scale 2^{}. */\nstatic const int64_t OUT_{oname}_K[{}][{n}] = {{{}}};",
+                    sg.shift as i32 + sg.g,
+                    k.len(),
+                    rows.join(", ")
+                );
+            }
+            let _ = writeln!(body, "    int64_t num = 0, den = 0, z, w;\n    int t;");
+            for j in 0..nc {
+                let (t, st) = corner(j);
+                let z = if sg.k.is_some() {
+                    let terms: String = (0..n)
+                        .map(|i| format!(" + OUT_{oname}_K[t][{i}] * f->x[{i}]"))
+                        .collect();
+                    format!("fz_rshift(OUT_{oname}_K0[t]{terms}, {})", sg.shift)
+                } else {
+                    format!("OUT_{oname}_K0[t]")
+                };
+                let _ = writeln!(
+                    body,
+                    "    t = {t};\n    w = (int64_t)({st});\n    z = {z};\n    num += w * z;\n    den += w;"
+                );
+            }
+            if sg.average {
+                let _ = writeln!(body, "    return fz_wavg(num, den, {}, {});\n}}\n", sg.g, il(qd));
+            } else {
+                let _ = writeln!(
+                    body,
+                    "    return fz_wsum(num, den, {}, {}, {});\n}}\n",
+                    kl(sg.offset),
+                    fx.f as i32 + sg.g,
+                    il(qd)
+                );
+            }
+            continue;
+        }
         let _ = writeln!(body, "    int64_t area = 0, moment = 0;\n    int t;");
         if let Some((ka, km, ks)) = &of.sum {
             let tab = |sx: &str, v: &[i64]| {
@@ -626,11 +1009,11 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             };
             tables.push_str(&tab("AREA", ka));
             tables.push_str(&tab("MOMENT", km));
-            let min_imp = sys.ops.implication == Implication::Min;
+            let min_imp = of.imp == Implication::Min;
             if min_imp {
                 tables.push_str(&tab("SKEW", ks));
             }
-            let _ = writeln!(body, "    {uty} w, a;");
+            let _ = writeln!(body, "    {uty} w{};", if min_imp { ", a" } else { "" });
             for j in 0..nc {
                 let (t, s) = corner(j);
                 let _ = writeln!(body, "    t = {t};\n    w = {s};");
@@ -658,27 +1041,43 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
             for (_, p) in of.area.iter().chain(&of.moment) {
                 used.insert(*p);
             }
+            let mut pairs = std::collections::BTreeSet::new();
             for p in &used {
+                if let FPiece::R(k) | FPiece::Rt(k) = p {
+                    if pairs.insert(*k) {
+                        // The pair's one division: t = l_k / (l_k + l_k+1), rounded.
+                        let _ = writeln!(
+                            body,
+                            "    const {uty} ts{k} = l[{k}] + l[{k1}];\n    const {uty} tt{k} = ts{k} ? ((l[{k}] << {f}) + (ts{k} >> 1)) / ts{k} : 0u;\n    const {uty} rr{k} = fz_mul(l[{k1}], tt{k});",
+                            k1 = k + 1,
+                            f = fx.f
+                        );
+                    }
+                }
                 let e = match p {
-                    Piece::A(j) => format!("const int64_t a{j} = (int64_t)({});", pieces_a(&format!("l[{j}]"))),
-                    Piece::Sm(j) => format!("const int64_t sm{j} = (int64_t)({});", pieces_sm(&format!("l[{j}]"))),
-                    Piece::C(k) => format!(
+                    FPiece::A(j) => format!("const int64_t a{j} = (int64_t)({});", pieces_a(&format!("l[{j}]"))),
+                    FPiece::Sm(j) => format!("const int64_t sm{j} = (int64_t)({});", pieces_sm(&format!("l[{j}]"))),
+                    FPiece::C(k) => format!(
                         "const {uty} cc{k} = fz_min(fz_min(l[{k}], l[{}]), {half_f});\n    const int64_t c{k} = (int64_t)((cc{k} * ({one} - cc{k}) + {half_f}) >> {f});",
                         k + 1,
                         one = ul(one),
                         f = fx.f
                     ),
-                    Piece::Cm(_) => unreachable!("product implication is refused"),
+                    FPiece::L(j) => format!("const int64_t l{j} = (int64_t)l[{j}];"),
+                    FPiece::R(k) => format!("const int64_t r{k} = (int64_t)rr{k};"),
+                    FPiece::Rt(k) => format!("const int64_t rt{k} = (int64_t)fz_mul(rr{k}, tt{k});"),
                 };
                 let _ = writeln!(body, "    {e}");
             }
-            let name_of = |p: &Piece| match p {
-                Piece::A(j) => format!("a{j}"),
-                Piece::Sm(j) => format!("sm{j}"),
-                Piece::C(k) => format!("c{k}"),
-                Piece::Cm(k) => format!("cm{k}"),
+            let name_of = |p: &FPiece| match p {
+                FPiece::A(j) => format!("a{j}"),
+                FPiece::Sm(j) => format!("sm{j}"),
+                FPiece::C(k) => format!("c{k}"),
+                FPiece::L(j) => format!("l{j}"),
+                FPiece::R(k) => format!("r{k}"),
+                FPiece::Rt(k) => format!("rt{k}"),
             };
-            let sum = |v: &[(i64, Piece)]| -> String {
+            let sum = |v: &[(i64, FPiece)]| -> String {
                 v.iter()
                     .map(|(k, p)| format!("{} * {}", kl(*k), name_of(p)))
                     .collect::<Vec<_>>()
@@ -722,14 +1121,39 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
     }
     let maxq = il(top - 1);
     let minq = il(-top);
-    let _ = writeln!(
+    let sat = format!("({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q))");
+    if all.contains("fz_rshift(") || all.contains("fz_wsum(") {
+        let _ = writeln!(
+            src,
+            "/* v / 2^s rounded to nearest (ties away from zero), without shifting a negative value. */\nstatic int64_t fz_rshift(int64_t v, int s)\n{{\n    const int64_t h = (int64_t)1 << (s - 1);\n    return v >= 0 ? (v + h) >> s : -((-v + h) >> s);\n}}\n"
+        );
+    }
+    if all.contains("fz_wavg(") {
+        let _ = writeln!(
+            src,
+            "/* The weighted average num / den (values at scale 2^(B + g), weights at 2^F) as an\n * output integer: the one division, rounded to nearest, saturated; den 0: nothing fired. */\nstatic {io} fz_wavg(int64_t num, int64_t den, int g, {io} dflt)\n{{\n    int64_t d, q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    d = g > 0 ? den * ((int64_t)1 << g) : den;\n    q = (2 * num + (num >= 0 ? d : -d)) / (2 * d);\n    if (g < 0) {{\n        q *= (int64_t)1 << -g;\n    }}\n    return {sat};\n}}\n"
+        );
+    }
+    if all.contains("fz_wsum(") {
+        let _ = writeln!(
+            src,
+            "/* The weighted sum num (scale 2^(B + s)) plus the offset of the output's middle, as an\n * output integer: a rounding shift, no division; den 0: nothing fired. */\nstatic {io} fz_wsum(int64_t num, int64_t den, int64_t off, int s, {io} dflt)\n{{\n    int64_t q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    q = fz_rshift(num + off, s);\n    return {sat};\n}}\n"
+        );
+    }
+    if all.contains("fz_centroid(") {
+        let _ = writeln!(
         src,
         "/* moment / area (both scaled by the same power of two, area > 0 unless nothing fired),\n * as an output integer: the one division, rounded to nearest, saturated. */\nstatic {io} fz_centroid(int64_t area, int64_t moment, int pre, {io} dflt)\n{{\n    int64_t num, q;\n    if (pre > 0) {{\n        const int64_t h = (int64_t)1 << (pre - 1);\n        area = (area + h) >> pre;\n        moment = moment >= 0 ? (moment + h) >> pre : -((-moment + h) >> pre);\n    }}\n    if (area <= 0) {{\n        return dflt;\n    }}\n    num = moment * ((int64_t)1 << {b});\n    q = (2 * num + (num >= 0 ? area : -area)) / (2 * area);\n    return ({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q));\n}}\n",
         b = fx.b
     );
+    }
     src.push_str(&tables);
     src.push_str("\n/* What the outputs need from the inputs. */\ntypedef struct {\n    int base;\n");
-    let _ = writeln!(src, "    {uty} s[{nc}];\n}} fz_fired;\n");
+    let _ = writeln!(src, "    {uty} s[{nc}];");
+    if linear_x {
+        let _ = writeln!(src, "    {ity} x[{n}];");
+    }
+    src.push_str("} fz_fired;\n\n");
     src.push_str(&body);
     let params: Vec<String> = sys.inputs.iter().map(|v| format!("{io} {}", v.name)).collect();
     let _ = writeln!(
@@ -753,4 +1177,78 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
     }
     src.push_str("}\n");
     Ok(src)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit_c::emit_system;
+
+    fn system(src: &str) -> System {
+        let (model, _) = crate::load("t.fz", src).unwrap();
+        model.systems[0].clone()
+    }
+
+    const GRID: &str = "input a in [0, 10] = triangles(L, H)\n input b in [-1, 1] = triangles(N, P)\n";
+
+    #[test]
+    fn a_sugeno_output_leaving_its_universe_is_refused_unless_clipped() {
+        let src = |opts: &str| {
+            format!(
+                "system s {{ {GRID} output y in [0, 1] default 0 {opts} {{ k = linear(1, 0, 0) z = constant(0.5) }}\n defuzzifier = weighted_average\n if a is L and b is N then y is z\n if a is L and b is P then y is z\n if a is H and b is N then y is k\n if a is H and b is P then y is k }}"
+            )
+        };
+        let e = emit_system(&system(&src("")), Number::Q15).unwrap_err().to_string();
+        assert!(
+            e.contains("the terms of `y` can reach 10 outside its universe [0, 1]") && e.contains("`lock_range`"),
+            "{e}"
+        );
+        let f = emit_system(&system(&src("with lock_range")), Number::Q31).unwrap();
+        assert!(f.source.contains("fz_wavg(num, den, "), "{}", f.source);
+        assert!(f.source.contains("OUT_y_K[t][0] * f->x[0]"), "{}", f.source);
+        assert!(
+            f.header.contains("y          mid = 0.5, hw = 0.5; error <= "),
+            "{}",
+            f.header
+        );
+    }
+
+    #[test]
+    fn a_weighted_sum_needs_no_division_and_product_implication_one_per_pair() {
+        let sys = system(&format!(
+            "system s {{ {GRID} output y in [-2, 2] default 0 with defuzzifier = weighted_sum {{ n = constant(-1) p = constant(1) }}\n output m in [0, 1] default 0 with implication = product = triangles(lo, mid, hi)\n and = product\n if a is L and b is N then y is n, m is lo\n if a is L and b is P then y is p, m is mid\n if a is H and b is N then y is n, m is mid\n if a is H and b is P then y is p, m is hi }}"
+        ));
+        let f = emit_system(&sys, Number::Q15).unwrap();
+        let y = &f.source[f.source.find("static int16_t out_y(").unwrap()..];
+        let y = &y[..y.find("\n}\n").unwrap()];
+        assert!(!y.contains(" / "), "{y}");
+        assert!(y.contains("fz_wsum(num, den, "), "{y}");
+        let m = &f.source[f.source.find("static int16_t out_m(").unwrap()..];
+        // Two neighbouring pairs: two divisions for the overlaps, one for the centroid.
+        assert_eq!(m.matches(") / ts").count(), 2, "{m}");
+        let bounds = error_bounds(&sys, Number::Q15).unwrap();
+        assert!(
+            bounds.iter().all(|b| b.is_some_and(|b| b > 0.0 && b < 1e-2)),
+            "{bounds:?}"
+        );
+    }
+
+    #[test]
+    fn state_and_grouped_sugeno_outputs_are_refused_by_name() {
+        let held = system(&format!(
+            "system s {{ {GRID} output y in [0, 1] default 0 with lock_previous = triangles(l, h)\n if a is L and b is N then y is l }}"
+        ));
+        let e = emit_system(&held, Number::Q15).unwrap_err().to_string();
+        assert!(
+            e.contains("output `y` of system `s` cannot be emitted as q15: `lock_previous` (a state)"),
+            "{e}"
+        );
+        let grouped = system(&format!(
+            "system s {{ {GRID} output y in [0, 1] default 0 with defuzzifier = weighted_average, aggregation = max {{ z = constant(0.5) }}\n if a is L and b is N then y is z }}"
+        ));
+        let e = emit_system(&grouped, Number::Q31).unwrap_err().to_string();
+        assert!(e.contains("an aggregation of its own"), "{e}");
+        // The floating-point C keeps refusing per-output operators on the grid path only.
+        assert!(emit_system(&held, Number::F64).is_ok());
+    }
 }

@@ -253,7 +253,11 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
             });
         }
     }
-    if sys.has_output_ops() {
+    // Fixed point plans every output with its own operators (`fixed::check_output_ops`).
+    let fixed = matches!(number, Number::Q15 | Number::Q31);
+    if fixed {
+        fixed::check_output_ops(sys, number)?;
+    } else if sys.has_output_ops() {
         return Err(EmitCError::OutputOps {
             system: sys.name.clone(),
         });
@@ -269,15 +273,23 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
             term,
         });
     }
-    if !crate::plan::classic_operators(&sys.ops) {
-        let (setting, name) = crate::norms::unusual_operator(&sys.ops);
-        return Err(EmitCError::Operators {
-            system: sys.name.clone(),
-            setting,
-            name,
-        });
+    for o in 0..sys.outputs.len().max(1) {
+        let ops = sys.output_ops(o);
+        if !crate::plan::classic_operators(&ops) {
+            let (setting, name) = crate::norms::unusual_operator(&ops);
+            return Err(EmitCError::Operators {
+                system: sys.name.clone(),
+                setting,
+                name,
+            });
+        }
     }
-    let grid = Grid::detect(sys).ok_or_else(|| EmitCError::NotGrid {
+    let grid = if fixed {
+        Grid::detect_per_output(sys)
+    } else {
+        Grid::detect(sys)
+    };
+    let grid = grid.ok_or_else(|| EmitCError::NotGrid {
         system: sys.name.clone(),
     })?;
     let plans = sys
@@ -403,7 +415,7 @@ fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, Em
         number: number.name(),
         why: why.to_string(),
     };
-    let ops = sys.ops;
+    let ops = out.ops.over(sys.ops);
     let n_in = sys.inputs.len();
     if ops.defuzzifier.is_sugeno() {
         if !out.var.terms.iter().all(|t| t.shape.is_sugeno()) {
