@@ -1,6 +1,8 @@
 //! Fixed-point Rust (`q15`, `q31`) for grid systems: the integer scheme of
-//! [`crate::emit_c::fixed`] (same scaling, same tables, same error bound), as a Rust module
-//! per system, for MCUs without an FPU. `fuzzy_macros::fuzzy_fixed!("file.fz", q15)` puts
+//! [`crate::emit_c::fixed`] (same scaling, same tables, same error bound; the same outputs:
+//! closed-form centroids with max aggregation and min or product implication or with sum
+//! aggregation, Sugeno weighted average and sum, each output with its own operators), as a
+//! Rust module per system, for MCUs without an FPU. `fuzzy_macros::fuzzy_fixed!("file.fz", q15)` puts
 //! it into a crate.
 //!
 //! For a system `S` with inputs `a, b` and outputs `u, v` the module `S` has
