@@ -82,6 +82,20 @@ pub enum Item {
     Properties(Vec<PropertyDecl>, Span),
     /// `rules NAME [disabled] [with ...] { ... }`: a named rule block.
     Block(BlockDecl),
+    /// `hedge NAME = function("...")`: an expression hedge.
+    Hedge(HedgeDecl),
+}
+
+/// `hedge NAME = function("formula")`: a hedge written as a formula of `x` (fuzzylite's
+/// `HedgeFunction`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HedgeDecl {
+    /// The hedge's name.
+    pub name: Ident,
+    /// The formula (`None` when the quotes are missing: reported by the checker).
+    pub formula: Option<Formula>,
+    /// The whole definition.
+    pub span: Span,
 }
 
 /// `rules NAME [disabled] [with and = ..., or = ..., implication = ..., activation = ...] {
@@ -181,6 +195,8 @@ pub struct Setting {
     pub comparator: Option<Ident>,
     /// `activation = first(2, 0.5)`: a second number.
     pub arg2: Option<Number>,
+    /// `and = function("a * b")`: a norm's formula (then `value` is `function`).
+    pub formula: Option<Formula>,
     /// The whole setting.
     pub span: Span,
 }

@@ -21,6 +21,8 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
         kind_unknown: false,
         scope: Scope::default(),
         owner: None,
+        norm_formulas: Vec::new(),
+        hedge_formulas: Vec::new(),
     };
     let mut systems: Vec<System> = Vec::new();
     let mut failed: Vec<String> = Vec::new();
@@ -73,6 +75,8 @@ pub fn variable_errors(file: &SourceFile, vars: &[(ast::VarDecl, bool)]) -> Vec<
         kind_unknown: false,
         scope: Scope::of(vars.iter().map(|(d, o)| (&d.name.name, *o))),
         owner: None,
+        norm_formulas: Vec::new(),
+        hedge_formulas: Vec::new(),
     };
     for (decl, is_output) in vars {
         ck.variable(decl, *is_output);
@@ -97,6 +101,10 @@ struct Checker<'a> {
     /// The output whose terms are being checked (`None` on an input): its formulas may
     /// read the outputs declared before it.
     owner: Option<String>,
+    /// The current system's norm formulas (`and = function("...")`), in order of first use.
+    norm_formulas: Vec<NormFormula>,
+    /// The current system's expression hedges (`hedge NAME = function("...")`).
+    hedge_formulas: Vec<NormFormula>,
 }
 
 /// The variable names of the current system, for function terms' formulas.
@@ -187,6 +195,9 @@ impl Checker<'_> {
             return None;
         }
         self.broken.clear();
+        self.norm_formulas.clear();
+        self.hedge_formulas.clear();
+        self.hedge_defs(decl);
         self.scope = Scope::of(decl.items.iter().filter_map(|i| match i {
             Item::Input(v) => Some((&v.name.name, false)),
             Item::Output(v) => Some((&v.name.name, true)),
@@ -310,6 +321,8 @@ impl Checker<'_> {
             rules,
             tables,
             blocks,
+            norms: std::mem::take(&mut self.norm_formulas),
+            hedges: std::mem::take(&mut self.hedge_formulas),
             span: decl.span,
         })
     }
@@ -1165,6 +1178,99 @@ impl Checker<'_> {
         self.error(msg, s.value.span, "wrong kind of defuzzifier", hint);
     }
 
+    /// The index in [`System::norms`] of the formula of setting `s` (`KEY = function("...")`),
+    /// parsed with `a` and `b` in scope; the same setting read again (for an output, a block)
+    /// gets the same index. `None` after reporting an error in it.
+    fn norm_formula(&mut self, s: &ast::Setting, key: &str) -> Option<usize> {
+        let f = s.formula.as_ref()?;
+        if let Some(i) = self.norm_formulas.iter().position(|n| n.span == f.span) {
+            return Some(i);
+        }
+        let family = if matches!(key, "and" | "implication") {
+            "T-norm"
+        } else {
+            "S-norm"
+        };
+        let expr = self.formula_of(
+            f,
+            &["a", "b"],
+            &format!("a {family}'s formula reads `a` and `b` (the two values it combines), constants and functions; not the system's variables"),
+        )?;
+        self.norm_formulas.push(NormFormula {
+            name: String::new(),
+            text: f.text.clone(),
+            expr,
+            span: f.span,
+        });
+        Some(self.norm_formulas.len() - 1)
+    }
+
+    /// A norm's or hedge's formula parsed with `scope` (its errors located in the file,
+    /// unknown names with `hint`).
+    fn formula_of(&mut self, f: &ast::Formula, scope: &[&str], hint: &str) -> Option<crate::expr::Expr> {
+        match crate::expr::parse(&f.text, f.span.start, scope) {
+            Ok(e) => Some(e),
+            Err(mut ds) => {
+                for d in &mut ds {
+                    if d.message.starts_with("unknown name") {
+                        d.hint = Some(hint.to_string());
+                    }
+                }
+                self.diags.append(&mut ds);
+                None
+            }
+        }
+    }
+
+    /// The system's expression hedges (`hedge NAME = function("...")`), into
+    /// `hedge_formulas`: a name must be new (not a built-in hedge, `any`, nor another
+    /// expression hedge) and the formula read `x` only.
+    fn hedge_defs(&mut self, decl: &ast::SystemDecl) {
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for item in &decl.items {
+            let Item::Hedge(h) = item else { continue };
+            let name = h.name.name.as_str();
+            if crate::norms::hedge_named(name).is_some() || name == "any" {
+                self.error(
+                    format!("`{name}` is a built-in hedge"),
+                    h.name.span,
+                    "already a hedge",
+                    format!(
+                        "an expression hedge needs a name of its own (the built-in ones are {}, and `any`)",
+                        crate::norms::hedge_list()
+                    ),
+                );
+                continue;
+            }
+            if let Some(first) = seen.insert(name, h.name.span) {
+                self.duplicate("hedge", &h.name, first);
+                continue;
+            }
+            let Some(f) = &h.formula else {
+                self.error(
+                    format!("the hedge `{name}` has no formula"),
+                    h.span,
+                    "no formula",
+                    "write the formula in double quotes: `hedge barely = function(\"x ^ 1.3\")`",
+                );
+                continue;
+            };
+            let Some(expr) = self.formula_of(
+                f,
+                &["x"],
+                "a hedge's formula reads `x` (the membership it modifies), constants and functions; not the system's variables",
+            ) else {
+                continue;
+            };
+            self.hedge_formulas.push(NormFormula {
+                name: name.to_string(),
+                text: f.text.clone(),
+                expr,
+                span: f.span,
+            });
+        }
+    }
+
     fn setting(&mut self, s: &ast::Setting, ops: &mut Operators) {
         if s.key.name == "activation" {
             if let Some(a) = self.activation(s) {
@@ -1172,19 +1278,40 @@ impl Checker<'_> {
             }
             return;
         }
+        if s.formula.is_some() {
+            match s.key.name.as_str() {
+                key @ ("and" | "or" | "implication" | "aggregation") => {
+                    if let Some(i) = self.norm_formula(s, key) {
+                        match key {
+                            "and" => ops.and = Norm::Function(i),
+                            "or" => ops.or = Norm::Function(i),
+                            "implication" => ops.implication = Norm::Function(i),
+                            _ => ops.aggregation = Norm::Function(i),
+                        }
+                    }
+                }
+                key => self.error(
+                    format!("`{key}` cannot be a formula"),
+                    s.value.span,
+                    "a formula",
+                    "only the norms are formulas: `and`, `or`, `implication` and `aggregation` take `function(\"...\")` of `a` and `b` (fuzzylite's NormFunction)",
+                ),
+            }
+            return;
+        }
         let v = s.value.name.as_str();
         let choices = match s.key.name.as_str() {
             "and" => crate::norms::tnorm_named(v)
-                .map(|t| ops.and = t)
+                .map(|t| ops.and = t.into())
                 .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
             "or" => crate::norms::snorm_named(v)
-                .map(|t| ops.or = t)
+                .map(|t| ops.or = t.into())
                 .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
             "implication" => crate::norms::tnorm_named(v)
-                .map(|t| ops.implication = t)
+                .map(|t| ops.implication = t.into())
                 .ok_or_else(|| format!("a T-norm: {}", crate::norms::tnorm_list())),
             "aggregation" => crate::norms::snorm_named(v)
-                .map(|t| ops.aggregation = t)
+                .map(|t| ops.aggregation = t.into())
                 .ok_or_else(|| format!("an S-norm: {}", crate::norms::snorm_list())),
             _ => self.defuzzifier(s, ops).map_err(str::to_string),
         };
@@ -1710,11 +1837,8 @@ impl Checker<'_> {
                 }
                 let ti = self.resolve_term(&term.name, term.span, v, "output")?;
                 let mut a = Antecedent::Output { output: oi, term: ti };
-                for h in self.hedges(hedges)?.into_iter().rev() {
-                    a = match h {
-                        Hedge::Not => Antecedent::Not(Box::new(a)),
-                        h => Antecedent::Hedge(h, Box::new(a)),
-                    };
+                for h in self.condition_hedges(hedges)?.into_iter().rev() {
+                    a = h.over(a);
                 }
                 Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
@@ -1726,7 +1850,7 @@ impl Checker<'_> {
                 ..
             } => {
                 let (vi, v) = self.resolve_var(var, ctx.inputs, ctx.outputs, "input")?;
-                let hedges = self.hedges(hedges);
+                let hedges = self.condition_hedges(hedges);
                 // `any` in place of the term (fuzzylite's hedge), unless a term is so named.
                 let any = term.name == "any" && v.var.term_index("any").is_none();
                 let ti = if any {
@@ -1739,10 +1863,7 @@ impl Checker<'_> {
                     None => Antecedent::Any { input: vi },
                 };
                 for h in hedges?.into_iter().rev() {
-                    a = match h {
-                        Hedge::Not => Antecedent::Not(Box::new(a)),
-                        h => Antecedent::Hedge(h, Box::new(a)),
-                    };
+                    a = h.over(a);
                 }
                 Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
@@ -1757,6 +1878,40 @@ impl Checker<'_> {
                 })
             }
         }
+    }
+
+    /// The hedges of a condition named by `words`: the built-in ones and the system's
+    /// expression hedges (reported when one is neither).
+    fn condition_hedges(&mut self, words: &[Ident]) -> Option<Vec<AnyHedge>> {
+        let mut out = Vec::with_capacity(words.len());
+        let mut ok = true;
+        for w in words {
+            if let Some(h) = crate::norms::hedge_named(&w.name) {
+                out.push(AnyHedge::Named(h));
+            } else if let Some(i) = self.hedge_formulas.iter().position(|f| f.name == w.name) {
+                out.push(AnyHedge::Function(i));
+            } else {
+                ok = false;
+                let defined: Vec<String> = self.hedge_formulas.iter().map(|f| format!("`{}`", f.name)).collect();
+                let hint = if w.name == "any" {
+                    "`any` takes the place of the term (`x is any`, `x is not any`)".to_string()
+                } else if defined.is_empty() {
+                    format!(
+                        "the hedges are {} (and `any` in place of the term); define one with `hedge {} = function(\"x ^ 1.3\")`",
+                        crate::norms::hedge_list(),
+                        w.name
+                    )
+                } else {
+                    format!(
+                        "the hedges are {}, the system's {} (and `any` in place of the term)",
+                        crate::norms::hedge_list(),
+                        defined.join(", ")
+                    )
+                };
+                self.error(format!("unknown hedge `{}`", w.name), w.span, "not a hedge", hint);
+            }
+        }
+        ok.then_some(out)
     }
 
     /// The hedges named by `words` (reported when one is not a hedge).
@@ -1929,6 +2084,25 @@ impl Checker<'_> {
     }
 }
 
+/// A hedge of a condition: a built-in one or an expression hedge (its index in
+/// [`System::hedges`]).
+#[derive(Clone, Copy)]
+enum AnyHedge {
+    Named(Hedge),
+    Function(usize),
+}
+
+impl AnyHedge {
+    /// `a` under this hedge.
+    fn over(self, a: Antecedent) -> Antecedent {
+        match self {
+            AnyHedge::Named(Hedge::Not) => Antecedent::Not(Box::new(a)),
+            AnyHedge::Named(h) => Antecedent::Hedge(h, Box::new(a)),
+            AnyHedge::Function(i) => Antecedent::HedgeFunction(i, Box::new(a)),
+        }
+    }
+}
+
 /// Names and resolved variables the rules of a system are checked against.
 /// What [`Checker::block_implications`] reads.
 #[derive(Clone, Copy)]
@@ -2005,7 +2179,9 @@ fn mark_used(a: &Antecedent, used: &mut [Vec<bool>]) {
         // Reading an output is not concluding it: its terms' use is counted from the rules'
         // conclusions.
         Antecedent::Output { .. } => {}
-        Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => mark_used(inner, used),
+        Antecedent::Not(inner) | Antecedent::Hedge(_, inner) | Antecedent::HedgeFunction(_, inner) => {
+            mark_used(inner, used)
+        }
         Antecedent::Any { .. } => {}
         Antecedent::And(parts) | Antecedent::Or(parts) => parts.iter().for_each(|p| mark_used(p, used)),
     }

@@ -168,7 +168,7 @@ fn used_terms(a: &Antecedent, input: usize) -> Vec<usize> {
         match a {
             Antecedent::Is { input: i, term } if *i == input => out.push(*term),
             Antecedent::Is { .. } | Antecedent::Output { .. } | Antecedent::Any { .. } => {}
-            Antecedent::Not(x) | Antecedent::Hedge(_, x) => go(x, input, out),
+            Antecedent::Not(x) | Antecedent::Hedge(_, x) | Antecedent::HedgeFunction(_, x) => go(x, input, out),
             Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, input, out)),
         }
     }
@@ -379,6 +379,8 @@ impl Literals<'_> {
             Antecedent::Not(inner) => self.dnf(inner, !negated)?,
             // Every hedge but `not` keeps 0 and 1 and nothing else there: the same boxes.
             Antecedent::Hedge(_, inner) => self.dnf(inner, negated)?,
+            // An expression hedge need not keep 0 and 1: coverage unknown.
+            Antecedent::HedgeFunction(..) => return None,
             // `any` is 1 everywhere: positive on the whole box, below one nowhere.
             Antecedent::Any { .. } => {
                 if negated {

@@ -296,6 +296,11 @@ fn canonical_text(a: &Antecedent, s: &System) -> String {
         }
         Antecedent::Not(x) => format!("not ({})", canonical_text(x, s)),
         Antecedent::Hedge(h, x) => format!("{} ({})", crate::norms::hedge_name(*h), canonical_text(x, s)),
+        Antecedent::HedgeFunction(h, x) => format!(
+            "{} ({})",
+            s.hedges.get(*h).map_or("?", |f| f.name.as_str()),
+            canonical_text(x, s)
+        ),
         Antecedent::Any { input } => format!("{} is any", s.inputs[*input].name),
         Antecedent::And(ps) | Antecedent::Or(ps) => {
             let mut parts: Vec<String> = ps.iter().map(|p| canonical_text(p, s)).collect();

@@ -332,6 +332,7 @@ impl<'s> Printer<'s> {
             Item::Rule(_) => 4,
             Item::Properties(..) => 5,
             Item::Block(_) => 6,
+            Item::Hedge(_) => 7,
         };
         let first = kind(&items[0]);
         if first == 3 || first >= 5 {
@@ -367,6 +368,13 @@ impl<'s> Printer<'s> {
             Item::Table(t) => self.table(t),
             Item::Properties(ps, span) => self.properties(ps, *span),
             Item::Block(b) => self.block(b),
+            Item::Hedge(h) => {
+                let text = match &h.formula {
+                    Some(f) => format!("hedge {} = function(\"{}\")", h.name.name, f.text.trim()),
+                    None => format!("hedge {} = function()", h.name.name),
+                };
+                self.line(1, &text, h.span);
+            }
             Item::Rule(_) => {
                 let conds: Vec<String> = run
                     .iter()
@@ -451,6 +459,10 @@ impl<'s> Printer<'s> {
             return s.key.name.clone();
         }
         let mut text = format!("{:width$} = {}", s.key.name, s.value.name);
+        if let Some(f) = &s.formula {
+            text.push_str(&format!("(\"{}\")", f.text.trim()));
+            return text;
+        }
         let comparator = s.comparator.as_ref().map_or(String::new(), |c| format!("{} ", c.name));
         match (&s.arg, &s.grid, &s.arg2) {
             (Some(n), Some(g), _) => text.push_str(&format!("({}, {})", self.num(n), g.name)),
@@ -601,6 +613,7 @@ fn item_span(it: &Item) -> Span {
         Item::Rule(r) => r.span,
         Item::Properties(_, span) => *span,
         Item::Block(b) => b.span,
+        Item::Hedge(h) => h.span,
     }
 }
 

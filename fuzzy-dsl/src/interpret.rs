@@ -43,6 +43,8 @@
 //!     rules: (0..3).map(rule).collect(),
 //!     tables: vec![],
 //!     blocks: vec![], // one block: the system's operators for every rule
+//!     norms: vec![],  // no norm formulas
+//!     hedges: vec![], // no expression hedges
 //!     span: Span::default(),
 //! };
 //!
@@ -300,10 +302,11 @@ mod tests;
 
 use crate::model::Aggregation;
 use crate::model::{
-    Activation, AndOp, Antecedent, Defuzzifier, Hedge, Hedges, Implication, OrOp, Output, Shape, System, Term, Universe,
+    Activation, Antecedent, Defuzzifier, Hedge, Hedges, Implication, NormFormula, NormOp, Output, Shape, System, Term,
+    Universe,
 };
 use fuzzy_kernel::defuzzify::{self, PwlScratch, SmoothScratch};
-use fuzzy_kernel::{Method, Mf, Piece, Sizes};
+use fuzzy_kernel::{Method, Mf, Piece, SNormOp, Sizes, TNormOp};
 
 /// One straight piece of a piecewise-linear aggregate (the kernel's).
 pub type Seg = fuzzy_kernel::Seg<f64>;
@@ -420,7 +423,7 @@ pub struct Evaluator<'s> {
     order: Vec<usize>,
     /// Every `(output, term)` some rule reads: the output's aggregation and the rules
     /// concluding the term, whose strengths make its activation degree.
-    reads: Vec<(fuzzy_kernel::Agg, Vec<usize>)>,
+    reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<usize>)>,
     /// Per rule: the indices into `reads` its antecedent reads.
     rule_reads: Vec<Vec<usize>>,
     /// The activation degree of each of `reads`, computed before the first rule reading it.
@@ -435,7 +438,7 @@ pub struct Evaluator<'s> {
     /// Per rule: whether it fires (the activation method's choice; all with `general`).
     on: Vec<bool>,
     /// Per rule: the AND and OR of its block ([`System::rule_norms`]).
-    norms: Vec<(AndOp, OrOp)>,
+    norms: Vec<(NormOp<'s, fuzzy_kernel::TNorm>, NormOp<'s, fuzzy_kernel::SNorm>)>,
     /// Each block's rules with its activation method, for the methods other than `general`.
     activations: Vec<(std::ops::Range<usize>, Activation)>,
     act: Vec<f64>,
@@ -556,9 +559,14 @@ impl<'s> Evaluator<'s> {
             };
             compiled.push((how, rule.weight));
         }
-        let reads: Vec<(fuzzy_kernel::Agg, Vec<usize>)> = read_keys
+        let reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<usize>)> = read_keys
             .iter()
-            .map(|&(o, t)| (system.output_ops(o).aggregation, system.concluding(o, t)))
+            .map(|&(o, t)| {
+                (
+                    system.snorm_op(system.output_ops(o).aggregation),
+                    system.concluding(o, t),
+                )
+            })
             .collect();
         let in_mf = system
             .inputs
@@ -619,7 +627,12 @@ impl<'s> Evaluator<'s> {
             nan: false,
             strengths: vec![0.0; system.rules.len()],
             on: vec![true; system.rules.len()],
-            norms: (0..system.rules.len()).map(|r| system.rule_norms(r)).collect(),
+            norms: (0..system.rules.len())
+                .map(|r| {
+                    let (and, or) = system.rule_norms(r);
+                    (system.tnorm_op(and), system.snorm_op(or))
+                })
+                .collect(),
             activations: system
                 .activations()
                 .into_iter()
@@ -784,10 +797,13 @@ impl<'s> Evaluator<'s> {
             let value = match how {
                 // The common case, `a and b` on two memberships, without the stack; the
                 // same operation as the general fold.
-                Compiled::And2(i, j) => and.apply(mu[i], mu[j]),
-                Compiled::Program(start, end) => {
-                    run(&self.program[start..end], (mu, &self.deg), and, or, &mut self.stack)
-                }
+                Compiled::And2(i, j) => and.t(mu[i], mu[j]),
+                Compiled::Program(start, end) => run(
+                    &self.program[start..end],
+                    (mu, &self.deg),
+                    (and, or, &self.system.hedges),
+                    &mut self.stack,
+                ),
             };
             self.strengths[r] = value * weight;
         }
@@ -915,7 +931,7 @@ impl<'s> Evaluator<'s> {
             if !positive(degree[t]) {
                 self.sets.push(ImpliedSet { term: t, strength: 0.0 });
             }
-            degree[t] = fuzzy_kernel::accumulate(agg, degree[t], w);
+            degree[t] = fuzzy_kernel::accumulate(self.system.snorm_op(agg), degree[t], w);
         }
         let (mut sw, mut swz) = (0.0, 0.0);
         for s in &self.sets {
@@ -942,7 +958,10 @@ impl<'s> Evaluator<'s> {
         let ops = self.system.output_ops(o);
         let u = self.system.outputs[o].var.universe;
         let kind = ops.defuzzifier.kind()?;
-        let (imp, agg) = (ops.implication, ops.aggregation);
+        let (imp, agg) = (
+            self.system.tnorm_op(ops.implication),
+            self.system.snorm_op(ops.aggregation),
+        );
         let sets = &self.sets[..];
         let (points, lines, splits, pieces) = (&mut self.points, &mut self.lines, &mut self.splits, &mut self.pieces);
         let earlier = &self.out[..o];
@@ -959,6 +978,10 @@ impl<'s> Evaluator<'s> {
                 }
                 if mode == Mode::Pwl {
                     let mut scratch = PwlScratch { points, lines, splits };
+                    // Named norms only (`closed_form`); a formula never gets here.
+                    let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
+                        return None;
+                    };
                     defuzzify::pwl(terms, sets, imp, agg, u.lo, u.hi, kind, &mut scratch)
                 } else {
                     let mut scratch = SmoothScratch { points, pieces };
@@ -1025,6 +1048,8 @@ enum Op {
     Not,
     /// Replace the top by its hedge.
     Hedge(Hedge),
+    /// Replace the top by the expression hedge of [`System::hedges`] at this index.
+    HedgeFunction(usize),
     /// Push 1 (`any`).
     One,
     /// Replace the top `n` values by their AND, folded left from the first.
@@ -1075,6 +1100,10 @@ fn compile(a: &Antecedent, ctx: &mut CompileCtx<'_>, program: &mut Vec<Op>) {
             compile(a, ctx, program);
             program.push(Op::Hedge(*h));
         }
+        Antecedent::HedgeFunction(h, a) => {
+            compile(a, ctx, program);
+            program.push(Op::HedgeFunction(*h));
+        }
         Antecedent::Any { .. } => program.push(Op::One),
         Antecedent::And(list) => {
             list.iter().for_each(|a| compile(a, ctx, program));
@@ -1089,7 +1118,16 @@ fn compile(a: &Antecedent, ctx: &mut CompileCtx<'_>, program: &mut Vec<Op>) {
 
 /// Evaluate a compiled antecedent (see the module docs for the connectives).
 #[inline]
-fn run(program: &[Op], (mu, deg): (&[f64], &[f64]), and: AndOp, or: OrOp, stack: &mut Vec<f64>) -> f64 {
+fn run(
+    program: &[Op],
+    (mu, deg): (&[f64], &[f64]),
+    (and, or, hedges): (
+        NormOp<'_, fuzzy_kernel::TNorm>,
+        NormOp<'_, fuzzy_kernel::SNorm>,
+        &[NormFormula],
+    ),
+    stack: &mut Vec<f64>,
+) -> f64 {
     stack.clear();
     for op in program {
         match *op {
@@ -1102,6 +1140,11 @@ fn run(program: &[Op], (mu, deg): (&[f64], &[f64]), and: AndOp, or: OrOp, stack:
                     *top = h.apply(*top);
                 }
             }
+            Op::HedgeFunction(h) => {
+                if let (Some(top), Some(f)) = (stack.last_mut(), hedges.get(h)) {
+                    *top = f.hedge(*top);
+                }
+            }
             Op::Not => {
                 if let Some(top) = stack.last_mut() {
                     *top = 1.0 - *top;
@@ -1109,19 +1152,30 @@ fn run(program: &[Op], (mu, deg): (&[f64], &[f64]), and: AndOp, or: OrOp, stack:
             }
             Op::And(n) => {
                 let from = stack.len().saturating_sub(n);
-                let v = and.fold(stack[from..].iter().copied());
+                let v = fold(stack[from..].iter().copied(), 1.0, |a, b| and.t(a, b));
                 stack.truncate(from);
                 stack.push(v);
             }
             Op::Or(n) => {
                 let from = stack.len().saturating_sub(n);
-                let v = or.fold(stack[from..].iter().copied());
+                let v = fold(stack[from..].iter().copied(), 0.0, |a, b| or.s(a, b));
                 stack.truncate(from);
                 stack.push(v);
             }
         }
     }
     stack.last().copied().unwrap_or(0.0)
+}
+
+/// `v_0 ∘ v_1 ∘ ...` folded left from the first value (as fuzzylite's left-associative tree
+/// computes `a and b and c`, [`fuzzy_kernel::TNorm::fold`]); `empty` for no values.
+#[inline]
+fn fold(values: impl IntoIterator<Item = f64>, empty: f64, op: impl Fn(f64, f64) -> f64) -> f64 {
+    let mut it = values.into_iter();
+    match it.next() {
+        Some(first) => it.fold(first, op),
+        None => empty,
+    }
 }
 
 /// The value of `out` given what inference made of it (`None`: no value, so the default)
@@ -1195,8 +1249,8 @@ fn sugeno_value(shape: &Shape, inputs: &[f64], w: f64, outputs: &[f64]) -> f64 {
 pub fn aggregate_at(
     terms: &[Term],
     sets: &[ImpliedSet],
-    implication: Implication,
-    aggregation: Aggregation,
+    implication: impl fuzzy_kernel::TNormOp<f64>,
+    aggregation: impl fuzzy_kernel::SNormOp<f64>,
     y: f64,
 ) -> f64 {
     let mf: Vec<Mf<'_, f64>> = terms.iter().map(|t| t.shape.to_mf()).collect();
@@ -1252,7 +1306,7 @@ pub fn aggregated_set(
     let ops = system.output_ops(output);
     let var = &system.outputs[output].var;
     let u = var.universe;
-    let (imp, agg) = (ops.implication, ops.aggregation);
+    let (imp, agg) = (system.tnorm_op(ops.implication), system.snorm_op(ops.aggregation));
     let step = if samples > 1 {
         u.width() / (samples - 1) as f64
     } else {

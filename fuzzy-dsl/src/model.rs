@@ -161,6 +161,11 @@ pub struct System {
     /// system's `and`, `or` and `activation` (every system without named blocks). See
     /// [`RuleBlock`].
     pub blocks: Vec<RuleBlock>,
+    /// The formulas of the norms set as `function("...")` ([`Norm::Function`] indexes them).
+    pub norms: Vec<NormFormula>,
+    /// The expression hedges (`hedge barely = function("x ^ 1.3")`;
+    /// [`Antecedent::HedgeFunction`] indexes them).
+    pub hedges: Vec<NormFormula>,
     /// Where the system is declared.
     pub span: Span,
 }
@@ -196,6 +201,48 @@ pub struct RuleBlock {
 }
 
 impl System {
+    /// `t` resolved against [`System::norms`], for the kernel. A formula index out of range
+    /// (only a hand-built system can have one) falls back to `min`, so that nothing panics.
+    pub fn tnorm_op(&self, t: AndOp) -> NormOp<'_, fuzzy_kernel::TNorm> {
+        match t {
+            Norm::Named(n) => NormOp::Named(n),
+            Norm::Function(i) => self
+                .norms
+                .get(i)
+                .map_or(NormOp::Named(fuzzy_kernel::TNorm::Min), NormOp::Function),
+        }
+    }
+
+    /// `s` resolved against [`System::norms`], for the kernel (see [`System::tnorm_op`]).
+    pub fn snorm_op(&self, s: OrOp) -> NormOp<'_, fuzzy_kernel::SNorm> {
+        match s {
+            Norm::Named(n) => NormOp::Named(n),
+            Norm::Function(i) => self
+                .norms
+                .get(i)
+                .map_or(NormOp::Named(fuzzy_kernel::SNorm::Max), NormOp::Function),
+        }
+    }
+
+    /// The first formula of the system as a refusal names it: ``the expression norm
+    /// `function("a * b")` `` or ``the expression hedge `barely` (`function("x ^ 1.3")`)``;
+    /// `None` without formulas. `why` is appended in parentheses.
+    pub fn formula_refusal(&self, why: &str) -> Option<String> {
+        if let Some(f) = self.norms.first() {
+            return Some(format!("the expression norm `function(\"{}\")` ({why})", f.text));
+        }
+        self.hedges
+            .first()
+            .map(|f| format!("the expression hedge `{}` (`function(\"{}\")`; {why})", f.name, f.text))
+    }
+
+    /// Whether some operator of the system (its own, an output's or a block's) is a formula,
+    /// or some rule applies an expression hedge: what the exporters and the emitters that
+    /// cannot say them refuse.
+    pub fn uses_formulas(&self) -> bool {
+        !self.norms.is_empty() || !self.hedges.is_empty()
+    }
+
     /// Index of the input called `name`.
     pub fn input_index(&self, name: &str) -> Option<usize> {
         self.inputs.iter().position(|v| v.name == name)
@@ -267,7 +314,7 @@ impl System {
     /// A conclusion's hedges apply to the strength (fuzzylite's `Consequent.modify`; 0 for a
     /// rule not chosen, whatever its hedges).
     pub fn term_degrees(&self, o: usize, strengths: &[f64], on: &[bool]) -> Vec<(usize, f64)> {
-        let agg = self.output_ops(o).aggregation;
+        let agg = self.snorm_op(self.output_ops(o).aggregation);
         let mut out: Vec<(usize, f64)> = Vec::new();
         for (r, rule) in self.rules.iter().enumerate() {
             for c in rule.consequents.iter().filter(|c| c.output == o) {
@@ -608,25 +655,164 @@ impl OutputOps {
     }
 }
 
-/// Fuzzy AND (a T-norm: `min`, `product`, `einstein_product`, ...; see
-/// [`fuzzy_kernel::TNorm`]). `a and b and c` folds left from `a`.
-pub type AndOp = fuzzy_kernel::TNorm;
+/// A norm as a setting gives it: one of the kernel's named norms, or a formula of `a` and `b`
+/// (`.fz`: `and = function("a * b")`; fuzzylite's `NormFunction`), the index of its
+/// [`NormFormula`] in [`System::norms`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Norm<N> {
+    /// A named norm.
+    Named(N),
+    /// A formula: its index in [`System::norms`].
+    Function(usize),
+}
 
-/// Fuzzy OR (an S-norm: `max`, `probor`, `einstein_sum`, ...; see [`fuzzy_kernel::SNorm`]).
-/// `a or b or c` folds left from `a`.
-pub type OrOp = fuzzy_kernel::SNorm;
+impl<N> From<N> for Norm<N> {
+    fn from(n: N) -> Self {
+        Norm::Named(n)
+    }
+}
+
+impl<N: Copy> Norm<N> {
+    /// The named norm; `None` for a formula.
+    pub fn named(self) -> Option<N> {
+        match self {
+            Norm::Named(n) => Some(n),
+            Norm::Function(_) => None,
+        }
+    }
+}
+
+impl Norm<fuzzy_kernel::TNorm> {
+    /// Whether the closed-form path applies ([`fuzzy_kernel::TNorm::is_piecewise_linear`]);
+    /// never for a formula.
+    pub fn is_piecewise_linear(self) -> bool {
+        self.named().is_some_and(fuzzy_kernel::TNorm::is_piecewise_linear)
+    }
+}
+
+impl Norm<fuzzy_kernel::SNorm> {
+    /// Whether the closed-form path applies ([`fuzzy_kernel::SNorm::is_piecewise_linear`]);
+    /// never for a formula.
+    pub fn is_piecewise_linear(self) -> bool {
+        self.named().is_some_and(fuzzy_kernel::SNorm::is_piecewise_linear)
+    }
+}
+
+macro_rules! norm_consts {
+    ($n:ident: $($v:ident),*) => {
+        #[allow(non_upper_case_globals, missing_docs)]
+        impl Norm<fuzzy_kernel::$n> {
+            $(pub const $v: Self = Norm::Named(fuzzy_kernel::$n::$v);)*
+        }
+    };
+}
+norm_consts!(TNorm: Min, Product, BoundedDifference, DrasticProduct, EinsteinProduct, HamacherProduct, NilpotentMin);
+norm_consts!(
+    SNorm: Max,
+    ProbSum,
+    BoundedSum,
+    DrasticSum,
+    EinsteinSum,
+    HamacherSum,
+    NilpotentMax,
+    NormalizedSum,
+    Sum
+);
+
+/// A formula of a norm (`a`, `b`: variables 0 and 1) or of a hedge (`x`: variable 0), as
+/// fuzzylite's `NormFunction` and `HedgeFunction` evaluate theirs: the value is whatever the
+/// formula gives, never clipped (values outside [0, 1], NaN included, flow on as they do in
+/// pyfuzzylite).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NormFormula {
+    /// The hedge's name (`hedge barely = function("...")`); empty for a norm.
+    pub name: String,
+    /// The formula as written.
+    pub text: String,
+    /// The parsed formula.
+    pub expr: crate::expr::Expr,
+    /// Where the formula is written.
+    pub span: Span,
+}
+
+impl NormFormula {
+    /// `f(a, b)`.
+    #[inline]
+    pub fn norm(&self, a: f64, b: f64) -> f64 {
+        self.expr.eval(&[a, b])
+    }
+
+    /// `f(x)`.
+    #[inline]
+    pub fn hedge(&self, x: f64) -> f64 {
+        self.expr.eval(&[x])
+    }
+}
+
+/// A norm resolved against its system's formulas, as the interpreter hands it to the
+/// kernel ([`fuzzy_kernel::TNormOp`], [`fuzzy_kernel::SNormOp`]).
+#[derive(Debug, Clone, Copy)]
+pub enum NormOp<'s, N> {
+    /// A named norm.
+    Named(N),
+    /// A formula.
+    Function(&'s NormFormula),
+}
+
+impl fuzzy_kernel::TNormOp<f64> for NormOp<'_, fuzzy_kernel::TNorm> {
+    #[inline]
+    fn t(self, a: f64, b: f64) -> f64 {
+        match self {
+            NormOp::Named(n) => n.apply(a, b),
+            NormOp::Function(f) => f.norm(a, b),
+        }
+    }
+    #[inline]
+    fn named_t(self) -> Option<fuzzy_kernel::TNorm> {
+        match self {
+            NormOp::Named(n) => Some(n),
+            NormOp::Function(_) => None,
+        }
+    }
+}
+
+impl fuzzy_kernel::SNormOp<f64> for NormOp<'_, fuzzy_kernel::SNorm> {
+    #[inline]
+    fn s(self, a: f64, b: f64) -> f64 {
+        match self {
+            NormOp::Named(n) => n.apply(a, b),
+            NormOp::Function(f) => f.norm(a, b),
+        }
+    }
+    #[inline]
+    fn named_s(self) -> Option<fuzzy_kernel::SNorm> {
+        match self {
+            NormOp::Named(n) => Some(n),
+            NormOp::Function(_) => None,
+        }
+    }
+}
+
+/// Fuzzy AND (a T-norm: `min`, `product`, `einstein_product`, ...; see
+/// [`fuzzy_kernel::TNorm`]; or a formula, [`Norm::Function`]). `a and b and c` folds left
+/// from `a`.
+pub type AndOp = Norm<fuzzy_kernel::TNorm>;
+
+/// Fuzzy OR (an S-norm: `max`, `probor`, `einstein_sum`, ...; see [`fuzzy_kernel::SNorm`];
+/// or a formula). `a or b or c` folds left from `a`.
+pub type OrOp = Norm<fuzzy_kernel::SNorm>;
 
 /// How a rule's firing strength `w` shapes its consequent set: `T(w, μ(y))` with a T-norm
-/// ([`fuzzy_kernel::TNorm`]): `min` clips, `product` scales.
-pub type Implication = fuzzy_kernel::TNorm;
+/// ([`fuzzy_kernel::TNorm`], or a formula): `min` clips, `product` scales.
+pub type Implication = Norm<fuzzy_kernel::TNorm>;
 
 /// How the implied sets of all rules are combined into one output set: an S-norm
-/// ([`fuzzy_kernel::SNorm`]) folded pointwise from 0 in rule order. `max`, `sum`,
-/// `bounded_sum` and `normalized_sum` of piecewise-linear sets are piecewise linear (the
-/// exact defuzzifiers work in closed form); the others (`probor`, `einstein_sum`, ...) are
-/// not, and the exact defuzzifiers integrate them numerically (adaptive quadrature, as for
-/// smooth terms).
-pub type Aggregation = fuzzy_kernel::SNorm;
+/// ([`fuzzy_kernel::SNorm`], or a formula) folded pointwise from 0 in rule order. `max`,
+/// `sum`, `bounded_sum` and `normalized_sum` of piecewise-linear sets are piecewise linear
+/// (the exact defuzzifiers work in closed form); the others (`probor`, `einstein_sum`,
+/// formulas, ...) are not, and the exact defuzzifiers integrate them numerically (adaptive
+/// quadrature, as for smooth terms).
+pub type Aggregation = Norm<fuzzy_kernel::SNorm>;
 
 /// Where a discretised defuzzifier samples the output universe `[lo, hi]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -810,6 +996,9 @@ pub enum Antecedent {
     Not(Box<Antecedent>),
     /// A hedge other than `not` on a test, `input is very term`: the hedge of the value.
     Hedge(Hedge, Box<Antecedent>),
+    /// An expression hedge on a test, `input is barely term`: the index of its formula in
+    /// [`System::hedges`], applied to the value (fuzzylite's `HedgeFunction`).
+    HedgeFunction(usize, Box<Antecedent>),
     /// `input is any`: 1 whatever the input (fuzzylite's `any`).
     Any {
         /// Input index.
@@ -828,7 +1017,7 @@ impl Antecedent {
             match a {
                 Antecedent::Is { .. } => {}
                 Antecedent::Output { output, term } => out.push((*output, *term)),
-                Antecedent::Hedge(_, x) | Antecedent::Not(x) => go(x, out),
+                Antecedent::Hedge(_, x) | Antecedent::HedgeFunction(_, x) | Antecedent::Not(x) => go(x, out),
                 Antecedent::Any { .. } => {}
                 Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| go(p, out)),
             }
@@ -842,7 +1031,7 @@ impl Antecedent {
     pub fn has_hedges(&self) -> bool {
         match self {
             Antecedent::Is { .. } | Antecedent::Output { .. } => false,
-            Antecedent::Hedge(..) | Antecedent::Any { .. } => true,
+            Antecedent::Hedge(..) | Antecedent::HedgeFunction(..) | Antecedent::Any { .. } => true,
             Antecedent::Not(x) => x.has_hedges(),
             Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().any(Antecedent::has_hedges),
         }
@@ -864,6 +1053,7 @@ impl Antecedent {
             Antecedent::Output { output, term } => format!("o{output}:{term}"),
             Antecedent::Not(inner) => format!("!({})", inner.canonical()),
             Antecedent::Hedge(h, inner) => format!("{h:?}({})", inner.canonical()),
+            Antecedent::HedgeFunction(h, inner) => format!("hedge{h}({})", inner.canonical()),
             Antecedent::Any { input } => format!("{input}:*"),
             Antecedent::And(_) | Antecedent::Or(_) => {
                 let and = matches!(self, Antecedent::And(_));

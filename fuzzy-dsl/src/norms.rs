@@ -1,7 +1,7 @@
 //! The names of the T-norms and S-norms, in `.fz`, fuzzylite and MATLAB: the one table the
 //! checker, the printer and the importers and exporters read.
 
-use crate::model::{Activation, Aggregation, AndOp, Comparator, Operators};
+use crate::model::{Activation, Aggregation, AndOp, Comparator, Norm, Operators};
 use fuzzy_kernel::{Hedge, SNorm, TNorm};
 
 /// One norm's names.
@@ -116,14 +116,28 @@ fn find<N: Copy + PartialEq>(table: &'static [Names<N>], norm: N) -> &'static Na
     table.iter().find(|n| n.norm == norm).unwrap_or(&table[0])
 }
 
-/// The names of `t`.
-pub fn tnorm(t: TNorm) -> &'static Names<TNorm> {
-    find(&TNORMS, t)
+/// The names of a T-norm formula (`and = function("...")`): `function` in `.fz`,
+/// fuzzylite's `NormFunction` (which its FLL writes but cannot read back: the exporters
+/// refuse formulas before they get here); `norm` is only a placeholder.
+pub const TNORM_FUNCTION: Names<TNorm> = names(TNorm::Min, "function", &[], "NormFunction", None);
+
+/// The names of an S-norm formula (see [`TNORM_FUNCTION`]).
+pub const SNORM_FUNCTION: Names<SNorm> = names(SNorm::Max, "function", &[], "NormFunction", None);
+
+/// The names of `t` ([`TNORM_FUNCTION`] for a formula).
+pub fn tnorm(t: impl Into<Norm<TNorm>>) -> &'static Names<TNorm> {
+    match t.into() {
+        Norm::Named(t) => find(&TNORMS, t),
+        Norm::Function(_) => &TNORM_FUNCTION,
+    }
 }
 
-/// The names of `s`.
-pub fn snorm(s: SNorm) -> &'static Names<SNorm> {
-    find(&SNORMS, s)
+/// The names of `s` ([`SNORM_FUNCTION`] for a formula).
+pub fn snorm(s: impl Into<Norm<SNorm>>) -> &'static Names<SNorm> {
+    match s.into() {
+        Norm::Named(s) => find(&SNORMS, s),
+        Norm::Function(_) => &SNORM_FUNCTION,
+    }
 }
 
 /// The T-norm called `name` in `.fz` (its name or an alias).
@@ -271,7 +285,7 @@ pub fn hedge_list() -> String {
 /// implication; `max`/`sum`/`bounded_sum`/`probor` aggregation), as `(setting, .fz name)`;
 /// `("and", "min")` when there is none.
 pub fn unusual_operator(ops: &Operators) -> (&'static str, &'static str) {
-    let classic_t = |t: TNorm| matches!(t, AndOp::Min | AndOp::Product);
+    let classic_t = |t: AndOp| matches!(t, AndOp::Min | AndOp::Product);
     if !classic_t(ops.and) {
         return ("and", tnorm(ops.and).fz);
     }

@@ -110,6 +110,7 @@ fn is_keyword(r: Rule) -> bool {
             | Rule::kw_default
             | Rule::kw_triangles
             | Rule::kw_table
+            | Rule::kw_hedge
             | Rule::kw_if
             | Rule::kw_then
             | Rule::kw_is
@@ -139,6 +140,26 @@ fn item(p: P) -> Option<Item> {
         Rule::table => Item::Table(table(p)),
         Rule::rule => Item::Rule(rule(p)),
         Rule::rule_block => Item::Block(rule_block(p)),
+        Rule::hedge_def => {
+            let sp = span(&p);
+            let mut name = Ident {
+                name: String::new(),
+                span: sp,
+            };
+            let mut formula = None;
+            for c in children(p) {
+                match c.as_rule() {
+                    Rule::ident => name = ident(c),
+                    Rule::function_term => formula = function_term(name.clone(), c, sp).formula,
+                    _ => {}
+                }
+            }
+            Item::Hedge(ast::HedgeDecl {
+                name,
+                formula,
+                span: sp,
+            })
+        }
         Rule::properties => {
             let sp = span(&p);
             let props = p
@@ -341,6 +362,7 @@ fn function_term(name: Ident, p: P, sp: Span) -> ast::TermDecl {
 fn flag(p: P) -> ast::Setting {
     let sp = span(&p);
     ast::Setting {
+        formula: None,
         key: Ident {
             name: p.as_str().to_string(),
             span: sp,
@@ -365,7 +387,18 @@ fn setting(p: P) -> ast::Setting {
         span: sp,
     };
     let key = it.next().map(ident).unwrap_or_else(empty);
-    let value = it.next().map(ident).unwrap_or_else(empty);
+    let mut value = empty();
+    let mut formula = None;
+    match it.next() {
+        // `KEY = function("...")`: the value is `function`, the formula beside it.
+        Some(c) if c.as_rule() == Rule::function_term => {
+            let t = function_term(empty(), c, sp);
+            value = t.shape;
+            formula = t.formula;
+        }
+        Some(c) => value = ident(c),
+        None => {}
+    }
     let (mut arg, mut grid) = (None, None);
     for c in it {
         match c.as_rule() {
@@ -374,6 +407,7 @@ fn setting(p: P) -> ast::Setting {
         }
     }
     ast::Setting {
+        formula,
         key,
         value,
         arg,
@@ -412,6 +446,7 @@ fn activation_setting(p: P) -> ast::Setting {
     }
     let mut numbers = numbers.into_iter();
     ast::Setting {
+        formula: None,
         key,
         value,
         arg: numbers.next(),
@@ -557,7 +592,7 @@ fn rule(p: P) -> ast::RuleDecl {
     }
 }
 
-condition_grammar!(Rule);
+condition_grammar!(Rule, c_hedge);
 
 // ---- properties -----------------------------------------------------------------------
 
@@ -765,6 +800,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::term_def => "a term definition `NAME = shape(...)`",
         Rule::params => "parameters",
         Rule::function_term | Rule::kw_function => "`function(\"formula\")`",
+        Rule::hedge_def | Rule::kw_hedge => "an expression hedge `hedge NAME = function(\"x ^ 2\")`",
         Rule::formula => "a quoted formula `\"sin(e) / e\"`",
         Rule::table_body | Rule::table_line | Rule::word => "a table line",
         Rule::disjunction | Rule::conjunction | Rule::negation => "a condition (`VAR is TERM`)",
@@ -775,7 +811,7 @@ fn describe(r: Rule) -> Option<&'static str> {
         Rule::kw_then => "`then`",
         Rule::kw_is => "`is`",
         Rule::kw_not => "`not`",
-        Rule::hedge | Rule::hedge_word => "a hedge (`very`, `somewhat`, `extremely`, `seldom`)",
+        Rule::hedge | Rule::c_hedge | Rule::hedge_word => "a hedge (`very`, `somewhat`, `extremely`, `seldom`)",
         Rule::kw_and => "`and`",
         Rule::kw_or => "`or`",
         Rule::number | Rule::signed | Rule::unsigned => "a number",

@@ -659,6 +659,7 @@ fn mirror_symmetric(sys: &System, o: usize, odd: bool) -> bool {
             },
             Antecedent::Not(x) => Antecedent::Not(Box::new(reflect(x, maps))),
             Antecedent::Hedge(h, x) => Antecedent::Hedge(*h, Box::new(reflect(x, maps))),
+            Antecedent::HedgeFunction(h, x) => Antecedent::HedgeFunction(*h, Box::new(reflect(x, maps))),
             Antecedent::Any { input } => Antecedent::Any { input: *input },
             Antecedent::And(ps) => Antecedent::And(ps.iter().map(|p| reflect(p, maps)).collect()),
             Antecedent::Or(ps) => Antecedent::Or(ps.iter().map(|p| reflect(p, maps)).collect()),

@@ -126,6 +126,8 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
             // Reached only for a hedge over a compound condition, which the language cannot
             // write; printed as a call for display.
             Antecedent::Hedge(h, inner) => format!("{} ({})", crate::norms::hedge_name(*h), go(inner, vars, true)),
+            // An expression hedge by its index (the condition's text has no system to name it).
+            Antecedent::HedgeFunction(h, inner) => format!("hedge#{h} ({})", go(inner, vars, true)),
             Antecedent::Any { input } => format!("{} is any", vars.0.get(*input).map_or("?", |v| v.name.as_str())),
             Antecedent::And(ps) => ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" and "),
             Antecedent::Or(ps) => {

@@ -35,7 +35,7 @@ pub use float::Float;
 pub use mf::{triangle, Formula, Membership, Mf};
 pub use ops::{
     accumulate, aggregate_at, finish, imply, inverse_tsukamoto, tsukamoto, Agg, Grid, Hedge, Imp, ImpliedSet, Kind,
-    SNorm, TNorm, MAX_TOLERANCE,
+    NormFunction, SNorm, SNormOp, TNorm, TNormOp, MAX_TOLERANCE,
 };
 pub use pwl::Seg;
 

@@ -96,6 +96,82 @@ impl Hedge {
 /// Implication: how a rule's firing strength `w` shapes its consequent's set, `T(w, μ)`.
 pub type Imp = TNorm;
 
+/// A T-norm the kernel's generic paths apply ([`aggregate_at`], [`accumulate`], the smooth
+/// and the sampled defuzzifiers): a named [`TNorm`] or a formula ([`NormFunction`],
+/// fuzzylite's `NormFunction`). The closed-form paths take named norms only.
+pub trait TNormOp<F: Float>: Copy {
+    /// `a ⊗ b`.
+    fn t(self, a: F, b: F) -> F;
+    /// The named T-norm; `None` for a formula (no known kinks: never piecewise linear).
+    fn named_t(self) -> Option<TNorm>;
+}
+
+/// An S-norm the kernel's generic paths apply: a named [`SNorm`] or a formula
+/// ([`NormFunction`]). See [`TNormOp`].
+pub trait SNormOp<F: Float>: Copy {
+    /// `a ⊕ b`.
+    fn s(self, a: F, b: F) -> F;
+    /// The named S-norm; `None` for a formula.
+    fn named_s(self) -> Option<SNorm>;
+}
+
+impl<F: Float> TNormOp<F> for TNorm {
+    #[inline(always)]
+    fn t(self, a: F, b: F) -> F {
+        self.apply(a, b)
+    }
+    #[inline(always)]
+    fn named_t(self) -> Option<TNorm> {
+        Some(self)
+    }
+}
+
+impl<F: Float> SNormOp<F> for SNorm {
+    #[inline(always)]
+    fn s(self, a: F, b: F) -> F {
+        self.apply(a, b)
+    }
+    #[inline(always)]
+    fn named_s(self) -> Option<SNorm> {
+        Some(self)
+    }
+}
+
+/// A norm written as a formula `f(a, b)` (fuzzylite's `NormFunction`, C++ `TNormFunction` /
+/// `SNormFunction`): used as a T-norm or an S-norm, its value whatever the formula gives
+/// (values outside [0, 1] and NaN included, as fuzzylite uses them). Every
+/// `Fn(F, F) -> F + Copy` is one, a closure with no captures or with borrowed ones.
+#[derive(Clone, Copy)]
+pub struct NormFunction<G>(pub G);
+
+impl<G> core::fmt::Debug for NormFunction<G> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str("NormFunction")
+    }
+}
+
+impl<F: Float, G: Fn(F, F) -> F + Copy> TNormOp<F> for NormFunction<G> {
+    #[inline(always)]
+    fn t(self, a: F, b: F) -> F {
+        (self.0)(a, b)
+    }
+    #[inline(always)]
+    fn named_t(self) -> Option<TNorm> {
+        None
+    }
+}
+
+impl<F: Float, G: Fn(F, F) -> F + Copy> SNormOp<F> for NormFunction<G> {
+    #[inline(always)]
+    fn s(self, a: F, b: F) -> F {
+        (self.0)(a, b)
+    }
+    #[inline(always)]
+    fn named_s(self) -> Option<SNorm> {
+        None
+    }
+}
+
 /// Aggregation of the implied sets of one output, pointwise: `S` folded from 0 in order.
 pub type Agg = SNorm;
 
@@ -284,14 +360,20 @@ pub(crate) fn positive<F: Float>(x: F) -> bool {
 
 /// The implied membership of one rule: `T(w, μ)` ([`TNorm::apply`]).
 #[inline(always)]
-pub fn imply<F: Float>(imp: Imp, w: F, mu: F) -> F {
-    imp.apply(w, mu)
+pub fn imply<F: Float, I: TNormOp<F>>(imp: I, w: F, mu: F) -> F {
+    imp.t(w, mu)
 }
 
 /// The aggregated membership at `y` of `sets` on `terms` (sets on a missing term are
 /// ignored).
 #[inline]
-pub fn aggregate_at<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: Imp, agg: Agg, y: F) -> F {
+pub fn aggregate_at<F: Float, I: TNormOp<F>, A: SNormOp<F>>(
+    terms: &[Mf<'_, F>],
+    sets: &[ImpliedSet<F>],
+    imp: I,
+    agg: A,
+    y: F,
+) -> F {
     let mut acc = F::ZERO;
     for s in sets {
         if !positive(s.strength) {
@@ -299,7 +381,7 @@ pub fn aggregate_at<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: 
         }
         let Some(t) = terms.get(s.term) else { continue };
         let v = imply(imp, s.strength, t.at(y));
-        acc = agg.apply(acc, v);
+        acc = agg.s(acc, v);
     }
     acc
 }
@@ -352,17 +434,17 @@ fn weighted<F: Float>(degrees: &[(usize, F)], average: bool, value: impl Fn(usiz
 /// ([`SNorm::apply`]) of `acc` and `w`. Strengths that are not positive (0, NaN) leave `acc` as it is. Fold
 /// from 0 over the rules that conclude the term, in rule order.
 #[inline]
-pub fn accumulate<F: Float>(agg: Agg, acc: F, w: F) -> F {
+pub fn accumulate<F: Float, A: SNormOp<F>>(agg: A, acc: F, w: F) -> F {
     if !positive(w) {
         return acc;
     }
-    agg.apply(acc, w)
+    agg.s(acc, w)
 }
 
 /// The term of the largest implied set at `y` (`usize::MAX` where none is positive): the
 /// label whose changes are the kinks of a max aggregate.
 #[inline]
-pub(crate) fn top_term<F: Float>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: Imp, y: F) -> usize {
+pub(crate) fn top_term<F: Float, I: TNormOp<F>>(terms: &[Mf<'_, F>], sets: &[ImpliedSet<F>], imp: I, y: F) -> usize {
     let (mut best, mut arg) = (F::ZERO, usize::MAX);
     for s in sets {
         if !positive(s.strength) {
@@ -480,14 +562,17 @@ impl<F: Float> List<'_, F> {
 
 /// The special points of `sets` within `[lo, hi]` (`lo`, `hi` and every set's), sorted and
 /// distinct, in `out`.
-pub(crate) fn special_points<F: Float>(
+pub(crate) fn special_points<F: Float, I: TNormOp<F>>(
     terms: &[Mf<'_, F>],
     sets: &[ImpliedSet<F>],
-    imp: Imp,
+    imp: I,
     lo: F,
     hi: F,
     out: &mut List<'_, F>,
 ) {
+    // A formula's kinks are unknown: the terms' own points only (as for `Product`, which
+    // adds no clip crossings).
+    let imp = imp.named_t().unwrap_or(Imp::Product);
     out.push(lo);
     out.push(hi);
     for s in sets {

@@ -5,8 +5,8 @@
 use crate::float::Float;
 use crate::mf::Mf;
 use crate::ops::{
-    aggregate_at, pick, plateau_mean, positive, special_points, top_term, Agg, Imp, ImpliedSet, Kind, List,
-    MAX_TOLERANCE,
+    aggregate_at, pick, plateau_mean, positive, special_points, top_term, Agg, Imp, ImpliedSet, Kind, List, SNormOp,
+    TNormOp, MAX_TOLERANCE,
 };
 
 /// Absolute tolerance on both `∫ μ` and `∫ y μ`.
@@ -103,13 +103,15 @@ pub struct SmoothScratch<'b, F> {
 ///
 /// The special points (`lo`, `hi`, every set's, and with `Max` / `BoundedSum` the kinks
 /// where the largest set changes / the sum reaches 1, found by [`add_crossings`]) seed the
-/// quadrature and the maximum search.
+/// quadrature and the maximum search. A formula norm ([`crate::NormFunction`]) has no
+/// known kinks: as the smooth norms (`Product`, `ProbSum`, ...), it adds none, and the
+/// quadrature integrates it to the same tolerance.
 #[allow(clippy::too_many_arguments)]
-pub fn defuzzify<F: Float>(
+pub fn defuzzify<F: Float, I: TNormOp<F>, A: SNormOp<F>>(
     terms: &[Mf<'_, F>],
     sets: &[ImpliedSet<F>],
-    imp: Imp,
-    agg: Agg,
+    imp: I,
+    agg: A,
     lo: F,
     hi: F,
     kind: Kind,
@@ -136,18 +138,18 @@ pub fn defuzzify<F: Float>(
     for s in sets.iter().filter(|s| positive(s.strength)) {
         if let Some(t @ Mf::Fn(_)) = terms.get(s.term) {
             add_crossings(&|y: F| usize::from(positive(t.at(y))), &mut pts);
-            if imp == Imp::Min {
+            if imp.named_t() == Some(Imp::Min) {
                 add_crossings(&|y: F| usize::from(t.at(y) >= s.strength), &mut pts);
             }
         }
     }
-    match agg {
-        Agg::Max => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
+    match agg.named_s() {
+        Some(Agg::Max) => add_crossings(&|y: F| top_term(terms, sets, imp, y), &mut pts),
         // The aggregations that saturate at 1 have a kink or a jump where they reach it.
-        Agg::BoundedSum | Agg::NormalizedSum | Agg::NilpotentMax | Agg::DrasticSum => {
+        Some(Agg::BoundedSum | Agg::NormalizedSum | Agg::NilpotentMax | Agg::DrasticSum) => {
             add_crossings(&|y: F| usize::from(f(y) >= F::ONE), &mut pts)
         }
-        Agg::Sum | Agg::ProbSum | Agg::EinsteinSum | Agg::HamacherSum => {}
+        Some(Agg::Sum | Agg::ProbSum | Agg::EinsteinSum | Agg::HamacherSum) | None => {}
     }
     let pts = pts.as_slice();
     match kind {

@@ -49,11 +49,11 @@ fn chained_strengths(sys: &System, strengths: &[TokenStream], ft: FloatType) -> 
             if t >= sys.outputs.get(o).map_or(0, |out| out.var.terms.len()) || !done.insert((o, t)) {
                 continue;
             }
-            let agg = format_ident!("{}", format!("{:?}", sys.output_ops(o).aggregation));
+            let agg = snorm_code(sys.output_ops(o).aggregation, quote!(kernel::SNorm));
             let mut acc = quote!(#zero);
             for q in sys.concluding(o, t) {
                 let w = &ws[q];
-                acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, #w));
+                acc = quote!(kernel::accumulate(#agg, #acc, #w));
             }
             let d = degree_ident(o, t);
             body.extend(quote!(let #d: #ty = #acc;));
@@ -70,7 +70,7 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
             out.insert((*input, *term));
         }
         Antecedent::Output { .. } => {}
-        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) | Antecedent::HedgeFunction(_, a) => collect_tests(a, out),
         Antecedent::Any { .. } => {}
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
     }
@@ -105,23 +105,30 @@ fn antecedent(sys: &System, a: &Antecedent, ft: FloatType, norms: (AndOp, OrOp))
             let a = antecedent(sys, a, ft, norms);
             hedge(*h, a)
         }
+        Antecedent::HedgeFunction(h, a) => {
+            let a = antecedent(sys, a, ft, norms);
+            let f = format_ident!("__hedge_{}", *h);
+            quote!(#f(#a))
+        }
         Antecedent::Any { .. } => quote!(#one),
-        Antecedent::And(list) => {
-            let t = format_ident!("{}", format!("{:?}", norms.0));
-            fold(
-                list.iter().map(|p| antecedent(sys, p, ft, norms)),
-                quote!(kernel::TNorm::#t),
-                quote!(#one),
-            )
-        }
-        Antecedent::Or(list) => {
-            let s = format_ident!("{}", format!("{:?}", norms.1));
-            fold(
-                list.iter().map(|p| antecedent(sys, p, ft, norms)),
-                quote!(kernel::SNorm::#s),
-                quote!(#zero),
-            )
-        }
+        Antecedent::And(list) => fold(
+            list.iter().map(|p| antecedent(sys, p, ft, norms)),
+            norm_fn(
+                norms.0.named().map(|t| format!("{t:?}")),
+                norms.0,
+                quote!(kernel::TNorm),
+            ),
+            quote!(#one),
+        ),
+        Antecedent::Or(list) => fold(
+            list.iter().map(|p| antecedent(sys, p, ft, norms)),
+            norm_fn(
+                norms.1.named().map(|s| format!("{s:?}")),
+                norms.1,
+                quote!(kernel::SNorm),
+            ),
+            quote!(#zero),
+        ),
     }
 }
 
@@ -198,17 +205,102 @@ pub(crate) fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> TokenSt
     }
 }
 
-/// `norm.apply(norm.apply(a, b), c)...` folded left from the first part, as the kernel's
-/// `fold` (and fuzzylite) computes it; `empty` when there are no parts.
+/// `norm(norm(a, b), c)...` folded left from the first part, as the kernel's `fold` (and
+/// fuzzylite) computes it; `empty` when there are no parts. `norm` is the function to call
+/// (`kernel::TNorm::Min.apply`, or a formula's `__norm_<i>`).
 fn fold(parts: impl Iterator<Item = TokenStream>, norm: TokenStream, empty: TokenStream) -> TokenStream {
     let mut acc: Option<TokenStream> = None;
     for p in parts {
         acc = Some(match acc {
             None => p,
-            Some(a) => quote!(#norm.apply(#a, #p)),
+            Some(a) => quote!(#norm(#a, #p)),
         });
     }
     acc.unwrap_or(empty)
+}
+
+/// The function computing a norm: `PATH::Name.apply` for a named one (`name`), the
+/// formula's `__norm_<i>` (see [`formula_fns`]) for a formula.
+fn norm_fn<N>(name: Option<String>, norm: crate::model::Norm<N>, path: TokenStream) -> TokenStream {
+    match (name, norm) {
+        (_, crate::model::Norm::Function(i)) => {
+            let f = format_ident!("__norm_{}", i);
+            quote!(#f)
+        }
+        (Some(n), _) => {
+            let n = format_ident!("{}", n);
+            quote!(#path::#n.apply)
+        }
+        (None, _) => quote!(#path::Min.apply),
+    }
+}
+
+/// A T-norm as a kernel argument: `PATH::Name`, or `kernel::NormFunction(__norm_<i>)`.
+pub(crate) fn tnorm_code(t: AndOp, path: TokenStream) -> TokenStream {
+    match t {
+        crate::model::Norm::Named(n) => {
+            let n = format_ident!("{}", format!("{n:?}"));
+            quote!(#path::#n)
+        }
+        crate::model::Norm::Function(i) => {
+            let f = format_ident!("__norm_{}", i);
+            quote!(kernel::NormFunction(#f))
+        }
+    }
+}
+
+/// An S-norm as a kernel argument: `PATH::Name`, or `kernel::NormFunction(__norm_<i>)`.
+pub(crate) fn snorm_code(s: OrOp, path: TokenStream) -> TokenStream {
+    match s {
+        crate::model::Norm::Named(n) => {
+            let n = format_ident!("{}", format!("{n:?}"));
+            quote!(#path::#n)
+        }
+        crate::model::Norm::Function(i) => {
+            let f = format_ident!("__norm_{}", i);
+            quote!(kernel::NormFunction(#f))
+        }
+    }
+}
+
+/// One function per formula of the system's norms (`fn __norm_<i>(a, b)`) and expression
+/// hedges (`fn __hedge_<i>(x)`), computed as the interpreter computes them: in `f64` (the
+/// `f32` values widened), rounded to `f32` for `f32` (as function terms are).
+pub(crate) fn formula_fns(sys: &System, ft: FloatType) -> TokenStream {
+    let t = ft.ty();
+    let libm = quote!(::fuzzy::kernel::libm);
+    let widen = |v: TokenStream| match ft {
+        FloatType::F64 => v,
+        FloatType::F32 => quote!((#v as f64)),
+    };
+    let round = |e: TokenStream| match ft {
+        FloatType::F64 => quote!((#e)),
+        FloatType::F32 => quote!(((#e) as f32)),
+    };
+    let mut out = TokenStream::new();
+    for (i, f) in sys.norms.iter().enumerate() {
+        let name = format_ident!("__norm_{}", i);
+        let e = round(f.expr.emit(&libm, &[widen(quote!(__a)), widen(quote!(__b))]));
+        let d = format!(" The norm `function(\"{}\")` (fuzzylite's `NormFunction`).", f.text);
+        out.extend(quote! {
+            #[doc = #d]
+            #[allow(dead_code, unused_variables, unused_parens)]
+            #[inline]
+            fn #name(__a: #t, __b: #t) -> #t { #e }
+        });
+    }
+    for (i, f) in sys.hedges.iter().enumerate() {
+        let name = format_ident!("__hedge_{}", i);
+        let e = round(f.expr.emit(&libm, &[widen(quote!(__x))]));
+        let d = format!(" The hedge `{}` (fuzzylite's `HedgeFunction`).", f.name);
+        out.extend(quote! {
+            #[doc = #d]
+            #[allow(dead_code, unused_variables, unused_parens)]
+            #[inline]
+            fn #name(__x: #t) -> #t { #e }
+        });
+    }
+    out
 }
 
 /// Emit the code of the system.
@@ -217,6 +309,7 @@ pub(crate) fn emit(sys: &System, ft: FloatType) -> Parts {
     let n = sys.inputs.len();
     let nr = sys.rules.len();
     let mut prelude = TokenStream::new();
+    prelude.extend(formula_fns(sys, ft));
     let mut used = BTreeSet::new();
     for r in &sys.rules {
         collect_tests(&r.antecedent, &mut used);
@@ -436,7 +529,7 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
             // The activations of each term grouped with `kernel::accumulate` first (the
             // interpreter's `sugeno_grouped`), the terms in order of first conclusion.
             Some(agg) => {
-                let agg = format_ident!("{}", format!("{:?}", agg));
+                let agg = snorm_code(agg, quote!(kernel::SNorm));
                 let mut order: Vec<usize> = Vec::new();
                 for &(_, t, _) in &cons {
                     if !order.contains(&t) {
@@ -447,7 +540,7 @@ fn output(sys: &System, o: usize, out: &Output, ft: FloatType) -> (TokenStream, 
                     let mut acc = quote!(#zero);
                     for &(r, _, ref h) in cons.iter().filter(|&&(_, u, _)| u == t) {
                         let w = hedged_strength(r, h, gated);
-                        acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, #w));
+                        acc = quote!(kernel::accumulate(#agg, #acc, #w));
                     }
                     let z = value(t);
                     steps.extend(quote! {
@@ -564,7 +657,7 @@ fn tsukamoto_output(
     };
     let ops = sys.output_ops(o);
     let gated = sys.ops.activation != Activation::General;
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
+    let agg = snorm_code(ops.aggregation, quote!(kernel::SNorm));
     let mut order: Vec<usize> = Vec::new();
     for &(_, t, _) in cons {
         if !order.contains(&t) {
@@ -575,7 +668,7 @@ fn tsukamoto_output(
         let mut acc = quote!(#zero);
         for &(r, _, ref h) in cons.iter().filter(|&&(_, u, _)| u == t) {
             let w = hedged_strength(r, h, gated);
-            acc = quote!(kernel::accumulate(kernel::SNorm::#agg, #acc, #w));
+            acc = quote!(kernel::accumulate(#agg, #acc, #w));
         }
         let tl = usize_lit(t);
         quote!((#tl, #acc))
@@ -646,13 +739,13 @@ pub(crate) fn defuzz_call(
     };
     let (lo, hi) = (ft.lit(out.var.universe.lo), ft.lit(out.var.universe.hi));
     let default = core_default(out, ft);
-    let imp = format_ident!("{}", format!("{:?}", ops.implication));
-    let agg = format_ident!("{}", format!("{:?}", ops.aggregation));
+    let imp = tnorm_code(ops.implication, quote!(kernel::Imp));
+    let agg = snorm_code(ops.aggregation, quote!(kernel::Agg));
     let kind = format_ident!(
         "{}",
         format!("{:?}", ops.defuzzifier.kind().unwrap_or(fuzzy_kernel::Kind::Mean))
     );
-    let args = quote!(&#tab, &sets, kernel::Imp::#imp, kernel::Agg::#agg);
+    let args = quote!(&#tab, &sets, #imp, #agg);
     let pwl = crate::interpret::closed_form(out, ops.implication, ops.aggregation);
     let sizes = crate::interpret::scratch_sizes(out, ops, k);
     let scratch = format_ident!("OUT_{}_SCRATCH", name);

@@ -321,7 +321,7 @@ fn out_fixed(
                 let hl = if j > 0 { h[j - 1] } else { 0.0 };
                 let hr = if j + 1 < nt { h[j] } else { 0.0 };
                 let ql = if j > 0 { q[j - 1] } else { 0.0 };
-                match imp {
+                match *imp {
                     Implication::Min => {
                         ca.push((hl + hr) / 2.0);
                         cm.push((hl * ql + hr * q[j] + hr * hr) / 2.0);
@@ -347,7 +347,7 @@ fn out_fixed(
             let top = top - (nc as f64).log2().ceil() as u32 - 1;
             let pre = (c + fx.f).saturating_sub(top);
             let quant = 2f64.powi(-(c as i32)) + 0.5 * 2f64.powi(-((c + fx.f - pre) as i32)) / nc as f64;
-            let (pa, ps) = match imp {
+            let (pa, ps) = match *imp {
                 Implication::Min => (2.0 * e_s + 0.5 * lsb, 3.0 * e_s + lsb),
                 _ => (e_s, 0.0),
             };
@@ -357,7 +357,7 @@ fn out_fixed(
             let e_a = nc as f64 * (ma * pa + quant);
             let e_m = nc as f64 * (mm * pa + ms * ps + 2.0 * quant);
             let bound = bound(sys, grid, o, fx, |l| {
-                let piece = match imp {
+                let piece = match *imp {
                     Implication::Min => l * (2.0 - l),
                     _ => l,
                 };

@@ -263,7 +263,7 @@ fn output(
             }
             let (one, half) = (l(1.0), l(0.5));
             for (j, &with_sm) in sm.iter().enumerate() {
-                match imp {
+                match *imp {
                     Implication::Min => {
                         let _ = writeln!(body, "    const {ty} a{j} = l{j} * ({one} - {half} * l{j});");
                         if with_sm {
@@ -282,7 +282,7 @@ fn output(
             let q = peaks(&out.var);
             for k in 0..nt - 1 {
                 let (a, b) = (format!("l{k}"), format!("l{}", k + 1));
-                match imp {
+                match *imp {
                     Implication::Min => {
                         let _ = writeln!(
                             body,
@@ -345,7 +345,7 @@ fn output(
             let _ = writeln!(body, "    {ty} area = {zero}, moment = {zero}, w, v;\n    int t;");
             for j in 0..nc {
                 let (t, s) = corner(j);
-                match imp {
+                match *imp {
                     Implication::Min => {
                         let _ = writeln!(
                             body,

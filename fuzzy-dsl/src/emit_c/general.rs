@@ -79,9 +79,10 @@ pub(crate) fn calls(text: &str, name: &str) -> bool {
     })
 }
 
-/// The C enumerator of a T-norm.
-fn tnorm(t: fuzzy_kernel::TNorm) -> &'static str {
+/// The C enumerator of a T-norm (formulas are refused before: `emit_system`).
+fn tnorm(t: crate::model::AndOp) -> &'static str {
     use fuzzy_kernel::TNorm::*;
+    let Some(t) = t.named() else { return "FZ_T_MIN" };
     match t {
         Min => "FZ_T_MIN",
         Product => "FZ_T_PRODUCT",
@@ -93,9 +94,10 @@ fn tnorm(t: fuzzy_kernel::TNorm) -> &'static str {
     }
 }
 
-/// The C enumerator of an S-norm.
-fn snorm(s: fuzzy_kernel::SNorm) -> &'static str {
+/// The C enumerator of an S-norm (formulas are refused before: `emit_system`).
+fn snorm(s: crate::model::OrOp) -> &'static str {
     use fuzzy_kernel::SNorm::*;
+    let Some(s) = s.named() else { return "FZ_S_MAX" };
     match s {
         Max => "FZ_S_MAX",
         ProbSum => "FZ_S_PROBSUM",
@@ -425,6 +427,8 @@ fn antecedent(sys: &System, a: &Antecedent) -> String {
         }
         Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a)),
         Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a)),
+        // Refused before (`emit_system`).
+        Antecedent::HedgeFunction(_, a) => antecedent(sys, a),
         Antecedent::Any { .. } => "FZ_C(1)".into(),
         Antecedent::And(list) => fold(
             list.iter().map(|p| antecedent(sys, p)),
@@ -455,7 +459,7 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
         Antecedent::Is { input, term } => {
             out.insert((*input, *term));
         }
-        Antecedent::Not(a) | Antecedent::Hedge(_, a) => collect_tests(a, out),
+        Antecedent::Not(a) | Antecedent::Hedge(_, a) | Antecedent::HedgeFunction(_, a) => collect_tests(a, out),
         Antecedent::And(l) | Antecedent::Or(l) => l.iter().for_each(|a| collect_tests(a, out)),
         Antecedent::Output { .. } | Antecedent::Any { .. } => {}
     }

@@ -215,6 +215,13 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
+    if let Some(construct) = sys.formula_refusal("expression norms and hedges are not emitted as C") {
+        return Err(EmitCError::Construct {
+            system: sys.name.clone(),
+            number: number.name(),
+            construct,
+        });
+    }
     let base = format!("{}{}", sys.name, number.suffix());
     let float = matches!(number, Number::F64 | Number::F32);
     let (source, plans, general) = match prepare(sys, number) {

@@ -160,6 +160,8 @@ pub fn paper_system_with(ops: Operators) -> System {
         rules,
         tables,
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -190,6 +192,8 @@ pub fn tipper() -> System {
         rules: (0..3).map(rule).collect(),
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }

@@ -148,8 +148,9 @@ impl<'s> FastGrid<'s> {
             bits: (0..nc).map(|j| (0..n).map(|i| g.bit(j, i)).collect()).collect(),
             and_order: g.and_order.clone(),
             outputs,
-            imp: sys.ops.implication,
-            agg: sys.ops.aggregation,
+            // The grid holds the classic (named) operators only (`Grid::detect`).
+            imp: sys.ops.implication.named()?,
+            agg: sys.ops.aggregation.named()?,
             kind: sys.ops.defuzzifier.kind(),
             sampling: sys.ops.defuzzifier.resolution(),
             x: vec![0.0; n],
@@ -290,7 +291,7 @@ impl<'s> FastGrid<'s> {
                 q.resize(4 * nt + 2, 0.0);
                 for j in 0..nt {
                     let l = levels[j];
-                    match imp {
+                    match *imp {
                         Implication::Min => {
                             q[j] = l * (1.0 - 0.5 * l);
                             q[nt + j] = l * (0.5 - l * l * (1.0 / 6.0));
@@ -300,7 +301,7 @@ impl<'s> FastGrid<'s> {
                 }
                 for k in 0..nt.saturating_sub(1) {
                     let (a, b) = (levels[k], levels[k + 1]);
-                    match imp {
+                    match *imp {
                         Implication::Min => {
                             let c = min(min(a, b), 0.5);
                             q[2 * nt + k] = c - c * c;
@@ -343,7 +344,7 @@ impl<'s> FastGrid<'s> {
                 let (mut a, mut m) = (0.0f64, 0.0f64);
                 for j in 0..nc {
                     let (t, w) = self.corner(out, base, j);
-                    match imp {
+                    match *imp {
                         Implication::Min => {
                             let aw = w * (1.0 - 0.5 * w);
                             a += area[t] * aw;

@@ -96,6 +96,8 @@ fn fixed(lo: f64, hi: f64, shapes: &[Shape], strengths: &[(usize, f64)], ops: Op
             .collect(),
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -638,6 +640,8 @@ fn connectives(and: AndOp, or: OrOp) -> System {
         ],
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -925,6 +929,8 @@ fn sugeno(defuzzifier: Defuzzifier) -> System {
         rules: vec![rule(0, 0, 1.0), rule(1, 1, 0.5), rule(1, 2, 1.0)],
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }

@@ -681,7 +681,7 @@ fn mentions(a: &Antecedent, input: usize, term: usize) -> bool {
     match a {
         Antecedent::Is { input: i, term: t } => *i == input && *t == term,
         Antecedent::Output { .. } | Antecedent::Any { .. } => false,
-        Antecedent::Not(x) | Antecedent::Hedge(_, x) => mentions(x, input, term),
+        Antecedent::Not(x) | Antecedent::Hedge(_, x) | Antecedent::HedgeFunction(_, x) => mentions(x, input, term),
         Antecedent::And(xs) | Antecedent::Or(xs) => xs.iter().any(|x| mentions(x, input, term)),
     }
 }
@@ -759,7 +759,7 @@ fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
                         out.push(term(&v.name, &t.name, t.span, false));
                     }
                 }
-                Item::Setting(_) | Item::Block(_) => {}
+                Item::Setting(_) | Item::Block(_) | Item::Hedge(_) => {}
                 Item::Properties(ps, _) => {
                     for p in ps {
                         out.push(var(&p.output, false));

@@ -151,7 +151,7 @@ pub(crate) fn test_parts<R: ConditionGrammar>(p: Pair<R>) -> (Option<Ident>, Opt
 /// condition rules are named as in the module docs (`disjunction`, `conjunction`,
 /// `negation`, `is_test`, `kw_not`, `ident`); every other rule is [`Node::Other`].
 macro_rules! condition_grammar {
-    ($rule:ident) => {
+    ($rule:ident $(, $hedge:ident)*) => {
         impl $crate::parse::condition::ConditionGrammar for $rule {
             fn node(self) -> $crate::parse::condition::Node {
                 use $crate::parse::condition::Node;
@@ -161,7 +161,7 @@ macro_rules! condition_grammar {
                     $rule::negation => Node::Negation,
                     $rule::is_test => Node::IsTest,
                     $rule::kw_not => Node::Not,
-                    $rule::hedge => Node::Hedge,
+                    $rule::hedge $(| $rule::$hedge)* => Node::Hedge,
                     $rule::ident => Node::Ident,
                     _ => Node::Other,
                 }

@@ -60,6 +60,9 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    if let Some(what) = s.formula_refusal("FCL has no formula norms or hedges") {
+        return Err(refuse(what));
+    }
     if let Some(flat) = s.merged_blocks().map_err(refuse)? {
         return system_fcl(&flat);
     }
@@ -305,6 +308,8 @@ fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
             inner @ Antecedent::Not(_) => format!("NOT {}", condition_fcl(inner, inputs, true)),
             other => format!("NOT ({})", condition_fcl(other, inputs, true)),
         },
+        // Refused before any rule is written (see `system`).
+        Antecedent::HedgeFunction(..) => String::new(),
         // Refused before (`has_hedges`); written as fuzzylite's FCL exporter would.
         Antecedent::Hedge(h, inner) => format!(
             "{} {}",

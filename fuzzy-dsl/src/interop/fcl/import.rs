@@ -964,6 +964,7 @@ enum OpKind {
 
 fn setting(key: &str, value: &str, span: Span) -> Item {
     Item::Setting(ast::Setting {
+        formula: None,
         key: Ident {
             name: key.to_string(),
             span,

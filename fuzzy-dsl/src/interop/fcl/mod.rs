@@ -91,8 +91,13 @@ pub(super) use import::parse_warned;
 
 /// The FCL word of a T-norm (`AND`, `ACT`): IEC 61131-7's `MIN`, `PROD`, `BDIF`, and
 /// fuzzylite's `DPROD`, `EPROD`, `HPROD`, `NMIN`.
-pub(crate) fn tnorm_word(t: fuzzy_kernel::TNorm) -> &'static str {
+/// A formula (refused before any word is written) is fuzzylite's class name.
+pub(crate) fn tnorm_word(t: impl Into<crate::model::Norm<fuzzy_kernel::TNorm>>) -> &'static str {
     use fuzzy_kernel::TNorm::*;
+    let t = match t.into() {
+        crate::model::Norm::Named(t) => t,
+        crate::model::Norm::Function(_) => return "NormFunction",
+    };
     match t {
         Min => "MIN",
         Product => "PROD",
@@ -108,8 +113,11 @@ pub(crate) fn tnorm_word(t: fuzzy_kernel::TNorm) -> &'static str {
 /// `ASUM`, `BSUM` and fuzzylite's `DSUM`, `ESUM`, `HSUM`, `NMAX`. The normalized sum is
 /// written `BSUM` (the same values on memberships in `[0, 1]`: fuzzylite's `NSUM` is not
 /// IEC's, which this crate reads as the sum); the unbounded sum has no `OR` word.
-pub(crate) fn snorm_word(s: fuzzy_kernel::SNorm) -> Option<&'static str> {
+pub(crate) fn snorm_word(s: impl Into<crate::model::Norm<fuzzy_kernel::SNorm>>) -> Option<&'static str> {
     use fuzzy_kernel::SNorm::*;
+    let crate::model::Norm::Named(s) = s.into() else {
+        return None;
+    };
     Some(match s {
         Max => "MAX",
         ProbSum => "ASUM",

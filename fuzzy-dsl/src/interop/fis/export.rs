@@ -12,6 +12,9 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    if let Some(what) = s.formula_refusal("MATLAB's FIS has no formula norms or hedges") {
+        return Err(refuse(what));
+    }
     if let Some(flat) = s.merged_blocks().map_err(refuse)? {
         return system(&flat);
     }
@@ -306,7 +309,7 @@ fn rule(s: &System, r: &Rule) -> Option<String> {
         Antecedent::Output { .. } => return None,
         Antecedent::And(ps) => (ps.iter().collect(), 1),
         Antecedent::Or(ps) => (ps.iter().collect(), 2),
-        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
+        Antecedent::Hedge(..) | Antecedent::HedgeFunction(..) | Antecedent::Any { .. } => return None,
     };
     if tests.is_empty() {
         return None;

@@ -705,6 +705,7 @@ impl<'t> Importer<'t> {
             return None;
         };
         Some(ast::Setting {
+            formula: None,
             key: Ident {
                 name: key.to_string(),
                 span: e.key.span(),
@@ -1427,6 +1428,7 @@ struct HybridOps {
 /// A setting `key = value` placed at `span` (`value_span`: its value), for an output.
 fn hybrid_setting(key: &str, value: &str, span: Span, value_span: Span) -> ast::Setting {
     ast::Setting {
+        formula: None,
         key: Ident {
             name: key.to_string(),
             span,

@@ -13,6 +13,12 @@ pub fn system(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    // fuzzylite's FLL names a norm by its class alone (`conjunction: NormFunction`, which
+    // no importer can construct: `NormFunction` and `HedgeFunction` are registered in no
+    // factory) and has no way to define a hedge.
+    if let Some(what) = s.formula_refusal("fuzzylite's FLL cannot write a formula norm or hedge") {
+        return Err(refuse(what));
+    }
     check_names(s).map_err(refuse)?;
     let ops = s.ops;
     let mut out = String::new();
@@ -330,7 +336,7 @@ fn antecedent(s: &System, a: &Antecedent, in_and: bool) -> Option<String> {
             }
             _ => return None,
         },
-        Antecedent::Hedge(..) | Antecedent::Any { .. } => return None,
+        Antecedent::Hedge(..) | Antecedent::HedgeFunction(..) | Antecedent::Any { .. } => return None,
         Antecedent::And(ps) => ps
             .iter()
             .map(|p| antecedent(s, p, true))

@@ -786,6 +786,7 @@ impl<'t> Importer<'t> {
 
     fn setting(&self, key: &str, l: &Line<'t>, value: &str, span: Span) -> ast::Setting {
         ast::Setting {
+            formula: None,
             key: Ident {
                 name: key.to_string(),
                 span: l.key.span(),
@@ -1184,6 +1185,7 @@ struct BlockOps {
 fn tsukamoto_aggregation(agg: Option<ast::Setting>, defuzz: Option<&ast::Setting>) -> Option<ast::Setting> {
     agg.or_else(|| {
         defuzz.map(|d| ast::Setting {
+            formula: None,
             key: Ident {
                 name: "aggregation".to_string(),
                 span: d.span,
