@@ -956,6 +956,28 @@ fn function_terms_export_in_fuzzylites_dialect() {
     );
 }
 
+/// Expression norms and hedges (fuzzylite's `NormFunction`, `HedgeFunction`) written in
+/// `.fz` (`tests/data/fuzzylite/expression_norms.fz`: formula AND, OR, implication and
+/// aggregations, two expression hedges, one of which gives strengths above 1) agree with
+/// pyfuzzylite 8.0.6 on the same engine built by hand
+/// (`tools/fuzzylite_expression_reference.py`, `expression_norms.expected.csv`) within 1e-9
+/// of the range on 281 points (the exact centroid of `u` against fuzzylite's 10^6 samples;
+/// `v`, sampled at 200 as fuzzylite, bit for bit up to rounding); FLL cannot write them, so
+/// the export refuses them by name.
+#[test]
+fn expression_norms_and_hedges_match_pyfuzzylite() {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let m = fz(&std::fs::read_to_string(dir.join("expression_norms.fz")).unwrap());
+    let csv = std::fs::read_to_string(dir.join("expression_norms.expected.csv")).unwrap();
+    let worst = matches_csv(&m.systems[0], &csv, 281, 1e-9);
+    eprintln!("expression_norms: worst difference {worst:.1e} of the range");
+    let e = export(&m, Format::Fll).unwrap_err().to_string();
+    assert!(
+        e.contains("the expression norm `function(\"a * b / (a + b - a * b + 0.000001)\")`"),
+        "{e}"
+    );
+}
+
 /// Evaluate `sys` at every row of a pyfuzzylite CSV (the inputs, then every output) in row
 /// order with one evaluator; assert every output within `tol` of its range (NaN equals NaN)
 /// on `rows` rows, and return the worst difference.
