@@ -480,6 +480,22 @@ agree!(
     [u]
 );
 agree!(
+    expression_norms,
+    "fixtures/norms.fz",
+    norms::expression_norms,
+    "expression_norms",
+    [0, 1],
+    [y, z]
+);
+agree!(
+    table_expression,
+    "fixtures/norms.fz",
+    norms::table_expression,
+    "table_expression",
+    [0, 1],
+    [u]
+);
+agree!(
     hedged_pwl,
     "fixtures/hedges.fz",
     hedges::hedged_pwl,

@@ -265,6 +265,20 @@ const CASES: &[Case] = &[
         [0, 1],
         [u]
     ),
+    case!(
+        "fixtures/norms.fz",
+        norms::expression_norms,
+        "expression_norms",
+        [0, 1],
+        [y, z]
+    ),
+    case!(
+        "fixtures/norms.fz",
+        norms::table_expression,
+        "table_expression",
+        [0, 1],
+        [u]
+    ),
     case!("fixtures/hedges.fz", hedges::hedged_pwl, "hedged_pwl", [0, 1], [y]),
     case!(
         "fixtures/hedges.fz",

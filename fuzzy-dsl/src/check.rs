@@ -23,6 +23,7 @@ pub fn check(file: &SourceFile, tree: &ast::File) -> Result<(Model, Diagnostics)
         owner: None,
         norm_formulas: Vec::new(),
         hedge_formulas: Vec::new(),
+        failed_hedges: Vec::new(),
     };
     let mut systems: Vec<System> = Vec::new();
     let mut failed: Vec<String> = Vec::new();
@@ -77,6 +78,7 @@ pub fn variable_errors(file: &SourceFile, vars: &[(ast::VarDecl, bool)]) -> Vec<
         owner: None,
         norm_formulas: Vec::new(),
         hedge_formulas: Vec::new(),
+        failed_hedges: Vec::new(),
     };
     for (decl, is_output) in vars {
         ck.variable(decl, *is_output);
@@ -105,6 +107,9 @@ struct Checker<'a> {
     norm_formulas: Vec<NormFormula>,
     /// The current system's expression hedges (`hedge NAME = function("...")`).
     hedge_formulas: Vec<NormFormula>,
+    /// The names of the current system's expression hedges whose definitions failed to
+    /// check: their uses are not reported again.
+    failed_hedges: Vec<String>,
 }
 
 /// The variable names of the current system, for function terms' formulas.
@@ -197,6 +202,7 @@ impl Checker<'_> {
         self.broken.clear();
         self.norm_formulas.clear();
         self.hedge_formulas.clear();
+        self.failed_hedges.clear();
         self.hedge_defs(decl);
         self.scope = Scope::of(decl.items.iter().filter_map(|i| match i {
             Item::Input(v) => Some((&v.name.name, false)),
@@ -1247,6 +1253,7 @@ impl Checker<'_> {
                 continue;
             }
             let Some(f) = &h.formula else {
+                self.failed_hedges.push(name.to_string());
                 self.error(
                     format!("the hedge `{name}` has no formula"),
                     h.span,
@@ -1260,6 +1267,7 @@ impl Checker<'_> {
                 &["x"],
                 "a hedge's formula reads `x` (the membership it modifies), constants and functions; not the system's variables",
             ) else {
+                self.failed_hedges.push(name.to_string());
                 continue;
             };
             self.hedge_formulas.push(NormFormula {
@@ -1890,6 +1898,9 @@ impl Checker<'_> {
                 out.push(AnyHedge::Named(h));
             } else if let Some(i) = self.hedge_formulas.iter().position(|f| f.name == w.name) {
                 out.push(AnyHedge::Function(i));
+            } else if self.failed_hedges.contains(&w.name) {
+                // Its definition was reported.
+                ok = false;
             } else {
                 ok = false;
                 let defined: Vec<String> = self.hedge_formulas.iter().map(|f| format!("`{}`", f.name)).collect();

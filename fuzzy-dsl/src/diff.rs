@@ -211,7 +211,7 @@ fn structure(o: &System, n: &System, r: &mut Report) {
     };
     diff_maps(&format!("system `{sys}`: "), &defaults(o), &defaults(n), &mut r.changes);
     let ops = |s: &System| -> BTreeMap<String, String> {
-        show::operator_settings(&s.ops)
+        show::operator_settings(&s.ops, &s.norms)
             .into_iter()
             .chain([("activation", crate::norms::activation_text(s.ops.activation).0)])
             .map(|(k, v)| (format!("`{k}`"), v))

@@ -89,6 +89,17 @@ pub fn antecedent_text(a: &Antecedent, inputs: &[Variable]) -> String {
 /// A condition as text, naming inputs from `inputs` and outputs it reads
 /// ([`Antecedent::Output`]) from `outputs` (`?` for an index past them).
 pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable]) -> String {
+    condition_text_with(a, inputs, outputs, &[])
+}
+
+/// [`condition_text`] naming expression hedges from `hedges` (a system's
+/// [`System::hedges`]; `?` for an index past them).
+pub fn condition_text_with(
+    a: &Antecedent,
+    inputs: &[Variable],
+    outputs: &[Variable],
+    hedges: &[NormFormula],
+) -> String {
     fn is(v: Option<&Variable>, term: usize, not: &str) -> String {
         match v {
             Some(v) => format!(
@@ -99,7 +110,7 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
             None => format!("? is {not}?"),
         }
     }
-    fn go(a: &Antecedent, vars: (&[Variable], &[Variable]), top: bool) -> String {
+    fn go(a: &Antecedent, vars: (&[Variable], &[Variable], &[NormFormula]), top: bool) -> String {
         if let Some((input, term, hedges)) = hedged_test(a) {
             return match vars.0.get(input) {
                 Some(v) => hedged_text(v, term, &hedges),
@@ -127,7 +138,37 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
             // write; printed as a call for display.
             Antecedent::Hedge(h, inner) => format!("{} ({})", crate::norms::hedge_name(*h), go(inner, vars, true)),
             // An expression hedge by its index (the condition's text has no system to name it).
-            Antecedent::HedgeFunction(h, inner) => format!("hedge#{h} ({})", go(inner, vars, true)),
+            Antecedent::HedgeFunction(..) => {
+                // A chain of hedges over one test, as written: `e is barely very lo`.
+                let mut words = Vec::new();
+                let mut at = a;
+                loop {
+                    match at {
+                        Antecedent::HedgeFunction(h, x) => {
+                            words.push(vars.2.get(*h).map_or("?", |f| f.name.as_str()));
+                            at = x;
+                        }
+                        Antecedent::Hedge(h, x) => {
+                            words.push(crate::norms::hedge_name(*h));
+                            at = x;
+                        }
+                        Antecedent::Not(x) => {
+                            words.push("not");
+                            at = x;
+                        }
+                        _ => break,
+                    }
+                }
+                let hedges: String = words.iter().map(|w| format!("{w} ")).collect();
+                match at {
+                    Antecedent::Is { input, term } => is(vars.0.get(*input), *term, &hedges),
+                    Antecedent::Output { output, term } => is(vars.1.get(*output), *term, &hedges),
+                    Antecedent::Any { input } => {
+                        format!("{} is {hedges}any", vars.0.get(*input).map_or("?", |v| v.name.as_str()))
+                    }
+                    other => format!("{hedges}({})", go(other, vars, true)),
+                }
+            }
             Antecedent::Any { input } => format!("{} is any", vars.0.get(*input).map_or("?", |v| v.name.as_str())),
             Antecedent::And(ps) => ps.iter().map(|p| go(p, vars, false)).collect::<Vec<_>>().join(" and "),
             Antecedent::Or(ps) => {
@@ -140,7 +181,7 @@ pub fn condition_text(a: &Antecedent, inputs: &[Variable], outputs: &[Variable])
             }
         }
     }
-    go(a, (inputs, outputs), true)
+    go(a, (inputs, outputs, hedges), true)
 }
 
 /// A rule as one line of text: `if de is PB and e is NB then u is Z`.
@@ -148,7 +189,7 @@ pub fn rule_text(sys: &System, r: &Rule) -> String {
     let cons: Vec<String> = r.consequents.iter().map(|c| consequent_text(sys, c)).collect();
     let mut s = format!(
         "if {} then {}",
-        condition_text(&r.antecedent, &sys.inputs, &output_vars(sys)),
+        condition_text_with(&r.antecedent, &sys.inputs, &output_vars(sys), &sys.hedges),
         cons.join(", ")
     );
     if r.weight != 1.0 {
@@ -205,7 +246,10 @@ pub fn system_text(s: &System) -> String {
         out.push_str(&variable_text("output", &o.var, Some((o.default, own))));
     }
     out.push('\n');
-    out.push_str(&operators_text(&s.ops));
+    for h in &s.hedges {
+        let _ = writeln!(out, "    hedge {} = function(\"{}\")", h.name, h.text);
+    }
+    out.push_str(&operators_text(&s.ops, &s.norms));
     if s.has_blocks() {
         out.push_str(&blocks_text(s));
         out.push_str("}\n");
@@ -277,13 +321,13 @@ fn blocks_text(s: &System) -> String {
         }
         let mut settings = Vec::new();
         if b.and != s.ops.and {
-            settings.push(format!("and = {}", crate::norms::tnorm(b.and).fz));
+            settings.push(format!("and = {}", tnorm_text(b.and, &s.norms)));
         }
         if b.or != s.ops.or {
-            settings.push(format!("or = {}", crate::norms::snorm(b.or).fz));
+            settings.push(format!("or = {}", snorm_text(b.or, &s.norms)));
         }
         if let Some(i) = b.implication {
-            settings.push(format!("implication = {}", crate::norms::tnorm(i).fz));
+            settings.push(format!("implication = {}", tnorm_text(i, &s.norms)));
         }
         if b.activation != s.ops.activation {
             settings.push(format!(
@@ -310,7 +354,7 @@ pub fn output_ops_text(s: &System, o: usize) -> String {
     let Some(out) = s.outputs.get(o) else {
         return String::new();
     };
-    let all = operator_settings(&s.output_ops(o));
+    let all = operator_settings(&s.output_ops(o), &s.norms);
     let own = out.ops;
     let set = [
         own.implication.is_some(),
@@ -359,8 +403,8 @@ fn variable_text(kind: &str, v: &Variable, output: Option<(f64, String)>) -> Str
     out
 }
 
-fn operators_text(ops: &Operators) -> String {
-    let mut text: String = operator_settings(ops)
+fn operators_text(ops: &Operators, norms: &[NormFormula]) -> String {
+    let mut text: String = operator_settings(ops, norms)
         .iter()
         .map(|(key, value)| format!("    {key} = {value}\n"))
         .collect();
@@ -375,19 +419,36 @@ fn operators_text(ops: &Operators) -> String {
 }
 
 /// The five operator settings as the language writes them: `("and", "min")`, ...,
-/// `("defuzzifier", "centroid")`.
-pub fn operator_settings(ops: &Operators) -> [(&'static str, String); 5] {
-    let and = crate::norms::tnorm(ops.and).fz;
-    let or = crate::norms::snorm(ops.or).fz;
-    let imp = crate::norms::tnorm(ops.implication).fz;
-    let agg = crate::norms::snorm(ops.aggregation).fz;
+/// `("defuzzifier", "centroid")`; a formula (`norms`: its system's [`System::norms`]) as
+/// `function("...")`.
+pub fn operator_settings(ops: &Operators, norms: &[NormFormula]) -> [(&'static str, String); 5] {
     [
-        ("and", and.to_string()),
-        ("or", or.to_string()),
-        ("implication", imp.to_string()),
-        ("aggregation", agg.to_string()),
+        ("and", tnorm_text(ops.and, norms)),
+        ("or", snorm_text(ops.or, norms)),
+        ("implication", tnorm_text(ops.implication, norms)),
+        ("aggregation", snorm_text(ops.aggregation, norms)),
         ("defuzzifier", defuzzifier_text(ops.defuzzifier)),
     ]
+}
+
+/// A T-norm as the language writes it: its name, or `function("...")` (from `norms`).
+pub fn tnorm_text(t: AndOp, norms: &[NormFormula]) -> String {
+    match t {
+        Norm::Named(_) => crate::norms::tnorm(t).fz.to_string(),
+        Norm::Function(i) => formula_setting(norms.get(i)),
+    }
+}
+
+/// An S-norm as the language writes it (see [`tnorm_text`]).
+pub fn snorm_text(s: OrOp, norms: &[NormFormula]) -> String {
+    match s {
+        Norm::Named(_) => crate::norms::snorm(s).fz.to_string(),
+        Norm::Function(i) => formula_setting(norms.get(i)),
+    }
+}
+
+fn formula_setting(f: Option<&NormFormula>) -> String {
+    format!("function(\"{}\")", f.map_or("nan", |f| f.text.as_str()))
 }
 
 /// The defuzzifier as the language writes it, e.g. `centroid`, `centroid(100)` or

@@ -137,7 +137,7 @@ pub fn trace(sys: &System, file: &SourceFile, inputs: &[f64]) -> Result<Trace, E
             strength,
         })
         .collect();
-    let settings = show::operator_settings(&sys.ops);
+    let settings = show::operator_settings(&sys.ops, &sys.norms);
     let setting = |key: &str| {
         settings
             .iter()
@@ -160,7 +160,7 @@ pub fn trace(sys: &System, file: &SourceFile, inputs: &[f64]) -> Result<Trace, E
                 }
             })
             .collect();
-        let own = show::operator_settings(&sys.output_ops(o));
+        let own = show::operator_settings(&sys.output_ops(o), &sys.norms);
         let own = |key: &str| {
             own.iter()
                 .find(|(k, _)| *k == key)

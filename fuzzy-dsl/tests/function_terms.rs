@@ -9,6 +9,8 @@ const FZ: &str = include_str!("../../tests/fixtures/functions.fz");
 const FLL: &str = include_str!("data/fuzzylite/function_terms.fll");
 /// Formulas reading earlier outputs (the `lock-previous`, `lock-range` and chained cases).
 const READS: &str = include_str!("data/fuzzylite/function_reads_outputs.fll");
+/// Expression norms and hedges (`and = function("a * b")`, `hedge barely = function("x ^ 1.3")`).
+const NORMS: &str = include_str!("../../tests/fixtures/norms.fz");
 
 /// `text` loads as `format` or fails with errors inside it; a model that loads evaluates at
 /// a few points, prints as `.fz` that loads again, and its source formats.
@@ -40,7 +42,12 @@ fn never_panics(format: Format, text: &str) -> Result<(), TestCaseError> {
 
 #[test]
 fn every_truncation_gets_a_result_or_located_errors() {
-    for (format, text) in [(Format::Fz, FZ), (Format::Fll, FLL), (Format::Fll, READS)] {
+    for (format, text) in [
+        (Format::Fz, FZ),
+        (Format::Fll, FLL),
+        (Format::Fll, READS),
+        (Format::Fz, NORMS),
+    ] {
         for cut in (0..=text.len()).filter(|&i| text.is_char_boundary(i)) {
             never_panics(format, &text[..cut]).unwrap();
         }
@@ -71,7 +78,7 @@ proptest! {
 
     #[test]
     fn mutated_formulas_never_panic(
-        file in 0usize..3,
+        file in 0usize..4,
         which in 0usize..32,
         at in 0usize..200,
         len in 0usize..6,
@@ -82,7 +89,7 @@ proptest! {
             "base", "level", "spread", "gap", "held", "offset", "scaled", " - base", "* gap",
         ]),
     ) {
-        let (format, text) = [(Format::Fz, FZ), (Format::Fll, FLL), (Format::Fll, READS)][file];
+        let (format, text) = [(Format::Fz, FZ), (Format::Fll, FLL), (Format::Fll, READS), (Format::Fz, NORMS)][file];
         let spans = formulas(format, text);
         let (start, end) = spans[which % spans.len()];
         let mut a = (start + at % (end - start + 1)).min(end);

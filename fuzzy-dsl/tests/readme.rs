@@ -89,6 +89,20 @@ fn tree_example_gives_the_stated_values() {
 }
 
 #[test]
+fn expression_norms_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "### Expression norms and hedges");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.is_empty(), "{warnings:?}");
+    let sys = model.system("tip").expect("tip");
+    assert_eq!((sys.norms.len(), sys.hedges.len()), (4, 1));
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[3.3]).expect("one input");
+    assert_eq!(out, [12.708612671023415]);
+    // pyfuzzylite 8.0.6 on the same engine, as the guide says.
+    assert!((out[0] - 12.708612671023412).abs() < 1e-12);
+    assert_eq!(fuzzy_dsl::fmt::format_source("README.md", &src).unwrap(), src);
+}
+
+#[test]
 fn rule_blocks_example_gives_the_stated_values() {
     let src = block_after(&readme(), "### Rule blocks");
     let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));

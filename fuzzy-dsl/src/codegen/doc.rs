@@ -31,7 +31,7 @@ pub(crate) fn system_doc(sys: &System) -> String {
     for o in &sys.outputs {
         s.push_str(&format!(" - {}; default {}\n", var_line(&o.var), number(o.default)));
     }
-    let mut ops: Vec<String> = crate::show::operator_settings(&sys.ops)
+    let mut ops: Vec<String> = crate::show::operator_settings(&sys.ops, &sys.norms)
         .iter()
         .map(|(key, value)| format!("{key} = {value}"))
         .collect();
