@@ -92,7 +92,7 @@ fn tree_example_gives_the_stated_values() {
 fn expression_norms_example_gives_the_stated_values() {
     let src = block_after(&readme(), "### Expression norms and hedges");
     let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
-    assert!(warnings.is_empty(), "{warnings:?}");
+    assert!(warnings.items.is_empty(), "{warnings}");
     let sys = model.system("tip").expect("tip");
     assert_eq!((sys.norms.len(), sys.hedges.len()), (4, 1));
     let out = fuzzy_dsl::interpret::evaluate(sys, &[3.3]).expect("one input");
