@@ -69,7 +69,7 @@ fn normalise(m: &Model) -> String {
                 ps.iter_mut().for_each(sort);
                 ps.sort_by_key(key);
             }
-            Antecedent::Not(inner) | Antecedent::Hedge(_, inner) => sort(inner),
+            Antecedent::Not(inner) | Antecedent::Hedge(_, inner) | Antecedent::HedgeFunction(_, inner) => sort(inner),
             Antecedent::Is { .. } | Antecedent::Output { .. } | Antecedent::Any { .. } => {}
         }
     }

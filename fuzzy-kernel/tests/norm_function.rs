@@ -33,7 +33,7 @@ fn a_formula_norm_computes_as_the_named_norm_it_restates() {
     }
     assert_eq!(
         accumulate(probor, 0.25, 0.5).to_bits(),
-        accumulate(SNorm::ProbSum, 0.25, 0.5).to_bits()
+        accumulate(SNorm::ProbSum, 0.25_f64, 0.5).to_bits()
     );
     for kind in [Kind::Centroid, Kind::Bisector, Kind::Mean] {
         let f = |y: f64| aggregate_at(&TERMS, &sets, prod, probor, y);

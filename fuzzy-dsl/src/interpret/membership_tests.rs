@@ -9,7 +9,9 @@ fn linear_piece(shape: &Shape, p: f64, q: f64) -> (f64, f64) {
 }
 
 fn special_points(shape: &Shape, imp: Implication, w: f64, out: &mut Vec<f64>) {
-    shape.to_mf().special_points(imp, w, &mut |y| out.push(y));
+    shape
+        .to_mf()
+        .special_points(imp.named().expect("a named implication"), w, &mut |y| out.push(y));
 }
 
 #[test]

@@ -1084,7 +1084,16 @@ fn probor_aggregation() {
     let sets = implied_sets(&sys, 0, &[0.5]).unwrap();
     assert_eq!(sets.len(), 2, "probor does not merge sets on the same term");
     let terms = &sys.outputs[0].var.terms;
-    assert_eq!(aggregate_at(terms, &sets, o.implication, o.aggregation, 0.5), 0.4375);
+    assert_eq!(
+        aggregate_at(
+            terms,
+            &sets,
+            o.implication.named().unwrap(),
+            o.aggregation.named().unwrap(),
+            0.5
+        ),
+        0.4375
+    );
     // Exact (quadrature) vs a fine midpoint rule, on piecewise-linear and smooth terms.
     let shapes = [
         tri(0.0, 2.0, 6.0),
@@ -1363,7 +1372,7 @@ fn check_random(
         let (a, b) = (exact_b.min(sampled_b), exact_b.max(sampled_b));
         let gap = (1..1000).all(|i| {
             let y = a + (b - a) * i as f64 / 1000.0;
-            y > b - 2e-3 * w || aggregate_at(terms, &sets, imp, agg, y) == 0.0
+            y > b - 2e-3 * w || aggregate_at(terms, &sets, imp.named().unwrap(), agg.named().unwrap(), y) == 0.0
         });
         prop_assert!(
             gap,
