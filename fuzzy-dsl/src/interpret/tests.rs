@@ -96,6 +96,8 @@ fn fixed(lo: f64, hi: f64, shapes: &[Shape], strengths: &[(usize, f64)], ops: Op
             .collect(),
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -638,6 +640,8 @@ fn connectives(and: AndOp, or: OrOp) -> System {
         ],
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -925,6 +929,8 @@ fn sugeno(defuzzifier: Defuzzifier) -> System {
         rules: vec![rule(0, 0, 1.0), rule(1, 1, 0.5), rule(1, 2, 1.0)],
         tables: vec![],
         blocks: vec![],
+        norms: vec![],
+        hedges: vec![],
         span: Span::default(),
     }
 }
@@ -1078,7 +1084,16 @@ fn probor_aggregation() {
     let sets = implied_sets(&sys, 0, &[0.5]).unwrap();
     assert_eq!(sets.len(), 2, "probor does not merge sets on the same term");
     let terms = &sys.outputs[0].var.terms;
-    assert_eq!(aggregate_at(terms, &sets, o.implication, o.aggregation, 0.5), 0.4375);
+    assert_eq!(
+        aggregate_at(
+            terms,
+            &sets,
+            o.implication.named().unwrap(),
+            o.aggregation.named().unwrap(),
+            0.5
+        ),
+        0.4375
+    );
     // Exact (quadrature) vs a fine midpoint rule, on piecewise-linear and smooth terms.
     let shapes = [
         tri(0.0, 2.0, 6.0),
@@ -1357,7 +1372,7 @@ fn check_random(
         let (a, b) = (exact_b.min(sampled_b), exact_b.max(sampled_b));
         let gap = (1..1000).all(|i| {
             let y = a + (b - a) * i as f64 / 1000.0;
-            y > b - 2e-3 * w || aggregate_at(terms, &sets, imp, agg, y) == 0.0
+            y > b - 2e-3 * w || aggregate_at(terms, &sets, imp.named().unwrap(), agg.named().unwrap(), y) == 0.0
         });
         prop_assert!(
             gap,

@@ -60,6 +60,9 @@ fn system_fcl(s: &System) -> Result<String, ExportError> {
         system: s.name.clone(),
         what,
     };
+    if let Some(what) = s.formula_refusal("FCL has no formula norms or hedges") {
+        return Err(refuse(what));
+    }
     // Named rule blocks: one RULEBLOCK each (fuzzylite's FCL), see `blocks_fcl`.
     let named = s.has_blocks();
     let names = std::iter::once(&s.name)
@@ -427,6 +430,8 @@ fn condition_fcl(a: &Antecedent, inputs: &[Variable], top: bool) -> String {
             inner @ Antecedent::Not(_) => format!("NOT {}", condition_fcl(inner, inputs, true)),
             other => format!("NOT ({})", condition_fcl(other, inputs, true)),
         },
+        // Refused before any rule is written (see `system`).
+        Antecedent::HedgeFunction(..) => String::new(),
         // Refused before (`has_hedges`); written as fuzzylite's FCL exporter would.
         Antecedent::Hedge(h, inner) => format!(
             "{} {}",
