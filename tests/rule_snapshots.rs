@@ -77,7 +77,11 @@ fn rule_point(sys: &System, a: &Antecedent) -> Vec<f64> {
             Antecedent::Is { input, term } => {
                 at[*input].get_or_insert(peak(&sys.inputs[*input].terms[*term].shape));
             }
-            Antecedent::Not(_) | Antecedent::Output { .. } | Antecedent::Hedge(..) | Antecedent::Any { .. } => {}
+            Antecedent::Not(_)
+            | Antecedent::Output { .. }
+            | Antecedent::Hedge(..)
+            | Antecedent::HedgeFunction(..)
+            | Antecedent::Any { .. } => {}
             Antecedent::And(ps) | Antecedent::Or(ps) => ps.iter().for_each(|p| visit(sys, p, at)),
         }
     }
