@@ -58,8 +58,8 @@ fn cli_writes_the_emitter_files() {
 }
 
 /// A system the C emitter does not cover (`functions.fz`'s `functions` in fixed point: it
-/// sets operators per output) is refused with a message naming the system and the construct,
-/// and nothing is written.
+/// has function terms) is refused with a message naming the system and the construct, and
+/// nothing is written.
 #[test]
 fn cli_refuses_an_unsupported_system_cleanly() {
     let dir = out_dir("emit_c_refused").join("out");
@@ -72,6 +72,9 @@ fn cli_refuses_an_unsupported_system_cleanly() {
         .expect("fz runs");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("system `functions` sets operators per output"), "{err}");
+    assert!(
+        err.contains("system `functions`: the function term `sinc` of `wave` is an expression"),
+        "{err}"
+    );
     assert!(!dir.exists(), "nothing is written when a system is refused");
 }

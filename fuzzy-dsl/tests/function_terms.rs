@@ -101,9 +101,9 @@ proptest! {
     }
 }
 
-/// The C emitter writes Sugeno function terms as C expressions (their agreement with the
-/// interpreter is `tests/emit_c.rs`'s) and refuses a function used as a membership function
-/// by name; `fz trace` shows the formula.
+/// The C emitter writes Sugeno function terms and function membership functions as C
+/// expressions (their agreement with the interpreter is `tests/emit_c.rs`'s), and refuses
+/// them by name in fixed point; `fz trace` shows the formula.
 #[test]
 fn the_c_emitter_writes_sugeno_functions_and_names_what_it_refuses() {
     let src = "system s {\n input a in [0, 10] = triangles(low, high)\n output y in [-1, 1] {\n  sinc = function(\"sin(a) / a\")\n  one = constant(1)\n }\n if a is low then y is sinc\n if a is high then y is one\n}\n";
@@ -115,16 +115,19 @@ fn the_c_emitter_writes_sugeno_functions_and_names_what_it_refuses() {
         "the formula is in the C source:\n{}",
         files.source
     );
-    let membership = "system s {\n input a in [0, 10] {\n  near = function(\"max(0, 1 - abs(x - 5) / 5)\")\n }\n output y in [0, 1] = triangles(lo, hi)\n if a is near then y is hi\n}\n";
-    let (m, _) = fuzzy_dsl::load("m.fz", membership).unwrap();
-    let Err(e) = fuzzy_dsl::emit_c::emit_system(&m.systems[0], fuzzy_dsl::emit_c::Number::F64) else {
-        panic!("the C emitter accepted a function membership");
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(&c.systems[0], fuzzy_dsl::emit_c::Number::Q15) else {
+        panic!("fixed point accepted a function term");
     };
-    let e = e.to_string();
     assert!(
-        e.contains("the function term `near` of `a` as a membership function"),
+        e.to_string()
+            .contains("the function term `sinc` of `y` is an expression, which fixed point cannot write"),
         "{e}"
     );
+    let membership = "system s {\n input a in [0, 10] {\n  near = function(\"max(0, 1 - abs(x - 5) / 5)\")\n }\n output y in [0, 1] = triangles(lo, hi)\n if a is near then y is hi\n}\n";
+    let (m, _) = fuzzy_dsl::load("m.fz", membership).unwrap();
+    let files = fuzzy_dsl::emit_c::emit_system(&m.systems[0], fuzzy_dsl::emit_c::Number::F64)
+        .unwrap_or_else(|e| panic!("a function membership is emitted: {e}"));
+    assert!(files.source.contains("fabs("), "the formula is in the C source:\n{}", files.source);
     let (m, _) = fuzzy_dsl::load("functions.fz", FZ).unwrap();
     let file = fuzzy_dsl::diagnostic::SourceFile::new("functions.fz", FZ);
     let t = fuzzy_dsl::trace::trace(&m.systems[0], &file, &[1.0, 0.5])
@@ -133,18 +136,21 @@ fn the_c_emitter_writes_sugeno_functions_and_names_what_it_refuses() {
     assert!(t.contains(r#"sinc = function("sin(a) / a") at strength"#), "{t}");
 }
 
-/// The C emitter refuses a formula reading an earlier output by name (the generated Rust
-/// passes the settled values; the C port does not yet).
+/// The C emitter writes a formula reading an earlier output (the settled value of `y`
+/// beside the inputs, as the generated Rust passes it), in f64 and f32.
 #[test]
-fn the_c_emitter_names_a_formula_reading_an_output() {
+fn the_c_emitter_writes_a_formula_reading_an_output() {
     let src = "system s {\n input a in [0, 10] = triangles(low, high)\n output y in [-1, 1] {\n  one = constant(1)\n  two = constant(-1)\n }\n output z in [0, 2] {\n  gap = function(\"abs(y - a / 10)\")\n }\n if a is low then y is one, z is gap\n if a is high then y is two\n}\n";
     let (m, _) = fuzzy_dsl::load("s.fz", src).unwrap();
     assert_eq!(m.systems[0].formula_reads(1), [0]);
     for number in [fuzzy_dsl::emit_c::Number::F64, fuzzy_dsl::emit_c::Number::F32] {
-        let Err(e) = fuzzy_dsl::emit_c::emit_system(&m.systems[0], number) else {
-            panic!("the C emitter accepted a formula reading an output");
-        };
-        let e = e.to_string();
-        assert!(e.contains("a function term of `z` reading the output `y`"), "{e}");
+        let files = fuzzy_dsl::emit_c::emit_system(&m.systems[0], number)
+            .unwrap_or_else(|e| panic!("a formula reading an output is emitted: {e}"));
+        // `f->x` holds the clipped input `a` then the settled `y`.
+        assert!(
+            files.source.contains("f->x[1] - (") && files.source.contains("f->x[0] / 10.0"),
+            "{}",
+            files.source
+        );
     }
 }

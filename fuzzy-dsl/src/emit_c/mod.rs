@@ -137,9 +137,9 @@ pub enum EmitCError {
         /// The system.
         system: String,
     },
-    /// An output has a function term (an expression).
+    /// An output has a function term (an expression), in fixed point.
     #[error(
-        "system `{system}`: the function term `{term}` of `{output}` is an expression; the C emitter does not write expressions yet (`fuzzy!` does)"
+        "system `{system}`: the function term `{term}` of `{output}` is an expression, which fixed point cannot write (`--number f64` or `f32` and `fuzzy!` can)"
     )]
     Function {
         /// The system.
