@@ -382,6 +382,40 @@ fn hedge(h: fuzzy_kernel::Hedge, x: String) -> String {
     }
 }
 
+/// The call of the runtime's `fz_activate` (the kernel's `activate`) on the strengths and
+/// choices of `rules`, one line.
+fn activate_call(rules: std::ops::Range<usize>, act: Activation, number: Number) -> String {
+    let (m, k, cmp, t) = match act {
+        Activation::First { n, threshold } => ("FZ_A_FIRST", n, 0, threshold),
+        Activation::Last { n, threshold } => ("FZ_A_LAST", n, 0, threshold),
+        Activation::Highest { n } => ("FZ_A_HIGHEST", n, 0, 0.0),
+        Activation::Lowest { n } => ("FZ_A_LOWEST", n, 0, 0.0),
+        Activation::Proportional => ("FZ_A_PROPORTIONAL", 0, 0, 0.0),
+        Activation::Threshold { op, threshold } => {
+            let c = match op {
+                Comparator::Less => 0,
+                Comparator::LessEqual => 1,
+                Comparator::Equal => 2,
+                Comparator::NotEqual => 3,
+                Comparator::GreaterEqual => 4,
+                Comparator::Greater => 5,
+            };
+            ("FZ_A_THRESHOLD", 0, c, threshold)
+        }
+        Activation::General => ("FZ_A_THRESHOLD", 0, 0, 0.0),
+    };
+    let (lo, len) = (rules.start, rules.len());
+    let (w, on) = if lo == 0 {
+        ("fz_f.w".to_string(), "fz_f.on".to_string())
+    } else {
+        (format!("fz_f.w + {lo}"), format!("fz_f.on + {lo}"))
+    };
+    format!(
+        "    fz_activate({m}, {k}u, {cmp}, {}, {w}, {on}, {len});\n",
+        lit(t, number)
+    )
+}
+
 /// The antecedent as a C expression, folding as the interpreter does.
 /// `norms`: the AND and OR of the rule's block ([`System::rule_norms`]).
 fn antecedent(sys: &System, a: &Antecedent, norms: (AndOp, OrOp)) -> String {
@@ -612,13 +646,22 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             );
         }
     }
+    if sys.has_blocks() {
+        // Each block's activation method on its rules (the rules of the others fire).
+        for r in 0..nr {
+            let _ = writeln!(fire, "    fz_f.on[{r}] = 1;");
+        }
+    }
     if sys.reads_outputs() {
         // A chained system: the rules in `rule_order` (those concluding an output before
         // those reading it), each preceded by the activation degrees it reads, folded with
-        // kernel::accumulate from 0 over the concluding rules in rule order.
+        // kernel::accumulate from 0 over the concluding rules in rule order. A gated block's
+        // method applies after its last rule, so the rules after read the degrees it leaves
+        // (fuzzylite's block order, `System::activation_points`).
         for r in 0..nr {
             let _ = writeln!(fire, "    fz_f.w[{r}] = FZ_C(0);");
         }
+        let points = sys.activation_points();
         let mut done = BTreeSet::new();
         for r in sys.rule_order() {
             for (o, t) in sys.rules[r].antecedent.output_reads() {
@@ -633,46 +676,18 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             }
             let a = antecedent(sys, &sys.rules[r].antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(sys.rules[r].weight));
+            for (_, rules, act) in points.iter().filter(|p| p.0 == r) {
+                fire.push_str(&activate_call(rules.clone(), *act, number));
+            }
         }
     } else {
         for (r, rule) in sys.rules.iter().enumerate() {
             let a = antecedent(sys, &rule.antecedent, sys.rule_norms(r));
             let _ = writeln!(fire, "    fz_f.w[{r}] = {a} * {};", l(rule.weight));
         }
-    }
-    if sys.has_blocks() {
-        // Each block's activation method on its rules (the rules of the others fire).
-        for r in 0..nr {
-            let _ = writeln!(fire, "    fz_f.on[{r}] = 1;");
+        for (rules, act) in sys.activations().into_iter().filter(|(_, a)| *a != Activation::General) {
+            fire.push_str(&activate_call(rules, act, number));
         }
-    }
-    for (rules, act) in sys.activations().into_iter().filter(|(_, a)| *a != Activation::General) {
-        let (m, k, cmp, t) = match act {
-            Activation::First { n, threshold } => ("FZ_A_FIRST", n, 0, threshold),
-            Activation::Last { n, threshold } => ("FZ_A_LAST", n, 0, threshold),
-            Activation::Highest { n } => ("FZ_A_HIGHEST", n, 0, 0.0),
-            Activation::Lowest { n } => ("FZ_A_LOWEST", n, 0, 0.0),
-            Activation::Proportional => ("FZ_A_PROPORTIONAL", 0, 0, 0.0),
-            Activation::Threshold { op, threshold } => {
-                let c = match op {
-                    Comparator::Less => 0,
-                    Comparator::LessEqual => 1,
-                    Comparator::Equal => 2,
-                    Comparator::NotEqual => 3,
-                    Comparator::GreaterEqual => 4,
-                    Comparator::Greater => 5,
-                };
-                ("FZ_A_THRESHOLD", 0, c, threshold)
-            }
-            Activation::General => ("FZ_A_THRESHOLD", 0, 0, 0.0),
-        };
-        let (lo, len) = (rules.start, rules.len());
-        let (w, on) = if lo == 0 {
-            ("fz_f.w".to_string(), "fz_f.on".to_string())
-        } else {
-            (format!("fz_f.w + {lo}"), format!("fz_f.on + {lo}"))
-        };
-        let _ = writeln!(fire, "    fz_activate({m}, {k}u, {cmp}, {}, {w}, {on}, {len});", l(t));
     }
 
     let mut body = String::new();
