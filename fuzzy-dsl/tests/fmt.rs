@@ -48,7 +48,10 @@ fn meaning(text: &str) -> String {
                 s.rules.iter_mut().for_each(|r| r.span = zero);
                 s.tables.iter_mut().for_each(|t| t.span = zero);
                 s.blocks.iter_mut().for_each(|b| b.span = zero);
-                s.norms.iter_mut().chain(s.hedges.iter_mut()).for_each(|f| f.span = zero);
+                s.norms
+                    .iter_mut()
+                    .chain(s.hedges.iter_mut())
+                    .for_each(|f| f.span = zero);
             }
             for t in &mut m.trees {
                 t.span = zero;

@@ -127,7 +127,11 @@ fn the_c_emitter_writes_sugeno_functions_and_names_what_it_refuses() {
     let (m, _) = fuzzy_dsl::load("m.fz", membership).unwrap();
     let files = fuzzy_dsl::emit_c::emit_system(&m.systems[0], fuzzy_dsl::emit_c::Number::F64)
         .unwrap_or_else(|e| panic!("a function membership is emitted: {e}"));
-    assert!(files.source.contains("fabs("), "the formula is in the C source:\n{}", files.source);
+    assert!(
+        files.source.contains("fabs("),
+        "the formula is in the C source:\n{}",
+        files.source
+    );
     let (m, _) = fuzzy_dsl::load("functions.fz", FZ).unwrap();
     let file = fuzzy_dsl::diagnostic::SourceFile::new("functions.fz", FZ);
     let t = fuzzy_dsl::trace::trace(&m.systems[0], &file, &[1.0, 0.5])
