@@ -456,3 +456,267 @@ fn malformed_documents_never_stop_the_server() {
     assert!(r.get("error").is_none(), "{r}");
     c.shutdown();
 }
+
+/// A file with the constructs added after the first server: two systems chained by a tree,
+/// an expression hedge, a function term reading the inputs, rule blocks (one disabled).
+const CHAINED: &str = "system sensor {
+    input ambient in [0, 1] = triangles(dark, bright)
+    output power in [0, 1] = triangles(low, high)
+    if ambient is dark   then power is high
+    if ambient is bright then power is low
+}
+
+system fan {
+    input power in [0, 1]  = triangles(low, high)
+    input load  in [0, 10] = triangles(light, heavy)
+    output speed in [0, 100] {
+        slow = constant(10)
+        fast = function(\"50 + 5 * load - 20 * power * power\")
+    }
+    defuzzifier = weighted_average
+    hedge barely = function(\"x ^ 1.3\")
+    rules normal with and = product, activation = highest(2) {
+        if power is barely low and load is light then speed is slow
+        if power is high or load is not barely heavy then speed is fast
+    }
+    rules spare disabled {
+        if load is heavy then speed is fast
+    }
+}
+
+tree plant {
+    connect sensor.power -> fan.power
+}
+";
+
+const CHAINED_URI: &str = "file:///work/chained.fz";
+
+fn errors(diags: &[Value]) -> Vec<&Value> {
+    diags.iter().filter(|d| d["severity"] == 1).collect()
+}
+
+fn at(c: &mut Client, method: &str, p: (u32, u32), extra: Value) -> Value {
+    let mut params = json!({"textDocument": {"uri": CHAINED_URI}, "position": position(p)});
+    if let (Some(o), Some(e)) = (params.as_object_mut(), extra.as_object()) {
+        o.extend(e.clone());
+    }
+    c.request(method, params)
+}
+
+fn labels(items: &Value) -> Vec<String> {
+    items
+        .as_array()
+        .expect("items")
+        .iter()
+        .filter_map(|i| i["label"].as_str().map(str::to_string))
+        .collect()
+}
+
+#[test]
+fn outline_of_rule_blocks_hedges_and_trees() {
+    let mut c = initialize();
+    let diags = c.open(CHAINED_URI, CHAINED);
+    assert!(errors(&diags).is_empty(), "{diags:?}");
+    let symbols = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": CHAINED_URI}}));
+    let names = |v: &Value| -> Vec<String> {
+        v.as_array()
+            .expect("symbols")
+            .iter()
+            .map(|s| format!("{} ({})", s["name"].as_str().unwrap_or(""), s["detail"].as_str().unwrap_or("")))
+            .collect()
+    };
+    assert_eq!(names(&symbols), ["sensor (system)", "fan (system)", "plant (tree)"]);
+    assert_eq!(
+        names(&symbols[1]["children"]),
+        ["power (input)", "load (input)", "speed (output)", "barely (hedge)", "normal (rules)", "spare (disabled rules)"]
+    );
+    // LSP symbol kinds: function 12, namespace 3, package 4, event 24.
+    assert_eq!(symbols[1]["children"][3]["kind"], 12);
+    assert_eq!(symbols[1]["children"][4]["kind"], 3);
+    assert_eq!(symbols[1]["children"][4]["selectionRange"], range(pos(CHAINED, "normal", 0), 6));
+    assert_eq!(symbols[2]["kind"], 4);
+    assert_eq!(names(&symbols[2]["children"]), ["sensor.power -> fan.power (connect)"]);
+    assert_eq!(symbols[2]["children"][0]["kind"], 24);
+    c.shutdown();
+}
+
+#[test]
+fn rename_of_an_expression_hedge_renames_its_uses() {
+    let mut c = initialize();
+    c.open(CHAINED_URI, CHAINED);
+    let refs = at(
+        &mut c,
+        "textDocument/references",
+        pos(CHAINED, "barely heavy", 0),
+        json!({"context": {"includeDeclaration": true}}),
+    );
+    let starts: Vec<&Value> = refs.as_array().expect("locations").iter().map(|l| &l["range"]).collect();
+    assert_eq!(
+        starts,
+        [
+            &range(pos(CHAINED, "barely", 0), 6),
+            &range(pos(CHAINED, "barely", 1), 6),
+            &range(pos(CHAINED, "barely", 2), 6)
+        ]
+    );
+    let def = at(&mut c, "textDocument/definition", pos(CHAINED, "barely low", 0), json!({}));
+    assert_eq!(def["range"], range(pos(CHAINED, "barely =", 0), 6));
+
+    let rename = at(
+        &mut c,
+        "textDocument/rename",
+        pos(CHAINED, "barely low", 0),
+        json!({"newName": "slightly"}),
+    );
+    let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
+    let renamed = apply(CHAINED, &edits);
+    assert_eq!(renamed, CHAINED.replace("barely", "slightly"));
+    assert!(errors(&c.change(CHAINED_URI, 2, json!([{"text": renamed}]))).is_empty());
+
+    // A built-in hedge's name is refused, with the reason.
+    let bad = c.request_raw(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": CHAINED_URI}, "position": position(pos(&renamed, "slightly", 0)), "newName": "very"}),
+    );
+    let message = bad["error"]["message"].as_str().expect("error");
+    assert!(message.contains("`very` is already a built-in hedge"), "{message}");
+    c.shutdown();
+}
+
+#[test]
+fn rename_of_an_input_edits_inside_a_function_string() {
+    let mut c = initialize();
+    c.open(CHAINED_URI, CHAINED);
+    // From its use inside the formula: the declaration, the formula, the three rules.
+    let in_formula = pos(CHAINED, "load - 20", 0);
+    let def = at(&mut c, "textDocument/definition", in_formula, json!({}));
+    assert_eq!(def["range"], range(pos(CHAINED, "load  in", 0), 4));
+    let rename = at(&mut c, "textDocument/rename", in_formula, json!({"newName": "demand"}));
+    let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
+    assert_eq!(edits.len(), 5, "{edits:?}");
+    let renamed = apply(CHAINED, &edits);
+    assert_eq!(renamed, CHAINED.replace("load", "demand"));
+    assert!(renamed.contains("function(\"50 + 5 * demand - 20 * power * power\")"));
+    assert!(errors(&c.change(CHAINED_URI, 2, json!([{"text": renamed}]))).is_empty());
+
+    // `power` of fan: its declaration, twice in the formula, two rules and the tree's port
+    // `fan.power`; sensor's output `power` (and the port `sensor.power`) is another name.
+    let p = pos(&renamed, "power * power", 0);
+    let rename = c.request(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": CHAINED_URI}, "position": position(p), "newName": "level"}),
+    );
+    let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
+    assert_eq!(edits.len(), 6, "{edits:?}");
+    let renamed2 = apply(&renamed, &edits);
+    assert!(renamed2.contains("function(\"50 + 5 * demand - 20 * level * level\")"), "{renamed2}");
+    assert!(renamed2.contains("connect sensor.power -> fan.level"), "{renamed2}");
+    assert!(renamed2.contains("output power in [0, 1]"), "{renamed2}");
+    assert!(errors(&c.change(CHAINED_URI, 3, json!([{"text": renamed2}]))).is_empty());
+
+    // `x` is a formula's own variable: refused.
+    let bad = c.request_raw(
+        "textDocument/rename",
+        json!({"textDocument": {"uri": CHAINED_URI}, "position": position(pos(&renamed2, "level *", 0)), "newName": "x"}),
+    );
+    assert!(bad["error"]["message"].as_str().expect("error").contains("`x`"), "{bad}");
+    c.shutdown();
+}
+
+#[test]
+fn tree_ports_lead_to_the_systems_and_their_variables() {
+    let mut c = initialize();
+    c.open(CHAINED_URI, CHAINED);
+    // `sensor.power`: the output of sensor; `fan.power`: the input of fan; `fan`: the system.
+    let from = pos(CHAINED, "power -> fan", 0);
+    let def = at(&mut c, "textDocument/definition", from, json!({}));
+    assert_eq!(def["range"], range(pos(CHAINED, "power in [0, 1] =", 0), 5));
+    let to = pos(CHAINED, "fan.power\n", 0);
+    let def = at(&mut c, "textDocument/definition", (to.0, to.1 + 4), json!({}));
+    assert_eq!(def["range"], range(pos(CHAINED, "power in [0, 1]  =", 0), 5));
+    let def = at(&mut c, "textDocument/definition", to, json!({}));
+    assert_eq!(def["range"], range(pos(CHAINED, "fan {", 0), 3));
+
+    // Hover on either end says what the connection does.
+    let hover = at(&mut c, "textDocument/hover", from, json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("**output `power`**") && md.contains("feeds `fan.power` (tree `plant`)"), "{md}");
+    let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "power is barely", 0), json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("**input `power`**") && md.contains("fed by `sensor.power` (tree `plant`)"), "{md}");
+    let hover = at(&mut c, "textDocument/hover", to, json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("**system `fan`**: 2 input(s) (power, load), 1 output(s) (speed), 2 rule(s) (and 1 in disabled blocks)"), "{md}");
+    assert!(md.contains("member of tree `plant`"), "{md}");
+
+    // Renaming a system renames the ports naming it.
+    let rename = at(&mut c, "textDocument/rename", pos(CHAINED, "sensor {", 0), json!({"newName": "eye"}));
+    let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
+    assert_eq!(apply(CHAINED, &edits), CHAINED.replace("sensor", "eye"));
+    c.shutdown();
+}
+
+#[test]
+fn hover_and_completion_know_hedges_and_blocks() {
+    let mut c = initialize();
+    c.open(CHAINED_URI, CHAINED);
+    let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "barely heavy", 0), json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("**hedge `barely`**") && md.contains("`barely(x) = x ^ 1.3`"), "{md}");
+    // 0.5 ^ 1.3 = 0.40612...
+    assert!(md.contains("0.5 → 0.4061"), "{md}");
+    assert!(md.contains("used in 2 condition(s)"), "{md}");
+
+    let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "normal", 0), json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("**rules `normal`** (enabled)"), "{md}");
+    assert!(md.contains("with `and = product`, `activation = highest(2)`"), "{md}");
+    assert!(md.contains("2 rule(s)"), "{md}");
+    let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "spare", 0), json!({}));
+    let md = hover["contents"]["value"].as_str().expect("markdown");
+    assert!(md.contains("(disabled: checked, never evaluated)") && md.contains("the system's operators"), "{md}");
+
+    // After `is` in a condition: the terms, the built-in hedges and the system's.
+    let cond = pos(CHAINED, "barely low", 0);
+    let items = at(&mut c, "textDocument/completion", cond, json!({}));
+    assert_eq!(
+        labels(&items),
+        ["low", "high", "not", "very", "somewhat", "extremely", "seldom", "barely"]
+    );
+    // After a hedge, still the terms and hedges.
+    let items = at(&mut c, "textDocument/completion", pos(CHAINED, "heavy then", 0), json!({}));
+    assert_eq!(labels(&items)[..2], ["light", "heavy"]);
+    assert!(labels(&items).contains(&"barely".to_string()));
+    // A conclusion takes the built-in hedges only.
+    let concl = pos(CHAINED, "slow\n", 0);
+    let items = at(&mut c, "textDocument/completion", concl, json!({}));
+    assert_eq!(
+        labels(&items),
+        ["slow", "fast", "not", "very", "somewhat", "extremely", "seldom"]
+    );
+    c.shutdown();
+}
+
+/// The checker's errors about the new constructs arrive at the word they are about: an
+/// unknown hedge in a block's rule, an unknown name inside a formula's string, an unknown
+/// variable in a tree's port.
+#[test]
+fn diagnostics_of_the_new_constructs_are_located() {
+    let mut c = initialize();
+    c.open(CHAINED_URI, CHAINED);
+    let cases = [
+        ("is barely low", "is barly low", "barly", "unknown hedge"),
+        ("5 * load", "5 * lode", "lode", "unknown name `lode`"),
+        ("-> fan.power", "-> fan.pwr", "pwr", "pwr"),
+    ];
+    for (version, (from, to, word, message)) in cases.into_iter().enumerate() {
+        let text = CHAINED.replacen(from, to, 1);
+        let diags = c.change(CHAINED_URI, version as i64 + 2, json!([{"text": text}]));
+        let errs = errors(&diags);
+        assert_eq!(errs.len(), 1, "{to}: {diags:?}");
+        assert_eq!(errs[0]["range"], range(pos(&text, word, 0), word.len() as u32), "{to}: {diags:?}");
+        let m = errs[0]["message"].as_str().expect("message");
+        assert!(m.contains(message), "{to}: {m}");
+    }
+    c.shutdown();
+}

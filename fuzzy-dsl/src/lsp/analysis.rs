@@ -8,9 +8,29 @@ use crate::interop::{self, Format, ImportOptions};
 use crate::model::{Antecedent, Model, RuleOrigin, Span};
 use crate::show;
 
-/// A name of the language: a variable, or a term of a variable, within one system.
+/// A name of the language: a system, or a variable, a term of a variable, an expression
+/// hedge or a rule block within one system.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Symbol {
+    /// A system (declared by `system NAME`, named in the ports of trees).
+    System {
+        /// Index of the system in the file.
+        system: usize,
+    },
+    /// An expression hedge (`hedge NAME = function("...")`, used in conditions).
+    Hedge {
+        /// Index of the system in the file.
+        system: usize,
+        /// The hedge's name.
+        name: String,
+    },
+    /// A rule block (`rules NAME ... { ... }`; only declared).
+    Block {
+        /// Index of the system in the file.
+        system: usize,
+        /// The block's name.
+        name: String,
+    },
     /// A variable.
     Var {
         /// Index of the system in the file.
@@ -90,7 +110,9 @@ pub struct Fix {
 pub struct Outline {
     /// The name shown.
     pub name: String,
-    /// `system`, `input`, `output`, `term` or `table`.
+    /// `system`, `input`, `output`, `term`, `table`, `rules` (a rule block; `disabled
+    /// rules` when disabled), `hedge` (an expression hedge), `tree` or `connect` (one of a
+    /// tree's connections).
     pub kind: &'static str,
     /// The whole item.
     pub span: Span,
@@ -134,6 +156,9 @@ pub const OPERATORS: &[(&str, &[&str])] = &[
 
 /// The `.fz` keywords (completion offers them; names may not be one).
 const KEYWORDS: &[&str] = crate::keywords::FZ;
+
+/// The words that open the other constructs (not reserved: a name may be one).
+const CONSTRUCTS: &[&str] = &["rules", "disabled", "hedge", "function", "properties", "tree", "connect"];
 
 impl Analysis {
     /// Analyse `text`, named `path` (its extension picks the format: `.fis` and `.fcl` get
@@ -226,10 +251,13 @@ impl Analysis {
                 "`{new_name}` is not a name (letters, digits and `_`, not a keyword)"
             ));
         }
-        let spans = self.references(at, true);
-        if spans.is_empty() {
-            return Err("no variable or term here".to_string());
+        let Some(sym) = self.occurrence_at(at).map(|o| o.symbol.clone()) else {
+            return Err("no name here (a system, variable, term, hedge or rule block)".to_string());
+        };
+        if let Some(why) = self.rename_conflict(&sym, new_name) {
+            return Err(why);
         }
+        let spans = self.references(at, true);
         Ok(spans
             .into_iter()
             .map(|span| Edit {
@@ -237,6 +265,73 @@ impl Analysis {
                 text: new_name.to_string(),
             })
             .collect())
+    }
+
+    /// Why `sym` may not be renamed to `new_name`: the name is taken by another name of
+    /// its kind, or means something else where the symbol is written.
+    fn rename_conflict(&self, sym: &Symbol, new_name: &str) -> Option<String> {
+        let tree = self.tree.as_ref()?;
+        let taken = |what: &str| Some(format!("`{new_name}` is already {what}"));
+        match sym {
+            Symbol::System { .. } => {
+                if tree.systems.iter().any(|s| s.name.name == new_name) {
+                    return taken("a system of this file");
+                }
+            }
+            Symbol::Var { system, name } => {
+                let sys = tree.systems.get(*system)?;
+                if name != new_name && var_decl(tree, *system, new_name).is_some() {
+                    return taken(&format!("a variable of system `{}`", sys.name.name));
+                }
+                let has_formula = sys.items.iter().any(|it| match it {
+                    Item::Input(v) | Item::Output(v) => {
+                        matches!(&v.terms, TermSet::Explicit(ts) if ts.iter().any(|t| t.formula.is_some()))
+                    }
+                    _ => false,
+                });
+                if new_name == "x" && has_formula {
+                    return Some("in a formula `x` is the term's own variable, not a variable of the system".to_string());
+                }
+            }
+            Symbol::Term { system, var, name } => {
+                if name != new_name && self.terms_of(*system, var).iter().any(|t| t == new_name) {
+                    return taken(&format!("a term of `{var}`"));
+                }
+            }
+            Symbol::Hedge { system, name } => {
+                if crate::norms::hedge_named(new_name).is_some() || new_name == "any" {
+                    return taken(&format!("a built-in hedge (they are {}, and `any`)", crate::norms::hedge_list()));
+                }
+                if name != new_name && self.expression_hedges(*system).iter().any(|h| h.name.name == new_name) {
+                    return taken("a hedge of this system");
+                }
+            }
+            Symbol::Block { system, name } => {
+                let blocks = tree.systems.get(*system)?.items.iter().filter_map(|it| match it {
+                    Item::Block(b) => Some(&b.name.name),
+                    _ => None,
+                });
+                if name != new_name && blocks.into_iter().any(|b| b == new_name) {
+                    return taken("a rule block of this system");
+                }
+            }
+        }
+        None
+    }
+
+    /// The expression hedges (`hedge NAME = function("...")`) of system `system`, as
+    /// declared (in the last parse tree, while the text does not parse).
+    fn expression_hedges(&self, system: usize) -> Vec<&ast::HedgeDecl> {
+        let Some(sys) = self.names().and_then(|t| t.systems.get(system)) else {
+            return Vec::new();
+        };
+        sys.items
+            .iter()
+            .filter_map(|it| match it {
+                Item::Hedge(h) => Some(h),
+                _ => None,
+            })
+            .collect()
     }
 
     fn var_decl(&self, system: usize, name: &str) -> Option<(&'static str, &ast::VarDecl)> {
@@ -277,7 +372,14 @@ impl Analysis {
     pub fn hover(&self, at: usize) -> Option<(String, Span)> {
         let occ = self.occurrence_at(at)?;
         let text = match &occ.symbol {
-            Symbol::Var { system, name } => self.hover_var(*system, name)?,
+            Symbol::Var { system, name } => {
+                let mut s = self.hover_var(*system, name)?;
+                s.push_str(&self.tree_links(*system, name));
+                s
+            }
+            Symbol::System { system } => self.hover_system(*system)?,
+            Symbol::Hedge { system, name } => self.hover_hedge(*system, name)?,
+            Symbol::Block { system, name } => self.hover_block(*system, name)?,
             Symbol::Term { system, var, name } => {
                 let mut s = String::new();
                 if let Some(rule) = self.cell_rule(occ.span) {
@@ -306,6 +408,134 @@ impl Analysis {
         if matches!(v.terms, TermSet::Triangles { .. }) {
             s.push_str(" (evenly spaced triangles)");
         }
+        Some(s)
+    }
+
+    /// The trees' connections reading or feeding variable `name` of system `system`, one
+    /// line each ("" when none).
+    fn tree_links(&self, system: usize, name: &str) -> String {
+        let Some(tree) = self.tree.as_ref() else {
+            return String::new();
+        };
+        let Some(sys) = tree.systems.get(system).map(|s| &s.name.name) else {
+            return String::new();
+        };
+        let port = |(s, v): &(ast::Ident, ast::Ident)| format!("{}.{}", s.name, v.name);
+        let mut lines = String::new();
+        for t in &tree.trees {
+            for c in &t.connections {
+                let tree_name = &t.name.name;
+                if &c.from.0.name == sys && c.from.1.name == name {
+                    lines.push_str(&format!("\n\nfeeds `{}` (tree `{tree_name}`)", port(&c.to)));
+                }
+                if &c.to.0.name == sys && c.to.1.name == name {
+                    lines.push_str(&format!("\n\nfed by `{}` (tree `{tree_name}`)", port(&c.from)));
+                }
+            }
+        }
+        lines
+    }
+
+    /// A system: its variables, its rules and the trees it is a member of.
+    fn hover_system(&self, system: usize) -> Option<String> {
+        let tree = self.tree.as_ref()?;
+        let sys = tree.systems.get(system)?;
+        let list = |kind: &str| {
+            let names = self.variables(system, Some(kind));
+            format!("{} {kind}(s) ({})", names.len(), names.join(", "))
+        };
+        let mut s = format!("**system `{}`**: {}, {}", sys.name.name, list("input"), list("output"));
+        if let Some(m) = self.model.as_ref().and_then(|m| m.systems.get(system)) {
+            s.push_str(&format!(", {} rule(s)", m.rules.len()));
+            let disabled: usize = m.blocks.iter().map(|b| b.disabled_rules.len()).sum();
+            if disabled > 0 {
+                s.push_str(&format!(" (and {disabled} in disabled blocks)"));
+            }
+        }
+        let trees: Vec<String> = tree
+            .trees
+            .iter()
+            .filter(|t| {
+                t.connections
+                    .iter()
+                    .any(|c| c.from.0.name == sys.name.name || c.to.0.name == sys.name.name)
+            })
+            .map(|t| format!("`{}`", t.name.name))
+            .collect();
+        if !trees.is_empty() {
+            s.push_str(&format!("\n\nmember of tree {}", trees.join(", ")));
+        }
+        Some(s)
+    }
+
+    /// An expression hedge: its formula, a few of its values and how often conditions use it.
+    fn hover_hedge(&self, system: usize, name: &str) -> Option<String> {
+        let decl = self.expression_hedges(system).into_iter().find(|h| h.name.name == name)?;
+        let mut s = format!("**hedge `{name}`** (an expression hedge)");
+        if let Some(f) = &decl.formula {
+            s.push_str(&format!("\n\n`{name}(x) = {}`", f.text));
+        }
+        let formula = self
+            .model
+            .as_ref()
+            .and_then(|m| m.systems.get(system))
+            .and_then(|sys| sys.hedges.iter().find(|h| h.name == name));
+        if let Some(f) = formula {
+            let values: Vec<String> = [0.25, 0.5, 0.75]
+                .iter()
+                .map(|&x| format!("{x} → {}", show::number(f.hedge(x))))
+                .collect();
+            s.push_str(&format!(", x = {}", values.join(", ")));
+        }
+        let uses = self
+            .occurrences
+            .iter()
+            .filter(|o| {
+                !o.is_declaration
+                    && matches!(&o.symbol, Symbol::Hedge { system: s, name: n } if *s == system && n == name)
+            })
+            .count();
+        s.push_str(&format!("\n\nused in {uses} condition(s)"));
+        Some(s)
+    }
+
+    /// A rule block: enabled or not, its own operators and its rules.
+    fn hover_block(&self, system: usize, name: &str) -> Option<String> {
+        let sys = self.tree.as_ref()?.systems.get(system)?;
+        let b = sys.items.iter().find_map(|it| match it {
+            Item::Block(b) if b.name.name == name => Some(b),
+            _ => None,
+        })?;
+        let state = if b.disabled.is_some() {
+            "disabled: checked, never evaluated"
+        } else {
+            "enabled"
+        };
+        let mut s = format!("**rules `{name}`** ({state})");
+        if b.settings.is_empty() {
+            s.push_str("\n\nthe system's operators");
+        } else {
+            let own: Vec<String> = b
+                .settings
+                .iter()
+                .map(|st| format!("`{}`", self.slice(st.span).split_whitespace().collect::<Vec<_>>().join(" ")))
+                .collect();
+            s.push_str(&format!("\n\nwith {}; the system's operators otherwise", own.join(", ")));
+        }
+        let model_block = self
+            .model
+            .as_ref()
+            .and_then(|m| m.systems.get(system))
+            .and_then(|m| m.blocks.iter().find(|mb| mb.name == name));
+        let tables = b.items.iter().filter(|it| matches!(it, Item::Table(_))).count();
+        s.push_str(&match model_block {
+            Some(mb) if tables > 0 => format!(
+                "\n\n{} rule(s), its {tables} table(s) expanded",
+                mb.rules.len() + mb.disabled_rules.len()
+            ),
+            Some(mb) => format!("\n\n{} rule(s)", mb.rules.len() + mb.disabled_rules.len()),
+            None => format!("\n\n{} rule(s), {tables} table(s)", b.items.len() - tables),
+        });
         Some(s)
     }
 
@@ -426,18 +656,30 @@ impl Analysis {
         if let Some(k) = done.iter().rposition(|w| *w == "if") {
             let rule = &done[k..];
             let then = rule.contains(&"then");
-            match rule.last().copied() {
-                Some("is") | Some("not") if rule.len() >= 2 => {
-                    let var = rule[..rule.len() - 1]
-                        .iter()
-                        .rev()
-                        .find(|w| !matches!(**w, "is" | "not"))
-                        .copied()
-                        .unwrap_or("");
-                    return terms(var);
+            let expression_hedges = self.expression_hedges(system);
+            let is_hedge = |w: &str, in_condition: bool| {
+                crate::norms::hedge_named(w).is_some()
+                    || in_condition && expression_hedges.iter().any(|h| h.name.name == w)
+            };
+            // `VAR is [HEDGES]`: the words after the last `is` are all hedges (a conclusion
+            // takes the built-in ones only).
+            if let Some(i) = rule.iter().rposition(|w| *w == "is").filter(|&i| i >= 1) {
+                let in_condition = !rule[..i].contains(&"then");
+                if rule[i + 1..].iter().all(|w| is_hedge(w, in_condition)) {
+                    let mut all = terms(rule[i - 1]);
+                    all.extend(crate::norms::HEDGES.iter().map(|(_, h)| item(h, "hedge")));
+                    if in_condition {
+                        all.extend(expression_hedges.iter().map(|h| {
+                            let formula = h.formula.as_ref().map_or("", |f| f.text.as_str());
+                            item(&h.name.name, &format!("expression hedge `{formula}`"))
+                        }));
+                    }
+                    return all;
                 }
+            }
+            match rule.last().copied() {
                 Some("then") => return vars("output"),
-                Some("if") | Some("and") | Some("or") if !then => return vars("input"),
+                Some("if") | Some("and") | Some("or") | Some("not") if !then => return vars("input"),
                 Some("and") if then => return vars("output"),
                 Some(_) if then && before.trim_end().ends_with(',') => return vars("output"),
                 _ => {}
@@ -451,6 +693,7 @@ impl Analysis {
                 .collect();
         }
         let mut all: Vec<Completion> = KEYWORDS.iter().map(|k| item(k, "keyword")).collect();
+        all.extend(CONSTRUCTS.iter().map(|k| item(k, "keyword")));
         all.extend(OPERATORS.iter().map(|(k, _)| item(k, "operator setting")));
         all.extend(self.variables(system, None).iter().map(|v| item(v, "variable")));
         all
@@ -459,16 +702,36 @@ impl Analysis {
     /// The outline: systems, their variables (with terms) and tables.
     pub fn outline(&self) -> Vec<Outline> {
         let Some(tree) = &self.tree else { return Vec::new() };
-        tree.systems
-            .iter()
-            .map(|s| Outline {
-                name: s.name.name.clone(),
-                kind: "system",
-                span: s.span,
-                name_span: s.name.span,
-                children: s.items.iter().filter_map(outline_item).collect(),
-            })
-            .collect()
+        let systems = tree.systems.iter().map(|s| Outline {
+            name: s.name.name.clone(),
+            kind: "system",
+            span: s.span,
+            name_span: s.name.span,
+            children: s.items.iter().filter_map(outline_item).collect(),
+        });
+        let trees = tree.trees.iter().map(|t| Outline {
+            name: t.name.name.clone(),
+            kind: "tree",
+            span: t.span,
+            name_span: t.name.span,
+            children: t
+                .connections
+                .iter()
+                .map(|c| Outline {
+                    name: format!(
+                        "{}.{} -> {}.{}",
+                        c.from.0.name, c.from.1.name, c.to.0.name, c.to.1.name
+                    ),
+                    kind: "connect",
+                    span: c.span,
+                    name_span: c.span,
+                    children: Vec::new(),
+                })
+                .collect(),
+        });
+        let mut all: Vec<Outline> = systems.chain(trees).collect();
+        all.sort_by_key(|o| o.span.start);
+        all
     }
 
     /// Quick fixes for what lies in `range`: an unknown term → the nearest declared name;
@@ -497,11 +760,20 @@ impl Analysis {
                 });
             }
         }
-        let tables = self.tree.iter().flat_map(|t| &t.systems).flat_map(|s| &s.items);
-        for t in tables.filter_map(|it| match it {
-            Item::Table(t) => Some(t),
-            _ => None,
-        }) {
+        let items = self.tree.iter().flat_map(|t| &t.systems).flat_map(|s| &s.items);
+        let tables = items.flat_map(|it| match it {
+            Item::Table(t) => vec![t],
+            Item::Block(b) => b
+                .items
+                .iter()
+                .filter_map(|it| match it {
+                    Item::Table(t) => Some(t),
+                    _ => None,
+                })
+                .collect(),
+            _ => Vec::new(),
+        });
+        for t in tables {
             let n = t.columns.len();
             for r in t.rows.iter().filter(|r| overlaps(r.span) && r.cells.len() != n) {
                 let end = r.cells.last().map_or(r.term.span.end, |c| c.span.end);
@@ -646,7 +918,25 @@ fn outline_item(it: &Item) -> Option<Outline> {
             name_span: t.output.span,
             children: Vec::new(),
         }),
-        _ => None,
+        Item::Block(b) => Some(Outline {
+            name: b.name.name.clone(),
+            kind: if b.disabled.is_some() {
+                "disabled rules"
+            } else {
+                "rules"
+            },
+            span: b.span,
+            name_span: b.name.span,
+            children: b.items.iter().filter_map(outline_item).collect(),
+        }),
+        Item::Hedge(h) => Some(Outline {
+            name: h.name.name.clone(),
+            kind: "hedge",
+            span: h.span,
+            name_span: h.name.span,
+            children: Vec::new(),
+        }),
+        Item::Setting(_) | Item::Rule(_) | Item::Properties(..) => None,
     }
 }
 
@@ -694,95 +984,206 @@ pub fn is_identifier(s: &str) -> bool {
         && !KEYWORDS.contains(&s)
 }
 
-/// Every variable and term name written in `tree`.
+/// Every name written in `tree`: systems, variables (in rules, tables, properties, the
+/// formulas of function terms and the ports of trees), terms, expression hedges and rule
+/// blocks, in source order.
 fn occurrences(tree: &ast::File) -> Vec<Occurrence> {
     let mut out = Vec::new();
     for (system, sys) in tree.systems.iter().enumerate() {
-        let var = |id: &ast::Ident, decl: bool| Occurrence {
-            span: id.span,
-            symbol: Symbol::Var {
-                system,
-                name: id.name.clone(),
-            },
-            is_declaration: decl,
-        };
-        let term = |v: &str, name: &str, span: Span, decl: bool| Occurrence {
-            span,
-            symbol: Symbol::Term {
-                system,
-                var: v.to_string(),
-                name: name.to_string(),
-            },
-            is_declaration: decl,
-        };
-        let items = sys.items.iter().flat_map(|it| match it {
-            Item::Block(b) => b.items.iter().collect::<Vec<_>>(),
-            other => vec![other],
+        out.push(Occurrence {
+            span: sys.name.span,
+            symbol: Symbol::System { system },
+            is_declaration: true,
         });
-        for it in items {
-            match it {
-                Item::Input(v) | Item::Output(v) => {
-                    out.push(var(&v.name, true));
-                    let names: Vec<&ast::Ident> = match &v.terms {
-                        TermSet::Triangles { names, .. } => names.iter().collect(),
-                        TermSet::Explicit(ts) => ts.iter().map(|t| &t.name).collect(),
-                    };
-                    for n in names {
-                        out.push(term(&v.name.name, &n.name, n.span, true));
-                    }
-                }
-                Item::Table(t) => {
-                    for id in [&t.output, &t.row_var, &t.col_var] {
-                        if !id.name.is_empty() {
-                            out.push(var(id, false));
-                        }
-                    }
-                    for c in &t.columns {
-                        out.push(term(&t.col_var.name, &c.name, c.span, false));
-                    }
-                    for r in &t.rows {
-                        out.push(term(&t.row_var.name, &r.term.name, r.term.span, false));
-                        for c in &r.cells {
-                            if let Some(name) = &c.term {
-                                out.push(term(&t.output.name, name, c.span, false));
-                            }
-                        }
-                    }
-                }
-                Item::Rule(r) => {
-                    condition_occurrences(&r.condition, &mut |v, t| {
-                        out.push(var(v, false));
-                        out.push(term(&v.name, &t.name, t.span, false));
-                    });
-                    for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
-                        out.push(var(v, false));
-                        out.push(term(&v.name, &t.name, t.span, false));
-                    }
-                }
-                Item::Setting(_) | Item::Block(_) | Item::Hedge(_) => {}
-                Item::Properties(ps, _) => {
-                    for p in ps {
-                        out.push(var(&p.output, false));
-                        match &p.kind {
-                            ast::PropertyKind::Example { at, .. } => {
-                                at.iter().for_each(|(id, _)| out.push(var(id, false)));
-                            }
-                            ast::PropertyKind::Monotone { input, .. } => out.push(var(input, false)),
-                            _ => {}
-                        }
-                        p.region.iter().for_each(|r| out.push(var(&r.var, false)));
-                    }
-                }
-            }
-        }
+        system_occurrences(system, sys, &mut out);
     }
+    for t in &tree.trees {
+        tree_occurrences(tree, t, &mut out);
+    }
+    out.retain(|o| o.span.start < o.span.end);
     out.sort_by_key(|o| o.span.start);
     out
 }
 
-fn condition_occurrences(c: &Condition, f: &mut impl FnMut(&ast::Ident, &ast::Ident)) {
+/// The names written in system `system` (`sys`), its rule blocks' rules and tables included.
+fn system_occurrences(system: usize, sys: &ast::SystemDecl, out: &mut Vec<Occurrence>) {
+    let scope = formula_scope(sys);
+    for it in &sys.items {
+        item_occurrences(system, it, &scope, out);
+    }
+}
+
+/// The names written in item `it` of system `system`, whose function terms' formulas read
+/// the names of `scope`.
+fn item_occurrences(system: usize, it: &Item, scope: &[String], out: &mut Vec<Occurrence>) {
+    let var = |id: &ast::Ident, decl: bool| Occurrence {
+        span: id.span,
+        symbol: Symbol::Var {
+            system,
+            name: id.name.clone(),
+        },
+        is_declaration: decl,
+    };
+    let term = |v: &str, name: &str, span: Span, decl: bool| Occurrence {
+        span,
+        symbol: Symbol::Term {
+            system,
+            var: v.to_string(),
+            name: name.to_string(),
+        },
+        is_declaration: decl,
+    };
+    let hedge = |id: &ast::Ident, decl: bool| Occurrence {
+        span: id.span,
+        symbol: Symbol::Hedge {
+            system,
+            name: id.name.clone(),
+        },
+        is_declaration: decl,
+    };
+    match it {
+        Item::Input(v) | Item::Output(v) => {
+            out.push(var(&v.name, true));
+            let names: Vec<&ast::Ident> = match &v.terms {
+                TermSet::Triangles { names, .. } => names.iter().collect(),
+                TermSet::Explicit(ts) => ts.iter().map(|t| &t.name).collect(),
+            };
+            for n in names {
+                out.push(term(&v.name.name, &n.name, n.span, true));
+            }
+            if let TermSet::Explicit(ts) = &v.terms {
+                for f in ts.iter().filter_map(|t| t.formula.as_ref()) {
+                    out.extend(formula_names(f, scope).iter().map(|id| var(id, false)));
+                }
+            }
+        }
+        Item::Table(t) => {
+            for id in [&t.output, &t.row_var, &t.col_var] {
+                if !id.name.is_empty() {
+                    out.push(var(id, false));
+                }
+            }
+            for c in &t.columns {
+                out.push(term(&t.col_var.name, &c.name, c.span, false));
+            }
+            for r in &t.rows {
+                out.push(term(&t.row_var.name, &r.term.name, r.term.span, false));
+                for c in &r.cells {
+                    if let Some(name) = &c.term {
+                        out.push(term(&t.output.name, name, c.span, false));
+                    }
+                }
+            }
+        }
+        Item::Rule(r) => {
+            condition_occurrences(&r.condition, &mut |v, hedges, t| {
+                out.push(var(v, false));
+                for h in hedges.iter().filter(|h| is_expression_hedge_word(&h.name)) {
+                    out.push(hedge(h, false));
+                }
+                out.push(term(&v.name, &t.name, t.span, false));
+            });
+            for ast::Conclusion { output: v, term: t, .. } in &r.consequents {
+                out.push(var(v, false));
+                out.push(term(&v.name, &t.name, t.span, false));
+            }
+        }
+        Item::Hedge(h) => out.push(hedge(&h.name, true)),
+        Item::Block(b) => {
+            out.push(Occurrence {
+                span: b.name.span,
+                symbol: Symbol::Block {
+                    system,
+                    name: b.name.name.clone(),
+                },
+                is_declaration: true,
+            });
+            for it in &b.items {
+                item_occurrences(system, it, scope, out);
+            }
+        }
+        Item::Setting(_) => {}
+        Item::Properties(ps, _) => {
+            for p in ps {
+                out.push(var(&p.output, false));
+                match &p.kind {
+                    ast::PropertyKind::Example { at, .. } => {
+                        at.iter().for_each(|(id, _)| out.push(var(id, false)));
+                    }
+                    ast::PropertyKind::Monotone { input, .. } => out.push(var(input, false)),
+                    _ => {}
+                }
+                p.region.iter().for_each(|r| out.push(var(&r.var, false)));
+            }
+        }
+    }
+}
+
+/// The ports of tree `t`: `SYSTEM.VARIABLE` names system `SYSTEM` and its variable (a port
+/// naming no system of the file names nothing).
+fn tree_occurrences(file: &ast::File, t: &ast::TreeDecl, out: &mut Vec<Occurrence>) {
+    for c in &t.connections {
+        for (sys, var) in [&c.from, &c.to] {
+            let Some(system) = file.systems.iter().position(|s| s.name.name == sys.name) else {
+                continue;
+            };
+            out.push(Occurrence {
+                span: sys.span,
+                symbol: Symbol::System { system },
+                is_declaration: false,
+            });
+            out.push(Occurrence {
+                span: var.span,
+                symbol: Symbol::Var {
+                    system,
+                    name: var.name.clone(),
+                },
+                is_declaration: false,
+            });
+        }
+    }
+}
+
+/// Whether a hedge word of a condition names an expression hedge (not `not`, nor a
+/// built-in hedge).
+fn is_expression_hedge_word(word: &str) -> bool {
+    word != "not" && crate::norms::hedge_named(word).is_none()
+}
+
+/// The names a function term's formula may read in `sys`: its inputs, `x`, its outputs (the
+/// checker says which of them a given formula may read; here every variable is a name).
+fn formula_scope(sys: &ast::SystemDecl) -> Vec<String> {
+    let vars = |input: bool| {
+        sys.items.iter().filter_map(move |it| match it {
+            Item::Input(v) if input => Some(v.name.name.clone()),
+            Item::Output(v) if !input => Some(v.name.name.clone()),
+            _ => None,
+        })
+    };
+    let mut scope: Vec<String> = vars(true).collect();
+    scope.push("x".to_string());
+    scope.extend(vars(false));
+    scope
+}
+
+/// The variables formula `f` reads (not `x`), located in the host file; none when the
+/// formula does not parse (the checker reports why).
+fn formula_names(f: &ast::Formula, scope: &[String]) -> Vec<ast::Ident> {
+    let scope: Vec<&str> = scope.iter().map(String::as_str).collect();
+    let Ok(expr) = crate::expr::parse(&f.text, f.span.start, &scope) else {
+        return Vec::new();
+    };
+    expr.names()
+        .into_iter()
+        .filter(|(_, name, _)| name != "x")
+        .map(|(_, name, span)| ast::Ident { name, span })
+        .collect()
+}
+
+/// Calls `f` with the variable, hedges and term of every `VAR is [HEDGES] TERM` of `c`.
+fn condition_occurrences(c: &Condition, f: &mut impl FnMut(&ast::Ident, &[ast::Ident], &ast::Ident)) {
     match c {
-        Condition::Is { var, term, .. } => f(var, term),
+        Condition::Is { var, hedges, term, .. } => f(var, hedges, term),
         Condition::Not(x) => condition_occurrences(x, f),
         Condition::And(xs) | Condition::Or(xs) => xs.iter().for_each(|x| condition_occurrences(x, f)),
     }
@@ -844,7 +1245,10 @@ mod tests {
         let labels = |at: usize| -> Vec<String> { a.completions(at).into_iter().map(|c| c.label).collect() };
         assert!(labels(at(src, " b = ", 0) + 5).contains(&"gaussian".to_string()));
         assert_eq!(labels(at(src, "and = ", 0) + 6), crate::norms::TNORM_NAMES);
-        assert_eq!(labels(at(src, "if e is ", 0) + 8), ["lo", "hi"]);
+        assert_eq!(
+            labels(at(src, "if e is ", 0) + 8),
+            ["lo", "hi", "not", "very", "somewhat", "extremely", "seldom"]
+        );
         assert_eq!(labels(at(src, "if e", 0) + 3), ["e"]);
         assert_eq!(labels(at(src, "| a ", 0) + 4), ["a", "b"]);
         assert_eq!(labels(at(src, "lo     |", 0)), ["lo", "hi"]);
@@ -891,6 +1295,63 @@ mod tests {
                 );
             }
         }
+    }
+
+    const BLOCKS: &str = include_str!("../../tests/data/blocks/rule_blocks.fz");
+
+    /// The names in rule blocks' rules are occurrences like any rule's, a block's name is
+    /// declared, and the outline lists the blocks.
+    #[test]
+    fn rule_blocks_names_and_outline() {
+        let a = Analysis::new("rule_blocks.fz", BLOCKS);
+        assert!(a.model.is_some(), "{:?}", a.diagnostics);
+        let refs = a.references(at(BLOCKS, "gap is close   then force", 0), true);
+        let n = BLOCKS.matches("gap is").count();
+        assert_eq!(refs.len(), 1 + n, "the declaration and every rule's `gap`");
+        let block = a.occurrence_at(at(BLOCKS, "braking", 0)).map(|o| o.symbol.clone());
+        assert_eq!(
+            block,
+            Some(Symbol::Block {
+                system: 0,
+                name: "braking".into()
+            })
+        );
+        assert!(a.rename(at(BLOCKS, "braking", 0), "cruise").unwrap_err().contains("already a rule block"));
+        let o = a.outline();
+        let kinds: Vec<(&str, &str)> = o[0].children.iter().map(|c| (c.name.as_str(), c.kind)).collect();
+        assert_eq!(
+            kinds[4..],
+            [
+                ("cruise", "rules"),
+                ("braking", "rules"),
+                ("warning", "rules"),
+                ("spare", "disabled rules")
+            ]
+        );
+    }
+
+    /// A formula's variables are located inside the string; `x` and unknown names are not
+    /// occurrences, and a formula that does not parse gives none (the checker says why).
+    #[test]
+    fn formula_names_are_located_in_the_string() {
+        let src = "system s {\n    input a in [0, 1] = triangles(lo, hi)\n    output u in [0, 1] {\n        f = function(\"a * x + sin(a)\")\n    }\n    if a is lo then u is f\n}\n";
+        let a = Analysis::new("t.fz", src);
+        assert!(a.model.is_some(), "{:?}", a.diagnostics);
+        let refs = a.references(at(src, "input a", 0) + 6, true);
+        let texts: Vec<(usize, &str)> = refs.iter().map(|s| (s.start, &src[s.start..s.end])).collect();
+        assert_eq!(
+            texts,
+            [
+                (at(src, "a in", 0), "a"),
+                (at(src, "a * x", 0), "a"),
+                (at(src, "a)", 0), "a"),
+                (at(src, "a is", 0), "a")
+            ]
+        );
+        assert!(a.occurrence_at(at(src, "x +", 0)).is_none());
+        let broken = src.replace("sin(a)", "sin(a");
+        let b = Analysis::new("t.fz", &broken);
+        assert_eq!(b.references(at(&broken, "input a", 0) + 6, true).len(), 2);
     }
 
     #[test]

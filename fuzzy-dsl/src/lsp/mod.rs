@@ -348,6 +348,10 @@ fn document_symbol(doc: &Doc, o: &analysis::Outline) -> lt::DocumentSymbol {
         "system" => lt::SymbolKind::MODULE,
         "input" | "output" => lt::SymbolKind::VARIABLE,
         "term" => lt::SymbolKind::ENUM_MEMBER,
+        "rules" | "disabled rules" => lt::SymbolKind::NAMESPACE,
+        "hedge" => lt::SymbolKind::FUNCTION,
+        "tree" => lt::SymbolKind::PACKAGE,
+        "connect" => lt::SymbolKind::EVENT,
         _ => lt::SymbolKind::STRUCT,
     };
     #[allow(deprecated)] // `deprecated` is a required field of the struct
