@@ -17,6 +17,17 @@ src = [
  ("      N     | lo -  hi // row comment", [("N","variable.other.enummember.term.fz"),("-","constant.language.empty-cell.fz"),("// row comment","comment.line.double-slash.fz")]),
  ("    }", [("}","punctuation.section.braces.fz")]),
  ("    if e is not N and (e is Z or e is P) then u is hi with 0.5", [("if","keyword.control.rule.fz"),("is","keyword.operator.word.fz"),("not","keyword.operator.word.fz"),("and","keyword.operator.word.fz"),("or","keyword.operator.word.fz"),("then","keyword.control.rule.fz"),("with","keyword.control.rule.fz"),("0.5","constant.numeric.fz")]),
+ ("    output v in [0, 1] with aggregation = sum, lock_range {", [("output","keyword.declaration.variable.fz"),("with","keyword.control.rule.fz"),("aggregation","variable.language.setting.fz"),("sum","support.constant.operator.fz"),("lock_range","storage.modifier.fz")]),
+ ("      f = function(\"sin(e) * x + 2\")", [("f","variable.other.enummember.term.fz"),("function","support.function.shape.fz"),("\"","punctuation.definition.string.begin.fz"),("sin","support.function.math.fz"),("e","variable.other.formula.fz"),("*","keyword.operator.arithmetic.fz"),("x","variable.other.formula.fz"),("2","constant.numeric.fz"),("\"","punctuation.definition.string.end.fz")]),
+ ("    }", []),
+ ("    and = function(\"a * b\")", [("and","variable.language.setting.fz"),("=","keyword.operator.assignment.fz"),("function","support.function.shape.fz"),("a","string.quoted.double.fz")]),
+ ("    hedge barely = function(\"x ^ 1.3\")", [("hedge","keyword.declaration.hedge.fz"),("barely","entity.name.function.hedge.fz"),("function","support.function.shape.fz"),("^","keyword.operator.arithmetic.fz"),("1.3","constant.numeric.fz")]),
+ ("    rules spare disabled with and = min, activation = highest(2) {", [("rules","keyword.declaration.rules.fz"),("spare","entity.name.section.rules.fz"),("disabled","storage.modifier.disabled.fz"),("with","keyword.control.rule.fz"),("and","variable.language.setting.fz"),("min","support.constant.operator.fz"),("activation","variable.language.setting.fz"),("highest","support.constant.operator.fz"),("2","constant.numeric.fz")]),
+ ("      if e is barely N then u is lo", [("if","keyword.control.rule.fz"),("is","keyword.operator.word.fz"),("then","keyword.control.rule.fz")]),
+ ("    }", [("}","punctuation.section.braces.fz")]),
+ ("  }", []),
+ ("  tree plant {", [("tree","keyword.declaration.tree.fz"),("plant","entity.name.type.tree.fz")]),
+ ("    connect demo.u -> other.e", [("connect","keyword.other.connect.fz"),("demo","entity.name.type.system.fz"),(".","punctuation.accessor.fz"),("u","variable.other.port.fz"),("->","keyword.operator.arrow.fz"),("other","entity.name.type.system.fz"),("e","variable.other.port.fz")]),
  ("  }", []),
 ]
 def w(c): return c.isalnum() or c == '_'

@@ -364,3 +364,17 @@ fn floor_char(s: &str, mut i: usize) -> usize {
     }
     i
 }
+
+/// The editor grammar highlights exactly the language's function names inside a formula.
+#[test]
+fn the_editor_grammar_lists_the_functions() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/fz.tmLanguage.json");
+    let grammar = std::fs::read_to_string(path).expect("the editor grammar");
+    let start = grammar.find("\\\\b(abs|").expect("the function alternation") + "\\\\b(".len();
+    let len = grammar[start..].find(')').expect("its end");
+    let mut listed: Vec<&str> = grammar[start..start + len].split('|').collect();
+    let mut names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).chain(ALIASES.iter().map(|a| a.0)).collect();
+    listed.sort_unstable();
+    names.sort_unstable();
+    assert_eq!(listed, names, "editors/vscode/syntaxes/fz.tmLanguage.json");
+}
