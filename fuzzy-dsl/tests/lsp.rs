@@ -517,23 +517,42 @@ fn outline_of_rule_blocks_hedges_and_trees() {
     let mut c = initialize();
     let diags = c.open(CHAINED_URI, CHAINED);
     assert!(errors(&diags).is_empty(), "{diags:?}");
-    let symbols = c.request("textDocument/documentSymbol", json!({"textDocument": {"uri": CHAINED_URI}}));
+    let symbols = c.request(
+        "textDocument/documentSymbol",
+        json!({"textDocument": {"uri": CHAINED_URI}}),
+    );
     let names = |v: &Value| -> Vec<String> {
         v.as_array()
             .expect("symbols")
             .iter()
-            .map(|s| format!("{} ({})", s["name"].as_str().unwrap_or(""), s["detail"].as_str().unwrap_or("")))
+            .map(|s| {
+                format!(
+                    "{} ({})",
+                    s["name"].as_str().unwrap_or(""),
+                    s["detail"].as_str().unwrap_or("")
+                )
+            })
             .collect()
     };
     assert_eq!(names(&symbols), ["sensor (system)", "fan (system)", "plant (tree)"]);
     assert_eq!(
         names(&symbols[1]["children"]),
-        ["power (input)", "load (input)", "speed (output)", "barely (hedge)", "normal (rules)", "spare (disabled rules)"]
+        [
+            "power (input)",
+            "load (input)",
+            "speed (output)",
+            "barely (hedge)",
+            "normal (rules)",
+            "spare (disabled rules)"
+        ]
     );
     // LSP symbol kinds: function 12, namespace 3, package 4, event 24.
     assert_eq!(symbols[1]["children"][3]["kind"], 12);
     assert_eq!(symbols[1]["children"][4]["kind"], 3);
-    assert_eq!(symbols[1]["children"][4]["selectionRange"], range(pos(CHAINED, "normal", 0), 6));
+    assert_eq!(
+        symbols[1]["children"][4]["selectionRange"],
+        range(pos(CHAINED, "normal", 0), 6)
+    );
     assert_eq!(symbols[2]["kind"], 4);
     assert_eq!(names(&symbols[2]["children"]), ["sensor.power -> fan.power (connect)"]);
     assert_eq!(symbols[2]["children"][0]["kind"], 24);
@@ -550,7 +569,12 @@ fn rename_of_an_expression_hedge_renames_its_uses() {
         pos(CHAINED, "barely heavy", 0),
         json!({"context": {"includeDeclaration": true}}),
     );
-    let starts: Vec<&Value> = refs.as_array().expect("locations").iter().map(|l| &l["range"]).collect();
+    let starts: Vec<&Value> = refs
+        .as_array()
+        .expect("locations")
+        .iter()
+        .map(|l| &l["range"])
+        .collect();
     assert_eq!(
         starts,
         [
@@ -559,7 +583,12 @@ fn rename_of_an_expression_hedge_renames_its_uses() {
             &range(pos(CHAINED, "barely", 2), 6)
         ]
     );
-    let def = at(&mut c, "textDocument/definition", pos(CHAINED, "barely low", 0), json!({}));
+    let def = at(
+        &mut c,
+        "textDocument/definition",
+        pos(CHAINED, "barely low", 0),
+        json!({}),
+    );
     assert_eq!(def["range"], range(pos(CHAINED, "barely =", 0), 6));
 
     let rename = at(
@@ -609,7 +638,10 @@ fn rename_of_an_input_edits_inside_a_function_string() {
     let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
     assert_eq!(edits.len(), 6, "{edits:?}");
     let renamed2 = apply(&renamed, &edits);
-    assert!(renamed2.contains("function(\"50 + 5 * demand - 20 * level * level\")"), "{renamed2}");
+    assert!(
+        renamed2.contains("function(\"50 + 5 * demand - 20 * level * level\")"),
+        "{renamed2}"
+    );
     assert!(renamed2.contains("connect sensor.power -> fan.level"), "{renamed2}");
     assert!(renamed2.contains("output power in [0, 1]"), "{renamed2}");
     assert!(errors(&c.change(CHAINED_URI, 3, json!([{"text": renamed2}]))).is_empty());
@@ -619,7 +651,10 @@ fn rename_of_an_input_edits_inside_a_function_string() {
         "textDocument/rename",
         json!({"textDocument": {"uri": CHAINED_URI}, "position": position(pos(&renamed2, "level *", 0)), "newName": "x"}),
     );
-    assert!(bad["error"]["message"].as_str().expect("error").contains("`x`"), "{bad}");
+    assert!(
+        bad["error"]["message"].as_str().expect("error").contains("`x`"),
+        "{bad}"
+    );
     c.shutdown();
 }
 
@@ -640,17 +675,38 @@ fn tree_ports_lead_to_the_systems_and_their_variables() {
     // Hover on either end says what the connection does.
     let hover = at(&mut c, "textDocument/hover", from, json!({}));
     let md = hover["contents"]["value"].as_str().expect("markdown");
-    assert!(md.contains("**output `power`**") && md.contains("feeds `fan.power` (tree `plant`)"), "{md}");
-    let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "power is barely", 0), json!({}));
+    assert!(
+        md.contains("**output `power`**") && md.contains("feeds `fan.power` (tree `plant`)"),
+        "{md}"
+    );
+    let hover = at(
+        &mut c,
+        "textDocument/hover",
+        pos(CHAINED, "power is barely", 0),
+        json!({}),
+    );
     let md = hover["contents"]["value"].as_str().expect("markdown");
-    assert!(md.contains("**input `power`**") && md.contains("fed by `sensor.power` (tree `plant`)"), "{md}");
+    assert!(
+        md.contains("**input `power`**") && md.contains("fed by `sensor.power` (tree `plant`)"),
+        "{md}"
+    );
     let hover = at(&mut c, "textDocument/hover", to, json!({}));
     let md = hover["contents"]["value"].as_str().expect("markdown");
-    assert!(md.contains("**system `fan`**: 2 input(s) (power, load), 1 output(s) (speed), 2 rule(s) (and 1 in disabled blocks)"), "{md}");
+    assert!(
+        md.contains(
+            "**system `fan`**: 2 input(s) (power, load), 1 output(s) (speed), 2 rule(s) (and 1 in disabled blocks)"
+        ),
+        "{md}"
+    );
     assert!(md.contains("member of tree `plant`"), "{md}");
 
     // Renaming a system renames the ports naming it.
-    let rename = at(&mut c, "textDocument/rename", pos(CHAINED, "sensor {", 0), json!({"newName": "eye"}));
+    let rename = at(
+        &mut c,
+        "textDocument/rename",
+        pos(CHAINED, "sensor {", 0),
+        json!({"newName": "eye"}),
+    );
     let edits = rename["changes"][CHAINED_URI].as_array().expect("edits").clone();
     assert_eq!(apply(CHAINED, &edits), CHAINED.replace("sensor", "eye"));
     c.shutdown();
@@ -662,7 +718,10 @@ fn hover_and_completion_know_hedges_and_blocks() {
     c.open(CHAINED_URI, CHAINED);
     let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "barely heavy", 0), json!({}));
     let md = hover["contents"]["value"].as_str().expect("markdown");
-    assert!(md.contains("**hedge `barely`**") && md.contains("`barely(x) = x ^ 1.3`"), "{md}");
+    assert!(
+        md.contains("**hedge `barely`**") && md.contains("`barely(x) = x ^ 1.3`"),
+        "{md}"
+    );
     // 0.5 ^ 1.3 = 0.40612...
     assert!(md.contains("0.5 → 0.4061"), "{md}");
     assert!(md.contains("used in 2 condition(s)"), "{md}");
@@ -674,17 +733,34 @@ fn hover_and_completion_know_hedges_and_blocks() {
     assert!(md.contains("2 rule(s)"), "{md}");
     let hover = at(&mut c, "textDocument/hover", pos(CHAINED, "spare", 0), json!({}));
     let md = hover["contents"]["value"].as_str().expect("markdown");
-    assert!(md.contains("(disabled: checked, never evaluated)") && md.contains("the system's operators"), "{md}");
+    assert!(
+        md.contains("(disabled: checked, never evaluated)") && md.contains("the system's operators"),
+        "{md}"
+    );
 
     // After `is` in a condition: the terms, the built-in hedges and the system's.
     let cond = pos(CHAINED, "barely low", 0);
     let items = at(&mut c, "textDocument/completion", cond, json!({}));
     assert_eq!(
         labels(&items),
-        ["low", "high", "not", "very", "somewhat", "extremely", "seldom", "barely"]
+        [
+            "low",
+            "high",
+            "not",
+            "very",
+            "somewhat",
+            "extremely",
+            "seldom",
+            "barely"
+        ]
     );
     // After a hedge, still the terms and hedges.
-    let items = at(&mut c, "textDocument/completion", pos(CHAINED, "heavy then", 0), json!({}));
+    let items = at(
+        &mut c,
+        "textDocument/completion",
+        pos(CHAINED, "heavy then", 0),
+        json!({}),
+    );
     assert_eq!(labels(&items)[..2], ["light", "heavy"]);
     assert!(labels(&items).contains(&"barely".to_string()));
     // A conclusion takes the built-in hedges only.
@@ -714,9 +790,26 @@ fn diagnostics_of_the_new_constructs_are_located() {
         let diags = c.change(CHAINED_URI, version as i64 + 2, json!([{"text": text}]));
         let errs = errors(&diags);
         assert_eq!(errs.len(), 1, "{to}: {diags:?}");
-        assert_eq!(errs[0]["range"], range(pos(&text, word, 0), word.len() as u32), "{to}: {diags:?}");
+        assert_eq!(
+            errs[0]["range"],
+            range(pos(&text, word, 0), word.len() as u32),
+            "{to}: {diags:?}"
+        );
         let m = errs[0]["message"].as_str().expect("message");
         assert!(m.contains(message), "{to}: {m}");
+        if word == "barly" {
+            // The quick fix: the nearest hedge.
+            let actions = c.request(
+                "textDocument/codeAction",
+                json!({"textDocument": {"uri": CHAINED_URI}, "range": errs[0]["range"], "context": {"diagnostics": diags}}),
+            );
+            assert_eq!(actions[0]["title"], "replace `barly` with `barely`", "{actions}");
+            let edits = actions[0]["edit"]["changes"][CHAINED_URI]
+                .as_array()
+                .expect("edits")
+                .clone();
+            assert_eq!(apply(&text, &edits), CHAINED);
+        }
     }
     c.shutdown();
 }

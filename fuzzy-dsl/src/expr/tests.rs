@@ -373,7 +373,11 @@ fn the_editor_grammar_lists_the_functions() {
     let start = grammar.find("\\\\b(abs|").expect("the function alternation") + "\\\\b(".len();
     let len = grammar[start..].find(')').expect("its end");
     let mut listed: Vec<&str> = grammar[start..start + len].split('|').collect();
-    let mut names: Vec<&str> = FUNCTIONS.iter().map(|f| f.0).chain(ALIASES.iter().map(|a| a.0)).collect();
+    let mut names: Vec<&str> = FUNCTIONS
+        .iter()
+        .map(|f| f.0)
+        .chain(ALIASES.iter().map(|a| a.0))
+        .collect();
     listed.sort_unstable();
     names.sort_unstable();
     assert_eq!(listed, names, "editors/vscode/syntaxes/fz.tmLanguage.json");

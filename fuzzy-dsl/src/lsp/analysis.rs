@@ -158,7 +158,15 @@ pub const OPERATORS: &[(&str, &[&str])] = &[
 const KEYWORDS: &[&str] = crate::keywords::FZ;
 
 /// The words that open the other constructs (not reserved: a name may be one).
-const CONSTRUCTS: &[&str] = &["rules", "disabled", "hedge", "function", "properties", "tree", "connect"];
+const CONSTRUCTS: &[&str] = &[
+    "rules",
+    "disabled",
+    "hedge",
+    "function",
+    "properties",
+    "tree",
+    "connect",
+];
 
 impl Analysis {
     /// Analyse `text`, named `path` (its extension picks the format: `.fis` and `.fcl` get
@@ -290,7 +298,9 @@ impl Analysis {
                     _ => false,
                 });
                 if new_name == "x" && has_formula {
-                    return Some("in a formula `x` is the term's own variable, not a variable of the system".to_string());
+                    return Some(
+                        "in a formula `x` is the term's own variable, not a variable of the system".to_string(),
+                    );
                 }
             }
             Symbol::Term { system, var, name } => {
@@ -300,7 +310,10 @@ impl Analysis {
             }
             Symbol::Hedge { system, name } => {
                 if crate::norms::hedge_named(new_name).is_some() || new_name == "any" {
-                    return taken(&format!("a built-in hedge (they are {}, and `any`)", crate::norms::hedge_list()));
+                    return taken(&format!(
+                        "a built-in hedge (they are {}, and `any`)",
+                        crate::norms::hedge_list()
+                    ));
                 }
                 if name != new_name && self.expression_hedges(*system).iter().any(|h| h.name.name == new_name) {
                     return taken("a hedge of this system");
@@ -470,7 +483,10 @@ impl Analysis {
 
     /// An expression hedge: its formula, a few of its values and how often conditions use it.
     fn hover_hedge(&self, system: usize, name: &str) -> Option<String> {
-        let decl = self.expression_hedges(system).into_iter().find(|h| h.name.name == name)?;
+        let decl = self
+            .expression_hedges(system)
+            .into_iter()
+            .find(|h| h.name.name == name)?;
         let mut s = format!("**hedge `{name}`** (an expression hedge)");
         if let Some(f) = &decl.formula {
             s.push_str(&format!("\n\n`{name}(x) = {}`", f.text));
@@ -483,7 +499,7 @@ impl Analysis {
         if let Some(f) = formula {
             let values: Vec<String> = [0.25, 0.5, 0.75]
                 .iter()
-                .map(|&x| format!("{x} → {}", show::number(f.hedge(x))))
+                .map(|&x| format!("{x} → {}", crate::fmt::shortest((f.hedge(x) * 1e4).round() / 1e4)))
                 .collect();
             s.push_str(&format!(", x = {}", values.join(", ")));
         }
@@ -518,9 +534,17 @@ impl Analysis {
             let own: Vec<String> = b
                 .settings
                 .iter()
-                .map(|st| format!("`{}`", self.slice(st.span).split_whitespace().collect::<Vec<_>>().join(" ")))
+                .map(|st| {
+                    format!(
+                        "`{}`",
+                        self.slice(st.span).split_whitespace().collect::<Vec<_>>().join(" ")
+                    )
+                })
                 .collect();
-            s.push_str(&format!("\n\nwith {}; the system's operators otherwise", own.join(", ")));
+            s.push_str(&format!(
+                "\n\nwith {}; the system's operators otherwise",
+                own.join(", ")
+            ));
         }
         let model_block = self
             .model
@@ -602,9 +626,10 @@ impl Analysis {
         self.text.get(span.start..span.end).unwrap_or("")
     }
 
-    /// What may be written at `at`: term names in table cells and after `is`, variable
-    /// names in rules, shapes after `NAME =` in a term block, operators after a setting key,
-    /// otherwise keywords and variables.
+    /// What may be written at `at`: term names in table cells; after `is` (and its hedges)
+    /// the variable's terms and the hedges (in a condition the system's expression hedges
+    /// too); variable names in rules, shapes after `NAME =` in a term block, operators after
+    /// a setting key, otherwise keywords and variables.
     pub fn completions(&self, at: usize) -> Vec<Completion> {
         let at = at.min(self.text.len());
         let line_start = self.text[..at].rfind('\n').map_or(0, |i| i + 1);
@@ -699,7 +724,8 @@ impl Analysis {
         all
     }
 
-    /// The outline: systems, their variables (with terms) and tables.
+    /// The outline, in source order: systems, with their variables (with terms), tables,
+    /// expression hedges and rule blocks (with their tables); trees, with their connections.
     pub fn outline(&self) -> Vec<Outline> {
         let Some(tree) = &self.tree else { return Vec::new() };
         let systems = tree.systems.iter().map(|s| Outline {
@@ -718,10 +744,7 @@ impl Analysis {
                 .connections
                 .iter()
                 .map(|c| Outline {
-                    name: format!(
-                        "{}.{} -> {}.{}",
-                        c.from.0.name, c.from.1.name, c.to.0.name, c.to.1.name
-                    ),
+                    name: format!("{}.{} -> {}.{}", c.from.0.name, c.from.1.name, c.to.0.name, c.to.1.name),
                     kind: "connect",
                     span: c.span,
                     name_span: c.span,
@@ -734,16 +757,22 @@ impl Analysis {
         all
     }
 
-    /// Quick fixes for what lies in `range`: an unknown term → the nearest declared name;
+    /// Quick fixes for what lies in `range`: an unknown term or hedge → the nearest declared
+    /// name (a hedge: built-in or the system's);
     /// a table row with cells missing → `-` for each; a row with cells too many → drop them.
     pub fn fixes(&self, range: Span) -> Vec<Fix> {
         let mut fixes = Vec::new();
         let overlaps = |s: Span| s.start <= range.end && range.start <= s.end;
         for o in self.occurrences.iter().filter(|o| overlaps(o.span)) {
-            let Symbol::Term { system, var, name } = &o.symbol else {
-                continue;
+            let (known, name) = match &o.symbol {
+                Symbol::Term { system, var, name } => (self.terms_of(*system, var), name),
+                Symbol::Hedge { system, name } => {
+                    let mut known: Vec<String> = crate::norms::HEDGES.iter().map(|(_, h)| h.to_string()).collect();
+                    known.extend(self.expression_hedges(*system).iter().map(|h| h.name.name.clone()));
+                    (known, name)
+                }
+                _ => continue,
             };
-            let known = self.terms_of(*system, var);
             if known.is_empty() || known.contains(name) {
                 continue;
             }
@@ -1316,7 +1345,10 @@ mod tests {
                 name: "braking".into()
             })
         );
-        assert!(a.rename(at(BLOCKS, "braking", 0), "cruise").unwrap_err().contains("already a rule block"));
+        assert!(a
+            .rename(at(BLOCKS, "braking", 0), "cruise")
+            .unwrap_err()
+            .contains("already a rule block"));
         let o = a.outline();
         let kinds: Vec<(&str, &str)> = o[0].children.iter().map(|c| (c.name.as_str(), c.kind)).collect();
         assert_eq!(
