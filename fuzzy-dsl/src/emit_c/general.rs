@@ -37,8 +37,17 @@
 //! what the formula reads (the clipped inputs `f->x`); an output with such terms builds its
 //! term table in its function (`FZ_MF_FN` entries pointing at `f->x`), and the smooth path
 //! cuts the universe into `FN_SPLITS` parts and looks for where each function set becomes
-//! positive and crosses its strength, as the kernel. Refused, naming the construct: see
-//! `check`.
+//! positive and crosses its strength, as the kernel. Formula norms (`and = function("a * b")`,
+//! and `or`, `implication`, `aggregation` of the system, an output or a rule block) and
+//! expression hedges (`hedge barely = function("x ^ 1.3")`) are written by the same
+//! [`crate::expr::Expr::c`], each as a `static` function, `fz_norm_<i>(a, b)` and
+//! `fz_hedge_<h>(x)`, their values as written (not clipped, NaN included: the interpreter's
+//! `NormFormula`): the rules call them directly, and a formula norm passed to the runtime
+//! (implication, aggregation) is the code `FZ_N_<i>`, which `fz_tnorm` and `fz_snorm` send
+//! to its function; it equals no named norm, so the runtime's comparisons (`imp ==
+//! FZ_T_MIN`, `agg == FZ_S_MAX`, ...) see what the kernel's `named_t()`, `named_s()` see
+//! (`None`: no clip crossings, no known kinks, the smooth or sampled path). Refused,
+//! naming the construct: see `check`.
 
 use super::{EmitCError, Number};
 use crate::model::*;
@@ -84,11 +93,15 @@ pub(crate) fn calls(text: &str, name: &str) -> bool {
     })
 }
 
-/// The C enumerator of a T-norm (formulas are refused before: `emit_system`).
-fn tnorm(t: crate::model::AndOp) -> &'static str {
+/// The C code of a T-norm: its `FZ_T_` enumerator, or a formula's `FZ_N_<i>` (see
+/// [`formula_code`]).
+fn tnorm(t: crate::model::AndOp) -> String {
     use fuzzy_kernel::TNorm::*;
-    let Some(t) = t.named() else { return "FZ_T_MIN" };
-    match t {
+    let t = match t {
+        Norm::Named(t) => t,
+        Norm::Function(i) => return formula_code(i),
+    };
+    String::from(match t {
         Min => "FZ_T_MIN",
         Product => "FZ_T_PRODUCT",
         BoundedDifference => "FZ_T_BOUNDED_DIFFERENCE",
@@ -96,14 +109,18 @@ fn tnorm(t: crate::model::AndOp) -> &'static str {
         EinsteinProduct => "FZ_T_EINSTEIN_PRODUCT",
         HamacherProduct => "FZ_T_HAMACHER_PRODUCT",
         NilpotentMin => "FZ_T_NILPOTENT_MIN",
-    }
+    })
 }
 
-/// The C enumerator of an S-norm (formulas are refused before: `emit_system`).
-fn snorm(s: crate::model::OrOp) -> &'static str {
+/// The C code of an S-norm: its `FZ_S_` enumerator, or a formula's `FZ_N_<i>` (see
+/// [`formula_code`]).
+fn snorm(s: crate::model::OrOp) -> String {
     use fuzzy_kernel::SNorm::*;
-    let Some(s) = s.named() else { return "FZ_S_MAX" };
-    match s {
+    let s = match s {
+        Norm::Named(s) => s,
+        Norm::Function(i) => return formula_code(i),
+    };
+    String::from(match s {
         Max => "FZ_S_MAX",
         ProbSum => "FZ_S_PROBSUM",
         BoundedSum => "FZ_S_BOUNDED_SUM",
@@ -113,7 +130,18 @@ fn snorm(s: crate::model::OrOp) -> &'static str {
         NilpotentMax => "FZ_S_NILPOTENT_MAX",
         NormalizedSum => "FZ_S_NORMALIZED_SUM",
         Sum => "FZ_S_SUM",
-    }
+    })
+}
+
+/// The first code of the formula norms: past every `FZ_T_` and `FZ_S_` enumerator, so a
+/// formula is neither `FZ_T_MIN` nor `FZ_S_MAX` (nor any named norm) wherever the runtime
+/// compares (the kernel's `named_t()`/`named_s()` being `None`).
+const FORMULA_BASE: usize = 16;
+
+/// The C code of the formula norm `i` of [`System::norms`]: `FZ_N_<i>`, an enumerator
+/// `FORMULA_BASE + i` that `fz_tnorm` and `fz_snorm` send to `fz_norm_<i>`.
+fn formula_code(i: usize) -> String {
+    format!("FZ_N_{i}")
 }
 
 fn kind(k: fuzzy_kernel::Kind) -> &'static str {
@@ -436,20 +464,38 @@ fn antecedent(sys: &System, a: &Antecedent, norms: (AndOp, OrOp)) -> String {
         }
         Antecedent::Not(a) => format!("(FZ_C(1) - {})", antecedent(sys, a, norms)),
         Antecedent::Hedge(h, a) => hedge(*h, antecedent(sys, a, norms)),
-        // Refused before (`emit_system`).
-        Antecedent::HedgeFunction(_, a) => antecedent(sys, a, norms),
+        Antecedent::HedgeFunction(h, a) => format!("{}({})", hedge_fn(*h), antecedent(sys, a, norms)),
         Antecedent::Any { .. } => "FZ_C(1)".into(),
         Antecedent::And(list) => fold(
             list.iter().map(|p| antecedent(sys, p, norms)),
-            &format!("fz_tnorm({}, ", tnorm(norms.0)),
+            &norm_call(norms.0, tnorm, "fz_tnorm"),
             "FZ_C(1)",
         ),
         Antecedent::Or(list) => fold(
             list.iter().map(|p| antecedent(sys, p, norms)),
-            &format!("fz_snorm({}, ", snorm(norms.1)),
+            &norm_call(norms.1, snorm, "fz_snorm"),
             "FZ_C(0)",
         ),
     }
+}
+
+/// The start of a call of norm `n` on two values: `fz_tnorm(FZ_T_..., ` (`runtime` with
+/// the enumerator `code` gives) for a named norm, the formula's own `fz_norm_<i>(`.
+fn norm_call<N>(n: Norm<N>, code: fn(Norm<N>) -> String, runtime: &str) -> String {
+    match n {
+        Norm::Function(i) => format!("{}(", norm_fn(i)),
+        named => format!("{runtime}({}, ", code(named)),
+    }
+}
+
+/// The C function of the formula norm `i` of [`System::norms`].
+fn norm_fn(i: usize) -> String {
+    format!("fz_norm_{i}")
+}
+
+/// The C function of the expression hedge `h` of [`System::hedges`].
+fn hedge_fn(h: usize) -> String {
+    format!("fz_hedge_{h}")
 }
 
 fn fold(parts: impl Iterator<Item = String>, call: &str, empty: &str) -> String {
@@ -502,16 +548,75 @@ impl Formulas {
     /// outputs: in `double` (the interpreter's `Formula::eval`), for `f32` from the widened
     /// values, then rounded (as `fuzzy!` does).
     fn add(&mut self, formula: &crate::shapes::Formula, outputs: usize) -> usize {
-        let widen = |v: String| match self.number {
-            Number::F32 => format!("(double){v}"),
-            _ => v,
-        };
-        let mut vars: Vec<String> = (0..self.n_in).map(|i| widen(format!("c[{i}]"))).collect();
-        vars.push(widen("x".into()));
-        vars.extend((0..outputs).map(|j| widen(format!("c[{}]", self.n_in + j))));
-        self.list.push(format!("(fz_real){}", formula.expr.c(&vars)));
+        let vars = (0..self.n_in)
+            .map(|i| format!("c[{i}]"))
+            .chain(["x".to_string()])
+            .chain((0..outputs).map(|j| format!("c[{}]", self.n_in + j)));
+        self.list.push(formula_c(&formula.expr, vars, self.number));
         self.list.len() - 1
     }
+}
+
+/// `expr` as a C expression of type `fz_real`, `(fz_real)(...)`, over `vars` (C expressions
+/// of type `fz_real`, in the order of [`crate::expr::Expr::eval`]'s variables), written by
+/// [`crate::expr::Expr::c`]: in `double` (the interpreter's `Expr::eval`), for `f32` from
+/// the widened values, then rounded (as `fuzzy!` does).
+fn formula_c(expr: &crate::expr::Expr, vars: impl IntoIterator<Item = String>, number: Number) -> String {
+    let vars: Vec<String> = vars
+        .into_iter()
+        .map(|v| match number {
+            Number::F32 => format!("(double){v}"),
+            _ => v,
+        })
+        .collect();
+    format!("(fz_real){}", expr.c(&vars))
+}
+
+/// Where `fz_tnorm` and `fz_snorm` (in `runtime.c`) get a case per formula norm.
+const FORMULA_CASES: &str = "    /*= the formula norms' cases =*/\n";
+
+/// The formulas of `sys` as runtime sections: `fz_norm_<i>(a, b)` per formula norm and
+/// `fz_hedge_<h>(x)` per expression hedge, each the formula's value as written (never
+/// clipped; NaN and values outside [0, 1] flow on, as the interpreter's `NormFormula` and
+/// fuzzylite's `NormFunction`, `HedgeFunction` give them), computed as [`formula_c`] does.
+/// A section is written only where the code calls it.
+fn formula_fns(sys: &System, number: Number) -> Vec<(String, String)> {
+    // The formula as written, safe inside a C comment.
+    let text = |f: &NormFormula| f.text.replace("*/", "* /");
+    let mut out = Vec::new();
+    for (i, f) in sys.norms.iter().enumerate() {
+        let body = formula_c(&f.expr, ["a".to_string(), "b".to_string()], number);
+        out.push((
+            norm_fn(i),
+            format!(
+                "/* The norm `function(\"{}\")` (fuzzylite's NormFunction), not clipped. */\nstatic fz_real {}(fz_real a, fz_real b)\n{{\n    (void)a;\n    (void)b;\n    return {body};\n}}\n",
+                text(f),
+                norm_fn(i)
+            ),
+        ));
+    }
+    for (h, f) in sys.hedges.iter().enumerate() {
+        let body = formula_c(&f.expr, ["x".to_string()], number);
+        out.push((
+            hedge_fn(h),
+            format!(
+                "/* The hedge `{}` = function(\"{}\") (fuzzylite's HedgeFunction), not clipped. */\nstatic fz_real {}(fz_real x)\n{{\n    (void)x;\n    return {body};\n}}\n",
+                f.name,
+                text(f),
+                hedge_fn(h)
+            ),
+        ));
+    }
+    out
+}
+
+/// `stext`, a runtime section, with `fz_tnorm`'s and `fz_snorm`'s [`FORMULA_CASES`] line
+/// replaced by a case per formula norm of `sys` (none without formulas).
+fn with_formula_cases(sys: &System, stext: &str) -> String {
+    let cases: String = (0..sys.norms.len())
+        .map(|i| format!("    case {}: return {}(a, b);\n", formula_code(i), norm_fn(i)))
+        .collect();
+    stext.replace(FORMULA_CASES, &cases)
 }
 
 /// A table of terms as `fz_mf` initialisers (the `points` arrays it refers to go to
@@ -793,13 +898,15 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
 
     // The runtime sections the code needs, in the file's order (the shape functions
     // written for this system go before the defuzzifiers that call them).
+    // The formula norms and hedges first: `fz_tnorm`, `fz_snorm` and the rules call them.
     let mfs = mf_functions(&used_shapes, &formulas.list);
-    let mut secs: Vec<(&str, String)> = Vec::new();
+    let mut secs: Vec<(String, String)> = formula_fns(sys, number);
+    let n_formulas = secs.len();
     for (sname, stext) in sections() {
         if sname == "fz_aggregate_at" {
-            secs.extend(mfs.iter().cloned());
+            secs.extend(mfs.iter().map(|(n, t)| (n.to_string(), t.clone())));
         }
-        secs.push((sname, stext.to_string()));
+        secs.push((sname.to_string(), with_formula_cases(sys, stext)));
     }
     let mut need = vec![false; secs.len()];
     let mut text = format!("{code}{tables}");
@@ -825,6 +932,8 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
     let libm = ["FZ_SQRT(", "FZ_EXP(", "FZ_POW(", "FZ_COS(", "FZ_LOG(", "FZ_ACOS("]
         .iter()
         .any(|f| runtime.contains(f) || code.contains(f))
+        // A formula may call any of <math.h>'s functions (and write HUGE_VAL).
+        || need[..n_formulas].iter().any(|&n| n)
         || sys
             .inputs
             .iter()
@@ -859,6 +968,15 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
         "#define FZ_PI FZ_C(3.141592653589793)\n#define FZ_EPS FZ_C({eps})\n"
     );
     src.push_str(TYPES);
+    if !sys.norms.is_empty() {
+        let codes: Vec<String> = (0..sys.norms.len()).map(formula_code).collect();
+        let _ = writeln!(
+            src,
+            "/* The formula norms, as T-norms and S-norms (fz_tnorm, fz_snorm call fz_norm_<i>). */\nenum {{ {} = {FORMULA_BASE}{} }};",
+            codes[0],
+            codes[1..].iter().map(|c| format!(", {c}")).collect::<String>()
+        );
+    }
     let enums: Vec<String> = SHAPES.iter().map(|n| mf_enum(n)).collect();
     let _ = writeln!(src, "enum {{ {} }};", enums.join(", "));
     src.push_str(&runtime);
@@ -923,14 +1041,11 @@ fn output(
             }
             // In `double` (the interpreter's `Formula::eval`), rounded to `float` for f32.
             Shape::Function { formula, .. } => {
-                let widen = |v: String| match number {
-                    Number::F32 => format!("(double){v}"),
-                    _ => v,
-                };
-                let mut vars: Vec<String> = (0..n_in).map(|i| widen(format!("f->x[{i}]"))).collect();
-                vars.push(widen("w".into()));
-                vars.extend((0..o).map(|j| widen(format!("f->x[{}]", n_in + j))));
-                format!("((fz_real){})", formula.expr.c(&vars))
+                let vars = (0..n_in)
+                    .map(|i| format!("f->x[{i}]"))
+                    .chain(["w".to_string()])
+                    .chain((0..o).map(|j| format!("f->x[{}]", n_in + j)));
+                format!("({})", formula_c(&formula.expr, vars, number))
             }
             _ => "(FZ_C(0) / FZ_C(0))".into(),
         };

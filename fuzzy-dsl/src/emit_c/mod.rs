@@ -9,8 +9,10 @@
 //! Every other system goes, in `f64` and `f32`, through the general strategy (`general.rs`):
 //! straight-line memberships and rule strengths, then a C port of the kernel's algorithms
 //! written once (`runtime.c`), of which each source file gets the functions it calls;
-//! `<math.h>` only where a shape or hedge needs it. What it does not cover yet is refused
-//! ([`EmitCError::Construct`]).
+//! `<math.h>` only where a shape, hedge or formula needs it (function terms, formula norms
+//! and expression hedges are C functions in `double`, see `general.rs`). What it does not
+//! cover yet is refused ([`EmitCError::Construct`]). The fixed-point types refuse formula
+//! norms and expression hedges by name.
 //!
 //! # The API
 //!
@@ -215,15 +217,15 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
-    if let Some(construct) = sys.formula_refusal("expression norms and hedges are not emitted as C") {
-        return Err(EmitCError::Construct {
-            system: sys.name.clone(),
-            number: number.name(),
-            construct,
-        });
+    let float = matches!(number, Number::F64 | Number::F32);
+    // Formula norms and hedges are written as C functions in double (general strategy);
+    // the fixed-point scheme has no formula.
+    if !float {
+        if let Some(what) = sys.formula_refusal("fixed point cannot write a formula; `--number f64` or `f32` can") {
+            return Err(refusal(sys, number, what));
+        }
     }
     let base = format!("{}{}", sys.name, number.suffix());
-    let float = matches!(number, Number::F64 | Number::F32);
     let (source, plans, general) = match prepare(sys, number) {
         Ok((grid, plans)) => {
             let source = match number {
@@ -596,7 +598,7 @@ fn header(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> Str
             " * Inputs outside their universe are clipped to it (+-inf become the bounds); if any\n * input is NaN every output is its default. Needs IEEE comparisons: do not compile with\n * -ffast-math.",
         );
             h.push_str(if general {
-                " No allocation; the only library calls are <math.h>'s\n * where a shape or hedge needs them (link with -lm).\n"
+                " No allocation; the only library calls are <math.h>'s\n * where a shape, hedge or formula needs them (link with -lm).\n"
             } else {
                 " No allocation, no library calls.\n"
             });
@@ -838,6 +840,50 @@ mod tests {
         assert!(f.source.contains("fz_smooth("), "{}", f.source);
         assert!(f.source.contains("#define FZ_EXP(x) expf(x)"));
         assert!(!f.source.contains("static int fz_pwl("));
+    }
+
+    #[test]
+    fn expression_norms_and_hedges_are_c_functions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n input b in [0, 1] = triangles(lo, hi)\n output y in [0, 1] = triangles(l, h)\n hedge barely = function(\"x ^ 1.3\")\n hedge unused = function(\"1 - x\")\n and = function(\"a * b\")\n or = function(\"max(a, b)\")\n implication = function(\"a * sqrt(b)\")\n if a is barely lo and b is hi then y is l\n if a is hi or b is lo then y is h }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        // One function per formula, the rules calling the AND and OR directly, the hedge
+        // on its membership; the implication reaches the runtime as its code.
+        for want in [
+            "static fz_real fz_norm_0(fz_real a, fz_real b)\n{\n    (void)a;\n    (void)b;\n    return (fz_real)(a * b);\n}",
+            "return (fz_real)fmax(a, b);",
+            "return (fz_real)(a * sqrt(b));",
+            "static fz_real fz_hedge_0(fz_real x)\n{\n    (void)x;\n    return (fz_real)pow(x, 1.3);\n}",
+            "fz_f.w[0] = fz_norm_0(fz_hedge_0(mu_0_0), mu_1_1) * 1.0;",
+            "fz_f.w[1] = fz_norm_1(mu_0_1, mu_1_0) * 1.0;",
+            "enum { FZ_N_0 = 16, FZ_N_1, FZ_N_2 };",
+            "    case FZ_N_2: return fz_norm_2(a, b);\n",
+            "FZ_N_2, FZ_S_MAX,",
+            "#include <math.h>",
+        ] {
+            assert!(f.source.contains(want), "{want}\n{}", f.source);
+        }
+        // An expression hedge no rule applies is not written.
+        assert!(!f.source.contains("fz_hedge_1"), "{}", f.source);
+        // f32: in double from the widened values, then rounded.
+        let f = emit_system(&sys, Number::F32).unwrap();
+        assert!(
+            f.source.contains("return (fz_real)((double)a * sqrt((double)b));"),
+            "{}",
+            f.source
+        );
+        // Fixed point refuses them by name.
+        for number in [Number::Q15, Number::Q31] {
+            let e = emit_system(&sys, number).unwrap_err().to_string();
+            assert!(
+                e.contains(&format!(
+                    "system `s` cannot be emitted as {}: the expression norm `function(\"a * b\")` (fixed point cannot write a formula",
+                    number.name()
+                )),
+                "{e}"
+            );
+        }
     }
 
     #[test]

@@ -20,7 +20,8 @@ static fz_real fz_abs(fz_real x) { return x < FZ_C(0) ? -x : x; }
 /* Neither NaN nor infinite. */
 static int fz_finite(fz_real x) { return x - x == FZ_C(0); }
 /*@ fz_tnorm */
-/* A T-norm (and, implication), exactly the kernel's TNorm::apply. */
+/* A T-norm (and, implication), exactly the kernel's TNorm::apply; a formula's code
+ * (FZ_N_<i>) its fz_norm_<i> (NormFunction). */
 static fz_real fz_tnorm(int t, fz_real a, fz_real b)
 {
     switch (t) {
@@ -30,11 +31,13 @@ static fz_real fz_tnorm(int t, fz_real a, fz_real b)
     case FZ_T_DRASTIC_PRODUCT: return fz_max(a, b) == FZ_C(1) ? fz_min(a, b) : FZ_C(0);
     case FZ_T_EINSTEIN_PRODUCT: return (a * b) / (FZ_C(2) - (a + b - a * b));
     case FZ_T_HAMACHER_PRODUCT: return a + b != FZ_C(0) ? (a * b) / (a + b - a * b) : FZ_C(0);
+    /*= the formula norms' cases =*/
     default: return a + b > FZ_C(1) ? fz_min(a, b) : FZ_C(0); /* nilpotent minimum */
     }
 }
 /*@ fz_snorm */
-/* An S-norm (or, aggregation), exactly the kernel's SNorm::apply. */
+/* An S-norm (or, aggregation), exactly the kernel's SNorm::apply; a formula's code
+ * (FZ_N_<i>) its fz_norm_<i>. */
 static fz_real fz_snorm(int s, fz_real a, fz_real b)
 {
     switch (s) {
@@ -48,6 +51,7 @@ static fz_real fz_snorm(int s, fz_real a, fz_real b)
         return a * b != FZ_C(1) ? FZ_C(1) - ((FZ_C(1) - a) * (FZ_C(1) - b)) / (FZ_C(1) - a * b) : FZ_C(1);
     case FZ_S_NILPOTENT_MAX: return a + b < FZ_C(1) ? fz_max(a, b) : FZ_C(1);
     case FZ_S_NORMALIZED_SUM: return (a + b) / fz_max(FZ_C(1), a + b);
+    /*= the formula norms' cases =*/
     default: return a + b; /* unbounded sum */
     }
 }
