@@ -26,6 +26,15 @@
 //!   in `f64` but a strength of a few ε does in `f32`, the `f64` default and an `f32`
 //!   centroid differ by up to the width). `shapes_pwl.w` shows it: at `a = 5.5` every
 //!   strength concluding `w` is below 1e-6.
+//! - a Tsukamoto output weighs each term's inverse at its degree, and a hedge on the
+//!   conclusion (`seldom` near 1, `somewhat` near 0) or the inverse (`s_shape` near its top,
+//!   where its slope vanishes) is a square root of its argument's error there: an error of
+//!   one rounding can move the result by `√u`, far above `K u W` (`hedged_tsukamoto` in
+//!   `tests/emit_c.rs`: `extremely` of a strength 0.9999 is 1 − 2·10⁻⁸ in `f64`, 1 in `f32`,
+//!   and the inverse of `s_shape(0.2, 0.9)` moves by 7·10⁻⁵ between them). Its bound at a
+//!   point adds what the strengths' errors (8 u each, 2 u more per hedge and S-norm) become
+//!   through its hedges, aggregation and inverses, to first order in the degrees
+//!   (`f32_bound::tsukamoto_amplification`).
 //! - a sampled bisector (`bisector(N)`) returns one of its samples: where the half area
 //!   falls on a sample boundary, an `f32` rounding moves the result to the neighbouring
 //!   sample, so its bound is the one above plus one sample spacing (`W / (N - 1)`, the
@@ -49,7 +58,7 @@
 //! (`tests/snapshots/codegen_f32__f32_worst_errors.snap`; the README quotes it).
 
 use fuzzy_dsl::interpret::Evaluator;
-use integration_tests::f32_bound::{f32_factor, sample_step, U32};
+use integration_tests::f32_bound::{f32_factor, own_bound_at, sample_step, U32};
 use integration_tests::points::{self, Rng};
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -394,23 +403,14 @@ fn check(case: &Case) -> String {
     let factors: Vec<Option<f64>> = (0..sys.outputs.len()).map(|o| f32_factor(sys, o)).collect();
     // The earlier outputs each output's formulas read: their errors are added to its bound.
     let reads: Vec<Vec<usize>> = (0..sys.outputs.len()).map(|o| sys.formula_reads(o)).collect();
-    // Every output's bound at one point (see the crate docs): `K u W / min(1, s)`, at most
-    // `W`, plus the bounds of the outputs its formulas read.
+    // Every output's bound at one point (see the crate docs): `K u W / min(1, s)` (and a
+    // Tsukamoto output's amplification), at most `W`, plus the bounds of the outputs its
+    // formulas read.
     let mut bounds_at = |x: &[f64]| -> Vec<f64> {
         let mut b: Vec<f64> = Vec::with_capacity(widths.len());
-        for (o, &w) in widths.iter().enumerate() {
-            let own = match factors[o] {
-                None => w,
-                Some(k) => {
-                    let s = sets
-                        .implied_sets(o, x)
-                        .unwrap()
-                        .iter()
-                        .fold(0.0f64, |m, set| m.max(set.strength));
-                    (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
-                }
-            };
-            let read: f64 = reads[o].iter().map(|&j| b[j]).sum();
+        for (o, read) in reads.iter().enumerate() {
+            let own = own_bound_at(sys, &mut sets, o, x);
+            let read: f64 = read.iter().map(|&j| b[j]).sum();
             b.push(own + read);
         }
         b
@@ -543,16 +543,9 @@ fn readme_rows_are_in_the_snapshot() {
     }
 }
 
-/// The bound of output `o` of `sys` at `x` (as [`check`]'s): `K u W / min(1, s)`, at most `W`.
+/// The bound of output `o` of `sys` at `x` (as [`check`]'s): `own_bound_at`.
 fn member_bound(sys: &fuzzy_dsl::System, o: usize, x: &[f64]) -> f64 {
-    let w = sys.outputs[o].var.universe.width();
-    let Some(k) = f32_factor(sys, o) else { return w };
-    let s = Evaluator::general(sys)
-        .implied_sets(o, x)
-        .unwrap()
-        .iter()
-        .fold(0.0f64, |m, set| m.max(set.strength));
-    (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
+    own_bound_at(sys, &mut Evaluator::general(sys), o, x)
 }
 
 /// A tree in `f32` (`plant` of `tree.fz`: `sensor` feeding `fan` and `lamp`) on 20,000 seeded

@@ -7,7 +7,8 @@
 //! - `f32` (inputs rounded to `float`, compared with the interpreter at those inputs) within
 //!   the bound `fuzzy!(.., float = f32)` meets (`integration_tests::f32_bound`, derived in
 //!   `tests/codegen_f32.rs`: `K · 2⁻²⁴ · W`, divided by the largest strength where it is
-//!   below 1, `W` for maximum-based defuzzifiers, plus the bounds of the outputs an output's
+//!   below 1, plus what a Tsukamoto output's hedges and inverses make of the strengths'
+//!   errors, `W` for maximum-based defuzzifiers, plus the bounds of the outputs an output's
 //!   formulas read);
 //! - `q15` and `q31` within the bound the generator states for each output (see
 //!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
@@ -19,7 +20,7 @@
 use fuzzy_dsl::emit_c::{emit_system, fixed, Number};
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::System;
-use integration_tests::f32_bound::{f32_factor, sample_step, U32};
+use integration_tests::f32_bound::{f32_factor, own_bound_at, sample_step, U32};
 use integration_tests::points::{self, Rng};
 use integration_tests::workspace_root;
 use rayon::prelude::*;
@@ -259,25 +260,15 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     Ok((worst, bounds))
 }
 
-/// Every output's f32 bound at `x` (as `codegen_f32`): `K u W / min(1, s)`, at most `W`,
-/// `s` the largest strength concluding the output, plus the bounds of the outputs its
-/// formulas read.
+/// Every output's f32 bound at `x` (as `codegen_f32`): its own (`own_bound_at`: `K u W /
+/// min(1, s)`, `s` the largest strength concluding the output, plus for a Tsukamoto output
+/// what its hedges and inverses make of the strengths' errors, at most `W`), plus the
+/// bounds of the outputs its formulas read.
 fn f32_bounds_at(sys: &System, sets: &mut Evaluator, x: &[f64], reads: &[Vec<usize>]) -> Vec<f64> {
     let mut b: Vec<f64> = Vec::with_capacity(sys.outputs.len());
-    for (o, out) in sys.outputs.iter().enumerate() {
-        let w = out.var.universe.width();
-        let own = match f32_factor(sys, o) {
-            None => w,
-            Some(k) => {
-                let s = sets
-                    .implied_sets(o, x)
-                    .unwrap()
-                    .iter()
-                    .fold(0.0f64, |m, set| m.max(set.strength));
-                (k * U32 * w / s.min(1.0) + sample_step(sys, o)).min(w)
-            }
-        };
-        let read: f64 = reads[o].iter().map(|&j| b[j]).sum();
+    for (o, read) in reads.iter().enumerate() {
+        let own = own_bound_at(sys, sets, o, x);
+        let read: f64 = read.iter().map(|&j| b[j]).sum();
         b.push(own + read);
     }
     b
@@ -460,9 +451,74 @@ fn hedged_tsukamoto_agrees() {
     let (model, _) = fuzzy_dsl::load("hedged_tsukamoto.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
     let sys = &model.systems[0];
     assert!(sys.is_tsukamoto(0));
-    // f64 only: in f32 the inverses of the hedged degrees (`seldom`, `somewhat`: square
-    // roots near 0) exceed the shared f32 bound by a few percent at some points.
-    let (worst, _) = agree(&cc, &dir, sys, Number::F64).unwrap();
-    eprintln!("hedged_tsukamoto f64 y {:.1e}", worst[0]);
-    assert!(emit_system(sys, Number::F32).is_ok());
+    for number in [Number::F64, Number::F32] {
+        let (worst, _) = agree(&cc, &dir, sys, number).unwrap();
+        eprintln!("hedged_tsukamoto {} y {:.1e}", number.name(), worst[0]);
+    }
+}
+
+/// Formula norms and expression hedges wherever they apply, beyond the fixtures
+/// (`expression_norms`, `table_expression`): a rule block's own `and` and `or`, an output's
+/// implication and aggregation, a Sugeno output grouping its terms by a formula, a rule
+/// reading an output's degree (folded by that output's formula), a Tsukamoto output's
+/// degrees; formulas giving NaN (`0 / 0`, `sqrt` of a negative) and values above 1. The C
+/// compiles with `-std=c99 -Wall -Wextra -pedantic -Werror` and agrees with the interpreter
+/// (f64 to 1e-12, f32 within its bound, both asserted by `agree`); fixed point refuses the
+/// system, naming the first formula. (At `b = 0.6`, `b is not pos` fires at 7e-23 in `f64`
+/// and at 0 in `f32`: `t` is then its default in `f32`, 0.3 away, the capped bound `W` of
+/// a strength that small; see `tests/codegen_f32.rs`.)
+#[test]
+fn expression_norms_everywhere_agree() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc)");
+        return;
+    };
+    let dir = out_dir("emit_c_expression_norms");
+    let src = r#"system formulas_everywhere {
+        input a in [0, 1] = triangles(lo, mid, hi)
+        input b in [-1, 1] { neg = ramp(0.2, -1)  pos = gaussian(0.6, 0.4) }
+        output y in [0, 1] default 0.5 with implication = function("a * b * (2 - b)"), aggregation = function("max(a, b) + 0.05 * a * b") {
+            s = triangle(0, 0, 0.6)
+            l = trapezoid(0.3, 0.7, 1, 1)
+        }
+        output g in [0, 10] default 0 with aggregation = function("a + b - a * b"), defuzzifier = weighted_average {
+            small = constant(1)
+            big   = linear(2, 3, 4)
+        }
+        output t in [0, 1] default 0.5 with aggregation = function("(a + b) / (1 + a * b)"), defuzzifier = weighted_average {
+            up   = ramp(0, 1)
+            bend = s_shape(0.2, 0.9)
+        }
+        hedge half = function("x / (x + (1 - x) * 2)")
+        hedge over = function("1.2 * x")
+        hedge odd  = function("sqrt(x - 0.1)")
+        and = function("a * b / (a + b - a * b)")
+        or  = function("min(1, a + b)")
+        if a is half lo and b is neg then y is s, g is small, t is up
+        if a is over mid or b is pos then y is l, g is big
+        if a is odd hi               then t is bend, g is small
+        if y is l and a is hi        then t is up with 0.7
+        rules extra with and = function("min(a, b) ^ 1.5"), or = function("max(a, b)") {
+            if a is hi or b is neg       then y is s
+            if a is mid and b is not pos then t is bend
+        }
+    }"#;
+    let (model, _) = fuzzy_dsl::load("formulas_everywhere.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
+    let sys = &model.systems[0];
+    assert!(sys.reads_outputs() && sys.has_blocks() && sys.is_tsukamoto(2));
+    assert!(sys.sugeno_aggregation(1).is_some());
+    for number in [Number::F64, Number::F32] {
+        let (worst, _) = agree(&cc, &dir, sys, number).unwrap();
+        let w: Vec<String> = worst.iter().map(|e| format!("{e:.1e}")).collect();
+        eprintln!("formulas_everywhere {} {}", number.name(), w.join(", "));
+    }
+    for number in [Number::Q15, Number::Q31] {
+        let e = emit_system(sys, number).unwrap_err().to_string();
+        assert!(
+            e.contains(
+                "the expression norm `function(\"a * b / (a + b - a * b)\")` (fixed point cannot write a formula"
+            ),
+            "{e}"
+        );
+    }
 }

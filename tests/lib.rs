@@ -172,6 +172,121 @@ pub mod f32_bound {
         }
     }
 
+    /// The absolute error of an `f32` rule strength against the `f64` one, at most: a
+    /// membership in [0, 1] (a few roundings), one or two norms, `not`, the weight; 8 u.
+    pub const STRENGTH_ERROR: f64 = 8.0 * U32;
+
+    /// The absolute error one `f32` hedge or S-norm adds to a value in [0, 1] (two
+    /// roundings, `1 - 2 (1 - x)²` and the like): 2 u.
+    pub const STEP_ERROR: f64 = 2.0 * U32;
+
+    /// What the strength errors ([`STRENGTH_ERROR`]) of a Tsukamoto output become at one
+    /// point, `strengths` the `f64` firing strengths there (every rule chosen); 0 for other
+    /// outputs. A degree is its rules' hedged strengths folded by the aggregation, and the
+    /// output `Σ d z(d) / Σ d` (or `Σ d z(d)`), `z` a term's inverse; both a hedge (`seldom`
+    /// near 1, `somewhat` near 0: square roots) and an inverse (`s_shape` near its top, where
+    /// its slope vanishes) can turn an error `e` of their argument into one near `√e`, far
+    /// above `K u W` (`1 - 2·10⁻⁸`, `extremely` of a strength 0.9999, is 1 in `f32`, where
+    /// the inverse of `s_shape(0.2, 0.9)` moves by 7·10⁻⁵). So each strength is moved by `±e`
+    /// (within [0, 1]), the interval carried through its hedges (each monotone, each
+    /// widening it by [`STEP_ERROR`]) and the aggregation (monotone, as the named ones) into the degree's interval
+    /// `[d⁻, d⁺]`, and the output's first-order change is `Σ (d Δz + |z - R| Δd) / Σ d`
+    /// (`Σ (d Δz + |z| Δd)` for the sum), `Δd = d⁺ - d⁻`, `Δz` the larger move of `z` over
+    /// `[d⁻, d⁺]`; infinite where an inverse is not finite there (the caller caps at `W`).
+    pub fn tsukamoto_amplification(sys: &System, o: usize, strengths: &[f64]) -> f64 {
+        if !sys.is_tsukamoto(o) {
+            return 0.0;
+        }
+        let ops = sys.output_ops(o);
+        let agg = sys.snorm_op(ops.aggregation);
+        let terms = &sys.outputs[o].var.terms;
+        // (term, [d⁻, d, d⁺]) in order of first conclusion.
+        let mut degrees: Vec<(usize, [f64; 3])> = Vec::new();
+        for (r, rule) in sys.rules.iter().enumerate() {
+            for c in rule
+                .consequents
+                .iter()
+                .filter(|c| c.output == o && c.term < terms.len())
+            {
+                let w = strengths.get(r).copied().unwrap_or(0.0);
+                let mut v = [(w - STRENGTH_ERROR).max(0.0), w, (w + STRENGTH_ERROR).min(1.0)];
+                for h in c.hedges.as_slice().iter().rev() {
+                    let [lo, mid, hi] = v.map(|x| h.apply(x));
+                    // `not` reverses the interval; the hedge's own roundings widen it.
+                    v = [lo.min(hi) - STEP_ERROR, mid, lo.max(hi) + STEP_ERROR].map(|x| x.clamp(0.0, 1.0));
+                }
+                let k = match degrees.iter().position(|(t, _)| *t == c.term) {
+                    Some(k) => k,
+                    None => {
+                        degrees.push((c.term, [0.0; 3]));
+                        degrees.len() - 1
+                    }
+                };
+                let d = &mut degrees[k].1;
+                for (d, x) in d.iter_mut().zip(v) {
+                    *d = fuzzy::kernel::accumulate(agg, *d, x);
+                }
+                // The S-norm's own roundings.
+                d[0] = (d[0] - STEP_ERROR).max(0.0);
+                d[2] = (d[2] + STEP_ERROR).min(1.0);
+            }
+        }
+        let z = |t: usize, d: f64| terms[t].shape.to_mf().tsukamoto(d).unwrap_or(f64::NAN);
+        let sw: f64 = degrees.iter().map(|(_, d)| d[1]).sum();
+        if sw.is_nan() || sw <= 0.0 {
+            return 0.0;
+        }
+        let average = ops.defuzzifier == Defuzzifier::WeightedAverage;
+        let r = if average {
+            degrees.iter().map(|&(t, d)| d[1] * z(t, d[1])).sum::<f64>() / sw
+        } else {
+            0.0
+        };
+        let mut change = 0.0;
+        for &(t, [lo, d, hi]) in &degrees {
+            // A term at degree 0 weighs at most `d⁺` in f32, at its inverse there.
+            let c = if d > 0.0 {
+                let zd = z(t, d);
+                let dz = [lo, hi]
+                    .iter()
+                    .filter(|&&e| e > 0.0)
+                    .map(|&e| (z(t, e) - zd).abs())
+                    .fold(0.0f64, f64::max);
+                d * dz + (zd - r).abs() * (hi - lo)
+            } else if hi > 0.0 {
+                (z(t, hi) - r).abs() * hi
+            } else {
+                0.0
+            };
+            if !c.is_finite() {
+                return f64::INFINITY;
+            }
+            change += c;
+        }
+        if average {
+            change / sw
+        } else {
+            change
+        }
+    }
+
+    /// Output `o`'s own `f32` bound at `x` (not counting the outputs its formulas read):
+    /// `K u W / min(1, s)` ([`f32_factor`]), `s` the largest strength concluding the output,
+    /// plus the sampled bisector's step ([`sample_step`]) and a Tsukamoto output's
+    /// [`tsukamoto_amplification`], at most `W` (`W` for the maximum-based defuzzifiers).
+    /// `sets` is an evaluator of `sys` (`Evaluator::general`).
+    pub fn own_bound_at(sys: &System, sets: &mut fuzzy_dsl::interpret::Evaluator, o: usize, x: &[f64]) -> f64 {
+        let w = sys.outputs[o].var.universe.width();
+        let Some(k) = f32_factor(sys, o) else { return w };
+        let s = sets
+            .implied_sets(o, x)
+            .unwrap()
+            .iter()
+            .fold(0.0f64, |m, set| m.max(set.strength));
+        let amp = tsukamoto_amplification(sys, o, sets.firing_strengths(x).unwrap());
+        (k * U32 * w / s.min(1.0) + sample_step(sys, o) + amp).min(w)
+    }
+
     /// One sample spacing of a sampled bisector's grid (`W / (N - 1)`), else 0: how far an
     /// `f32` rounding can move a result that is one of the samples (see `tests/codegen_f32.rs`).
     pub fn sample_step(sys: &System, o: usize) -> f64 {

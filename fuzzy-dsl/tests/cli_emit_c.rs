@@ -78,3 +78,49 @@ fn cli_refuses_an_unsupported_system_cleanly() {
     );
     assert!(!dir.exists(), "nothing is written when a system is refused");
 }
+
+/// Expression norms and hedges: `f64` and `f32` are written (the files of `emit_system`,
+/// each formula a `static` C function; `tests/emit_c.rs` compiles them and compares them
+/// with the interpreter), fixed point refuses the system naming the formula, writing nothing.
+#[test]
+fn cli_emits_expression_norms_in_floating_point_only() {
+    let dir = out_dir("emit_c_expression");
+    std::fs::create_dir_all(&dir).unwrap();
+    let src = "system shaped {\n    input a in [0, 1] = triangles(lo, hi)\n    input b in [0, 1] = triangles(lo, hi)\n    output y in [0, 1] = triangles(l, h)\n    hedge barely = function(\"x ^ 1.3\")\n    and         = function(\"a * b\")\n    aggregation = function(\"a + b - a * b\")\n    if a is barely lo and b is hi then y is l\n    if a is hi then y is h\n}\n";
+    let path = dir.join("shaped.fz");
+    std::fs::write(&path, src).unwrap();
+    let out_f = dir.join("float");
+    let out = Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["emit", "c"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_f)
+        .args(["--number", "f64", "--number", "f32"])
+        .output()
+        .expect("fz runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (model, _) = fuzzy_dsl::load("shaped.fz", src).unwrap();
+    for number in [Number::F64, Number::F32] {
+        let f = emit_system(&model.systems[0], number).unwrap();
+        assert!(f.source.contains("static fz_real fz_norm_0(fz_real a, fz_real b)"));
+        assert!(f.source.contains("static fz_real fz_hedge_0(fz_real x)"));
+        for (name, text) in [(&f.header_name, &f.header), (&f.source_name, &f.source)] {
+            assert_eq!(&std::fs::read_to_string(out_f.join(name)).unwrap(), text, "{name}");
+        }
+    }
+    let out_q = dir.join("fixed");
+    let out = Command::new(env!("CARGO_BIN_EXE_fz"))
+        .args(["emit", "c", "--number", "q15"])
+        .arg(&path)
+        .arg("--out")
+        .arg(&out_q)
+        .output()
+        .expect("fz runs");
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("system `shaped` cannot be emitted as q15: the expression norm `function(\"a * b\")` (fixed point cannot write a formula; `--number f64` or `f32` can)"),
+        "{err}"
+    );
+    assert!(!out_q.exists(), "nothing is written when a system is refused");
+}

@@ -751,8 +751,9 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
             );
         }
     }
-    if sys.has_blocks() {
-        // Each block's activation method on its rules (the rules of the others fire).
+    if gated {
+        // Each block's activation method on its rules (the rules of the others fire); a
+        // system whose blocks all activate in general has no choices (`fz_fired::on`).
         for r in 0..nr {
             let _ = writeln!(fire, "    fz_f.on[{r}] = 1;");
         }
