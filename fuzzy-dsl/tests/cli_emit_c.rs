@@ -86,7 +86,7 @@ fn cli_refuses_an_unsupported_system_cleanly() {
 fn cli_emits_expression_norms_in_floating_point_only() {
     let dir = out_dir("emit_c_expression");
     std::fs::create_dir_all(&dir).unwrap();
-    let src = "system shaped {\n    input a in [0, 1] = triangles(lo, hi)\n    input b in [0, 1] = triangles(lo, hi)\n    output y in [0, 1] = triangles(l, h)\n    hedge barely = function(\"x ^ 1.3\")\n    and         = function(\"a * b\")\n    aggregation = function(\"a + b - a * b\")\n    if a is barely lo and b is hi then y is l\n    if a is hi then y is h\n}\n";
+    let src = "system shaped {\n    input a in [0, 1] = triangles(lo, hi)\n    input b in [0, 1] = triangles(lo, hi)\n    output y in [0, 1] = triangles(l, h)\n    hedge barely = function(\"x ^ 1.3\")\n    and         = function(\"a * b\")\n    aggregation = function(\"a + b - a * b\")\n    if a is barely lo and b is hi then y is l\n    if a is hi or b is lo then y is h\n}\n";
     let path = dir.join("shaped.fz");
     std::fs::write(&path, src).unwrap();
     let out_f = dir.join("float");
@@ -118,8 +118,14 @@ fn cli_emits_expression_norms_in_floating_point_only() {
         .expect("fz runs");
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
+    // The report wraps long lines (`│` continues them).
+    let flat = err
+        .split_whitespace()
+        .filter(|w| *w != "│")
+        .collect::<Vec<_>>()
+        .join(" ");
     assert!(
-        err.contains("system `shaped` cannot be emitted as q15: the expression norm `function(\"a * b\")` (fixed point cannot write a formula; `--number f64` or `f32` can)"),
+        flat.contains("system `shaped` cannot be emitted as q15: the expression norm `function(\"a * b\")` (fixed point cannot write a formula; `--number f64` or `f32` can)"),
         "{err}"
     );
     assert!(!out_q.exists(), "nothing is written when a system is refused");
