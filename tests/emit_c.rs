@@ -16,7 +16,8 @@
 //! (`tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
 //! refuses are listed there with the reason.
 
-use fuzzy_dsl::emit_c::{emit_system, fixed, Number};
+use fuzzy_dsl::emit_c::fixed::{self, Stated};
+use fuzzy_dsl::emit_c::{emit_system, Number};
 use fuzzy_dsl::interpret::Evaluator;
 use fuzzy_dsl::model::System;
 use integration_tests::f32_bound::{f32_factor, sample_step, U32};
@@ -155,7 +156,7 @@ fn run(exe: &Path, input: &[f64], n_out: usize) -> Vec<f64> {
 
 /// Compare one system in one number type; returns the worst error per output and the
 /// stated bound per output.
-fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>, Vec<Option<f64>>), String> {
+fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>, Vec<String>), String> {
     let files = emit_system(sys, number).map_err(|e| e.to_string())?;
     std::fs::write(dir.join(&files.header_name), &files.header).unwrap();
     std::fs::write(dir.join(&files.source_name), &files.source).unwrap();
@@ -200,6 +201,15 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     // The earlier outputs each output's formulas read: for f32 their bounds are added to its
     // own (as `codegen_f32` does).
     let reads: Vec<Vec<usize>> = (0..no).map(|o| sys.formula_reads(o)).collect();
+    // Fixed point: the stated bound, for every input or per point (from the exact area or
+    // Σ w there, `fixed::mass_at`).
+    let stated: Vec<Stated> = match number {
+        Number::Q15 | Number::Q31 => fixed::stated_bounds(sys, number).map_err(|e| e.to_string())?,
+        _ => vec![],
+    };
+    // Per output: points without a bound (per point), the largest error / bound.
+    let mut unbound = vec![0usize; no];
+    let mut ratio = vec![0.0f64; no];
     let bounds: Vec<Option<f64>> = match number {
         Number::F64 => vec![Some(1e-12); no],
         Number::F32 => {
@@ -212,7 +222,7 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             }
             b.into_iter().map(Some).collect()
         }
-        Number::Q15 | Number::Q31 => fixed::error_bounds(sys, number).map_err(|e| e.to_string())?,
+        Number::Q15 | Number::Q31 => stated.iter().map(|b| b.at(f64::INFINITY)).collect(),
     };
     let mut ev = Evaluator::new(sys);
     let mut sets = Evaluator::general(sys);
@@ -235,7 +245,20 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             } else {
                 d
             };
-            if let Some(b) = bounds[o] {
+            let per_point = matches!(stated.get(o), Some(Stated::PerPoint(_)));
+            let b = if per_point {
+                let b = stated[o].at(fixed::mass_at(sys, o, x));
+                if b.is_none() {
+                    unbound[o] += 1;
+                }
+                b
+            } else {
+                bounds[o]
+            };
+            if let Some(b) = b {
+                if per_point {
+                    ratio[o] = ratio[o].max(d / b);
+                }
                 // f32: where the plain bound is exceeded, the bound at this point (divided
                 // by the largest strength concluding the output when it is below 1).
                 let b = if number == Number::F32 && d > b {
@@ -256,7 +279,20 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             worst[o] = worst[o].max(d);
         }
     }
-    Ok((worst, bounds))
+    let notes = (0..no)
+        .map(|o| match (number, stated.get(o)) {
+            (Number::F64 | Number::F32, _) => String::new(),
+            (_, Some(Stated::PerPoint(_))) => format!(
+                " (per-point bound: error/bound <= {:.2}, {} of {n_points} points without)",
+                ratio[o], unbound[o]
+            ),
+            (_, _) => match bounds[o] {
+                Some(b) => format!(" (bound {b:.1e})"),
+                None => " (no bound: empty cells)".into(),
+            },
+        })
+        .collect();
+    Ok((worst, notes))
 }
 
 /// Every output's f32 bound at `x` (as `codegen_f32`): `K u W / min(1, s)`, at most `W`,
@@ -296,19 +332,12 @@ fn rows_of(cc: &str, dir: &Path, sys: &System) -> String {
     let mut refused: Vec<(&str, String)> = Vec::new();
     for number in Number::ALL {
         match agree(cc, dir, sys, number) {
-            Ok((worst, bounds)) => {
+            Ok((worst, notes)) => {
                 let line = sys
                     .outputs
                     .iter()
-                    .zip(worst.iter().zip(&bounds))
-                    .map(|(o, (w, b))| {
-                        let b = match (number, b) {
-                            (Number::F64 | Number::F32, _) => String::new(),
-                            (_, Some(b)) => format!(" (bound {b:.1e})"),
-                            (_, None) => " (no bound: empty cells)".into(),
-                        };
-                        format!("{} {w:.1e}{b}", o.var.name)
-                    })
+                    .zip(worst.iter().zip(&notes))
+                    .map(|(o, (w, b))| format!("{} {w:.1e}{b}", o.var.name))
                     .collect::<Vec<_>>()
                     .join(", ");
                 let _ = writeln!(table, "{:<20} {:<4} {line}", sys.name, number.name());

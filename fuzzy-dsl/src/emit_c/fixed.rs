@@ -107,7 +107,7 @@ pub(crate) struct Fx {
     /// Fractional bits of memberships and strengths.
     pub(crate) f: u32,
     /// The unsigned type of membership arithmetic.
-    uty: &'static str,
+    pub(crate) uty: &'static str,
     /// The signed type holding an input as an integer.
     ity: &'static str,
     /// Largest value of `uty` plus one, as f64 (for the range checks).
@@ -362,7 +362,10 @@ fn out_fixed(
             consts,
             coeffs,
             average,
-        } => sugeno_fixed(sys, grid, o, consts, coeffs.as_deref(), *average, e_s, fx).map(Some),
+        } => {
+            let sw = SumWeights::of_grid(sys, grid, o);
+            sugeno_fixed(sys, o, consts, coeffs.as_deref(), *average, e_s, &sw, fx).map(|(f, _)| Some(f))
+        }
         OutPlan::MaxCentroid { imp, sm, .. } => {
             let q: Vec<f64> = peaks(&out.var).iter().map(|&x| norm(u, x, 0)).collect();
             let nt = q.len();
@@ -519,24 +522,109 @@ fn out_fixed(
     }
 }
 
-/// The integer plan of a Sugeno output and its bound (see the module doc, "Sugeno").
+/// What a Sugeno output's bound needs of its weights: the terms they select, how many are
+/// summed (`nc`), the largest exact `Σ w` (`d_max`) and a lower bound of it where one holds
+/// for every input (`d_min`, the grid's partition argument; `None`: per point only).
+pub(crate) struct SumWeights {
+    pub(crate) used: Vec<usize>,
+    pub(crate) nc: f64,
+    pub(crate) d_max: f64,
+    pub(crate) d_min: Option<f64>,
+}
+
+impl SumWeights {
+    /// The grid's: `2^n` corners, `Σ w` at most `w_max` (product AND: the corners' products
+    /// sum to 1) or `2^(n-1) w_max` (min), at least `w_min` resp. `w_min / 2`.
+    fn of_grid(sys: &System, grid: &Grid, o: usize) -> SumWeights {
+        let cells = &grid.by_output[o];
+        let mut used: Vec<usize> = cells.iter().filter_map(|c| c.map(|(t, _)| t)).collect();
+        used.sort_unstable();
+        used.dedup();
+        let n = sys.inputs.len();
+        let w_max = cells.iter().map(|c| c.map_or(0.0, |(_, w)| w)).fold(0.0, f64::max);
+        let d_max = w_max
+            * match sys.ops.and {
+                AndOp::Min => 2f64.powi(n as i32 - 1),
+                _ => 1.0,
+            };
+        let w_min = cells
+            .iter()
+            .map(|c| c.map_or(0.0, |(_, w)| w))
+            .fold(f64::INFINITY, f64::min);
+        let d_min = match sys.ops.and {
+            AndOp::Min => w_min / 2.0,
+            _ => w_min,
+        };
+        SumWeights {
+            used,
+            nc: grid.corners() as f64,
+            d_max,
+            d_min: (w_min > 0.0).then_some(d_min),
+        }
+    }
+}
+
+/// A bound that depends on the point through one exact quantity `a` (the aggregate's area,
+/// or `Σ w`): `|err| <= hw (e_const + e_num / (a - e_den))` where `a > e_den`, none else.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerPoint {
+    /// Added whatever `a` (roundings of the quotient, saturation), in normalised units.
+    pub e_const: f64,
+    /// The numerator's error, normalised.
+    pub e_num: f64,
+    /// The error of the computed `a` (the bound holds where `a > e_den`).
+    pub e_den: f64,
+    /// The output's half-width (the normalised unit).
+    pub hw: f64,
+}
+
+impl PerPoint {
+    /// The bound at exact `a`, in output units, if it holds there.
+    pub fn at(&self, a: f64) -> Option<f64> {
+        (a > self.e_den).then(|| self.hw * (self.e_const + self.e_num / (a - self.e_den)))
+    }
+}
+
+/// The stated error bound of one output.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Stated {
+    /// For every input, in output units (`None`: none holds, e.g. a grid cell without a
+    /// rule).
+    Global(Option<f64>),
+    /// At each input, from the exact area of the aggregate (or `Σ w`) there ([`mass_at`]).
+    PerPoint(PerPoint),
+}
+
+impl Stated {
+    /// The bound at a point whose exact area (or `Σ w`) is `a` (ignored by a global one).
+    pub fn at(&self, a: f64) -> Option<f64> {
+        match self {
+            Stated::Global(b) => *b,
+            Stated::PerPoint(p) => p.at(a),
+        }
+    }
+}
+
+/// The integer plan of a Sugeno output and its bound (see the module doc, "Sugeno"): the
+/// bound for every input if `w.d_min` holds one, and the per-point form of the weighted
+/// average.
 #[allow(clippy::too_many_arguments)]
-fn sugeno_fixed(
+pub(crate) fn sugeno_fixed(
     sys: &System,
-    grid: &Grid,
     o: usize,
     consts: &[f64],
     coeffs: Option<&[Vec<f64>]>,
     average: bool,
     e_w: f64,
+    w: &SumWeights,
     fx: Fx,
-) -> Result<OutFixed, Refusal> {
+) -> Result<(OutFixed, Stated), Refusal> {
     let out = &sys.outputs[o];
     let name = &out.var.name;
     let u = out.var.universe;
     let (mid_o, hw_o) = (0.5 * (u.lo + u.hi), 0.5 * u.width());
     let n = sys.inputs.len();
-    let nc = grid.corners() as f64;
+    let nc = w.nc;
     let b = fx.b as i32;
     let f = fx.f as i32;
     // Each term's normalised constant and input coefficients.
@@ -574,13 +662,7 @@ fn sugeno_fixed(
         ));
     }
     // The values the used terms reach over the inputs' box (linear: at its corners).
-    let cells = &grid.by_output[o];
-    let used: Vec<usize> = {
-        let mut v: Vec<usize> = cells.iter().filter_map(|c| c.map(|(t, _)| t)).collect();
-        v.sort_unstable();
-        v.dedup();
-        v
-    };
+    let used = &w.used;
     let (zmin, zmax) = used
         .iter()
         .map(|&t| reach(&rows[t]))
@@ -588,14 +670,7 @@ fn sugeno_fixed(
             (a.min(lo), b.max(hi))
         });
     let (zmin, zmax) = if used.is_empty() { (0.0, 0.0) } else { (zmin, zmax) };
-    let w_max = cells.iter().map(|c| c.map_or(0.0, |(_, w)| w)).fold(0.0, f64::max);
-    // The largest total weight: Σ over the corners of the strengths is 1 for product AND
-    // (the memberships of each input sum to 1), at most 2^(n-1) for min.
-    let d_max = w_max
-        * match sys.ops.and {
-            AndOp::Min => 2f64.powi(n as i32 - 1),
-            _ => 1.0,
-        };
+    let d_max = w.d_max;
     let (lo, hi) = if average {
         (zmin, zmax)
     } else {
@@ -654,31 +729,33 @@ fn sugeno_fixed(
         0.5 * 2f64.powi(-(b + g))
     } + 1e-12 * r_all;
     let ulp = 2f64.powi(-b);
-    let w_min = cells
-        .iter()
-        .map(|c| c.map_or(0.0, |(_, w)| w))
-        .fold(f64::INFINITY, f64::min);
-    let d_min = match sys.ops.and {
-        AndOp::Min => w_min / 2.0,
-        _ => w_min,
+    let per_point = PerPoint {
+        e_const: e_z + 0.5 * 2f64.powi(-(b + g.min(0))) + ulp,
+        e_num: nc * e_w * (zmax - zmin),
+        e_den: nc * e_w,
+        hw: hw_o,
     };
-    let slack = d_min - nc * e_w;
-    let bound = (w_min > 0.0 && slack > 0.0).then(|| {
-        let e = if average {
-            e_z + nc * e_w * (zmax - zmin) / slack + 0.5 * 2f64.powi(-(b + g.min(0))) + ulp
+    // The weighted sum's bound holds for every input (nothing divides).
+    let sum_bound = {
+        let p = used
+            .iter()
+            .map(|&t| {
+                let (lo, hi) = reach(&rows[t]);
+                lo.abs().max(hi.abs())
+            })
+            .fold(0.0, f64::max);
+        (nc * e_w * p + (d_max + nc * e_w) * e_z + 0.5 * 2f64.powi(-(b + g + f)) + 0.5 * ulp + ulp) * hw_o
+    };
+    let bound = w.d_min.and_then(|d_min| {
+        if d_min - nc * e_w <= 0.0 {
+            None
+        } else if average {
+            per_point.at(d_min)
         } else {
-            let p = used
-                .iter()
-                .map(|&t| {
-                    let (lo, hi) = reach(&rows[t]);
-                    lo.abs().max(hi.abs())
-                })
-                .fold(0.0, f64::max);
-            nc * e_w * p + (d_max + nc * e_w) * e_z + 0.5 * 2f64.powi(-(b + g + f)) + 0.5 * ulp + ulp
-        };
-        e * hw_o
+            Some(sum_bound)
+        }
     });
-    Ok(OutFixed {
+    let out = OutFixed {
         area: vec![],
         moment: vec![],
         sum: None,
@@ -693,7 +770,8 @@ fn sugeno_fixed(
             offset,
         }),
         bound,
-    })
+    };
+    Ok((out, if average { Stated::PerPoint(per_point) } else { Stated::Global(Some(sum_bound)) }))
 }
 
 /// Everything the fixed-point code needs, or why it cannot be had.
@@ -728,8 +806,68 @@ pub fn error_bounds(sys: &System, number: Number) -> Result<Vec<Option<f64>>, su
         .collect())
 }
 
+/// Whether `sys` can be emitted in fixed point (grid or general strategy), and the stated
+/// error bound of each output: for every input, or per point (see [`PerPoint`]).
+pub fn stated_bounds(sys: &System, number: Number) -> Result<Vec<Stated>, super::EmitCError> {
+    match super::prepare(sys, number) {
+        Ok((grid, plans)) => {
+            let p = fixed_plan(sys, &grid, &plans, number).map_err(|why| super::refusal(sys, number, why))?;
+            Ok(p.outputs
+                .iter()
+                .map(|o| Stated::Global(o.as_ref().map_or(Some(0.0), |o| o.bound)))
+                .collect())
+        }
+        Err(e) if super::general_fixed(&e) => {
+            super::fixed_general::bounds(sys, number).map_err(|why| super::refusal(sys, number, why))
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The exact quantity a [`PerPoint`] bound of output `o` reads at the inputs `x`, from the
+/// interpreter's implied sets and the kernel: a Sugeno output's `Σ w`; a Mamdani output's
+/// normalised area, `(2/N) Σ_k agg(y_k)` over the interpreter's `N` samples for
+/// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms: the
+/// kernel's segments of the aggregate); 0 where an input is NaN.
+pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
+    let Ok(sets) = crate::interpret::implied_sets(sys, o, x) else {
+        return 0.0;
+    };
+    let ops = sys.output_ops(o);
+    if ops.defuzzifier.is_sugeno() {
+        return sets.iter().map(|s| s.strength).sum();
+    }
+    let out = &sys.outputs[o];
+    let u = out.var.universe;
+    let (imp, agg) = (sys.tnorm_op(ops.implication), sys.snorm_op(ops.aggregation));
+    let mf: Vec<fuzzy_kernel::Mf<'_, f64>> = out.var.terms.iter().map(|t| t.shape.to_mf()).collect();
+    if let Some(s) = ops.defuzzifier.resolution() {
+        let n = s.n;
+        let sum: f64 = (0..n)
+            .map(|k| fuzzy_kernel::aggregate_at(&mf, &sets, imp, agg, s.grid.kernel().point(u.lo, u.hi, n, k)))
+            .sum();
+        return 2.0 * sum / n as f64;
+    }
+    use fuzzy_kernel::{SNormOp as _, TNormOp as _};
+    let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
+        return 0.0;
+    };
+    let cap = 64 * (out.var.terms.len() + sets.len() + 4) * (sets.len() + 4);
+    let (mut points, mut lines, mut splits) = (vec![0.0; cap], vec![(0.0, 0.0); cap], vec![0.0; cap]);
+    let mut scratch = fuzzy_kernel::defuzzify::PwlScratch {
+        points: &mut points,
+        lines: &mut lines,
+        splits: &mut splits,
+    };
+    let mut area = 0.0;
+    fuzzy_kernel::defuzzify::segments(&mf, &sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
+        area += 0.5 * (g.x1 - g.x0) * (g.f0 + g.f1);
+    });
+    area / (0.5 * u.width())
+}
+
 /// The scaling and the bounds, for the header comment.
-pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan]) -> String {
+pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> String {
     let fx = Fx::of(number);
     let mut h = String::new();
     let _ = writeln!(
@@ -749,10 +887,20 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan]) -> Str
             crate::show::number(0.5 * (u.hi - u.lo))
         );
     }
-    let grid = Grid::detect_per_output(sys);
+    let grid = Grid::detect_per_output(sys).filter(|_| !general);
     let bounds = grid.and_then(|g| fixed_plan(sys, &g, plans, number).ok());
     for (o, out) in sys.outputs.iter().enumerate() {
         let u = out.var.universe;
+        if general {
+            let _ = writeln!(
+                h,
+                " * {:<10} mid = {}, hw = {}",
+                out.var.name,
+                crate::show::number(0.5 * (u.lo + u.hi)),
+                crate::show::number(0.5 * (u.hi - u.lo))
+            );
+            continue;
+        }
         let b = match bounds.as_ref().and_then(|p| p.outputs[o].as_ref()) {
             Some(OutFixed { bound: Some(b), .. }) => {
                 format!("error <= {b:.3e} (stated bound against the exact result)")
@@ -771,6 +919,69 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan]) -> Str
         );
     }
     h
+}
+
+/// The helper functions the code `all` calls, as `static` C functions over `fx`'s types
+/// (shared by the grid and the general fixed-point sources).
+pub(crate) fn helpers(all: &str, fx: Fx, io: &str) -> String {
+    let mut src = String::new();
+    let uty = fx.uty;
+    let one = 1u64 << fx.f;
+    let top = 1i64 << fx.b;
+    let half_f = format!("{}u", one / 2);
+    let il = |x: i64| {
+        if x == i64::MIN {
+            "INT64_MIN".to_string()
+        } else if x < 0 && fx.b == 31 {
+            format!("-{}LL", -(x as i128))
+        } else if fx.b == 31 {
+            format!("{x}LL")
+        } else {
+            format!("{x}")
+        }
+    };
+    if all.contains("fz_min(") {
+        let _ = writeln!(src, "static {uty} fz_min({uty} a, {uty} b) {{ return a < b ? a : b; }}");
+    }
+    if all.contains("fz_max(") {
+        let _ = writeln!(src, "static {uty} fz_max({uty} a, {uty} b) {{ return a > b ? a : b; }}");
+    }
+    if all.contains("fz_mul(") {
+        let _ = writeln!(
+            src,
+            "/* a * b of two values with {f} fractional bits, rounded to nearest. */\nstatic {uty} fz_mul({uty} a, {uty} b) {{ return (a * b + {half_f}) >> {f}; }}",
+            f = fx.f
+        );
+    }
+    let maxq = il(top - 1);
+    let minq = il(-top);
+    let sat = format!("({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q))");
+    if all.contains("fz_rshift(") || all.contains("fz_wsum(") {
+        let _ = writeln!(
+            src,
+            "/* v / 2^s rounded to nearest (ties away from zero), without shifting a negative value. */\nstatic int64_t fz_rshift(int64_t v, int s)\n{{\n    const int64_t h = (int64_t)1 << (s - 1);\n    return v >= 0 ? (v + h) >> s : -((-v + h) >> s);\n}}\n"
+        );
+    }
+    if all.contains("fz_wavg(") {
+        let _ = writeln!(
+            src,
+            "/* The weighted average num / den (values at scale 2^(B + g), weights at 2^F) as an\n * output integer: the one division, rounded to nearest, saturated; den 0: nothing fired. */\nstatic {io} fz_wavg(int64_t num, int64_t den, int g, {io} dflt)\n{{\n    int64_t d, q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    d = g > 0 ? den * ((int64_t)1 << g) : den;\n    q = (2 * num + (num >= 0 ? d : -d)) / (2 * d);\n    if (g < 0) {{\n        q *= (int64_t)1 << -g;\n    }}\n    return {sat};\n}}\n"
+        );
+    }
+    if all.contains("fz_wsum(") {
+        let _ = writeln!(
+            src,
+            "/* The weighted sum num (scale 2^(B + s)) plus the offset of the output's middle, as an\n * output integer: a rounding shift, no division; den 0: nothing fired. */\nstatic {io} fz_wsum(int64_t num, int64_t den, int64_t off, int s, {io} dflt)\n{{\n    int64_t q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    q = fz_rshift(num + off, s);\n    return {sat};\n}}\n"
+        );
+    }
+    if all.contains("fz_centroid(") {
+        let _ = writeln!(
+        src,
+        "/* moment / area (both scaled by the same power of two, area > 0 unless nothing fired),\n * as an output integer: the one division, rounded to nearest, saturated. */\nstatic {io} fz_centroid(int64_t area, int64_t moment, int pre, {io} dflt)\n{{\n    int64_t num, q;\n    if (pre > 0) {{\n        const int64_t h = (int64_t)1 << (pre - 1);\n        area = (area + h) >> pre;\n        moment = moment >= 0 ? (moment + h) >> pre : -((-moment + h) >> pre);\n    }}\n    if (area <= 0) {{\n        return dflt;\n    }}\n    num = moment * ((int64_t)1 << {b});\n    q = (2 * num + (num >= 0 ? area : -area)) / (2 * area);\n    return ({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q));\n}}\n",
+        b = fx.b
+    );
+    }
+    src
 }
 
 /// The C source of a grid system in fixed point.
@@ -1106,47 +1317,7 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
     );
     let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
     let all = format!("{fire}{body}");
-    if all.contains("fz_min(") {
-        let _ = writeln!(src, "static {uty} fz_min({uty} a, {uty} b) {{ return a < b ? a : b; }}");
-    }
-    if all.contains("fz_max(") {
-        let _ = writeln!(src, "static {uty} fz_max({uty} a, {uty} b) {{ return a > b ? a : b; }}");
-    }
-    if all.contains("fz_mul(") {
-        let _ = writeln!(
-            src,
-            "/* a * b of two values with {f} fractional bits, rounded to nearest. */\nstatic {uty} fz_mul({uty} a, {uty} b) {{ return (a * b + {half_f}) >> {f}; }}",
-            f = fx.f
-        );
-    }
-    let maxq = il(top - 1);
-    let minq = il(-top);
-    let sat = format!("({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q))");
-    if all.contains("fz_rshift(") || all.contains("fz_wsum(") {
-        let _ = writeln!(
-            src,
-            "/* v / 2^s rounded to nearest (ties away from zero), without shifting a negative value. */\nstatic int64_t fz_rshift(int64_t v, int s)\n{{\n    const int64_t h = (int64_t)1 << (s - 1);\n    return v >= 0 ? (v + h) >> s : -((-v + h) >> s);\n}}\n"
-        );
-    }
-    if all.contains("fz_wavg(") {
-        let _ = writeln!(
-            src,
-            "/* The weighted average num / den (values at scale 2^(B + g), weights at 2^F) as an\n * output integer: the one division, rounded to nearest, saturated; den 0: nothing fired. */\nstatic {io} fz_wavg(int64_t num, int64_t den, int g, {io} dflt)\n{{\n    int64_t d, q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    d = g > 0 ? den * ((int64_t)1 << g) : den;\n    q = (2 * num + (num >= 0 ? d : -d)) / (2 * d);\n    if (g < 0) {{\n        q *= (int64_t)1 << -g;\n    }}\n    return {sat};\n}}\n"
-        );
-    }
-    if all.contains("fz_wsum(") {
-        let _ = writeln!(
-            src,
-            "/* The weighted sum num (scale 2^(B + s)) plus the offset of the output's middle, as an\n * output integer: a rounding shift, no division; den 0: nothing fired. */\nstatic {io} fz_wsum(int64_t num, int64_t den, int64_t off, int s, {io} dflt)\n{{\n    int64_t q;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    q = fz_rshift(num + off, s);\n    return {sat};\n}}\n"
-        );
-    }
-    if all.contains("fz_centroid(") {
-        let _ = writeln!(
-        src,
-        "/* moment / area (both scaled by the same power of two, area > 0 unless nothing fired),\n * as an output integer: the one division, rounded to nearest, saturated. */\nstatic {io} fz_centroid(int64_t area, int64_t moment, int pre, {io} dflt)\n{{\n    int64_t num, q;\n    if (pre > 0) {{\n        const int64_t h = (int64_t)1 << (pre - 1);\n        area = (area + h) >> pre;\n        moment = moment >= 0 ? (moment + h) >> pre : -((-moment + h) >> pre);\n    }}\n    if (area <= 0) {{\n        return dflt;\n    }}\n    num = moment * ((int64_t)1 << {b});\n    q = (2 * num + (num >= 0 ? area : -area)) / (2 * area);\n    return ({io})(q > {maxq} ? {maxq} : (q < {minq} ? {minq} : q));\n}}\n",
-        b = fx.b
-    );
-    }
+    src.push_str(&helpers(&all, fx, io));
     src.push_str(&tables);
     src.push_str("\n/* What the outputs need from the inputs. */\ntypedef struct {\n    int base;\n");
     let _ = writeln!(src, "    {uty} s[{nc}];");

@@ -58,6 +58,7 @@
 //!   caller's conversion from physical units saturates (see [`fixed`]).
 
 pub mod fixed;
+mod fixed_general;
 mod float;
 mod general;
 
@@ -234,8 +235,12 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
             };
             (source, plans, false)
         }
-        // Outside the grid strategy: the general one (floating point only).
+        // Outside the grid strategy: the general one.
         Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
+        Err(e) if general_fixed(&e) => {
+            let source = fixed_general::source(sys, number).map_err(|why| refusal(sys, number, why))?;
+            (source, vec![], true)
+        }
         Err(e) => return Err(e),
     };
     let header = header(sys, number, &plans, general);
@@ -245,6 +250,16 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         source_name: format!("{base}.c"),
         source,
     })
+}
+
+/// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
+/// to try: not a grid, or an output without a closed form on it.
+pub(crate) fn general_fixed(e: &EmitCError) -> bool {
+    match e {
+        EmitCError::NotGrid { .. } => true,
+        EmitCError::Output { why, .. } => why.starts_with("only "),
+        _ => false,
+    }
 }
 
 /// The grid of `sys` and the plan of each output.
@@ -415,7 +430,7 @@ pub(crate) enum Piece {
 }
 
 /// The plan of one output: the same closed forms as the Rust grid generator.
-fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
+pub(crate) fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
     let err = |why: &str| EmitCError::Output {
         system: sys.name.clone(),
         output: out.var.name.clone(),
@@ -601,7 +616,12 @@ fn header(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> Str
                 " No allocation, no library calls.\n"
             });
         }
-        Number::Q15 | Number::Q31 => h.push_str(&fixed::header_doc(sys, number, plans)),
+        Number::Q15 | Number::Q31 => {
+            h.push_str(&fixed::header_doc(sys, number, plans, general));
+            if general {
+                h.push_str(&fixed_general::header_doc(sys, number));
+            }
+        }
     }
     h.push_str(" */\n");
     let _ = writeln!(h, "#ifndef {guard}\n#define {guard}\n");

@@ -1,0 +1,705 @@
+//! Fixed point outside the grid: the general strategy in integers (`q15`, `q31`).
+//!
+//! The scaling, the membership arithmetic and the output types are those of [`super::fixed`]
+//! (read its module doc first); what differs is that nothing here relies on a partition, so
+//! the bound of a divided output is stated **per point**, as a function of one exact
+//! quantity there (see [`super::fixed::PerPoint`]).
+//!
+//! # Memberships
+//!
+//! Every input term a rule reads must be piecewise linear and continuous inside its
+//! universe (`triangle`, `trapezoid`, `ramp`, `points`; a vertical edge only at or beyond
+//! the universe's ends). Its breakpoints, in the input's integer coordinates, become
+//! segments `[T_k, T_k+1)` (starts rounded up: `q >= ceil(p)` iff `q >= p`) with a signed
+//! slope `R_k` and the value `O_k` at `T_k`, both at scale `2^(F+S)`; the membership is
+//! `(d R_k + O_k + 2^(S-1)) >> S` (`d = q - T_k`, negative sums first set to 0), clamped to
+//! `[0, 2^F]`. Its error is `e_μ = 1/2 + (d_max / 2 + 1/2) / 2^S` units of `2^-F` (the
+//! shift's rounding, then `R`'s over the longest segment and `O`'s), `S` as large as keeps
+//! `d R + O` below `2^62`. Smooth shapes and discontinuous ones are refused by name.
+//!
+//! # Strengths
+//!
+//! The condition is written as it is: `min`/`max` are exact and keep the larger error,
+//! `product` adds the errors (`|ãb̃ - ab| <= e_a + e_b + e_a e_b`) and half a unit,
+//! `probor` (`a + b - ab`, 1-Lipschitz in each argument on `[0, 1]²`) adds the errors and
+//! half a unit, `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
+//! adds half a unit; a weight other than 1 adds one unit (its rounding and the product's).
+//! Other hedges (in conditions or conclusions) are refused by name.
+//!
+//! # Mamdani outputs: the centroid on samples
+//!
+//! An output's aggregate is evaluated at `N` points `u_k` of the normalised universe from
+//! constant tables `MU[t][k] = round(μ_t(y_k) 2^F)` (computed by the interpreter's own
+//! membership function, so any shape may be an output term), then `Ã = Σ v_k`, `M̃ = Σ v_k U_k`
+//! with `U_k = round(u_k 2^U)`, and one rounded division `M̃ / Ã` (a long division, so no
+//! product overflows). The normalised area is `A = (2/N) Σ agg(y_k)` and moment
+//! `M = (2/N) Σ u_k agg(y_k)`:
+//!
+//! - `centroid(N)` (the interpreter's own samples, midpoint or linspace): the C sums the
+//!   very samples the interpreter does, so only roundings differ. With `e_v` the error of
+//!   one sample (the levels' `e_s`, plus half a unit for the table, plus half for a
+//!   product implication; `max` keeps it, `sum` adds it per set), `E_A = 2 e_v` and
+//!   `E_M = 2 e_v + (2/N) Σ v_k |U_k 2^-U - u_k|`.
+//! - `centroid` (exact): `N = 1024` midpoints, and the discretisation on top. The aggregate
+//!   `f` is then piecewise linear (the output terms must be: continuous piecewise-linear
+//!   shapes; `max` or `sum` aggregation) and `L`-Lipschitz in `u` (`L` the largest slope of
+//!   a used term, times the number of sets for `sum`); the midpoint rule is exact on a
+//!   line, and on a cell of width `h = 2/N` it errs by at most `h²/8` times the total
+//!   variation of `f'` there. `f'` jumps (by at most `2L`) only at its `K` kinks, `K` at most
+//!   `P + (P + 1)(m - 1)` for `max` of `m` sets and `P` for `sum`, with `P` the sets'
+//!   breakpoints and level crossings (one per straight piece of a term, min implication).
+//!   So `|A_N - A| <= K L h²/4` and, `u f` having `(u f)'' = 2 f'` between kinks,
+//!   `|M_N - M| <= (2K + 4) L h²/8`; both are added to `E_A`, `E_M`.
+//!
+//! Then, `c = M / A` lying in `[-1, 1]` and `Ã >= A - E_A`,
+//! `|M̃/Ã - M/A| <= (E_M + E_A) / (A - E_A)`, plus one unit of the last place (the
+//! quotient's rounding, the saturation at `hi`): the bound is
+//! `hw ((E_M + E_A) / (A - E_A) + 2^-B)` where `A > E_A`, and none where the exact area is
+//! that small (nothing, or almost nothing, fires). The header states `E_A` and `E_M`;
+//! [`super::fixed::mass_at`] gives `A` at a point.
+//!
+//! # Sugeno outputs
+//!
+//! The term values are those of the grid path (`fixed::sugeno_fixed`, the same tables and
+//! error `e_z`), summed over the rules instead of the cells: with `R` rules concluding the
+//! output, the weighted sum's bound `R e_w max|Z| + (D_max + R e_w) e_z` (plus roundings)
+//! holds everywhere (`D_max` the sum of their weights); the weighted average's is
+//! `e_z + R e_w S / (D - R e_w)` at a point whose exact `Σ w` is `D > R e_w`.
+//!
+//! Refused by name: rule blocks, rules reading outputs, defuzzifiers other than the
+//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses.
+
+use super::fixed::{norm, sugeno_fixed, Fx, PerPoint, Refusal, Stated, SumWeights};
+use super::{Number, OutPlan};
+use crate::model::*;
+use std::fmt::Write as _;
+
+/// Midpoint samples of an exact centroid.
+const EXACT_SAMPLES: u32 = 1024;
+
+/// One input term's integer segments (see the module doc).
+pub(crate) struct TermFixed {
+    pub(crate) t: Vec<i64>,
+    pub(crate) r: Vec<i64>,
+    pub(crate) o: Vec<i64>,
+    pub(crate) s: u32,
+    /// Error in units of 1.
+    pub(crate) e: f64,
+}
+
+/// The breakpoints `(x, μ)` of a continuous piecewise-linear shape over `[lo, hi]`, with
+/// the value held constant before the first and after the last, or why there are none.
+fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, String> {
+    let pts: Vec<(f64, f64)> = match shape {
+        Shape::Triangle { a, b, c } => vec![(*a, 0.0), (*b, 1.0), (*c, 0.0)],
+        Shape::Trapezoid { a, b, c, d } => vec![(*a, 0.0), (*b, 1.0), (*c, 1.0), (*d, 0.0)],
+        Shape::Ramp { start, end } if start < end => vec![(*start, 0.0), (*end, 1.0)],
+        Shape::Ramp { start, end } => vec![(*end, 1.0), (*start, 0.0)],
+        Shape::Points { points } => points.clone(),
+        other => return Err(format!("`{}` is not piecewise linear", other.keyword())),
+    };
+    // A vertical edge (two points at one x) is allowed at or beyond the universe's ends.
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    for (x, y) in pts {
+        if let Some(&(px, py)) = out.last() {
+            if x == px {
+                if y != py && x > lo && x < hi {
+                    return Err(format!(
+                        "`{}` has a vertical edge inside the universe",
+                        shape.keyword()
+                    ));
+                }
+                // Keep the value the shape takes on the universe's side.
+                if x <= lo {
+                    out.pop();
+                    out.push((x, y));
+                }
+                continue;
+            }
+        }
+        out.push((x, y));
+    }
+    // Outside a triangle's or trapezoid's feet the membership is 0: its first and last
+    // values; a foot at a universe end with a vertical edge was handled above.
+    Ok(out)
+}
+
+/// The integer segments of one input term.
+fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
+    let t = &v.terms[term];
+    let u = v.universe;
+    let pts = breakpoints(&t.shape, u.lo, u.hi)
+        .map_err(|why| format!("the input term `{} is {}`: {why}, which fixed point cannot evaluate yet", v.name, t.name))?;
+    let top = 1i64 << fx.b;
+    let xs: Vec<f64> = pts.iter().map(|p| norm(u, p.0, fx.b)).collect();
+    // Segments: (start as real x, value there, slope per integer unit).
+    let mut segs: Vec<(f64, f64, f64)> = vec![(f64::NEG_INFINITY, pts[0].1, 0.0)];
+    for k in 0..pts.len() - 1 {
+        let slope = (pts[k + 1].1 - pts[k].1) / (xs[k + 1] - xs[k]);
+        segs.push((xs[k], pts[k].1, slope));
+    }
+    segs.push((xs[pts.len() - 1], pts[pts.len() - 1].1, 0.0));
+    // Integer starts, clamped to the domain; a later segment with the same start wins.
+    let mut kept: Vec<(i64, f64, f64, f64)> = Vec::new();
+    for &(x, y, slope) in &segs {
+        let st = if x.is_finite() { (x.ceil() as i64).max(-top) } else { -top };
+        if st >= top {
+            break;
+        }
+        while kept.last().is_some_and(|k| k.0 >= st) {
+            kept.pop();
+        }
+        kept.push((st, x, y, slope));
+    }
+    let ends: Vec<i64> = (0..kept.len())
+        .map(|k| kept.get(k + 1).map_or(top, |n| n.0))
+        .collect();
+    let dmax = (0..kept.len()).map(|k| (ends[k] - kept[k].0) as f64).fold(0.0, f64::max);
+    let f = fx.f as i32;
+    let mut s: u32 = if fx.b == 15 { 40 } else { 30 };
+    loop {
+        let sc = 2f64.powi(f + s as i32);
+        let r: Vec<f64> = kept.iter().map(|k| (k.3 * sc).round()).collect();
+        let o: Vec<f64> = kept
+            .iter()
+            .map(|k| {
+                let at = if k.1.is_finite() { k.2 + k.3 * (k.0 as f64 - k.1) } else { k.2 };
+                (at * sc).round()
+            })
+            .collect();
+        let worst = (0..kept.len())
+            .map(|k| (ends[k] - kept[k].0) as f64 * r[k].abs() + o[k].abs() + 2f64.powi(s as i32))
+            .fold(0.0, f64::max);
+        if worst < 2f64.powi(62) {
+            let e = (0.5 + (0.5 * dmax + 0.5) / 2f64.powi(s as i32) + 1e-6) / fx_one(fx);
+            return Ok(TermFixed {
+                t: kept.iter().map(|k| k.0).collect(),
+                r: r.iter().map(|&x| x as i64).collect(),
+                o: o.iter().map(|&x| x as i64).collect(),
+                s,
+                e,
+            });
+        }
+        if s <= 8 {
+            return Err(format!("the input term `{} is {}` is too steep for fixed point", v.name, t.name));
+        }
+        s -= 1;
+    }
+}
+
+fn fx_one(fx: Fx) -> f64 {
+    2f64.powi(fx.f as i32)
+}
+
+/// A condition as C text over the memberships `m_i_t` and its error (units of 1).
+fn condition(
+    sys: &System,
+    a: &Antecedent,
+    terms: &mut Vec<(usize, usize)>,
+    errs: &dyn Fn(usize, usize) -> Result<f64, Refusal>,
+    lsb: f64,
+) -> Result<(String, f64), Refusal> {
+    Ok(match a {
+        Antecedent::Is { input, term } => {
+            if !terms.contains(&(*input, *term)) {
+                terms.push((*input, *term));
+            }
+            (format!("m_{input}_{term}"), errs(*input, *term)?)
+        }
+        Antecedent::Any { .. } => ("FZ_ONE".into(), 0.0),
+        Antecedent::Not(x) => {
+            let (c, e) = condition(sys, x, terms, errs, lsb)?;
+            (format!("(FZ_ONE - {c})"), e)
+        }
+        Antecedent::Hedge(Hedge::Very, x) => {
+            let (c, e) = condition(sys, x, terms, errs, lsb)?;
+            (format!("fz_sq({c})"), 2.0 * e + e * e + 0.5 * lsb)
+        }
+        Antecedent::Hedge(Hedge::Not, x) => {
+            let (c, e) = condition(sys, x, terms, errs, lsb)?;
+            (format!("(FZ_ONE - {c})"), e)
+        }
+        Antecedent::Hedge(h, _) => {
+            return Err(format!("the hedge `{}` has no fixed-point form yet (only `very`, `not` and `any`)", format!("{h:?}").to_lowercase()))
+        }
+        Antecedent::HedgeFunction(..) => return Err("an expression hedge has no fixed-point form".into()),
+        Antecedent::Output { .. } => {
+            return Err("a rule reading an output (a chained system) has no fixed-point form yet".into())
+        }
+        Antecedent::And(ps) | Antecedent::Or(ps) => {
+            let and = matches!(a, Antecedent::And(_));
+            let (f, prod) = if and {
+                match sys.ops.and.named() {
+                    Some(fuzzy_kernel::TNorm::Min) => ("fz_min", false),
+                    Some(fuzzy_kernel::TNorm::Product) => ("fz_mul", true),
+                    _ => return Err("the system's `and` has no fixed-point form (min or product)".into()),
+                }
+            } else {
+                match sys.ops.or.named() {
+                    Some(fuzzy_kernel::SNorm::Max) => ("fz_max", false),
+                    Some(fuzzy_kernel::SNorm::ProbSum) => ("fz_probor", true),
+                    _ => return Err("the system's `or` has no fixed-point form yet (max or probor)".into()),
+                }
+            };
+            let mut acc: Option<(String, f64)> = None;
+            for p in ps {
+                let (c, e) = condition(sys, p, terms, errs, lsb)?;
+                acc = Some(match acc {
+                    None => (c, e),
+                    Some((ac, ae)) => {
+                        let err = if !prod {
+                            ae.max(e)
+                        } else if and {
+                            ae + e + ae * e + 0.5 * lsb
+                        } else {
+                            ae + e + 0.5 * lsb
+                        };
+                        (format!("{f}({ac}, {c})"), err)
+                    }
+                });
+            }
+            acc.unwrap_or_else(|| ("FZ_ONE".into(), 0.0))
+        }
+    })
+}
+
+/// One rule: its strength's C text (weight included) and error.
+pub(crate) struct RuleFixed {
+    pub(crate) text: String,
+    pub(crate) e: f64,
+}
+
+/// One Mamdani output's sampled centroid.
+pub(crate) struct SampledFixed {
+    /// Per set: the term, and the rules whose strengths it takes (max of them for `max`).
+    pub(crate) sets: Vec<(usize, Vec<usize>)>,
+    /// Per used term: the tabled memberships at the samples (scale 2^F).
+    pub(crate) mu: Vec<(usize, Vec<u64>)>,
+    /// The samples' normalised positions at scale 2^U.
+    pub(crate) u: Vec<i64>,
+    pub(crate) u_bits: u32,
+    pub(crate) product: bool,
+}
+
+/// How one output is computed.
+pub(crate) enum GenOut {
+    Constant,
+    Sampled(SampledFixed),
+    Sugeno(super::fixed::OutFixed, Vec<usize>),
+}
+
+/// The whole integer plan of a general system.
+pub(crate) struct GenPlan {
+    pub(crate) terms: Vec<((usize, usize), TermFixed)>,
+    pub(crate) rules: Vec<RuleFixed>,
+    pub(crate) outputs: Vec<(GenOut, Stated)>,
+}
+
+/// The plan, or why fixed point cannot cover `sys` (the reason names what is missing).
+pub(crate) fn plan(sys: &System, number: Number) -> Result<GenPlan, Refusal> {
+    let fx = Fx::of(number);
+    let lsb = 1.0 / fx_one(fx);
+    if sys.blocks.len() > 1 || sys.blocks.iter().any(|b| !b.name.is_empty()) {
+        return Err("rule blocks have no fixed-point form yet".into());
+    }
+    let mut cache: std::collections::BTreeMap<(usize, usize), TermFixed> = Default::default();
+    let mut used_terms: Vec<(usize, usize)> = Vec::new();
+    let mut rules = Vec::new();
+    for r in &sys.rules {
+        let errs = |i: usize, t: usize| -> Result<f64, Refusal> { term_fixed(&sys.inputs[i], t, fx).map(|p| p.e) };
+        let (mut text, mut e) = condition(sys, &r.antecedent, &mut used_terms, &errs, lsb)?;
+        if r.consequents.iter().any(|c| !c.hedges.is_empty()) {
+            return Err("hedges in conclusions have no fixed-point form yet".into());
+        }
+        if r.weight != 1.0 {
+            let w = (r.weight * fx_one(fx)).round() as u64;
+            text = format!("fz_mul({text}, {w}u)");
+            e += lsb + 1e-9 * lsb;
+        }
+        rules.push(RuleFixed { text, e });
+    }
+    for &(i, t) in &used_terms {
+        cache.insert((i, t), term_fixed(&sys.inputs[i], t, fx)?);
+    }
+    let mut outputs = Vec::new();
+    for (o, out) in sys.outputs.iter().enumerate() {
+        outputs.push(out_plan(sys, o, out, &rules, fx, number)?);
+    }
+    Ok(GenPlan {
+        terms: used_terms
+            .iter()
+            .map(|k| (*k, cache.remove(k).expect("planned above")))
+            .collect(),
+        rules,
+        outputs,
+    })
+}
+
+fn out_plan(
+    sys: &System,
+    o: usize,
+    out: &Output,
+    rules: &[RuleFixed],
+    fx: Fx,
+    number: Number,
+) -> Result<(GenOut, Stated), Refusal> {
+    let name = &out.var.name;
+    let lsb = 1.0 / fx_one(fx);
+    let ops = sys.output_ops(o);
+    // (rule, term) of every conclusion about the output.
+    let concl: Vec<(usize, usize)> = sys
+        .rules
+        .iter()
+        .enumerate()
+        .flat_map(|(r, rule)| rule.consequents.iter().filter(|c| c.output == o).map(move |c| (r, c.term)))
+        .collect();
+    let e_s = concl.iter().map(|&(r, _)| rules[r].e).fold(0.0, f64::max);
+    if ops.defuzzifier.is_sugeno() {
+        let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
+        let OutPlan::Sugeno { consts, coeffs, average } = plan else {
+            return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
+        };
+        let mut used: Vec<usize> = concl.iter().map(|c| c.1).collect();
+        used.sort_unstable();
+        used.dedup();
+        let sw = SumWeights {
+            used,
+            nc: concl.len() as f64,
+            d_max: concl.iter().map(|&(r, _)| sys.rules[r].weight).sum(),
+            d_min: None,
+        };
+        let (of, stated) = sugeno_fixed(sys, o, &consts, coeffs.as_deref(), average, e_s, &sw, fx)?;
+        return Ok((GenOut::Sugeno(of, concl.iter().map(|c| c.0).collect()), stated));
+    }
+    if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
+        return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
+    }
+    let refuse = |why: &str| Err(format!("output `{name}`: {why}"));
+    let Defuzzifier::Centroid(res) = ops.defuzzifier else {
+        return refuse("only the centroid and the Sugeno defuzzifiers have a fixed-point form yet");
+    };
+    let product = match ops.implication {
+        Implication::Min => false,
+        Implication::Product => true,
+        _ => return refuse("only min and product implication have a fixed-point form"),
+    };
+    let max = match ops.aggregation {
+        Aggregation::Max => true,
+        Aggregation::Sum => false,
+        _ => return refuse("only max and sum aggregation have a fixed-point form yet"),
+    };
+    let u = out.var.universe;
+    let (n, grid) = match res {
+        Some(s) => (s.n, s.grid.kernel()),
+        None => (EXACT_SAMPLES, fuzzy_kernel::Grid::Midpoint),
+    };
+    if n == 0 || n > 4096 {
+        return refuse("more than 4096 samples");
+    }
+    let ys: Vec<f64> = (0..n).map(|k| grid.point(u.lo, u.hi, n, k)).collect();
+    let us: Vec<f64> = ys.iter().map(|&y| norm(u, y, 0)).collect();
+    // Sets: one per term for max (its level the max of the strengths), one per rule for sum.
+    let sets: Vec<(usize, Vec<usize>)> = if max {
+        let mut ts: Vec<usize> = concl.iter().map(|c| c.1).collect();
+        ts.sort_unstable();
+        ts.dedup();
+        ts.iter()
+            .map(|&t| (t, concl.iter().filter(|c| c.1 == t).map(|c| c.0).collect()))
+            .collect()
+    } else {
+        concl.iter().map(|&(r, t)| (t, vec![r])).collect()
+    };
+    let mut terms: Vec<usize> = sets.iter().map(|s| s.0).collect();
+    terms.sort_unstable();
+    terms.dedup();
+    let one = fx_one(fx);
+    let mu: Vec<(usize, Vec<u64>)> = terms
+        .iter()
+        .map(|&t| {
+            let sh = &out.var.terms[t].shape;
+            let v = ys
+                .iter()
+                .map(|&y| (crate::interpret::membership(sh, y).clamp(0.0, 1.0) * one).round() as u64)
+                .collect();
+            (t, v)
+        })
+        .collect();
+    let nsets = if max { 1.0 } else { sets.len() as f64 };
+    let agg_max = nsets * (1.0 + 4.0 * lsb);
+    // U: as many bits as keep N · agg_max · 2^F · 2^U below 2^62.
+    let u_bits = (61 - fx.f as i32 - (n as f64 * agg_max).log2().ceil() as i32).min(fx.b as i32 + 8);
+    if u_bits < 8 {
+        return refuse("too many samples and sets for 64-bit sums");
+    }
+    let u_bits = u_bits as u32;
+    let ui: Vec<i64> = us.iter().map(|&x| (x * 2f64.powi(u_bits as i32)).round() as i64).collect();
+    let u_err = us
+        .iter()
+        .zip(&ui)
+        .map(|(&x, &q)| (q as f64 * 2f64.powi(-(u_bits as i32)) - x).abs())
+        .fold(0.0, f64::max)
+        + 1e-15;
+    let e_v = e_s + 0.5 * lsb + if product { 0.5 * lsb } else { 0.0 };
+    let e_agg = nsets * e_v;
+    let mut e_a = 2.0 * e_agg;
+    let mut e_m = 2.0 * e_agg + 2.0 * agg_max * u_err;
+    if res.is_none() {
+        // The discretisation of the exact centroid (see the module doc).
+        let mut l = 0.0f64;
+        let mut p = 0.0f64;
+        for &(t, _) in &sets {
+            let sh = &out.var.terms[t].shape;
+            let pts = breakpoints(sh, u.lo, u.hi).map_err(|why| {
+                format!("output `{name}`: the exact centroid needs continuous piecewise-linear terms ({why}); `centroid(N)` samples any")
+            })?;
+            let xs: Vec<f64> = pts.iter().map(|q| norm(u, q.0, 0)).collect();
+            let mut slope = 0.0f64;
+            for k in 0..pts.len() - 1 {
+                slope = slope.max(((pts[k + 1].1 - pts[k].1) / (xs[k + 1] - xs[k])).abs());
+            }
+            l = if max { l.max(slope) } else { l + slope };
+            p += (2 * pts.len()) as f64;
+        }
+        let m = sets.len() as f64;
+        let k = if max { p + (p + 1.0) * (m - 1.0).max(0.0) } else { p };
+        let h = 2.0 / n as f64;
+        e_a += k * l * h * h / 4.0;
+        e_m += (2.0 * k + 4.0) * l * h * h / 8.0;
+    }
+    let stated = Stated::PerPoint(PerPoint {
+        e_const: 2f64.powi(-(fx.b as i32)) + 1e-12,
+        e_num: e_m + e_a,
+        e_den: e_a,
+        hw: 0.5 * u.width(),
+    });
+    Ok((
+        GenOut::Sampled(SampledFixed {
+            sets,
+            mu,
+            u: ui,
+            u_bits,
+            product,
+        }),
+        stated,
+    ))
+}
+
+/// The stated bounds of a general system's outputs.
+pub(crate) fn bounds(sys: &System, number: Number) -> Result<Vec<Stated>, Refusal> {
+    Ok(plan(sys, number)?.outputs.into_iter().map(|(_, s)| s).collect())
+}
+
+/// The header's lines on the outputs' bounds.
+pub(crate) fn header_doc(sys: &System, number: Number) -> String {
+    let mut h = String::new();
+    let Ok(p) = plan(sys, number) else { return h };
+    let _ = writeln!(
+        h,
+        " * General strategy (not a grid): the bound of a divided output holds per point,\n *   |error| <= hw * (E_CONST + E_NUM / (A - E_DEN))  where A > E_DEN,\n * A the exact normalised area of the aggregate (centroid: (2/N) * sum of the samples, or\n * the integral over the normalised universe [-1, 1]) or the exact sum of the weights\n * (weighted average); no bound where A <= E_DEN (almost nothing fires)."
+    );
+    for (out, (_, s)) in sys.outputs.iter().zip(&p.outputs) {
+        let _ = match s {
+            Stated::Global(Some(b)) => writeln!(h, " * {:<10} error <= {b:.3e} everywhere", out.var.name),
+            Stated::Global(None) => writeln!(h, " * {:<10} no error bound", out.var.name),
+            Stated::PerPoint(pp) => writeln!(
+                h,
+                " * {:<10} E_CONST = {:.3e}, E_NUM = {:.3e}, E_DEN = {:.3e}",
+                out.var.name, pp.e_const, pp.e_num, pp.e_den
+            ),
+        };
+    }
+    h
+}
+
+/// The C source of a general system in fixed point.
+pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
+    let fx = Fx::of(number);
+    let p = plan(sys, number)?;
+    let sfx = number.suffix();
+    let io = number.c_type();
+    let name = &sys.name;
+    let one = 1u64 << fx.f;
+    let top = 1i64 << fx.b;
+    let il = |x: i64| format!("{x}LL");
+    let uty = fx.uty;
+    let mut tables = String::new();
+    let mut body = String::new();
+    let _ = writeln!(body, "void {name}_infer{sfx}({}, {name}_output{sfx} *fz_out)\n{{", {
+        let ps: Vec<String> = sys.inputs.iter().map(|v| format!("{io} {}", v.name)).collect();
+        ps.join(", ")
+    });
+    for ((i, t), tf) in &p.terms {
+        let v = &sys.inputs[*i];
+        let id = format!("IN_{i}_{t}");
+        let list = |x: &[i64]| x.iter().map(|&y| il(y)).collect::<Vec<_>>().join(", ");
+        let _ = writeln!(
+            tables,
+            "/* `{} is {}`: segment starts, slopes and values there (scale 2^(F + {})). */\nstatic const int64_t {id}_T[{n}] = {{{}}};\nstatic const int64_t {id}_R[{n}] = {{{}}};\nstatic const int64_t {id}_O[{n}] = {{{}}};",
+            v.name,
+            v.terms[*t].name,
+            tf.s,
+            list(&tf.t),
+            list(&tf.r),
+            list(&tf.o),
+            n = tf.t.len()
+        );
+        let _ = writeln!(
+            body,
+            "    const {uty} m_{i}_{t} = ({uty})fz_pwl((int64_t){}, {id}_T, {id}_R, {id}_O, {}, {});",
+            v.name,
+            tf.t.len(),
+            tf.s
+        );
+    }
+    for (r, rule) in p.rules.iter().enumerate() {
+        let _ = writeln!(body, "    const {uty} s_{r} = {};", rule.text);
+    }
+    for (o, (out, (g, _))) in sys.outputs.iter().zip(&p.outputs).enumerate() {
+        let oname = &out.var.name;
+        let qd = norm(out.var.universe, out.default, fx.b)
+            .round()
+            .clamp(-(top as f64), (top - 1) as f64) as i64;
+        match g {
+            GenOut::Constant => {
+                let _ = writeln!(body, "    fz_out->{oname} = ({io}){};", qd);
+            }
+            GenOut::Sampled(sf) => {
+                let n = sf.u.len();
+                let _ = writeln!(
+                    tables,
+                    "/* `{oname}`: the samples' normalised positions (scale 2^{}). */\nstatic const int64_t OUT_{o}_U[{n}] = {{{}}};",
+                    sf.u_bits,
+                    sf.u.iter().map(|&x| il(x)).collect::<Vec<_>>().join(", ")
+                );
+                for (t, mu) in &sf.mu {
+                    let _ = writeln!(
+                        tables,
+                        "/* `{oname} is {}` at the samples (scale 2^F). */\nstatic const uint32_t OUT_{o}_MU_{t}[{n}] = {{{}}};",
+                        out.var.terms[*t].name,
+                        mu.iter().map(|x| format!("{x}u")).collect::<Vec<_>>().join(", ")
+                    );
+                }
+                let _ = writeln!(body, "    {{\n        int64_t area = 0, moment = 0;\n        int k;");
+                for (j, (_, rs)) in sf.sets.iter().enumerate() {
+                    let lv = rs
+                        .iter()
+                        .map(|r| format!("s_{r}"))
+                        .reduce(|a, b| format!("fz_max({a}, {b})"))
+                        .unwrap_or_else(|| "0u".into());
+                    let _ = writeln!(body, "        const {uty} l{j} = {lv};");
+                }
+                let _ = writeln!(body, "        for (k = 0; k < {n}; k++) {{\n            {uty} v = 0;");
+                for (j, (t, _)) in sf.sets.iter().enumerate() {
+                    let set = if sf.product {
+                        format!("fz_mul(l{j}, ({uty})OUT_{o}_MU_{t}[k])")
+                    } else {
+                        format!("fz_min(l{j}, ({uty})OUT_{o}_MU_{t}[k])")
+                    };
+                    let agg = if matches!(sys.output_ops(o).aggregation, Aggregation::Max) {
+                        format!("v = fz_max(v, {set});")
+                    } else {
+                        format!("v += {set};")
+                    };
+                    let _ = writeln!(body, "            {agg}");
+                }
+                let _ = writeln!(
+                    body,
+                    "            area += (int64_t)v;\n            moment += (int64_t)v * OUT_{o}_U[k];\n        }}\n        fz_out->{oname} = fz_quot(moment, area, {}, ({io}){});\n    }}",
+                    fx.b as i32 - sf.u_bits as i32,
+                    qd
+                );
+            }
+            GenOut::Sugeno(of, rs) => {
+                let sg = of.sugeno.as_ref().expect("a Sugeno plan");
+                let n_in = sys.inputs.len();
+                let k0: Vec<String> = sg.k0.iter().map(|&x| il(x)).collect();
+                let _ = writeln!(
+                    tables,
+                    "/* Each term of `{oname}` (and the empty slot): constant part. */\nstatic const int64_t OUT_{o}_K0[{}] = {{{}}};",
+                    k0.len(),
+                    k0.join(", ")
+                );
+                if let Some(k) = &sg.k {
+                    let rows: Vec<String> = k
+                        .iter()
+                        .map(|r| format!("{{{}}}", r.iter().map(|&x| il(x)).collect::<Vec<_>>().join(", ")))
+                        .collect();
+                    let _ = writeln!(
+                        tables,
+                        "/* Input coefficients of each term of `{oname}`. */\nstatic const int64_t OUT_{o}_K[{}][{n_in}] = {{{}}};",
+                        k.len(),
+                        rows.join(", ")
+                    );
+                }
+                let _ = writeln!(body, "    {{\n        int64_t num = 0, den = 0, w;");
+                let concl: Vec<usize> = sys
+                    .rules
+                    .iter()
+                    .flat_map(|rule| rule.consequents.iter().filter(|c| c.output == o).map(|c| c.term))
+                    .collect();
+                for (r, t) in rs.iter().zip(&concl) {
+                    let z = if sg.k.is_some() {
+                        let terms: String = sys
+                            .inputs
+                            .iter()
+                            .enumerate()
+                            .map(|(i, v)| format!(" + OUT_{o}_K[{t}][{i}] * (int64_t){}", v.name))
+                            .collect();
+                        format!("fz_rshift(OUT_{o}_K0[{t}]{terms}, {})", sg.shift)
+                    } else {
+                        format!("OUT_{o}_K0[{t}]")
+                    };
+                    let _ = writeln!(body, "        w = (int64_t)s_{r};\n        num += w * {z};\n        den += w;");
+                }
+                if sg.average {
+                    let _ = writeln!(body, "        fz_out->{oname} = fz_wavg(num, den, {}, ({io}){qd});\n    }}", sg.g);
+                } else {
+                    let _ = writeln!(
+                        body,
+                        "        fz_out->{oname} = fz_wsum(num, den, {}LL, {}, ({io}){qd});\n    }}",
+                        sg.offset,
+                        fx.f as i32 + sg.g
+                    );
+                }
+            }
+        }
+    }
+    body.push_str("}\n");
+    let mut src = String::new();
+    let _ = writeln!(
+        src,
+        "/* {name}{sfx}.c: fuzzy system `{name}` in fixed point ({}), general strategy, generated by\n * `fz emit c`. Do not edit. Integer-only; see {name}{sfx}.h for the scaling and the error bound. */",
+        number.name()
+    );
+    let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
+    let _ = writeln!(src, "#define FZ_ONE {one}u");
+    let all = body.clone();
+    src.push_str(&super::fixed::helpers(&all, fx, io));
+    if all.contains("fz_pwl(") {
+        let _ = writeln!(
+            src,
+            "/* A piecewise-linear membership at q (scale 2^F): the segment by comparisons, then\n * (d R + O + 2^(s-1)) >> s, clamped to [0, 1]. */\nstatic uint64_t fz_pwl(int64_t q, const int64_t *t, const int64_t *r, const int64_t *o, int n, int s)\n{{\n    int k = 0;\n    int64_t v;\n    while (k + 1 < n && q >= t[k + 1]) {{\n        k++;\n    }}\n    v = (q - t[k]) * r[k] + o[k] + ((int64_t)1 << (s - 1));\n    if (v <= 0) {{\n        return 0u;\n    }}\n    v >>= s;\n    return v > (int64_t)FZ_ONE ? FZ_ONE : (uint64_t)v;\n}}\n"
+        );
+    }
+    if all.contains("fz_sq(") {
+        let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
+    }
+    if all.contains("fz_probor(") {
+        let _ = writeln!(
+            src,
+            "/* a + b - a b, rounded. */\nstatic {uty} fz_probor({uty} a, {uty} b) {{ return a + b - fz_mul(a, b); }}"
+        );
+    }
+    if all.contains("fz_quot(") {
+        let maxq = top - 1;
+        let minq = -top;
+        let _ = writeln!(
+            src,
+            "/* round(num * 2^sh / den) as an output integer (den > 0, else dflt), saturated: a long\n * division, so no product overflows. */\nstatic {io} fz_quot(int64_t num, int64_t den, int sh, {io} dflt)\n{{\n    int64_t a, q, r, f;\n    if (den <= 0) {{\n        return dflt;\n    }}\n    a = num < 0 ? -num : num;\n    if (sh >= 0) {{\n        q = a / den;\n        r = a % den;\n        f = ((r << sh) * 2 + den) / (2 * den);\n        q = (q << sh) + f;\n    }} else {{\n        const int64_t d = den << -sh;\n        q = (2 * a + d) / (2 * d);\n    }}\n    q = num < 0 ? -q : q;\n    return ({io})(q > {maxq}LL ? {maxq}LL : (q < {minq}LL ? {minq}LL : q));\n}}\n"
+        );
+    }
+    src.push_str(&tables);
+    src.push('\n');
+    src.push_str(&body);
+    Ok(src)
+}
