@@ -85,6 +85,55 @@ pub(crate) struct TermFixed {
     pub(crate) s: u32,
     /// Error in units of 1.
     pub(crate) e: f64,
+    /// A smooth term instead: its values at every `2^k`-th integer from `-2^B` (scale 2^F)
+    /// and `k`, interpolated linearly.
+    pub(crate) lut: Option<(Vec<u64>, u32)>,
+}
+
+/// Knots of a smooth input term's table (one more than this).
+const LUT_CELLS: u32 = 1024;
+
+/// The largest `|μ''|` of a smooth shape over the line, from its analytic form, where `μ`
+/// is continuously differentiable with a bounded second derivative (what linear
+/// interpolation's `h²/8 max|μ''|` needs).
+fn curvature(shape: &Shape) -> Option<f64> {
+    Some(match *shape {
+        Shape::Gaussian { sigma, .. } => 1.0 / (sigma * sigma),
+        // s(1 - s)(1 - 2s) peaks at 1 / (6 sqrt 3).
+        Shape::Sigmoid { slope, .. } => slope * slope / (6.0 * 3f64.sqrt()),
+        Shape::SShape { a, b } | Shape::ZShape { a, b } => 4.0 / ((b - a) * (b - a)),
+        Shape::PiShape { a, b, c, d } if b <= c => (4.0 / ((b - a) * (b - a))).max(4.0 / ((d - c) * (d - c))),
+        Shape::Gauss2 {
+            mean1,
+            sigma1,
+            mean2,
+            sigma2,
+        } if mean1 <= mean2 => (1.0 / (sigma1 * sigma1)).max(1.0 / (sigma2 * sigma2)),
+        _ => return None,
+    })
+}
+
+/// A smooth input term as a table with linear interpolation (see the module doc).
+fn term_lut(v: &Variable, term: usize, m2: f64, fx: Fx) -> TermFixed {
+    let u = v.universe;
+    let k = fx.b + 1 - LUT_CELLS.trailing_zeros();
+    let one = fx_one(fx);
+    let tab: Vec<u64> = (0..=LUT_CELLS)
+        .map(|j| {
+            let q = -(2f64.powi(fx.b as i32)) + f64::from(j) * 2f64.powi(k as i32);
+            let x = 0.5 * (u.lo + u.hi) + 0.5 * u.width() * q / 2f64.powi(fx.b as i32);
+            (crate::interpret::membership(&v.terms[term].shape, x).clamp(0.0, 1.0) * one).round() as u64
+        })
+        .collect();
+    let h = u.width() / f64::from(LUT_CELLS);
+    TermFixed {
+        t: vec![],
+        r: vec![],
+        o: vec![],
+        s: 0,
+        e: h * h / 8.0 * m2 + (1.0 + 1e-6) / one,
+        lut: Some((tab, k)),
+    }
 }
 
 /// The breakpoints `(x, μ)` of a continuous piecewise-linear shape over `[lo, hi]`, with
@@ -96,6 +145,9 @@ fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, Strin
         Shape::Ramp { start, end } if start < end => vec![(*start, 0.0), (*end, 1.0)],
         Shape::Ramp { start, end } => vec![(*end, 1.0), (*start, 0.0)],
         Shape::Points { points } => points.clone(),
+        Shape::Rectangle { .. } | Shape::Binary { .. } => {
+            return Err(format!("`{}` is discontinuous", shape.keyword()))
+        }
         other => return Err(format!("`{}` is not piecewise linear", other.keyword())),
     };
     // A vertical edge (two points at one x) is allowed at or beyond the universe's ends.
@@ -128,6 +180,9 @@ fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, Strin
 fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
     let t = &v.terms[term];
     let u = v.universe;
+    if let Some(m2) = curvature(&t.shape) {
+        return Ok(term_lut(v, term, m2, fx));
+    }
     let pts = breakpoints(&t.shape, u.lo, u.hi)
         .map_err(|why| format!("the input term `{} is {}`: {why}, which fixed point cannot evaluate yet", v.name, t.name))?;
     let top = 1i64 << fx.b;
@@ -178,6 +233,7 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
                 o: o.iter().map(|&x| x as i64).collect(),
                 s,
                 e,
+                lut: None,
             });
         }
         if s <= 8 {
@@ -383,10 +439,11 @@ fn out_plan(
         Implication::Product => true,
         _ => return refuse("only min and product implication have a fixed-point form"),
     };
-    let max = match ops.aggregation {
-        Aggregation::Max => true,
-        Aggregation::Sum => false,
-        _ => return refuse("only max and sum aggregation have a fixed-point form yet"),
+    let (max, probor) = match ops.aggregation {
+        Aggregation::Max => (true, false),
+        Aggregation::Sum => (false, false),
+        Aggregation::ProbSum if res.is_some() => (false, true),
+        _ => return refuse("only max and sum aggregation (and probor with `centroid(N)`) have a fixed-point form yet"),
     };
     let u = out.var.universe;
     let (n, grid) = match res {
@@ -425,7 +482,8 @@ fn out_plan(
         })
         .collect();
     let nsets = if max { 1.0 } else { sets.len() as f64 };
-    let agg_max = nsets * (1.0 + 4.0 * lsb);
+    // probor stays in [0, 1].
+    let agg_max = if probor { 1.0 } else { nsets } * (1.0 + 4.0 * lsb);
     // U: as many bits as keep N · agg_max · 2^F · 2^U below 2^62.
     let u_bits = (61 - fx.f as i32 - (n as f64 * agg_max).log2().ceil() as i32).min(fx.b as i32 + 8);
     if u_bits < 8 {
@@ -440,7 +498,9 @@ fn out_plan(
         .fold(0.0, f64::max)
         + 1e-15;
     let e_v = e_s + 0.5 * lsb + if product { 0.5 * lsb } else { 0.0 };
-    let e_agg = nsets * e_v;
+    // max keeps the error; sum adds it per set; probor too (1-Lipschitz in each argument on
+    // [0, 1]²), plus half a unit per rounded product.
+    let e_agg = nsets * e_v + if probor { 0.5 * lsb * nsets } else { 0.0 };
     let mut e_a = 2.0 * e_agg;
     let mut e_m = 2.0 * e_agg + 2.0 * agg_max * u_err;
     if res.is_none() {
@@ -531,6 +591,19 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     for ((i, t), tf) in &p.terms {
         let v = &sys.inputs[*i];
         let id = format!("IN_{i}_{t}");
+        if let Some((tab, k)) = &tf.lut {
+            let _ = writeln!(
+                tables,
+                "/* `{} is {}` at every 2^{k}-th integer from -2^{} (scale 2^F). */\nstatic const uint32_t {id}_TAB[{}] = {{{}}};",
+                v.name,
+                v.terms[*t].name,
+                fx.b,
+                tab.len(),
+                tab.iter().map(|x| format!("{x}u")).collect::<Vec<_>>().join(", ")
+            );
+            let _ = writeln!(body, "    const {uty} m_{i}_{t} = ({uty})fz_lut((int64_t){}, {id}_TAB, {k});", v.name);
+            continue;
+        }
         let list = |x: &[i64]| x.iter().map(|&y| il(y)).collect::<Vec<_>>().join(", ");
         let _ = writeln!(
             tables,
@@ -597,6 +670,8 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                     };
                     let agg = if matches!(sys.output_ops(o).aggregation, Aggregation::Max) {
                         format!("v = fz_max(v, {set});")
+                    } else if matches!(sys.output_ops(o).aggregation, Aggregation::ProbSum) {
+                        format!("v = fz_probor(v, {set});")
                     } else {
                         format!("v += {set};")
                     };
@@ -681,6 +756,12 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
             "/* A piecewise-linear membership at q (scale 2^F): the segment by comparisons, then\n * (d R + O + 2^(s-1)) >> s, clamped to [0, 1]. */\nstatic uint64_t fz_pwl(int64_t q, const int64_t *t, const int64_t *r, const int64_t *o, int n, int s)\n{{\n    int k = 0;\n    int64_t v;\n    while (k + 1 < n && q >= t[k + 1]) {{\n        k++;\n    }}\n    v = (q - t[k]) * r[k] + o[k] + ((int64_t)1 << (s - 1));\n    if (v <= 0) {{\n        return 0u;\n    }}\n    v >>= s;\n    return v > (int64_t)FZ_ONE ? FZ_ONE : (uint64_t)v;\n}}\n"
         );
     }
+    if all.contains("fz_lut(") {
+        let _ = writeln!(
+            src,
+            "/* A smooth membership at q (scale 2^F): its table's two neighbouring knots (every\n * 2^k-th integer), interpolated linearly, rounded. */\nstatic uint64_t fz_lut(int64_t q, const uint32_t *tab, int k)\n{{\n    const int64_t z = q + {top}LL;\n    const int64_t i = z >> k;\n    const int64_t d = z - (i << k);\n    return (uint64_t)(((int64_t)tab[i] * (((int64_t)1 << k) - d) + (int64_t)tab[i + 1] * d + ((int64_t)1 << (k - 1))) >> k);\n}}\n"
+        );
+    }
     if all.contains("fz_sq(") {
         let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
     }
@@ -702,4 +783,51 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     src.push('\n');
     src.push_str(&body);
     Ok(src)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::emit_c::emit_system;
+
+    fn system(src: &str) -> System {
+        let (model, _) = crate::load("t.fz", src).unwrap();
+        model.systems[0].clone()
+    }
+
+    #[test]
+    fn general_conditions_and_outputs_get_per_point_bounds() {
+        let sys = system(
+            "system s { input a in [0, 10] { lo = trapezoid(0, 0, 2, 6)\n hi = ramp(4, 10) }\n input b in [-1, 1] = triangles(n, p)\n output y in [0, 1] default 0.5 { l = triangle(0, 0.2, 0.5)\n h = points(0.4, 0, 0.9, 1) }\n output z in [0, 2] default 0 with defuzzifier = weighted_average { k = linear(0.1, 0.2, 0.3) c = constant(1) }\n and = product\n or = probor\n if a is lo or not b is p then y is l, z is c\n if a is very hi and b is p then y is h, z is k with 0.5 }",
+        );
+        for number in [Number::Q15, Number::Q31] {
+            let f = emit_system(&sys, number).unwrap();
+            assert!(f.source.contains("fz_probor(m_0_0, (FZ_ONE - m_1_1))"), "{}", f.source);
+            assert!(f.source.contains("fz_sq(m_0_1)"), "{}", f.source);
+            assert!(f.header.contains("E_NUM = "), "{}", f.header);
+            let b = super::bounds(&sys, number).unwrap();
+            for s in &b {
+                let Stated::PerPoint(p) = s else { panic!("{b:?}") };
+                assert!(p.at(p.e_den).is_none() && p.at(1.0).is_some_and(|x| x > 0.0 && x < 1e-2), "{p:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn what_is_not_covered_is_refused_by_name() {
+        let src = |cond: &str, defuzz: &str| {
+            format!(
+                "system s {{ input a in [0, 1] {{ lo = triangle(0, 0, 1) g = bell(0.2, 2, 0.5) r = rectangle(0.2, 0.6) }}\n output y in [0, 1] default 0 = triangles(l, h)\n defuzzifier = {defuzz}\n if {cond} then y is h }}"
+            )
+        };
+        for (cond, defuzz, why) in [
+            ("a is g", "centroid", "`bell` is not piecewise linear"),
+            ("a is r", "centroid", "`rectangle` is discontinuous"),
+            ("a is somewhat lo", "centroid", "the hedge `somewhat`"),
+            ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
+        ] {
+            let e = emit_system(&system(&src(cond, defuzz)), Number::Q15).unwrap_err().to_string();
+            assert!(e.contains(why), "{cond}, {defuzz}: {e}");
+        }
+    }
 }

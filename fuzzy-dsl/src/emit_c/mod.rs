@@ -699,9 +699,10 @@ mod tests {
             assert!(!f.source.contains("fz_h_somewhat"));
             assert!(f.source.contains("fz_pwl("));
         }
-        // Fixed point stays on the grid strategy only.
-        let e = emit_system(&sys, Number::Q15).unwrap_err();
-        assert!(e.to_string().contains("system `s` is not a grid"), "{e}");
+        // Fixed point: the general strategy in integers (the gaussian as a table).
+        let f = emit_system(&sys, Number::Q15).unwrap();
+        assert!(f.source.contains("fz_lut((int64_t)a, IN_0_0_TAB, 6)"), "{}", f.source);
+        assert!(f.header.contains("E_NUM = "), "{}", f.header);
     }
 
     #[test]
