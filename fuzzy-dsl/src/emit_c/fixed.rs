@@ -1,5 +1,10 @@
 //! Fixed-point C (`q15`, `q31`): integer-only code for MCUs without an FPU.
 //!
+//! This module is the grid strategy (and what both strategies share: the scaling, the
+//! types, the Sugeno tables, the stated bounds [`stated_bounds`] and [`mass_at`]); systems
+//! outside the grid go through the general one, `fixed_general.rs`, whose bounds hold per
+//! point ([`PerPoint`]).
+//!
 //! # Scaling
 //!
 //! Each variable with universe `[lo, hi]` is normalised to `[-1, 1]` around its middle
@@ -771,7 +776,14 @@ pub(crate) fn sugeno_fixed(
         }),
         bound,
     };
-    Ok((out, if average { Stated::PerPoint(per_point) } else { Stated::Global(Some(sum_bound)) }))
+    Ok((
+        out,
+        if average {
+            Stated::PerPoint(per_point)
+        } else {
+            Stated::Global(Some(sum_bound))
+        },
+    ))
 }
 
 /// Everything the fixed-point code needs, or why it cannot be had.

@@ -15,7 +15,17 @@
 //! `(d R_k + O_k + 2^(S-1)) >> S` (`d = q - T_k`, negative sums first set to 0), clamped to
 //! `[0, 2^F]`. Its error is `e_μ = 1/2 + (d_max / 2 + 1/2) / 2^S` units of `2^-F` (the
 //! shift's rounding, then `R`'s over the longest segment and `O`'s), `S` as large as keeps
-//! `d R + O` below `2^62`. Smooth shapes and discontinuous ones are refused by name.
+//! `d R + O` below `2^62`.
+//!
+//! A smooth term whose second derivative is bounded by its analytic form (`gaussian`:
+//! `1/σ²`; `sigmoid`: `a²/(6√3)`, the peak of `s(1-s)(1-2s)`; `s_shape`, `z_shape`:
+//! `4/(b-a)²`; `pi_shape` with `b <= c` and `gauss2` with `mean1 <= mean2`: the larger of
+//! its flanks'; each is continuously differentiable) becomes a table of `1025` values at
+//! every `2^k`-th integer (`k = B + 1 - 10`), rounded to `F` bits, interpolated linearly
+//! and rounded: error `h²/8 max|μ''|` (`h` the knots' spacing in the input's units) plus
+//! one unit. Other shapes (`bell`, `cosine`, `spike`, `concave`, `dsigmoid`, `psigmoid`,
+//! ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
+//! name.
 //!
 //! # Strengths
 //!
@@ -156,10 +166,7 @@ fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, Strin
         if let Some(&(px, py)) = out.last() {
             if x == px {
                 if y != py && x > lo && x < hi {
-                    return Err(format!(
-                        "`{}` has a vertical edge inside the universe",
-                        shape.keyword()
-                    ));
+                    return Err(format!("`{}` has a vertical edge inside the universe", shape.keyword()));
                 }
                 // Keep the value the shape takes on the universe's side.
                 if x <= lo {
@@ -183,8 +190,12 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
     if let Some(m2) = curvature(&t.shape) {
         return Ok(term_lut(v, term, m2, fx));
     }
-    let pts = breakpoints(&t.shape, u.lo, u.hi)
-        .map_err(|why| format!("the input term `{} is {}`: {why}, which fixed point cannot evaluate yet", v.name, t.name))?;
+    let pts = breakpoints(&t.shape, u.lo, u.hi).map_err(|why| {
+        format!(
+            "the input term `{} is {}`: {why}, which fixed point cannot evaluate yet",
+            v.name, t.name
+        )
+    })?;
     let top = 1i64 << fx.b;
     let xs: Vec<f64> = pts.iter().map(|p| norm(u, p.0, fx.b)).collect();
     // Segments: (start as real x, value there, slope per integer unit).
@@ -197,7 +208,11 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
     // Integer starts, clamped to the domain; a later segment with the same start wins.
     let mut kept: Vec<(i64, f64, f64, f64)> = Vec::new();
     for &(x, y, slope) in &segs {
-        let st = if x.is_finite() { (x.ceil() as i64).max(-top) } else { -top };
+        let st = if x.is_finite() {
+            (x.ceil() as i64).max(-top)
+        } else {
+            -top
+        };
         if st >= top {
             break;
         }
@@ -206,10 +221,10 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
         }
         kept.push((st, x, y, slope));
     }
-    let ends: Vec<i64> = (0..kept.len())
-        .map(|k| kept.get(k + 1).map_or(top, |n| n.0))
-        .collect();
-    let dmax = (0..kept.len()).map(|k| (ends[k] - kept[k].0) as f64).fold(0.0, f64::max);
+    let ends: Vec<i64> = (0..kept.len()).map(|k| kept.get(k + 1).map_or(top, |n| n.0)).collect();
+    let dmax = (0..kept.len())
+        .map(|k| (ends[k] - kept[k].0) as f64)
+        .fold(0.0, f64::max);
     let f = fx.f as i32;
     let mut s: u32 = if fx.b == 15 { 40 } else { 30 };
     loop {
@@ -218,7 +233,11 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
         let o: Vec<f64> = kept
             .iter()
             .map(|k| {
-                let at = if k.1.is_finite() { k.2 + k.3 * (k.0 as f64 - k.1) } else { k.2 };
+                let at = if k.1.is_finite() {
+                    k.2 + k.3 * (k.0 as f64 - k.1)
+                } else {
+                    k.2
+                };
                 (at * sc).round()
             })
             .collect();
@@ -237,7 +256,10 @@ fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
             });
         }
         if s <= 8 {
-            return Err(format!("the input term `{} is {}` is too steep for fixed point", v.name, t.name));
+            return Err(format!(
+                "the input term `{} is {}` is too steep for fixed point",
+                v.name, t.name
+            ));
         }
         s -= 1;
     }
@@ -276,7 +298,10 @@ fn condition(
             (format!("(FZ_ONE - {c})"), e)
         }
         Antecedent::Hedge(h, _) => {
-            return Err(format!("the hedge `{}` has no fixed-point form yet (only `very`, `not` and `any`)", format!("{h:?}").to_lowercase()))
+            return Err(format!(
+                "the hedge `{}` has no fixed-point form yet (only `very`, `not` and `any`)",
+                format!("{h:?}").to_lowercase()
+            ))
         }
         Antecedent::HedgeFunction(..) => return Err("an expression hedge has no fixed-point form".into()),
         Antecedent::Output { .. } => {
@@ -407,12 +432,22 @@ fn out_plan(
         .rules
         .iter()
         .enumerate()
-        .flat_map(|(r, rule)| rule.consequents.iter().filter(|c| c.output == o).map(move |c| (r, c.term)))
+        .flat_map(|(r, rule)| {
+            rule.consequents
+                .iter()
+                .filter(|c| c.output == o)
+                .map(move |c| (r, c.term))
+        })
         .collect();
     let e_s = concl.iter().map(|&(r, _)| rules[r].e).fold(0.0, f64::max);
     if ops.defuzzifier.is_sugeno() {
         let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
-        let OutPlan::Sugeno { consts, coeffs, average } = plan else {
+        let OutPlan::Sugeno {
+            consts,
+            coeffs,
+            average,
+        } = plan
+        else {
             return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
         };
         let mut used: Vec<usize> = concl.iter().map(|c| c.1).collect();
@@ -490,7 +525,10 @@ fn out_plan(
         return refuse("too many samples and sets for 64-bit sums");
     }
     let u_bits = u_bits as u32;
-    let ui: Vec<i64> = us.iter().map(|&x| (x * 2f64.powi(u_bits as i32)).round() as i64).collect();
+    let ui: Vec<i64> = us
+        .iter()
+        .map(|&x| (x * 2f64.powi(u_bits as i32)).round() as i64)
+        .collect();
     let u_err = us
         .iter()
         .zip(&ui)
@@ -601,7 +639,11 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                 tab.len(),
                 tab.iter().map(|x| format!("{x}u")).collect::<Vec<_>>().join(", ")
             );
-            let _ = writeln!(body, "    const {uty} m_{i}_{t} = ({uty})fz_lut((int64_t){}, {id}_TAB, {k});", v.name);
+            let _ = writeln!(
+                body,
+                "    const {uty} m_{i}_{t} = ({uty})fz_lut((int64_t){}, {id}_TAB, {k});",
+                v.name
+            );
             continue;
         }
         let list = |x: &[i64]| x.iter().map(|&y| il(y)).collect::<Vec<_>>().join(", ");
@@ -724,10 +766,17 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                     } else {
                         format!("OUT_{o}_K0[{t}]")
                     };
-                    let _ = writeln!(body, "        w = (int64_t)s_{r};\n        num += w * {z};\n        den += w;");
+                    let _ = writeln!(
+                        body,
+                        "        w = (int64_t)s_{r};\n        num += w * {z};\n        den += w;"
+                    );
                 }
                 if sg.average {
-                    let _ = writeln!(body, "        fz_out->{oname} = fz_wavg(num, den, {}, ({io}){qd});\n    }}", sg.g);
+                    let _ = writeln!(
+                        body,
+                        "        fz_out->{oname} = fz_wavg(num, den, {}, ({io}){qd});\n    }}",
+                        sg.g
+                    );
                 } else {
                     let _ = writeln!(
                         body,
@@ -749,7 +798,13 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
     let _ = writeln!(src, "#define FZ_ONE {one}u");
     let all = body.clone();
-    src.push_str(&super::fixed::helpers(&all, fx, io));
+    // `fz_sq` and `fz_probor` are written with `fz_mul`.
+    let needs = if all.contains("fz_sq(") || all.contains("fz_probor(") {
+        format!("{all} fz_mul(")
+    } else {
+        all.clone()
+    };
+    src.push_str(&super::fixed::helpers(&needs, fx, io));
     if all.contains("fz_pwl(") {
         let _ = writeln!(
             src,
@@ -808,7 +863,10 @@ mod tests {
             let b = super::bounds(&sys, number).unwrap();
             for s in &b {
                 let Stated::PerPoint(p) = s else { panic!("{b:?}") };
-                assert!(p.at(p.e_den).is_none() && p.at(1.0).is_some_and(|x| x > 0.0 && x < 1e-2), "{p:?}");
+                assert!(
+                    p.at(p.e_den).is_none() && p.at(1.0).is_some_and(|x| x > 0.0 && x < 1e-2),
+                    "{p:?}"
+                );
             }
         }
     }
@@ -826,7 +884,9 @@ mod tests {
             ("a is somewhat lo", "centroid", "the hedge `somewhat`"),
             ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
         ] {
-            let e = emit_system(&system(&src(cond, defuzz)), Number::Q15).unwrap_err().to_string();
+            let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(why), "{cond}, {defuzz}: {e}");
         }
     }

@@ -6,6 +6,10 @@
 //! computed in closed form by straight-line code. No allocation, no library calls (no
 //! `libm`: the grid path needs none), `const` tables only.
 //!
+//! In `q15`/`q31`, a system outside the grid goes through the general fixed-point strategy
+//! (`fixed_general.rs`: memberships by segments or interpolated tables, the conditions as
+//! written, the centroid on samples, Sugeno sums), with its error bound stated per point.
+//!
 //! Every other system goes, in `f64` and `f32`, through the general strategy (`general.rs`):
 //! straight-line memberships and rule strengths, then a C port of the kernel's algorithms
 //! written once (`runtime.c`), of which each source file gets the functions it calls;
