@@ -6,6 +6,10 @@
 //! computed in closed form by straight-line code. No allocation, no library calls (no
 //! `libm`: the grid path needs none), `const` tables only.
 //!
+//! In `q15`/`q31`, a system outside the grid goes through the general fixed-point strategy
+//! (`fixed_general.rs`: memberships by segments or interpolated tables, the conditions as
+//! written, the centroid on samples, Sugeno sums), with its error bound stated per point.
+//!
 //! Every other system goes, in `f64` and `f32`, through the general strategy (`general.rs`):
 //! straight-line memberships and rule strengths, then a C port of the kernel's algorithms
 //! written once (`runtime.c`), of which each source file gets the functions it calls;
@@ -60,6 +64,7 @@
 //!   caller's conversion from physical units saturates (see [`fixed`]).
 
 pub mod fixed;
+mod fixed_general;
 mod float;
 mod general;
 
@@ -236,8 +241,12 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
             };
             (source, plans, false)
         }
-        // Outside the grid strategy: the general one (floating point only).
+        // Outside the grid strategy: the general one.
         Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
+        Err(e) if general_fixed(&e) => {
+            let source = fixed_general::source(sys, number).map_err(|why| refusal(sys, number, why))?;
+            (source, vec![], true)
+        }
         Err(e) => return Err(e),
     };
     let header = header(sys, number, &plans, general);
@@ -247,6 +256,16 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         source_name: format!("{base}.c"),
         source,
     })
+}
+
+/// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
+/// to try: not a grid, or an output without a closed form on it.
+pub(crate) fn general_fixed(e: &EmitCError) -> bool {
+    match e {
+        EmitCError::NotGrid { .. } => true,
+        EmitCError::Output { why, .. } => why.starts_with("only "),
+        _ => false,
+    }
 }
 
 /// The grid of `sys` and the plan of each output.
@@ -417,7 +436,7 @@ pub(crate) enum Piece {
 }
 
 /// The plan of one output: the same closed forms as the Rust grid generator.
-fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
+pub(crate) fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
     let err = |why: &str| EmitCError::Output {
         system: sys.name.clone(),
         output: out.var.name.clone(),
@@ -603,7 +622,12 @@ fn header(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> Str
                 " No allocation, no library calls.\n"
             });
         }
-        Number::Q15 | Number::Q31 => h.push_str(&fixed::header_doc(sys, number, plans)),
+        Number::Q15 | Number::Q31 => {
+            h.push_str(&fixed::header_doc(sys, number, plans, general));
+            if general {
+                h.push_str(&fixed_general::header_doc(sys, number));
+            }
+        }
     }
     h.push_str(" */\n");
     let _ = writeln!(h, "#ifndef {guard}\n#define {guard}\n");
@@ -681,9 +705,10 @@ mod tests {
             assert!(!f.source.contains("fz_h_somewhat"));
             assert!(f.source.contains("fz_pwl("));
         }
-        // Fixed point stays on the grid strategy only.
-        let e = emit_system(&sys, Number::Q15).unwrap_err();
-        assert!(e.to_string().contains("system `s` is not a grid"), "{e}");
+        // Fixed point: the general strategy in integers (the gaussian as a table).
+        let f = emit_system(&sys, Number::Q15).unwrap();
+        assert!(f.source.contains("fz_lut((int64_t)a, IN_0_0_TAB, 6)"), "{}", f.source);
+        assert!(f.header.contains("E_NUM = "), "{}", f.header);
     }
 
     #[test]
