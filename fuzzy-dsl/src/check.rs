@@ -302,6 +302,7 @@ impl Checker<'_> {
         self.block_implications(decl, &implied, &mut output_ops);
         self.conflicts(&rules, &inputs, &outputs);
         self.cycles(&rules, &outputs);
+        self.own_gated_reads(&blocks, &rules, &outputs);
         if self.error_count() > errors_before {
             return None;
         }
@@ -1776,7 +1777,9 @@ impl Checker<'_> {
                     "a rule concludes at most one term per output",
                 );
             }
-            let Some(hedges) = self.hedges(&c.hedges) else { continue };
+            let Some(hedges) = self.condition_hedges(&c.hedges) else {
+                continue;
+            };
             let Some(hedges) = Hedges::of(&hedges) else {
                 let first = c.hedges[0].span;
                 let last = c.hedges[c.hedges.len() - 1].span;
@@ -1846,7 +1849,7 @@ impl Checker<'_> {
                 let ti = self.resolve_term(&term.name, term.span, v, "output")?;
                 let mut a = Antecedent::Output { output: oi, term: ti };
                 for h in self.condition_hedges(hedges)?.into_iter().rev() {
-                    a = h.over(a);
+                    a = hedge_over(h, a);
                 }
                 Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
@@ -1871,7 +1874,7 @@ impl Checker<'_> {
                     None => Antecedent::Any { input: vi },
                 };
                 for h in hedges?.into_iter().rev() {
-                    a = h.over(a);
+                    a = hedge_over(h, a);
                 }
                 Some(if *negated { Antecedent::Not(Box::new(a)) } else { a })
             }
@@ -1888,16 +1891,16 @@ impl Checker<'_> {
         }
     }
 
-    /// The hedges of a condition named by `words`: the built-in ones and the system's
-    /// expression hedges (reported when one is neither).
-    fn condition_hedges(&mut self, words: &[Ident]) -> Option<Vec<AnyHedge>> {
+    /// The hedges of a condition or a conclusion named by `words`: the built-in ones and
+    /// the system's expression hedges (reported, located, when one is neither).
+    fn condition_hedges(&mut self, words: &[Ident]) -> Option<Vec<HedgeOp>> {
         let mut out = Vec::with_capacity(words.len());
         let mut ok = true;
         for w in words {
             if let Some(h) = crate::norms::hedge_named(&w.name) {
-                out.push(AnyHedge::Named(h));
+                out.push(HedgeOp::Named(h));
             } else if let Some(i) = self.hedge_formulas.iter().position(|f| f.name == w.name) {
-                out.push(AnyHedge::Function(i));
+                out.push(HedgeOp::Function(i));
             } else if self.failed_hedges.contains(&w.name) {
                 // Its definition was reported.
                 ok = false;
@@ -1925,28 +1928,44 @@ impl Checker<'_> {
         ok.then_some(out)
     }
 
-    /// The hedges named by `words` (reported when one is not a hedge).
-    fn hedges(&mut self, words: &[Ident]) -> Option<Vec<Hedge>> {
-        let mut out = Vec::with_capacity(words.len());
-        let mut ok = true;
-        for w in words {
-            match crate::norms::hedge_named(&w.name) {
-                Some(h) => out.push(h),
-                None => {
-                    ok = false;
-                    let hint = if w.name == "any" {
-                        "`any` takes the place of the term (`x is any`, `x is not any`)".to_string()
-                    } else {
-                        format!(
-                            "the hedges are {} (and `any` in place of the term)",
-                            crate::norms::hedge_list()
-                        )
-                    };
-                    self.error(format!("unknown hedge `{}`", w.name), w.span, "not a hedge", hint);
-                }
+    /// A rule may not read a term its own block concludes when the block has an activation
+    /// method other than `general`: what fuzzylite reads then is how the method interleaves
+    /// choosing the rules and concluding them (pyfuzzylite 8 and C++ fuzzylite:
+    /// `Highest`, `Lowest` and `Proportional` compute every strength before concluding any,
+    /// so the reader sees none of its block's conclusions; `First` and `Threshold` conclude
+    /// as they go, so it sees the chosen rules above it; `Last` the chosen rules below it),
+    /// not a meaning the language gives. Reported at the rule.
+    fn own_gated_reads(&mut self, blocks: &[RuleBlock], rules: &[Rule], outputs: &[VarInfo]) {
+        for b in blocks
+            .iter()
+            .filter(|b| b.enabled && b.activation != Activation::General)
+        {
+            let concluded: Vec<(usize, usize)> = rules
+                .get(b.rules.clone())
+                .into_iter()
+                .flatten()
+                .flat_map(|r| r.consequents.iter().map(|c| (c.output, c.term)))
+                .collect();
+            for r in rules.get(b.rules.clone()).into_iter().flatten() {
+                let Some((o, t)) = r.antecedent.output_reads().into_iter().find(|k| concluded.contains(k)) else {
+                    continue;
+                };
+                let (name, term) = outputs.get(o).map_or(("?", "?"), |v| {
+                    (v.var.name.as_str(), v.var.terms.get(t).map_or("?", |t| t.name.as_str()))
+                });
+                let block = if b.name.is_empty() {
+                    "the system's rules"
+                } else {
+                    b.name.as_str()
+                };
+                self.error(
+                    format!("the rule reads `{name} is {term}`, which its own block `{block}` concludes under an activation method"),
+                    r.span,
+                    "reads its own block's conclusion",
+                    "fuzzylite's answer depends on how the method interleaves choosing and concluding (highest, lowest, proportional: none of the block's conclusions; first, threshold: the chosen rules above; last: those below); move the rule to a block of its own after this one",
+                );
             }
         }
-        ok.then_some(out)
     }
 
     /// Two rules with the same condition must not conclude different terms for the same
@@ -2095,22 +2114,13 @@ impl Checker<'_> {
     }
 }
 
-/// A hedge of a condition: a built-in one or an expression hedge (its index in
-/// [`System::hedges`]).
-#[derive(Clone, Copy)]
-enum AnyHedge {
-    Named(Hedge),
-    Function(usize),
-}
-
-impl AnyHedge {
-    /// `a` under this hedge.
-    fn over(self, a: Antecedent) -> Antecedent {
-        match self {
-            AnyHedge::Named(Hedge::Not) => Antecedent::Not(Box::new(a)),
-            AnyHedge::Named(h) => Antecedent::Hedge(h, Box::new(a)),
-            AnyHedge::Function(i) => Antecedent::HedgeFunction(i, Box::new(a)),
-        }
+/// `a` under the hedge `h` (a condition's hedge: `not`, a built-in one or an expression
+/// hedge).
+fn hedge_over(h: HedgeOp, a: Antecedent) -> Antecedent {
+    match h {
+        HedgeOp::Named(Hedge::Not) => Antecedent::Not(Box::new(a)),
+        HedgeOp::Named(h) => Antecedent::Hedge(h, Box::new(a)),
+        HedgeOp::Function(i) => Antecedent::HedgeFunction(i, Box::new(a)),
     }
 }
 

@@ -423,7 +423,7 @@ pub struct Evaluator<'s> {
     order: Vec<usize>,
     /// Every `(output, term)` some rule reads: the output's aggregation and the rules
     /// concluding the term, whose strengths make its activation degree.
-    reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<usize>)>,
+    reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<(usize, Hedges)>)>,
     /// Per rule: the indices into `reads` its antecedent reads.
     rule_reads: Vec<Vec<usize>>,
     /// The activation degree of each of `reads`, computed before the first rule reading it.
@@ -560,12 +560,12 @@ impl<'s> Evaluator<'s> {
             };
             compiled.push((how, rule.weight));
         }
-        let reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<usize>)> = read_keys
+        let reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<(usize, Hedges)>)> = read_keys
             .iter()
             .map(|&(o, t)| {
                 (
                     system.snorm_op(system.output_ops(o).aggregation),
-                    system.concluding(o, t),
+                    system.conclusions_of(o, t),
                 )
             })
             .collect();
@@ -785,9 +785,10 @@ impl<'s> Evaluator<'s> {
         for &r in &self.order {
             for &k in &self.rule_reads[r] {
                 let (agg, rules) = &self.reads[k];
-                self.deg[k] = rules
-                    .iter()
-                    .fold(0.0, |acc, &q| fuzzy_kernel::accumulate(*agg, acc, self.strengths[q]));
+                self.deg[k] = rules.iter().fold(0.0, |acc, (q, h)| {
+                    let w = hedged(self.strengths[*q], self.on[*q], h, &sys.hedges);
+                    fuzzy_kernel::accumulate(*agg, acc, w)
+                });
             }
             let (how, weight) = self.compiled[r];
             let (and, or) = self.norms[r];
@@ -826,7 +827,7 @@ impl<'s> Evaluator<'s> {
             let act = &mut self.act[..n_terms];
             act.iter_mut().for_each(|a| *a = 0.0);
             for &(r, t, ref h) in list {
-                let w = hedged(self.strengths[r], self.on[r], h);
+                let w = hedged(self.strengths[r], self.on[r], h, &self.system.hedges);
                 if w > act[t] {
                     act[t] = w;
                 }
@@ -838,7 +839,7 @@ impl<'s> Evaluator<'s> {
             }
         } else {
             for &(r, term, ref h) in list {
-                let strength = hedged(self.strengths[r], self.on[r], h);
+                let strength = hedged(self.strengths[r], self.on[r], h, &self.system.hedges);
                 if strength > 0.0 {
                     self.sets.push(ImpliedSet { term, strength });
                 }
@@ -894,7 +895,7 @@ impl<'s> Evaluator<'s> {
         let terms = &self.system.outputs[o].var.terms;
         let (mut sw, mut swz) = (0.0, 0.0);
         for &(r, t, ref h) in &self.by_output[o] {
-            let w = hedged(self.strengths[r], self.on[r], h);
+            let w = hedged(self.strengths[r], self.on[r], h, &self.system.hedges);
             if !positive(w) {
                 continue;
             }
@@ -923,7 +924,7 @@ impl<'s> Evaluator<'s> {
         degree.fill(0.0);
         self.sets.clear();
         for &(r, t, ref h) in &self.by_output[o] {
-            let w = hedged(self.strengths[r], self.on[r], h);
+            let w = hedged(self.strengths[r], self.on[r], h, &self.system.hedges);
             if !positive(w) {
                 continue;
             }
@@ -1197,11 +1198,11 @@ pub(crate) fn settle(out: &Output, value: Option<f64>, previous: f64) -> f64 {
 /// A rule's strength `w` under a consequent's hedges (unchanged without); 0 for a rule the
 /// activation method did not choose (`on` false), whatever its hedges.
 #[inline]
-fn hedged(w: f64, on: bool, hedges: &Hedges) -> f64 {
+fn hedged(w: f64, on: bool, hedges: &Hedges, functions: &[NormFormula]) -> f64 {
     if hedges.is_empty() {
         w
     } else if on {
-        hedges.apply(w)
+        hedges.apply(w, functions)
     } else {
         0.0
     }

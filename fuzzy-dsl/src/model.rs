@@ -236,6 +236,20 @@ impl System {
             .map(|f| format!("the expression hedge `{}` (`function(\"{}\")`; {why})", f.name, f.text))
     }
 
+    /// The first conclusion with an expression hedge (`then y is barely HIGH`) as a refusal
+    /// names it: ``the expression hedge `barely` in the conclusion of `if ... then ...` ``,
+    /// `why` appended in parentheses; `None` when every conclusion's hedges are built in.
+    pub fn conclusion_hedge_refusal(&self, why: &str) -> Option<String> {
+        self.rules.iter().find_map(|r| {
+            let i = r.consequents.iter().find_map(|c| c.hedges.first_function())?;
+            let name = self.hedges.get(i).map_or("?", |f| f.name.as_str());
+            Some(format!(
+                "the expression hedge `{name}` in the conclusion of `{}` ({why})",
+                crate::show::rule_text(self, r)
+            ))
+        })
+    }
+
     /// Whether some operator of the system (its own, an output's or a block's) is a formula,
     /// or some rule applies an expression hedge: what the exporters and the emitters that
     /// cannot say them refuse.
@@ -321,7 +335,7 @@ impl System {
                 let w = strengths.get(r).copied().unwrap_or(0.0);
                 let w = match (c.hedges.is_empty(), on.get(r).copied().unwrap_or(true)) {
                     (true, _) => w,
-                    (false, true) => c.hedges.apply(w),
+                    (false, true) => c.hedges.apply(w, &self.hedges),
                     (false, false) => 0.0,
                 };
                 match out.iter_mut().find(|(t, _)| *t == c.term) {
@@ -448,6 +462,20 @@ impl System {
                     .any(|c| c.output == output && c.term == term)
             })
             .collect()
+    }
+
+    /// The conclusions `output is [hedges] term`, as `(rule, hedges)` in source order: what
+    /// a rule reading the term folds. fuzzylite's degree of a term is that of its activated
+    /// terms, which carry the conclusion's hedges (`Consequent.modify`), so the read
+    /// includes them, and a rule the activation method did not choose adds nothing.
+    pub fn conclusions_of(&self, output: usize, term: usize) -> Vec<(usize, Hedges)> {
+        let mut out = Vec::new();
+        for (r, rule) in self.rules.iter().enumerate() {
+            for c in rule.consequents.iter().filter(|c| c.output == output && c.term == term) {
+                out.push((r, c.hedges));
+            }
+        }
+        out
     }
 
     /// Whether the system has named rule blocks ([`System::blocks`] not empty). The
@@ -1149,10 +1177,33 @@ impl Consequent {
 
 pub use fuzzy_kernel::Hedge;
 
+/// One hedge of a conclusion: a built-in one, or an expression hedge (fuzzylite's
+/// `HedgeFunction`, its index in [`System::hedges`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum HedgeOp {
+    /// `very`, `somewhat`, `not`, ...
+    Named(Hedge),
+    /// `hedge barely = function("x ^ 1.3")`: the index of its formula.
+    Function(usize),
+}
+
+impl HedgeOp {
+    /// `x` under this hedge; an expression hedge is looked up in `functions` (the
+    /// system's [`System::hedges`]; `x` unchanged for an index past its end, which the
+    /// checker never builds).
+    #[inline]
+    pub fn apply(self, x: f64, functions: &[NormFormula]) -> f64 {
+        match self {
+            HedgeOp::Named(h) => h.apply(x),
+            HedgeOp::Function(i) => functions.get(i).map_or(x, |f| f.hedge(x)),
+        }
+    }
+}
+
 /// At most [`Hedges::MAX`] hedges, as written left to right (outermost first).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct Hedges {
-    list: [Hedge; Hedges::MAX],
+    list: [HedgeOp; Hedges::MAX],
     len: u8,
 }
 
@@ -1161,13 +1212,13 @@ impl Hedges {
     pub const MAX: usize = 4;
     /// No hedges.
     pub const NONE: Hedges = Hedges {
-        list: [Hedge::Not; Hedges::MAX],
+        list: [HedgeOp::Named(Hedge::Not); Hedges::MAX],
         len: 0,
     };
 
     /// The hedges of `list` (as written, outermost first); `None` when there are more than
     /// [`Hedges::MAX`].
-    pub fn of(list: &[Hedge]) -> Option<Hedges> {
+    pub fn of(list: &[HedgeOp]) -> Option<Hedges> {
         let mut h = Hedges::NONE;
         if list.len() > Hedges::MAX {
             return None;
@@ -1177,9 +1228,36 @@ impl Hedges {
         Some(h)
     }
 
+    /// The built-in hedges `list` (as written, outermost first); `None` when there are more
+    /// than [`Hedges::MAX`].
+    pub fn named(list: &[Hedge]) -> Option<Hedges> {
+        let ops: Vec<HedgeOp> = list.iter().map(|&h| HedgeOp::Named(h)).collect();
+        Hedges::of(&ops)
+    }
+
     /// The hedges as written, outermost first.
-    pub fn as_slice(&self) -> &[Hedge] {
+    pub fn as_slice(&self) -> &[HedgeOp] {
         &self.list[..usize::from(self.len)]
+    }
+
+    /// The hedges as written when every one is built in; `None` when one is an expression
+    /// hedge (what the formats without formulas cannot write).
+    pub fn builtin(&self) -> Option<Vec<Hedge>> {
+        self.as_slice()
+            .iter()
+            .map(|h| match h {
+                HedgeOp::Named(h) => Some(*h),
+                HedgeOp::Function(_) => None,
+            })
+            .collect()
+    }
+
+    /// The first expression hedge, if any (its index in [`System::hedges`]).
+    pub fn first_function(&self) -> Option<usize> {
+        self.as_slice().iter().find_map(|h| match h {
+            HedgeOp::Function(i) => Some(*i),
+            HedgeOp::Named(_) => None,
+        })
     }
 
     /// Whether there are none.
@@ -1187,9 +1265,10 @@ impl Hedges {
         self.len == 0
     }
 
-    /// `x` hedged: the last written hedge first, as fuzzylite applies them.
-    pub fn apply(&self, x: f64) -> f64 {
-        self.as_slice().iter().rev().fold(x, |v, h| h.apply(v))
+    /// `x` hedged: the last written hedge first, as fuzzylite's `Consequent.modify` applies
+    /// them; `functions` are the system's expression hedges ([`System::hedges`]).
+    pub fn apply(&self, x: f64, functions: &[NormFormula]) -> f64 {
+        self.as_slice().iter().rev().fold(x, |v, h| h.apply(v, functions))
     }
 }
 

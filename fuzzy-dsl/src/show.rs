@@ -54,7 +54,22 @@ pub fn hedged_text(var: &Variable, term: Option<usize>, hedges: &[Hedge]) -> Str
 /// A conclusion as text: `u is very PB`.
 pub fn consequent_text(sys: &System, c: &Consequent) -> String {
     let o = &sys.outputs[c.output].var;
-    hedged_text(o, Some(c.term), c.hedges.as_slice())
+    let words: String = c
+        .hedges
+        .as_slice()
+        .iter()
+        .map(|h| format!("{} ", hedge_op_name(sys, *h)))
+        .collect();
+    format!("{} is {words}{}", o.name, o.terms[c.term].name)
+}
+
+/// The name of a conclusion's hedge: `very`, or an expression hedge's (`barely`; `?` for
+/// an index the system does not have).
+pub fn hedge_op_name(sys: &System, h: HedgeOp) -> &str {
+    match h {
+        HedgeOp::Named(h) => crate::norms::hedge_name(h),
+        HedgeOp::Function(i) => sys.hedges.get(i).map_or("?", |f| f.name.as_str()),
+    }
 }
 
 /// `(output, term, hedges)` of a read of an output under hedges other than only `not`s

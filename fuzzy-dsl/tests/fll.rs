@@ -668,6 +668,28 @@ fn chained_reads_follow_the_activation_methods_as_in_pyfuzzylite() {
     assert!((w[r] - 0.5).abs() < 1e-12, "{w:?}");
 }
 
+/// A rule reading a term that hedged conclusions make reads the hedged strengths, as
+/// fuzzylite reads its activated terms (`tests/data/fuzzylite/hedged_chain.fll`, our own:
+/// `very`, `somewhat`, `not` and `extremely` conclusions in a `Proportional` and a `Highest
+/// 1` block, `seldom` in a `General` one, read by a later block); reference values from
+/// pyfuzzylite 8.0.6, 281 points. At `speed = 60, gap = 5` `braking`'s Highest 1 chooses
+/// `if speed is fast and gap is close then force is hard`, so its `not firm` rule adds
+/// nothing to `force is firm`, where `not` of its strength would be 0.8.
+#[test]
+fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
+    let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/hedged_chain.fll")).unwrap();
+    let m = fll(&text);
+    let s = &m.systems[0];
+    assert!(s.reads_outputs());
+    assert!(s
+        .rules
+        .iter()
+        .any(|r| r.consequents.iter().any(|c| !c.hedges.is_empty())));
+    assert_matches_pyfuzzylite("hedged_chain", 281, 1e-9);
+    let back = fll(&export(&m, Format::Fll).unwrap());
+    same_outputs(s, &back.systems[0], 300);
+}
+
 /// Rule blocks with operators of their own (`tests/data/fuzzylite/rule_blocks.fll`, our own
 /// engine): conjunction, disjunction, implication and activation per block (`General`,
 /// `Highest 2`, `Proportional`), two blocks concluding one output, a later block reading an
@@ -1005,6 +1027,32 @@ fn expression_norms_and_hedges_match_pyfuzzylite() {
         e.contains("the expression norm `function(\"a * b / (a + b - a * b + 0.000001)\")`"),
         "{e}"
     );
+}
+
+/// Expression hedges in conclusions (`then u is barely down`, fuzzylite's `HedgeFunction`
+/// on a consequent: applied to the rule's strength, the last written first), chained with
+/// built-in ones and `not`, on Mamdani outputs and a Sugeno one
+/// (`tests/data/fuzzylite/conclusion_hedges.fz`), agree with pyfuzzylite 8.0.6 on the same
+/// engine built by hand (`tools/fuzzylite_conclusion_hedges_reference.py`, which writes the
+/// rules fuzzylite's way, each conclusion's hedges on top of the previous one's) within
+/// 1e-12 of the range on 281 points; the rule under `not half` also shows fuzzylite's
+/// `General` activation hedging a rule that does not fire (`not` of 0 is 1).
+#[test]
+fn conclusion_expression_hedges_match_pyfuzzylite() {
+    let dir = crate_dir().join("tests/data/fuzzylite");
+    let m = fz(&std::fs::read_to_string(dir.join("conclusion_hedges.fz")).unwrap());
+    let s = &m.systems[0];
+    assert!(
+        s.rules
+            .iter()
+            .any(|r| r.consequents.iter().any(|c| c.hedges.first_function().is_some())),
+        "the fixture has expression hedges in conclusions"
+    );
+    let csv = std::fs::read_to_string(dir.join("conclusion_hedges.expected.csv")).unwrap();
+    let worst = matches_csv(s, &csv, 281, 1e-12);
+    eprintln!("conclusion_hedges: worst difference {worst:.1e} of the range");
+    let e = export(&m, Format::Fll).unwrap_err().to_string();
+    assert!(e.contains("the expression hedge `barely`"), "{e}");
 }
 
 /// Evaluate `sys` at every row of a pyfuzzylite CSV (the inputs, then every output) in row

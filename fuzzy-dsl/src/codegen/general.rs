@@ -51,6 +51,7 @@ fn chained_strengths(
     let ws: Vec<Ident> = (0..sys.rules.len()).map(|r| format_ident!("__w{}", r)).collect();
     let mut ons: Vec<TokenStream> = vec![quote!(true); sys.rules.len()];
     let points = sys.activation_points();
+    let gated: BTreeSet<usize> = points.iter().flat_map(|p| p.1.clone()).collect();
     let mut body = TokenStream::new();
     let mut done = BTreeSet::new();
     for r in sys.rule_order() {
@@ -60,8 +61,19 @@ fn chained_strengths(
             }
             let agg = snorm_code(sys.output_ops(o).aggregation, quote!(kernel::SNorm));
             let mut acc = quote!(#zero);
-            for q in sys.concluding(o, t) {
+            // The conclusion's hedges, and 0 for a rule its method did not choose, as the
+            // interpreter's degree read (`System::conclusions_of`).
+            for (q, h) in sys.conclusions_of(o, t) {
                 let w = &ws[q];
+                let w = if h.is_empty() {
+                    quote!(#w)
+                } else if !gated.contains(&q) {
+                    hedge_chain(&h, quote!(#w))
+                } else {
+                    let on = &ons[q];
+                    let hw = hedge_chain(&h, quote!(#w));
+                    quote!((if #on { #hw } else { #zero }))
+                };
                 acc = quote!(kernel::accumulate(#agg, #acc, #w));
             }
             let d = degree_ident(o, t);
@@ -218,16 +230,24 @@ fn hedge(h: Hedge, x: TokenStream) -> TokenStream {
 /// other than `general`), 0 when the method did not choose the rule, as the interpreter.
 pub(crate) fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> TokenStream {
     let rl = usize_lit(r);
-    let h = hedges
-        .as_slice()
-        .iter()
-        .rev()
-        .fold(quote!(f.w[#rl]), |x, &h| hedge(h, x));
+    let h = hedge_chain(hedges, quote!(f.w[#rl]));
     if gated && !hedges.is_empty() {
         quote!((if f.on[#rl] { #h } else { 0.0 }))
     } else {
         h
     }
+}
+
+/// `x` under a conclusion's hedges, the last written first ([`Hedges::apply`]): a built-in
+/// hedge through the kernel, an expression hedge through its `__hedge_<i>`.
+fn hedge_chain(hedges: &Hedges, x: TokenStream) -> TokenStream {
+    hedges.as_slice().iter().rev().fold(x, |x, &h| match h {
+        HedgeOp::Named(h) => hedge(h, x),
+        HedgeOp::Function(i) => {
+            let f = format_ident!("__hedge_{}", i);
+            quote!(#f(#x))
+        }
+    })
 }
 
 /// `norm(norm(a, b), c)...` folded left from the first part, as the kernel's `fold` (and

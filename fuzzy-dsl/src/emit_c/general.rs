@@ -477,11 +477,16 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
 /// `f->w[r]` under the consequent's hedges (the last written first), 0 when a gated
 /// activation method did not choose the rule (the interpreter's `hedged`).
 fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> String {
+    // An expression hedge in a conclusion is refused before emission
+    // (`System::conclusion_hedge_refusal`); the call would not compile if it were not.
     let h = hedges
         .as_slice()
         .iter()
         .rev()
-        .fold(format!("f->w[{r}]"), |x, &h| hedge(h, x));
+        .fold(format!("f->w[{r}]"), |x, &h| match h {
+            HedgeOp::Named(h) => hedge(h, x),
+            HedgeOp::Function(i) => format!("fz_hedge_{i}({x})"),
+        });
     if gated && !hedges.is_empty() {
         format!("(f->on[{r}] ? {h} : FZ_C(0))")
     } else {

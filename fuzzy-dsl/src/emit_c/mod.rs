@@ -215,6 +215,15 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
+    if let Some(construct) =
+        sys.conclusion_hedge_refusal("the C emitter does not apply expression hedges to rule strengths")
+    {
+        return Err(EmitCError::Construct {
+            system: sys.name.clone(),
+            number: number.name(),
+            construct,
+        });
+    }
     if let Some(construct) = sys.formula_refusal("expression norms and hedges are not emitted as C") {
         return Err(EmitCError::Construct {
             system: sys.name.clone(),

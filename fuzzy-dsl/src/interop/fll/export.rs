@@ -291,7 +291,7 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
     // hedged strength carries on): each conclusion writes only what it adds, which needs
     // every conclusion's hedges to end with the previous one's.
     let mut consequents = Vec::with_capacity(r.consequents.len());
-    let mut before: &[Hedge] = &[];
+    let mut before: &[HedgeOp] = &[];
     for c in &r.consequents {
         let own = c.hedges.as_slice();
         let Some(added) = own.strip_suffix(before) else {
@@ -301,7 +301,11 @@ fn rule(s: &System, r: &Rule) -> Result<String, String> {
             ));
         };
         let o = &s.outputs[c.output].var;
-        consequents.push(crate::show::hedged_text(o, Some(c.term), added));
+        let words: String = added
+            .iter()
+            .map(|h| format!("{} ", crate::show::hedge_op_name(s, *h)))
+            .collect();
+        consequents.push(format!("{} is {words}{}", o.name, o.terms[c.term].name));
         before = own;
     }
     let mut line = format!("if {condition} then {}", consequents.join(" and "));
