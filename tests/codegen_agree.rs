@@ -488,6 +488,14 @@ agree!(
     [y, z]
 );
 agree!(
+    conclusion_hedges,
+    "fixtures/norms.fz",
+    norms::conclusion_hedges,
+    "conclusion_hedges",
+    [0, 1],
+    [y, z, q]
+);
+agree!(
     table_expression,
     "fixtures/norms.fz",
     norms::table_expression,

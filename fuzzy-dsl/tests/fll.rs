@@ -1051,8 +1051,30 @@ fn conclusion_expression_hedges_match_pyfuzzylite() {
     let csv = std::fs::read_to_string(dir.join("conclusion_hedges.expected.csv")).unwrap();
     let worst = matches_csv(s, &csv, 281, 1e-12);
     eprintln!("conclusion_hedges: worst difference {worst:.1e} of the range");
-    let e = export(&m, Format::Fll).unwrap_err().to_string();
-    assert!(e.contains("the expression hedge `barely`"), "{e}");
+    for format in [Format::Fll, Format::Fis, Format::Fcl] {
+        let e = export(&m, format).unwrap_err().to_string();
+        assert!(e.contains("the expression hedge `barely`"), "{format:?}: {e}");
+    }
+    let e = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("the expression hedge `barely` in the conclusion of `if e is neg and de is neg then v is high, u is barely down`"),
+        "{e}"
+    );
+    // A word before a conclusion's term that is no hedge is located; the next item after a
+    // conclusion's term is not taken for a hedge.
+    let src = std::fs::read_to_string(dir.join("conclusion_hedges.fz")).unwrap();
+    let bad = src.replace("u is barely down", "u is hardly down");
+    let e = fuzzy_dsl::load("c.fz", &bad).unwrap_err().to_string();
+    assert!(e.contains("unknown hedge `hardly`"), "{e}");
+    let next = src.replace(
+        "\n}\n",
+        "\n    rules extra {\n        if e is zero then v is low\n    }\n}\n",
+    );
+    let (again, _) = fuzzy_dsl::load("c.fz", &next).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(again.systems[0].rules.len(), 6);
 }
 
 /// Evaluate `sys` at every row of a pyfuzzylite CSV (the inputs, then every output) in row

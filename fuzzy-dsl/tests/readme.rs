@@ -103,6 +103,23 @@ fn expression_norms_example_gives_the_stated_values() {
 }
 
 #[test]
+fn conclusion_hedges_example_gives_the_stated_values() {
+    let src = block_after(&readme(), "#### Expression hedges in conclusions");
+    let (model, warnings) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
+    assert!(warnings.items.is_empty(), "{warnings}");
+    let sys = model.system("fan").expect("fan");
+    assert!(sys
+        .rules
+        .iter()
+        .any(|r| r.consequents.iter().any(|c| c.hedges.first_function().is_some())));
+    let out = fuzzy_dsl::interpret::evaluate(sys, &[27.0]).expect("one input");
+    assert_eq!(out, [50.11751070467386]);
+    // pyfuzzylite 8.0.6 on the same engine, as the guide says.
+    assert!((out[0] - 50.11751070467384).abs() < 1e-12);
+    assert_eq!(fuzzy_dsl::fmt::format_source("README.md", &src).unwrap(), src);
+}
+
+#[test]
 fn rule_blocks_example_gives_the_stated_values() {
     let src = block_after(&readme(), "### Rule blocks");
     let (model, _) = fuzzy_dsl::load("README.md", &src).unwrap_or_else(|e| panic!("{e}"));
