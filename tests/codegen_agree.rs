@@ -48,6 +48,9 @@ mod norms {
 mod hedges {
     fuzzy::fuzzy!("fixtures/hedges.fz");
 }
+mod conclusion_hedges {
+    fuzzy::fuzzy!("fixtures/conclusion_hedges.fz");
+}
 mod activation {
     fuzzy::fuzzy!("fixtures/activation.fz");
 }
@@ -489,8 +492,8 @@ agree!(
 );
 agree!(
     conclusion_hedges,
-    "fixtures/norms.fz",
-    norms::conclusion_hedges,
+    "fixtures/conclusion_hedges.fz",
+    conclusion_hedges::conclusion_hedges,
     "conclusion_hedges",
     [0, 1],
     [y, z, q]

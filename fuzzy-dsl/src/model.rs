@@ -250,6 +250,28 @@ impl System {
         })
     }
 
+    /// The first rule reading a term that some conclusion concludes under hedges (`if y is
+    /// A then ...` with `then y is very A` elsewhere), as a refusal names it, `why` appended
+    /// in parentheses; `None` when no such read exists. The read takes the hedged strengths
+    /// ([`System::conclusions_of`]), which an emitter folding bare strengths would miss.
+    pub fn hedged_read_refusal(&self, why: &str) -> Option<String> {
+        self.rules.iter().find_map(|r| {
+            let (o, t) = r
+                .antecedent
+                .output_reads()
+                .into_iter()
+                .find(|&(o, t)| self.conclusions_of(o, t).iter().any(|(_, h)| !h.is_empty()))?;
+            let out = self.outputs.get(o)?;
+            let term = out.var.terms.get(t)?;
+            Some(format!(
+                "the read of `{} is {}` in `{}`, a term concluded under hedges ({why})",
+                out.var.name,
+                term.name,
+                crate::show::rule_text(self, r)
+            ))
+        })
+    }
+
     /// Whether some operator of the system (its own, an output's or a block's) is a formula,
     /// or some rule applies an expression hedge: what the exporters and the emitters that
     /// cannot say them refuse.

@@ -688,6 +688,14 @@ fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
     assert_matches_pyfuzzylite("hedged_chain", 281, 1e-9);
     let back = fll(&export(&m, Format::Fll).unwrap());
     same_outputs(s, &back.systems[0], 300);
+    let e = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("the read of `force is firm` in `if force is firm then alarm is on"),
+        "{e}"
+    );
 }
 
 /// Rule blocks with operators of their own (`tests/data/fuzzylite/rule_blocks.fll`, our own

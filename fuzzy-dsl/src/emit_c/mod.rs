@@ -215,8 +215,9 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
-    if let Some(construct) =
-        sys.conclusion_hedge_refusal("the C emitter does not apply expression hedges to rule strengths")
+    if let Some(construct) = sys
+        .conclusion_hedge_refusal("the C emitter does not apply expression hedges to rule strengths")
+        .or_else(|| sys.hedged_read_refusal("the C emitter reads the bare strengths"))
     {
         return Err(EmitCError::Construct {
             system: sys.name.clone(),
