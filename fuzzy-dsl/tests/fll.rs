@@ -673,8 +673,9 @@ fn chained_reads_follow_the_activation_methods_as_in_pyfuzzylite() {
 /// `very`, `somewhat`, `not` and `extremely` conclusions in a `Proportional` and a `Highest
 /// 1` block, `seldom` in a `General` one, read by a later block); reference values from
 /// pyfuzzylite 8.0.6, 281 points. At `speed = 60, gap = 5` `braking`'s Highest 1 chooses
-/// `if speed is fast and gap is close then force is hard`, so its `not firm` rule adds
-/// nothing to `force is firm`, where `not` of its strength would be 0.8.
+/// `if speed is medium and gap is close then force is not firm` (strength 0.8), so `force is
+/// firm` reads `not` of it, 0.2 (pyfuzzylite's `activation_degree`), where the bare strength
+/// would read 0.8.
 #[test]
 fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
     let text = std::fs::read_to_string(crate_dir().join("tests/data/fuzzylite/hedged_chain.fll")).unwrap();
@@ -686,6 +687,11 @@ fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
         .iter()
         .any(|r| r.consequents.iter().any(|c| !c.hedges.is_empty())));
     assert_matches_pyfuzzylite("hedged_chain", 281, 1e-9);
+    let warning = s.blocks.iter().find(|b| b.name == "warning").unwrap();
+    let mut ev = fuzzy_dsl::interpret::Evaluator::new(s);
+    let w = ev.firing_strengths(&[60.0, 5.0]).unwrap().to_vec();
+    let r = warning.rules.start; // `if force is firm then alarm is on with 0.5`
+    assert!((w[r] - 0.1).abs() < 1e-12, "{w:?}");
     let back = fll(&export(&m, Format::Fll).unwrap());
     same_outputs(s, &back.systems[0], 300);
     let e = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64)
