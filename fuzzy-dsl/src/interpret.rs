@@ -405,6 +405,10 @@ fn mode_of(output: &Output, defuzzifier: Defuzzifier, implication: Implication, 
     }
 }
 
+/// What a term's degree read folds: the output's aggregation and the conclusions of the
+/// term, `(rule, hedges)` ([`System::conclusions_of`]).
+type DegreeRead<'s> = (NormOp<'s, fuzzy_kernel::SNorm>, Vec<(usize, Hedges)>);
+
 /// Evaluates one system repeatedly, reusing its buffers (no allocation per evaluation
 /// once the buffers have grown, except on the smooth-set maximum search).
 #[derive(Debug, Clone)]
@@ -423,7 +427,7 @@ pub struct Evaluator<'s> {
     order: Vec<usize>,
     /// Every `(output, term)` some rule reads: the output's aggregation and the rules
     /// concluding the term, whose strengths make its activation degree.
-    reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<(usize, Hedges)>)>,
+    reads: Vec<DegreeRead<'s>>,
     /// Per rule: the indices into `reads` its antecedent reads.
     rule_reads: Vec<Vec<usize>>,
     /// The activation degree of each of `reads`, computed before the first rule reading it.
@@ -560,7 +564,7 @@ impl<'s> Evaluator<'s> {
             };
             compiled.push((how, rule.weight));
         }
-        let reads: Vec<(NormOp<'s, fuzzy_kernel::SNorm>, Vec<(usize, Hedges)>)> = read_keys
+        let reads: Vec<DegreeRead<'s>> = read_keys
             .iter()
             .map(|&(o, t)| {
                 (

@@ -694,10 +694,10 @@ fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
     assert!((w[r] - 0.1).abs() < 1e-12, "{w:?}");
     let back = fll(&export(&m, Format::Fll).unwrap());
     same_outputs(s, &back.systems[0], 300);
-    let e = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64) else {
+        panic!("the C emitter refuses it")
+    };
+    let e = e.to_string();
     assert!(
         e.contains("the read of `force is firm` in `if force is firm then alarm is on"),
         "{e}"
@@ -1069,10 +1069,10 @@ fn conclusion_expression_hedges_match_pyfuzzylite() {
         let e = export(&m, format).unwrap_err().to_string();
         assert!(e.contains("the expression hedge `barely`"), "{format:?}: {e}");
     }
-    let e = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64)
-        .err()
-        .expect("refused")
-        .to_string();
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64) else {
+        panic!("the C emitter refuses it")
+    };
+    let e = e.to_string();
     assert!(
         e.contains("the expression hedge `barely` in the conclusion of `if e is neg and de is neg then v is high, u is barely down`"),
         "{e}"
