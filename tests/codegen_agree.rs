@@ -48,6 +48,9 @@ mod norms {
 mod hedges {
     fuzzy::fuzzy!("fixtures/hedges.fz");
 }
+mod conclusion_hedges {
+    fuzzy::fuzzy!("fixtures/conclusion_hedges.fz");
+}
 mod activation {
     fuzzy::fuzzy!("fixtures/activation.fz");
 }
@@ -486,6 +489,14 @@ agree!(
     "expression_norms",
     [0, 1],
     [y, z]
+);
+agree!(
+    conclusion_hedges,
+    "fixtures/conclusion_hedges.fz",
+    conclusion_hedges::conclusion_hedges,
+    "conclusion_hedges",
+    [0, 1],
+    [y, z, q]
 );
 agree!(
     table_expression,
