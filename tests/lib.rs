@@ -211,7 +211,7 @@ pub mod f32_bound {
                 let w = strengths.get(r).copied().unwrap_or(0.0);
                 let mut v = [(w - STRENGTH_ERROR).max(0.0), w, (w + STRENGTH_ERROR).min(1.0)];
                 for h in c.hedges.as_slice().iter().rev() {
-                    let [lo, mid, hi] = v.map(|x| h.apply(x));
+                    let [lo, mid, hi] = v.map(|x| h.apply(x, &sys.hedges));
                     // `not` reverses the interval; the hedge's own roundings widen it.
                     v = [lo.min(hi) - STEP_ERROR, mid, lo.max(hi) + STEP_ERROR].map(|x| x.clamp(0.0, 1.0));
                 }
