@@ -53,6 +53,11 @@ Semantic differences, and how they are handled:
   hybrid engines): listed in the "fuzzylite features" column. fz is expected to refuse them
   ("import refused: FIRST LINE OF ITS ERROR"); if it accepts such a file the outputs are
   compared like any other, so a silent approximation shows up as a mismatch.
+* engines that pyfuzzylite and the C++ fuzzylite read differently (a variable with several
+  terms of one name: pyfuzzylite takes the last, C++ fuzzylite and fz the first): if every
+  output is Sugeno (so the C++ library's resolution does not matter) and fz agrees with the
+  C++ fuzzylite within the Sugeno tolerance, the row is "ok against C++ fuzzylite (Δ ...)";
+  otherwise "excluded: REASON".
 * engines whose export the C++ fuzzylite 6.0 cannot write (terms newer than 6.0: Arc,
   SemiEllipse) appear as "fuzzylite export failed: ...".
 
@@ -315,6 +320,32 @@ def has_inner_jump(engine) -> bool:
     return False
 
 
+def against_cpp(ours: np.ndarray, cpp: np.ndarray, widths, integral, tol: float) -> float | None:
+    """The worst Δ of fz against the C++ fuzzylite, if every output is a Sugeno one (whose
+    value does not depend on the C++ library's resolution of 100), C++ fuzzylite evaluated
+    the engine, and the two agree within `tol`; None otherwise."""
+    if any(integral) or not np.isfinite(cpp).any():
+        return None
+    worst = 0.0
+    for j in range(ours.shape[1]):
+        d, cnt = rel_max(ours[:, j], cpp[:, j], widths[j])
+        if cnt:
+            worst = max(worst, d)
+    return worst if worst <= tol else None
+
+
+def cpp_reading(binary: str, exported: Path, pts: np.ndarray, out_names: list[str]) -> str:
+    """What the C++ fuzzylite makes of a file fz refuses, evaluated on `pts`: the outputs it
+    leaves NaN at every point (so fuzzylite cannot evaluate the file either), or ""."""
+    vals = cpp_eval(binary, exported, pts, exported.with_name(exported.name + ".reread"), len(out_names))
+    if isinstance(vals, str):
+        return f" (C++ fuzzylite cannot evaluate this file either: {vals})"
+    dead = [o for j, o in enumerate(out_names) if not np.isfinite(vals[:, j]).any()]
+    if not dead:
+        return ""
+    return f" (C++ fuzzylite reading this file: {', '.join(f'`{o}`' for o in dead)} NaN at all {len(pts)} points)"
+
+
 def cpp_export(binary: str, fll: Path, fmt: str, out: Path, decimals: int) -> str | None:
     """Export with the C++ fuzzylite; the error text, or None on success."""
     if out.exists():
@@ -570,7 +601,7 @@ def main() -> int:
                 continue
             names = fz_input_names(fz, target)
             if isinstance(names, str):
-                row["status"] = f"import refused: {names}"
+                row["status"] = f"import refused: {names}" + cpp_reading(args.fuzzylite_bin, target, fl_pts, out_names)
                 rows.append(row)
                 continue
             if len(names) != n_in:
@@ -614,7 +645,14 @@ def main() -> int:
                     vals = [rel_max(nat[:, j], ref[:, j], widths[j])[0] for j in range(n_out) if defz[j] == "Centroid"]
                     row["native"] = max(vals) if vals else float("nan")
             # The drops are the FIS/FCL exporters'; the .fll row is the engine itself.
-            if info["ambiguous"]:
+            vs_cpp = against_cpp(ours, cpp, widths, integral, args.tol_sugeno) if info["ambiguous"] else None
+            if info["ambiguous"] and vs_cpp is not None:
+                # pyfuzzylite and C++ fuzzylite read the engine differently; fz reads it as the
+                # C++ library does, so the C++ library is the reference of this row.
+                row["status"] = (f"ok against C++ fuzzylite (Δ {fmt(vs_cpp)}): " + "; ".join(info["ambiguous"])
+                                 + (f" (Δ pyfuzzylite {fmt(worst['hi'])})" if bad else ""))
+                compared_pairs += 1
+            elif info["ambiguous"]:
                 row["status"] = "excluded: " + "; ".join(info["ambiguous"]) + (f" (Δ {fmt(worst['hi'])})" if bad else "")
             elif row["dropped"] and fmt_name != "fll" and bad:
                 row["status"] = "excluded: " + row["dropped"] + f" (Δ {fmt(worst['hi'])})"
@@ -671,7 +709,7 @@ def main() -> int:
     reasons: dict[str, list[str]] = {}
     for r in rows:
         if r["status"].startswith("import refused: "):
-            why = re.sub(r"\s*\([^()]*:\d+:\d+\)\s*$", "", r["status"][len("import refused: "):])
+            why = re.sub(r"\s*\((C\+\+ fuzzylite [^()]*|[^()]*:\d+:\d+)\)", "", r["status"][len("import refused: "):])
             reasons.setdefault(why, []).append(f"{r['engine']}.{r['format']}")
     lines.append("")
     lines.append("Refusal reasons (count, reason, where):")
