@@ -84,6 +84,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import difflib
 import io
 import json
 import math
@@ -475,6 +476,28 @@ def fmt(x: float | None) -> str:
     return f"{x:.1e}"
 
 
+def doc_is_current(doc: Path, report: str) -> bool:
+    """Whether the committed report `doc` has this run's results table and per-format counts
+    (from the last `| engine |` header to the `` - `fcl*` `` line); prints the difference if not."""
+    def pinned(text: str) -> list[str]:
+        lines = text.splitlines()
+        heads = [i for i, line in enumerate(lines) if line.startswith("| engine |")]
+        if not heads:
+            return []
+        start = heads[-1]
+        end = next((i for i in range(start, len(lines)) if lines[i].startswith("- `fcl*`")), len(lines) - 1)
+        # The run time in the totals line varies; everything else is deterministic.
+        return [re.sub(r"; [0-9]+ s$", "", line) for line in lines[start:end + 1] if line.strip()]
+    ours, theirs = pinned(report), pinned(doc.read_text())
+    if ours and ours == theirs:
+        print(f"{doc}: the table is this run's ({len(ours)} lines)")
+        return True
+    print(f"error: {doc} is not this run's report; regenerate it from OUT/report.md:", file=sys.stderr)
+    for line in difflib.unified_diff(theirs, ours, "committed", "this run", lineterm="", n=0):
+        print(line, file=sys.stderr)
+    return False
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default="/tmp/fl-validate", help="output directory (default /tmp/fl-validate)")
@@ -493,6 +516,8 @@ def main() -> int:
     ap.add_argument("--no-assert", action="store_true", help="report only; exit 0 even on disagreement")
     ap.add_argument("--min-compared", type=int, default=0,
                     help="fail unless at least this many (engine, format) pairs were compared")
+    ap.add_argument("--check-doc", type=Path, metavar="MD",
+                    help="fail unless the table rows and counts of MD (docs/interop-validation.md) are this run's")
     args = ap.parse_args()
 
     if fl.__version__ != EXPECTED_PYFUZZYLITE:
@@ -726,6 +751,8 @@ def main() -> int:
     (out / "summary.json").write_text(json.dumps(rows, indent=1, default=str) + "\n")
     if failures:
         print("\nFAILURES:\n  " + "\n  ".join(failures), file=sys.stderr)
+    if args.check_doc and not doc_is_current(args.check_doc, report):
+        return 1
     if args.no_assert:
         return 0
     if compared_pairs < args.min_compared:
