@@ -23,8 +23,7 @@
 //! (`functions.fz`: the formulas' generated Rust, bit for bit), and trees of systems
 //! (`tree.fz`: a tree's generated `infer` against the interpreter's `TreeEvaluator`).
 
-use fuzzy_dsl::interpret::Evaluator;
-
+use integration_tests::agree::check;
 use integration_tests::points::{self, Rng};
 
 mod paper {
@@ -63,56 +62,6 @@ mod trees {
 mod grids {
     fuzzy::fuzzy!("fixtures/grid3.fz");
     fuzzy::fuzzy!("fixtures/grid4.fz");
-}
-
-fn check(file: &str, system: &str, tol: f64, generated: impl Fn(&[f64]) -> Vec<f64>) {
-    let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
-    let src = std::fs::read_to_string(&path).unwrap();
-    let (model, _) = fuzzy_dsl::load(file, &src).unwrap_or_else(|d| panic!("{}", d.render()));
-    let sys = model.system(system).unwrap();
-    let mut ev = Evaluator::new(sys);
-    // The general path; for grid systems `ev` takes the fast path, checked against it too.
-    let mut general = Evaluator::general(sys);
-    assert_eq!(
-        ev.has_fast_path(),
-        tol > 0.0,
-        "{system}: the grid systems, and only they, take the fast path"
-    );
-    let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ system.len() as u64);
-    let n = points::count(system);
-    let mut worst = 0.0f64;
-    let mut x = vec![0.0; sys.inputs.len()];
-    for k in 0..n {
-        for (i, xi) in x.iter_mut().enumerate() {
-            *xi = points::input(&mut rng, sys, i);
-        }
-        let want = ev.evaluate(&x).unwrap().to_vec();
-        let got = generated(&x);
-        if ev.has_fast_path() {
-            let slow = general.evaluate(&x).unwrap();
-            for (o, (w, s)) in want.iter().zip(slow).enumerate() {
-                assert!(
-                    (w - s).abs() <= tol,
-                    "{system}.{} at point {k} {x:?}: fast path {w:e}, general path {s:e}",
-                    sys.outputs[o].var.name
-                );
-            }
-        }
-        for (o, (g, w)) in got.iter().zip(&want).enumerate() {
-            let d = (g - w).abs();
-            assert!(
-                if tol == 0.0 {
-                    g.to_bits() == w.to_bits()
-                } else {
-                    d <= tol
-                },
-                "{system}.{} at point {k} {x:?}: generated {g:e}, interpreter {w:e} (diff {d:e})",
-                sys.outputs[o].var.name
-            );
-            worst = worst.max(d);
-        }
-    }
-    eprintln!("{system}: {n} points, largest difference {worst:e}");
 }
 
 /// The grid strategy's tolerance.

@@ -49,6 +49,73 @@ pub fn reference_grid() -> Vec<[f64; 4]> {
 /// The seeded test points shared by the tests that compare compiled code with the
 /// interpreter (`codegen_agree`, `codegen_f32`, `codegen_fixed`, `emit_c`): one generator
 /// and one sampling of the inputs, so every number type is checked at the same points.
+/// The generated code against the interpreter (`tests/codegen_agree.rs`,
+/// `tests/codegen_interop.rs`).
+pub mod agree {
+    use crate::points::{self, Rng};
+    use fuzzy_dsl::interop::{load_path, ImportOptions};
+    use fuzzy_dsl::interpret::Evaluator;
+
+    /// `generated` (a system's `infer`, outputs in order) against the interpreter on
+    /// [`points::count`] seeded points of `system` in `file` (a path relative to this crate,
+    /// any format `fz` reads): bit for bit when `tol` is 0 (the general strategy), within
+    /// `tol` otherwise (the grid strategy, whose systems and only they take the interpreter's
+    /// fast path, itself checked against the general path).
+    pub fn check(file: &str, system: &str, tol: f64, generated: impl Fn(&[f64]) -> Vec<f64>) {
+        check_n(file, system, tol, points::count(system), generated);
+    }
+
+    /// [`check`] on `n` points.
+    pub fn check_n(file: &str, system: &str, tol: f64, n: usize, generated: impl Fn(&[f64]) -> Vec<f64>) {
+        let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let (model, _) = load_path(file, &bytes, ImportOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+        let sys = model.system(system).unwrap();
+        let mut ev = Evaluator::new(sys);
+        // The general path; for grid systems `ev` takes the fast path, checked against it too.
+        let mut general = Evaluator::general(sys);
+        assert_eq!(
+            ev.has_fast_path(),
+            tol > 0.0,
+            "{system}: the grid systems, and only they, take the fast path"
+        );
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15 ^ system.len() as u64);
+        let mut worst = 0.0f64;
+        let mut x = vec![0.0; sys.inputs.len()];
+        for k in 0..n {
+            for (i, xi) in x.iter_mut().enumerate() {
+                *xi = points::input(&mut rng, sys, i);
+            }
+            let want = ev.evaluate(&x).unwrap().to_vec();
+            let got = generated(&x);
+            if ev.has_fast_path() {
+                let slow = general.evaluate(&x).unwrap();
+                for (o, (w, s)) in want.iter().zip(slow).enumerate() {
+                    assert!(
+                        (w - s).abs() <= tol,
+                        "{system}.{} at point {k} {x:?}: fast path {w:e}, general path {s:e}",
+                        sys.outputs[o].var.name
+                    );
+                }
+            }
+            for (o, (g, w)) in got.iter().zip(&want).enumerate() {
+                let d = (g - w).abs();
+                assert!(
+                    if tol == 0.0 {
+                        g.to_bits() == w.to_bits()
+                    } else {
+                        d <= tol
+                    },
+                    "{system}.{} at point {k} {x:?}: generated {g:e}, interpreter {w:e} (diff {d:e})",
+                    sys.outputs[o].var.name
+                );
+                worst = worst.max(d);
+            }
+        }
+        eprintln!("{system}: {n} points, largest difference {worst:e}");
+    }
+}
+
 pub mod points {
     use fuzzy_dsl::model::{Shape, System};
 
@@ -87,6 +154,17 @@ pub mod points {
             reduced(system)
         } else {
             100_000
+        }
+    }
+
+    /// [`count`], at most `debug` in a debug build (`FUZZY_AGREE_POINTS` aside): for the
+    /// systems of a test that sets its own debug budget.
+    pub fn count_at_most(system: &str, debug: usize) -> usize {
+        let n = count(system);
+        if cfg!(debug_assertions) && std::env::var_os("FUZZY_AGREE_POINTS").is_none() {
+            n.min(debug)
+        } else {
+            n
         }
     }
 
