@@ -478,7 +478,8 @@ def fmt(x: float | None) -> str:
 
 def doc_is_current(doc: Path, report: str) -> bool:
     """Whether the committed report `doc` has this run's results table and per-format counts
-    (from the last `| engine |` header to the `` - `fcl*` `` line); prints the difference if not."""
+    (from the last `| engine |` header to the `` - `fcl*` `` line, every Δ of at least 1e-12
+    to its two digits); prints the difference if not."""
     def pinned(text: str) -> list[str]:
         lines = text.splitlines()
         heads = [i for i, line in enumerate(lines) if line.startswith("| engine |")]
@@ -486,8 +487,11 @@ def doc_is_current(doc: Path, report: str) -> bool:
             return []
         start = heads[-1]
         end = next((i for i in range(start, len(lines)) if lines[i].startswith("- `fcl*`")), len(lines) - 1)
-        # The run time in the totals line varies; everything else is deterministic.
-        return [re.sub(r"; [0-9]+ s$", "", line) for line in lines[start:end + 1] if line.strip()]
+        # The run time in the totals line varies. Differences below 1e-12 of the range are
+        # rounding, which another numpy may round otherwise: compared as "tiny".
+        tiny = lambda m: "tiny" if float(m.group(0)) < 1e-12 else m.group(0)
+        return [re.sub(r"\b[0-9]\.[0-9]e-[0-9]{2}\b", tiny, re.sub(r"; [0-9]+ s$", "", line))
+                for line in lines[start:end + 1] if line.strip()]
     ours, theirs = pinned(report), pinned(doc.read_text())
     if ours and ours == theirs:
         print(f"{doc}: the table is this run's ({len(ours)} lines)")
