@@ -266,8 +266,9 @@ pub mod f32_bound {
     /// its slope vanishes) can turn an error `e` of their argument into one near `√e`, far
     /// above `K u W` (`1 - 2·10⁻⁸`, `extremely` of a strength 0.9999, is 1 in `f32`, where
     /// the inverse of `s_shape(0.2, 0.9)` moves by 7·10⁻⁵). So each strength is moved by `±e`
-    /// (within [0, 1]), the interval carried through its hedges (each monotone, each
-    /// widening it by [`STEP_ERROR`]) and the aggregation (monotone, as the named ones) into the degree's interval
+    /// (within [0, 1]), the interval carried through its hedges (each named hedge monotone,
+    /// each widening it by [`STEP_ERROR`]; an expression hedge, which need not be monotone,
+    /// makes the bound infinite) and the aggregation (monotone, as the named ones) into the degree's interval
     /// `[d⁻, d⁺]`, and the output's first-order change is `Σ (d Δz + |z - R| Δd) / Σ d`
     /// (`Σ (d Δz + |z| Δd)` for the sum), `Δd = d⁺ - d⁻`, `Δz` the larger move of `z` over
     /// `[d⁻, d⁺]`; infinite where an inverse is not finite there (the caller caps at `W`).
@@ -289,6 +290,11 @@ pub mod f32_bound {
                 let w = strengths.get(r).copied().unwrap_or(0.0);
                 let mut v = [(w - STRENGTH_ERROR).max(0.0), w, (w + STRENGTH_ERROR).min(1.0)];
                 for h in c.hedges.as_slice().iter().rev() {
+                    if matches!(h, fuzzy_dsl::model::HedgeOp::Function(_)) {
+                        // An expression hedge need not be monotone: the endpoints of the
+                        // interval do not bound its image, so no bound short of `W`.
+                        return f64::INFINITY;
+                    }
                     let [lo, mid, hi] = v.map(|x| h.apply(x, &sys.hedges));
                     // `not` reverses the interval; the hedge's own roundings widen it.
                     v = [lo.min(hi) - STEP_ERROR, mid, lo.max(hi) + STEP_ERROR].map(|x| x.clamp(0.0, 1.0));
