@@ -13,11 +13,11 @@ on), where the `.fz` file writes each conclusion's whole chain. Points: a 9 x 9 
 inputs' ranges, then 200 seeded random points (as tools/fuzzylite_reference.py). Prints the
 inputs and every output, with repr() floats (`nan` for no value).
 """
-import itertools
-import random
 import sys
 
 import fuzzylite as fl
+
+from fuzzylite_reference import print_table, register_hedges
 
 HEDGES = {"barely": "x ^ 1.3", "boost": "1.2 * x - 0.1 * x ^ 2", "half": "0.5 * x"}
 
@@ -85,22 +85,8 @@ RuleBlock: rules
 
 
 def main() -> None:
-    factory = fl.settings.factory_manager.hedge
-    for name, formula in HEDGES.items():
-        factory[name] = lambda name=name, formula=formula: fl.HedgeFunction(fl.Function.create(name, formula))
-    engine = fl.FllImporter().from_string(ENGINES[sys.argv[1]])
-    inputs = engine.input_variables
-    k = 9
-    axes = [[x.minimum + i * (x.maximum - x.minimum) / (k - 1) for i in range(k)] for x in inputs]
-    rng = random.Random(20261215)
-    rand = [tuple(rng.uniform(x.minimum, x.maximum) for x in inputs) for _ in range(200)]
-    print(",".join(x.name for x in inputs + engine.output_variables))
-    for point in list(itertools.product(*axes)) + rand:
-        for x, value in zip(inputs, point):
-            x.value = value
-        engine.process()
-        row = list(point) + [float(o.value.item() if hasattr(o.value, 'item') else o.value) for o in engine.output_variables]
-        print(",".join(repr(float(x)) for x in row))
+    register_hedges(HEDGES)
+    print_table(fl.FllImporter().from_string(ENGINES[sys.argv[1]]))
 
 
 if __name__ == "__main__":

@@ -14,10 +14,9 @@ replaced by a `NormFunction` of its formula. `u` is defuzzified at RESOLUTION sa
 ranges, then 200 seeded random points (as tools/fuzzylite_reference.py). Prints
 `e,de,u,v` rows with repr() floats (`nan` for no value).
 """
-import itertools
-import random
-
 import fuzzylite as fl
+
+from fuzzylite_reference import print_table, register_hedges
 
 RESOLUTION = 1_000_000
 
@@ -85,9 +84,7 @@ def norm(formula: str) -> fl.NormFunction:
 
 
 def main() -> None:
-    factory = fl.settings.factory_manager.hedge
-    for name, formula in HEDGES.items():
-        factory[name] = lambda name=name, formula=formula: fl.HedgeFunction(fl.Function.create(name, formula))
+    register_hedges(HEDGES)
     engine = fl.FllImporter().from_string(ENGINE)
     block = engine.rule_blocks[0]
     block.conjunction = norm(AND)
@@ -97,18 +94,7 @@ def main() -> None:
     u.aggregation = norm(AGGREGATION)
     v.aggregation = norm(V_AGGREGATION)
     u.defuzzifier.resolution = RESOLUTION
-    inputs = engine.input_variables
-    k = 9
-    axes = [[x.minimum + i * (x.maximum - x.minimum) / (k - 1) for i in range(k)] for x in inputs]
-    rng = random.Random(20261215)
-    rand = [tuple(rng.uniform(x.minimum, x.maximum) for x in inputs) for _ in range(200)]
-    print(",".join(x.name for x in inputs + engine.output_variables))
-    for point in list(itertools.product(*axes)) + rand:
-        for x, value in zip(inputs, point):
-            x.value = value
-        engine.process()
-        row = list(point) + [float(o.value) for o in engine.output_variables]
-        print(",".join(repr(float(x)) for x in row))
+    print_table(engine)
 
 
 if __name__ == "__main__":
