@@ -53,344 +53,80 @@ fn fis_and_fcl_compile_and_agree_with_the_interpreter() {
 /// smooth sets and the expression interpreter are slow unoptimised). A system with state is
 /// stepped through the points as one interpreter walks them.
 macro_rules! fuzzylite_agrees {
-    ($test:ident, $module:ident, $file:literal, $sys:ident, [$($i:tt),*], [$($o:ident),*], $debug:expr) => {
-        #[test]
-        fn $test() {
-            use $module::$sys as m;
-            let n = integration_tests::points::count_at_most(stringify!($sys), $debug);
-            integration_tests::agree::check_n(concat!("../fuzzy-dsl/tests/data/fuzzylite/", $file), stringify!($sys), 0.0, n, |x: &[f64]| {
-                let out = m::infer($(x[$i]),*);
-                vec![$(out.$o),*]
-            });
-        }
+    ($($(#[$state:ident])? $test:ident: $file:literal, $sys:ident, [$($i:tt),*], [$($o:ident),*], debug $debug:expr;)*) => {
+        $(
+            #[test]
+            fn $test() {
+                mod generated {
+                    fuzzy::fuzzy!($file);
+                }
+                use generated::$sys as m;
+                let n = integration_tests::points::count_at_most(stringify!($sys), $debug);
+                let infer = fuzzylite_agrees!(@infer $($state)? m, [$($i),*], [$($o),*]);
+                integration_tests::agree::check_n($file, stringify!($sys), 0.0, n, infer);
+            }
+        )*
     };
-    (state $test:ident, $module:ident, $file:literal, $sys:ident, [$($i:tt),*], [$($o:ident),*], $debug:expr) => {
-        #[test]
-        fn $test() {
-            use $module::$sys as m;
-            let state = std::cell::RefCell::new(m::State::new());
-            let n = integration_tests::points::count_at_most(stringify!($sys), $debug);
-            integration_tests::agree::check_n(concat!("../fuzzy-dsl/tests/data/fuzzylite/", $file), stringify!($sys), 0.0, n, |x: &[f64]| {
-                let out = state.borrow_mut().infer($(x[$i]),*);
-                vec![$(out.$o),*]
-            });
+    // A system with state: one `State` stepped through the points.
+    (@infer state $m:ident, [$($i:tt),*], [$($o:ident),*]) => {{
+        let state = std::cell::RefCell::new($m::State::new());
+        move |x: &[f64]| {
+            let out = state.borrow_mut().infer($(x[$i]),*);
+            vec![$(out.$o),*]
+        }
+    }};
+    (@infer $m:ident, [$($i:tt),*], [$($o:ident),*]) => {
+        |x: &[f64]| {
+            let out = $m::infer($(x[$i]),*);
+            vec![$(out.$o),*]
         }
     };
 }
 
-mod fl_activation_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/activation.fll");
+fuzzylite_agrees! {
+    activation_fll: "../fuzzy-dsl/tests/data/fuzzylite/activation.fll", activation, [0, 1], [u], debug 20_000;
+    bell_sigmoid_order_fcl: "../fuzzy-dsl/tests/data/fuzzylite/bell_sigmoid_order.fcl", order, [0, 1], [out], debug 100_000;
+    chained_outputs_fll: "../fuzzy-dsl/tests/data/fuzzylite/chained_outputs.fll", chained_outputs, [0, 1], [first, second, third], debug 50_000;
+    conclusion_hedges_fz: "../fuzzy-dsl/tests/data/fuzzylite/conclusion_hedges.fz", conclusion_hedges, [0, 1], [u, v, w], debug 100_000;
+    expression_norms_fz: "../fuzzy-dsl/tests/data/fuzzylite/expression_norms.fz", expression_norms, [0, 1], [u, v], debug 10_000;
+    fcl_blocks_fcl: "../fuzzy-dsl/tests/data/fuzzylite/fcl_blocks.fcl", blocks, [0, 1], [mx, sm, clipped, scaled], debug 100_000;
+    fcl_blocks_fll: "../fuzzy-dsl/tests/data/fuzzylite/fcl_blocks.fll", blocks, [0, 1], [mx, sm, clipped, scaled], debug 100_000;
+    fcl_rule_blocks_fcl: "../fuzzy-dsl/tests/data/fuzzylite/fcl_rule_blocks.fcl", rule_blocks, [0, 1], [force, level], debug 100_000;
+    fcl_rule_blocks_fll: "../fuzzy-dsl/tests/data/fuzzylite/fcl_rule_blocks.fll", rule_blocks, [0, 1], [force, level], debug 100_000;
+    fis_tipper_hybrid_fll: "../fuzzy-dsl/tests/data/fuzzylite/fis_tipper_hybrid.fll", tips, [0, 1], [tip, rating], debug 20_000;
+    fis_valve_tsukamoto_fll: "../fuzzy-dsl/tests/data/fuzzylite/fis_valve_tsukamoto.fll", valve, [0, 1], [opening, pump], debug 100_000;
+    function_export_fz: "../fuzzy-dsl/tests/data/fuzzylite/function_export.fz", function_export, [0, 1], [y], debug 100_000;
+    function_memberships_fll: "../fuzzy-dsl/tests/data/fuzzylite/function_memberships.fll", function_memberships, [0, 1], [y, z], debug 5_000;
+    #[state] function_reads_outputs_fll: "../fuzzy-dsl/tests/data/fuzzylite/function_reads_outputs.fll", function_reads_outputs, [0, 1], [base, level, spread, gap], debug 10_000;
+    function_terms_fll: "../fuzzy-dsl/tests/data/fuzzylite/function_terms.fll", function_terms, [0, 1], [wave, total], debug 100_000;
+    fuzzylite_binary_fll: "../fuzzy-dsl/tests/data/fuzzylite/fuzzylite_binary.fll", fuzzylite_binary, [0, 1], [y], debug 100_000;
+    fuzzylite_terms_fll: "../fuzzy-dsl/tests/data/fuzzylite/fuzzylite_terms.fll", fuzzylite_terms, [0, 1], [y], debug 20_000;
+    gated_chain_fll: "../fuzzy-dsl/tests/data/fuzzylite/gated_chain.fll", gated_chain, [0, 1], [force, alarm], debug 100_000;
+    hedged_chain_fll: "../fuzzy-dsl/tests/data/fuzzylite/hedged_chain.fll", hedged_chain, [0, 1], [force, alarm], debug 100_000;
+    hedges_fll: "../fuzzy-dsl/tests/data/fuzzylite/hedges.fll", hedges, [0, 1], [u], debug 20_000;
+    hybrid_outputs_fll: "../fuzzy-dsl/tests/data/fuzzylite/hybrid_outputs.fll", hybrid_outputs, [0, 1], [clipped, scaled, weighted], debug 100_000;
+    inverse_tsukamoto_fll: "../fuzzy-dsl/tests/data/fuzzylite/inverse_tsukamoto.fll", inverse_tsukamoto, [0, 1], [avg, total, auto], debug 100_000;
+    mam21_exact_centroid_fz: "../fuzzy-dsl/tests/data/fuzzylite/mam21_exact_centroid.fz", mam21, [0, 1], [force], debug 5_000;
+    mean_of_maximum_fll: "../fuzzy-dsl/tests/data/fuzzylite/mean_of_maximum.fll", plateaus, [0], [y], debug 100_000;
+    norms_fll: "../fuzzy-dsl/tests/data/fuzzylite/norms.fll", norms, [0, 1], [u], debug 20_000;
+    #[state] output_options_fll: "../fuzzy-dsl/tests/data/fuzzylite/output_options.fll", output_options, [0, 1], [held, clipped, missing, both], debug 100_000;
+    rule_blocks_fll: "../fuzzy-dsl/tests/data/fuzzylite/rule_blocks.fll", rule_blocks, [0, 1], [force, alarm], debug 100_000;
+    sugeno_aggregation_fll: "../fuzzy-dsl/tests/data/fuzzylite/sugeno_aggregation.fll", grouped, [0, 1], [mx, ps, es], debug 100_000;
+    tsukamoto_terms_fll: "../fuzzy-dsl/tests/data/fuzzylite/tsukamoto_terms.fll", tsukamoto_terms, [0, 1], [linear, curved, summed], debug 100_000;
 }
-fuzzylite_agrees!(
-    activation_fll,
-    fl_activation_fll,
-    "activation.fll",
-    activation,
-    [0, 1],
-    [u],
-    20_000
-);
-mod fl_bell_sigmoid_order_fcl {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/bell_sigmoid_order.fcl");
+
+/// A new fixture in `fuzzy-dsl/tests/data/fuzzylite` cannot be left out of the list above.
+#[test]
+fn every_fuzzylite_fixture_is_compiled() {
+    let dir = integration_tests::workspace_root().join("fuzzy-dsl/tests/data/fuzzylite");
+    let this = include_str!("codegen_interop.rs");
+    let mut missing = Vec::new();
+    for entry in std::fs::read_dir(&dir).expect("the fixture directory") {
+        let name = entry.expect("an entry").file_name().to_string_lossy().into_owned();
+        let is_system = [".fz", ".fll", ".fcl", ".fis"].iter().any(|e| name.ends_with(e));
+        if is_system && !this.contains(&format!("/fuzzylite/{name}\"")) {
+            missing.push(name);
+        }
+    }
+    assert!(missing.is_empty(), "not compiled by fuzzylite_agrees!: {missing:?}");
 }
-fuzzylite_agrees!(
-    bell_sigmoid_order_fcl,
-    fl_bell_sigmoid_order_fcl,
-    "bell_sigmoid_order.fcl",
-    order,
-    [0, 1],
-    [out],
-    100_000
-);
-mod fl_chained_outputs_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/chained_outputs.fll");
-}
-fuzzylite_agrees!(
-    chained_outputs_fll,
-    fl_chained_outputs_fll,
-    "chained_outputs.fll",
-    chained_outputs,
-    [0, 1],
-    [first, second, third],
-    50_000
-);
-mod fl_conclusion_hedges_fz {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/conclusion_hedges.fz");
-}
-fuzzylite_agrees!(
-    conclusion_hedges_fz,
-    fl_conclusion_hedges_fz,
-    "conclusion_hedges.fz",
-    conclusion_hedges,
-    [0, 1],
-    [u, v, w],
-    100_000
-);
-mod fl_expression_norms_fz {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/expression_norms.fz");
-}
-fuzzylite_agrees!(
-    expression_norms_fz,
-    fl_expression_norms_fz,
-    "expression_norms.fz",
-    expression_norms,
-    [0, 1],
-    [u, v],
-    10_000
-);
-mod fl_fcl_blocks_fcl {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fcl_blocks.fcl");
-}
-fuzzylite_agrees!(
-    fcl_blocks_fcl,
-    fl_fcl_blocks_fcl,
-    "fcl_blocks.fcl",
-    blocks,
-    [0, 1],
-    [mx, sm, clipped, scaled],
-    100_000
-);
-mod fl_fcl_blocks_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fcl_blocks.fll");
-}
-fuzzylite_agrees!(
-    fcl_blocks_fll,
-    fl_fcl_blocks_fll,
-    "fcl_blocks.fll",
-    blocks,
-    [0, 1],
-    [mx, sm, clipped, scaled],
-    100_000
-);
-mod fl_fcl_rule_blocks_fcl {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fcl_rule_blocks.fcl");
-}
-fuzzylite_agrees!(
-    fcl_rule_blocks_fcl,
-    fl_fcl_rule_blocks_fcl,
-    "fcl_rule_blocks.fcl",
-    rule_blocks,
-    [0, 1],
-    [force, level],
-    100_000
-);
-mod fl_fcl_rule_blocks_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fcl_rule_blocks.fll");
-}
-fuzzylite_agrees!(
-    fcl_rule_blocks_fll,
-    fl_fcl_rule_blocks_fll,
-    "fcl_rule_blocks.fll",
-    rule_blocks,
-    [0, 1],
-    [force, level],
-    100_000
-);
-mod fl_fis_tipper_hybrid_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fis_tipper_hybrid.fll");
-}
-fuzzylite_agrees!(
-    fis_tipper_hybrid_fll,
-    fl_fis_tipper_hybrid_fll,
-    "fis_tipper_hybrid.fll",
-    tips,
-    [0, 1],
-    [tip, rating],
-    20_000
-);
-mod fl_fis_valve_tsukamoto_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fis_valve_tsukamoto.fll");
-}
-fuzzylite_agrees!(
-    fis_valve_tsukamoto_fll,
-    fl_fis_valve_tsukamoto_fll,
-    "fis_valve_tsukamoto.fll",
-    valve,
-    [0, 1],
-    [opening, pump],
-    100_000
-);
-mod fl_function_export_fz {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/function_export.fz");
-}
-fuzzylite_agrees!(
-    function_export_fz,
-    fl_function_export_fz,
-    "function_export.fz",
-    function_export,
-    [0, 1],
-    [y],
-    100_000
-);
-mod fl_function_memberships_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/function_memberships.fll");
-}
-fuzzylite_agrees!(
-    function_memberships_fll,
-    fl_function_memberships_fll,
-    "function_memberships.fll",
-    function_memberships,
-    [0, 1],
-    [y, z],
-    5_000
-);
-mod fl_function_reads_outputs_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/function_reads_outputs.fll");
-}
-fuzzylite_agrees!(state function_reads_outputs_fll, fl_function_reads_outputs_fll, "function_reads_outputs.fll", function_reads_outputs, [0, 1], [base, level, spread, gap], 10_000);
-mod fl_function_terms_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/function_terms.fll");
-}
-fuzzylite_agrees!(
-    function_terms_fll,
-    fl_function_terms_fll,
-    "function_terms.fll",
-    function_terms,
-    [0, 1],
-    [wave, total],
-    100_000
-);
-mod fl_fuzzylite_binary_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fuzzylite_binary.fll");
-}
-fuzzylite_agrees!(
-    fuzzylite_binary_fll,
-    fl_fuzzylite_binary_fll,
-    "fuzzylite_binary.fll",
-    fuzzylite_binary,
-    [0, 1],
-    [y],
-    100_000
-);
-mod fl_fuzzylite_terms_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/fuzzylite_terms.fll");
-}
-fuzzylite_agrees!(
-    fuzzylite_terms_fll,
-    fl_fuzzylite_terms_fll,
-    "fuzzylite_terms.fll",
-    fuzzylite_terms,
-    [0, 1],
-    [y],
-    20_000
-);
-mod fl_gated_chain_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/gated_chain.fll");
-}
-fuzzylite_agrees!(
-    gated_chain_fll,
-    fl_gated_chain_fll,
-    "gated_chain.fll",
-    gated_chain,
-    [0, 1],
-    [force, alarm],
-    100_000
-);
-mod fl_hedged_chain_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/hedged_chain.fll");
-}
-fuzzylite_agrees!(
-    hedged_chain_fll,
-    fl_hedged_chain_fll,
-    "hedged_chain.fll",
-    hedged_chain,
-    [0, 1],
-    [force, alarm],
-    100_000
-);
-mod fl_hedges_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/hedges.fll");
-}
-fuzzylite_agrees!(hedges_fll, fl_hedges_fll, "hedges.fll", hedges, [0, 1], [u], 20_000);
-mod fl_hybrid_outputs_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/hybrid_outputs.fll");
-}
-fuzzylite_agrees!(
-    hybrid_outputs_fll,
-    fl_hybrid_outputs_fll,
-    "hybrid_outputs.fll",
-    hybrid_outputs,
-    [0, 1],
-    [clipped, scaled, weighted],
-    100_000
-);
-mod fl_inverse_tsukamoto_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/inverse_tsukamoto.fll");
-}
-fuzzylite_agrees!(
-    inverse_tsukamoto_fll,
-    fl_inverse_tsukamoto_fll,
-    "inverse_tsukamoto.fll",
-    inverse_tsukamoto,
-    [0, 1],
-    [avg, total, auto],
-    100_000
-);
-mod fl_mam21_exact_centroid_fz {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/mam21_exact_centroid.fz");
-}
-fuzzylite_agrees!(
-    mam21_exact_centroid_fz,
-    fl_mam21_exact_centroid_fz,
-    "mam21_exact_centroid.fz",
-    mam21,
-    [0, 1],
-    [force],
-    5_000
-);
-mod fl_mean_of_maximum_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/mean_of_maximum.fll");
-}
-fuzzylite_agrees!(
-    mean_of_maximum_fll,
-    fl_mean_of_maximum_fll,
-    "mean_of_maximum.fll",
-    plateaus,
-    [0],
-    [y],
-    100_000
-);
-mod fl_norms_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/norms.fll");
-}
-fuzzylite_agrees!(norms_fll, fl_norms_fll, "norms.fll", norms, [0, 1], [u], 20_000);
-mod fl_output_options_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/output_options.fll");
-}
-fuzzylite_agrees!(state output_options_fll, fl_output_options_fll, "output_options.fll", output_options, [0, 1], [held, clipped, missing, both], 100_000);
-mod fl_rule_blocks_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/rule_blocks.fll");
-}
-fuzzylite_agrees!(
-    rule_blocks_fll,
-    fl_rule_blocks_fll,
-    "rule_blocks.fll",
-    rule_blocks,
-    [0, 1],
-    [force, alarm],
-    100_000
-);
-mod fl_sugeno_aggregation_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/sugeno_aggregation.fll");
-}
-fuzzylite_agrees!(
-    sugeno_aggregation_fll,
-    fl_sugeno_aggregation_fll,
-    "sugeno_aggregation.fll",
-    grouped,
-    [0, 1],
-    [mx, ps, es],
-    100_000
-);
-mod fl_tsukamoto_terms_fll {
-    fuzzy::fuzzy!("../fuzzy-dsl/tests/data/fuzzylite/tsukamoto_terms.fll");
-}
-fuzzylite_agrees!(
-    tsukamoto_terms_fll,
-    fl_tsukamoto_terms_fll,
-    "tsukamoto_terms.fll",
-    tsukamoto_terms,
-    [0, 1],
-    [linear, curved, summed],
-    100_000
-);
