@@ -89,6 +89,9 @@ mod norms {
 mod hedges {
     fuzzy::fuzzy!("fixtures/hedges.fz", float = f32);
 }
+mod conclusion_hedges {
+    fuzzy::fuzzy!("fixtures/conclusion_hedges.fz", float = f32);
+}
 mod activation {
     fuzzy::fuzzy!("fixtures/activation.fz", float = f32);
 }
@@ -302,6 +305,13 @@ const CASES: &[Case] = &[
         "hedged_sampled",
         [0, 1],
         [y]
+    ),
+    case!(
+        "fixtures/conclusion_hedges.fz",
+        conclusion_hedges::conclusion_hedges,
+        "conclusion_hedges",
+        [0, 1],
+        [y, z, q]
     ),
     case!(
         "fixtures/activation.fz",

@@ -39,6 +39,7 @@ const FIXTURES: &[&str] = &[
     "tests/fixtures/structure.fz",
     "tests/fixtures/norms.fz",
     "tests/fixtures/hedges.fz",
+    "tests/fixtures/conclusion_hedges.fz",
     "tests/fixtures/activation.fz",
     "tests/fixtures/functions.fz",
     "tests/fixtures/grid3.fz",

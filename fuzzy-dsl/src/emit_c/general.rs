@@ -521,20 +521,20 @@ fn collect_tests(a: &Antecedent, out: &mut BTreeSet<(usize, usize)>) {
 }
 
 /// `f->w[r]` under the consequent's hedges (the last written first), 0 when a gated
-/// activation method did not choose the rule (the interpreter's `hedged`).
-fn hedged_strength(r: usize, hedges: &Hedges, gated: bool) -> String {
-    // An expression hedge in a conclusion is refused before emission
-    // (`System::conclusion_hedge_refusal`); the call would not compile if it were not.
+/// activation method did not choose the rule (the interpreter's `hedged`); an expression
+/// hedge is its `fz_hedge_<h>` function. `f` is how the fired rules are reached: `f->` in
+/// an output's function, `fz_f.` where the rules fire.
+fn hedged_strength(f: &str, r: usize, hedges: &Hedges, gated: bool) -> String {
     let h = hedges
         .as_slice()
         .iter()
         .rev()
-        .fold(format!("f->w[{r}]"), |x, &h| match h {
+        .fold(format!("{f}w[{r}]"), |x, &h| match h {
             HedgeOp::Named(h) => hedge(h, x),
-            HedgeOp::Function(i) => format!("fz_hedge_{i}({x})"),
+            HedgeOp::Function(i) => format!("{}({x})", hedge_fn(i)),
         });
     if gated && !hedges.is_empty() {
-        format!("(f->on[{r}] ? {h} : FZ_C(0))")
+        format!("({f}on[{r}] ? {h} : FZ_C(0))")
     } else {
         h
     }
@@ -780,9 +780,17 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, EmitCError>
                     continue;
                 }
                 let agg = snorm(sys.output_ops(o).aggregation);
-                let acc = sys.concluding(o, t).into_iter().fold("FZ_C(0)".to_string(), |acc, q| {
-                    format!("fz_accumulate({agg}, {acc}, fz_f.w[{q}])")
-                });
+                // The conclusions' hedged strengths (`System::conclusions_of`), as the
+                // interpreter's read folds them.
+                let acc = sys
+                    .conclusions_of(o, t)
+                    .into_iter()
+                    .fold("FZ_C(0)".to_string(), |acc, (q, h)| {
+                        format!(
+                            "fz_accumulate({agg}, {acc}, {})",
+                            hedged_strength("fz_f.", q, &h, gated)
+                        )
+                    });
                 let _ = writeln!(fire, "    const fz_real deg_{o}_{t} = {acc};");
             }
             let a = antecedent(sys, &sys.rules[r].antecedent, sys.rule_norms(r));
@@ -1068,7 +1076,7 @@ fn output(
                 let agg = snorm(agg);
                 let mut order: Vec<usize> = Vec::new();
                 for &(r, t, ref h) in &cons {
-                    let w = hedged_strength(r, h, gated);
+                    let w = hedged_strength("f->", r, h, gated);
                     let _ = writeln!(
                         body,
                         "    w = {w};\n    if (w > FZ_C(0)) d[{t}] = fz_accumulate({agg}, d[{t}], w);"
@@ -1084,7 +1092,7 @@ fn output(
             None => {
                 let _ = writeln!(body, "    fz_real sw = FZ_C(0), swz = FZ_C(0), w, v;");
                 for &(r, t, ref h) in &cons {
-                    let w = hedged_strength(r, h, gated);
+                    let w = hedged_strength("f->", r, h, gated);
                     let _ = writeln!(body, "    w = {w};\n{add}{};\n    }}", value(t));
                 }
             }
@@ -1127,7 +1135,7 @@ fn output(
             "    for (i = 0; i < {nt}; i++) {{\n        sets[i].term = i;\n        sets[i].strength = FZ_C(0);\n    }}"
         );
         for &(r, t, ref h) in &cons {
-            let w = hedged_strength(r, h, gated);
+            let w = hedged_strength("f->", r, h, gated);
             let _ = writeln!(
                 body,
                 "    w = {w};\n    if (w > sets[{t}].strength) sets[{t}].strength = w;"
@@ -1141,7 +1149,7 @@ fn output(
             cons.len()
         );
         for (i, &(r, t, ref h)) in cons.iter().enumerate() {
-            let w = hedged_strength(r, h, gated);
+            let w = hedged_strength("f->", r, h, gated);
             let _ = writeln!(body, "    sets[{i}].term = {t};\n    sets[{i}].strength = {w};");
         }
         cons.len()
@@ -1233,7 +1241,7 @@ fn tsukamoto(
             .iter()
             .filter(|&&(_, u, _)| u == t)
             .fold("FZ_C(0)".to_string(), |acc, &(r, _, ref h)| {
-                format!("fz_accumulate({agg}, {acc}, {})", hedged_strength(r, h, gated))
+                format!("fz_accumulate({agg}, {acc}, {})", hedged_strength("f->", r, h, gated))
             });
         let z = if inverse {
             format!("fz_mf_at(&{tab}[{t}], d)")

@@ -222,17 +222,18 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
-    if let Some(construct) = sys
-        .conclusion_hedge_refusal("the C emitter does not apply expression hedges to rule strengths")
-        .or_else(|| sys.hedged_read_refusal("the C emitter reads the bare strengths"))
-    {
-        return Err(EmitCError::Construct {
-            system: sys.name.clone(),
-            number: number.name(),
-            construct,
-        });
-    }
     let float = matches!(number, Number::F64 | Number::F32);
+    // The general float strategy applies a conclusion's hedges (expression ones included) to
+    // the rule's strength and folds the hedged strengths where a rule reads the term; the
+    // fixed-point strategies fold bare strengths.
+    if !float {
+        if let Some(construct) = sys
+            .conclusion_hedge_refusal("fixed point does not apply expression hedges to rule strengths")
+            .or_else(|| sys.hedged_read_refusal("fixed point reads the bare strengths"))
+        {
+            return Err(refusal(sys, number, construct));
+        }
+    }
     // Formula norms and hedges are written as C functions in double (general strategy);
     // the fixed-point scheme has no formula.
     if !float {
@@ -875,6 +876,29 @@ mod tests {
         assert!(f.source.contains("fz_smooth("), "{}", f.source);
         assert!(f.source.contains("#define FZ_EXP(x) expf(x)"));
         assert!(!f.source.contains("static int fz_pwl("));
+    }
+
+    #[test]
+    fn expression_hedges_in_conclusions_apply_to_the_strengths() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] = triangles(l, h)\n output q in [0, 1] = triangles(off, on)\n hedge barely = function(\"x ^ 1.3\")\n if a is lo then y is very barely l\n if a is hi then y is h\n if y is l then q is on }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        // The hedged strength where the output folds it and where a rule reads the term
+        // (`very` applied last, as written first).
+        for want in [
+            "fz_h_very(fz_hedge_0(f->w[0]))",
+            "fz_accumulate(FZ_S_MAX, FZ_C(0), fz_h_very(fz_hedge_0(fz_f.w[0])))",
+        ] {
+            assert!(f.source.contains(want), "{want}\n{}", f.source);
+        }
+        for number in [Number::Q15, Number::Q31] {
+            let e = emit_system(&sys, number).unwrap_err().to_string();
+            assert!(
+                e.contains("the expression hedge `barely` in the conclusion of `if a is lo then y is very barely l` (fixed point does not apply expression hedges to rule strengths)"),
+                "{e}"
+            );
+        }
     }
 
     #[test]
