@@ -11,7 +11,12 @@
 //!   errors, `W` for maximum-based defuzzifiers, plus the bounds of the outputs an output's
 //!   formulas read);
 //! - `q15` and `q31` within the bound the generator states for each output (see
-//!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
+//!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range: for every input, or per
+//!   point from the exact area (or `Σ w`) there, on the general strategy and on a grid with
+//!   cells without a rule (`grid_product`: the output jumps to its default where nothing
+//!   fires, so no bound holds for every input). A per-point bound holds where the exact
+//!   area exceeds its computed error; the snapshot counts the points where it does not
+//!   (the integer neighbourhood of the jump, which the sampler visits on purpose).
 //!
 //! The worst error measured per system, number type and output is snapshotted
 //! (`tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter

@@ -97,7 +97,15 @@
 //! the value, unless it sets `lock_range` (the interpreter then clips, as saturation does).
 //!
 //! Where a cell has no rule for an output (or weight 0) the output jumps to its default
-//! where nothing fires, and no bound holds near that boundary; the header says so.
+//! where nothing fires: the limit of the centroid as the strengths go to 0 is that of the
+//! last sets firing, not the default (`grid_product` in `grid_variants.fz`: at `a = 5`,
+//! `b = -1` only the empty cell `(N, M)` fires, the default is 0.5, and just left of
+//! `a = 5` the set `S` alone fires, centroid 1/6). No bound holds for every input there; a
+//! quotient's bound of step 3 holds per point with the exact area `A` of the point
+//! instead of `A_min` ([`PerPoint`]: `hw ((E_M + E_A) / (A - E_A) + 2^-B)`, none where
+//! `A <= E_A`, the neighbourhood of the jump, where a strength that is exact but of the
+//! order of its rounding error decides between the default and a centroid). The header
+//! states it.
 
 use super::{corner_terms, EmitCError, Number, OutPlan};
 use crate::model::*;
@@ -242,8 +250,13 @@ pub(crate) struct OutFixed {
     pub(crate) pre: u32,
     /// A Sugeno output: its integer tables instead of the centroid's.
     pub(crate) sugeno: Option<SugenoFixed>,
-    /// The stated bound in output units, if one holds.
+    /// The stated bound in output units, if one holds for every input.
     pub(crate) bound: Option<f64>,
+    /// The bound at each point from the exact area (or `Σ w`) there, for a quotient
+    /// (centroid, weighted average): what holds where a cell without a rule leaves no bound
+    /// for every input ([`PerPoint`]; none at the points where the exact area is at most
+    /// its computed error, the neighbourhood of the jump to the default).
+    pub(crate) per_point: Option<PerPoint>,
 }
 
 /// The integer form of a Sugeno output (weighted average or weighted sum). Each term's value
@@ -299,9 +312,19 @@ fn bound(sys: &System, grid: &Grid, o: usize, fx: Fx, e_a_m: impl Fn(f64) -> (f6
     if a_min.is_nan() || a_min <= e_a {
         return None;
     }
-    let hw = 0.5 * sys.outputs[o].var.universe.width();
-    let _ = fx;
-    Some(((e_m + e_a) / (a_min - e_a) + 2f64.powi(-(fx.b as i32))) * hw)
+    centroid_per_point(sys, o, fx, e_a, e_m).at(a_min)
+}
+
+/// The centroid's bound at a point whose exact normalised area is `A`:
+/// `hw ((E_M + E_A) / (A - E_A) + 2^-B)` (module doc, steps 3 and 4, with the area at the
+/// point instead of its lower bound `A_min`).
+fn centroid_per_point(sys: &System, o: usize, fx: Fx, e_a: f64, e_m: f64) -> PerPoint {
+    PerPoint {
+        e_const: 2f64.powi(-(fx.b as i32)),
+        e_num: e_m + e_a,
+        e_den: e_a,
+        hw: 0.5 * sys.outputs[o].var.universe.width(),
+    }
 }
 
 /// The error of the strengths in units of 1, from the inputs' membership errors.
@@ -459,6 +482,7 @@ fn out_fixed(
                 pre,
                 sugeno: None,
                 bound,
+                per_point: Some(centroid_per_point(sys, o, fx, e_a, e_m)),
             }))
         }
         OutPlan::SumCentroid { imp, .. } => {
@@ -522,6 +546,7 @@ fn out_fixed(
                 pre,
                 sugeno: None,
                 bound,
+                per_point: Some(centroid_per_point(sys, o, fx, e_a, e_m)),
             }))
         }
     }
@@ -775,6 +800,7 @@ pub(crate) fn sugeno_fixed(
             offset,
         }),
         bound,
+        per_point: average.then_some(per_point),
     };
     Ok((
         out,
@@ -824,15 +850,23 @@ pub fn stated_bounds(sys: &System, number: Number) -> Result<Vec<Stated>, super:
     match super::prepare(sys, number) {
         Ok((grid, plans)) => {
             let p = fixed_plan(sys, &grid, &plans, number).map_err(|why| super::refusal(sys, number, why))?;
-            Ok(p.outputs
-                .iter()
-                .map(|o| Stated::Global(o.as_ref().map_or(Some(0.0), |o| o.bound)))
-                .collect())
+            Ok(p.outputs.iter().map(grid_stated).collect())
         }
         Err(e) if super::general_fixed(&e) => {
             super::fixed_general::bounds(sys, number).map_err(|why| super::refusal(sys, number, why))
         }
         Err(e) => Err(e),
+    }
+}
+
+/// The stated bound of a grid output: for every input where one holds; else (a cell without
+/// a rule, where the output jumps to its default) per point, from the exact area there.
+fn grid_stated(o: &Option<OutFixed>) -> Stated {
+    match o {
+        None => Stated::Global(Some(0.0)),
+        Some(OutFixed { bound: Some(b), .. }) => Stated::Global(Some(*b)),
+        Some(OutFixed { per_point: Some(p), .. }) => Stated::PerPoint(*p),
+        Some(_) => Stated::Global(None),
     }
 }
 
@@ -917,6 +951,14 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan], genera
             Some(OutFixed { bound: Some(b), .. }) => {
                 format!("error <= {b:.3e} (stated bound against the exact result)")
             }
+            Some(OutFixed {
+                bound: None,
+                per_point: Some(p),
+                ..
+            }) => format!(
+                "a cell has no rule for it, so it jumps to its default where nothing fires; at a point of exact normalised area A > {:.3e}, error <= hw ({:.3e} + {:.3e} / (A - {:.3e}))",
+                p.e_den, p.e_const, p.e_num, p.e_den
+            ),
             Some(OutFixed { bound: None, .. }) => {
                 "no error bound: a cell has no rule for it, so it jumps to its default".into()
             }
