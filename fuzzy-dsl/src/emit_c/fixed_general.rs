@@ -77,7 +77,11 @@
 //! `e_z + R e_w S / (D - R e_w)` at a point whose exact `Σ w` is `D > R e_w`.
 //!
 //! Refused by name: rule blocks, rules reading outputs, defuzzifiers other than the
-//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses.
+//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses. The
+//! discontinuous constructs are refused with that reason (`emit_c::discontinuity`): the
+//! drastic and nilpotent norms and the maximum-based defuzzifiers (`mom`, `som`, `lom`),
+//! where a rounding of one unit can move the result by a finite jump, so no bound in units
+//! of the last place can hold.
 
 use super::fixed::{norm, sugeno_fixed, Fx, PerPoint, Refusal, Stated, SumWeights};
 use super::{Number, OutPlan};
@@ -883,6 +887,18 @@ mod tests {
             ("a is r", "centroid", "`rectangle` is discontinuous"),
             ("a is somewhat lo", "centroid", "the hedge `somewhat`"),
             ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
+            ("a is lo", "mom", "output `y`: the defuzzifier `mom` is discontinuous"),
+            ("a is lo", "lom(100)", "the defuzzifier `lom` is discontinuous"),
+            (
+                "a is lo",
+                "centroid\n and = drastic_product",
+                "`and = drastic_product` is discontinuous",
+            ),
+            (
+                "a is lo",
+                "centroid\n aggregation = nilpotent_max",
+                "`aggregation = nilpotent_maximum` is discontinuous",
+            ),
         ] {
             let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)
                 .unwrap_err()

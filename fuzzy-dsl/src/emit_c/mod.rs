@@ -241,6 +241,11 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
             return Err(refusal(sys, number, what));
         }
     }
+    if !float {
+        if let Some(why) = discontinuity(sys) {
+            return Err(refusal(sys, number, why));
+        }
+    }
     let base = format!("{}{}", sys.name, number.suffix());
     let (source, plans, general) = match prepare(sys, number) {
         Ok((grid, plans)) => {
@@ -267,6 +272,54 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         source_name: format!("{base}.c"),
         source,
     })
+}
+
+/// The first operator or defuzzifier of `sys` that is discontinuous, as fixed point's
+/// refusal says it; `None` without. A rounding of one unit there can move the result by a
+/// finite jump, so no error bound in units of the last place holds: the drastic and
+/// nilpotent norms (`drastic_product` is `min(a, b)` only where `max(a, b) = 1`, else 0;
+/// `nilpotent_min` is `min(a, b)` only where `a + b > 1`; their S-norms likewise) and the
+/// maximum-based defuzzifiers (`mom`, `som`, `lom`, exact or sampled: the result jumps
+/// across the universe where two maxima tie, and a rounding decides the tie).
+pub(crate) fn discontinuity(sys: &System) -> Option<String> {
+    use fuzzy_kernel::{SNorm, TNorm};
+    let t_jumps = |t: AndOp| matches!(t.named(), Some(TNorm::DrasticProduct | TNorm::NilpotentMin));
+    let s_jumps = |s: OrOp| matches!(s.named(), Some(SNorm::DrasticSum | SNorm::NilpotentMax));
+    let norm = |setting: &str, name: &str| {
+        format!("`{setting} = {name}` is discontinuous (a rounding of one unit can move a strength by a finite jump), so fixed point states no error bound for it")
+    };
+    let mut blocks: Vec<(AndOp, OrOp)> = vec![(sys.ops.and, sys.ops.or)];
+    blocks.extend(sys.blocks.iter().map(|b| (b.and, b.or)));
+    for (and, or) in blocks {
+        if t_jumps(and) {
+            return Some(norm("and", crate::norms::tnorm(and).fz));
+        }
+        if s_jumps(or) {
+            return Some(norm("or", crate::norms::snorm(or).fz));
+        }
+    }
+    for (o, out) in sys.outputs.iter().enumerate() {
+        let ops = sys.output_ops(o);
+        if t_jumps(ops.implication) {
+            return Some(norm("implication", crate::norms::tnorm(ops.implication).fz));
+        }
+        if s_jumps(ops.aggregation) {
+            return Some(norm("aggregation", crate::norms::snorm(ops.aggregation).fz));
+        }
+        let maximum = match ops.defuzzifier {
+            Defuzzifier::MeanOfMaximum(_) => Some("mom"),
+            Defuzzifier::SmallestOfMaximum(_) => Some("som"),
+            Defuzzifier::LargestOfMaximum(_) => Some("lom"),
+            _ => None,
+        };
+        if let Some(d) = maximum {
+            return Some(format!(
+                "output `{}`: the defuzzifier `{d}` is discontinuous (the result jumps across the universe where two maxima tie, and a rounding decides the tie), so fixed point states no error bound for it",
+                out.var.name
+            ));
+        }
+    }
+    None
 }
 
 /// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
