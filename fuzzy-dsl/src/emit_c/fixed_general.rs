@@ -34,7 +34,22 @@
 //! `probor` (`a + b - ab`, 1-Lipschitz in each argument on `[0, 1]²`) adds the errors and
 //! half a unit, `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
 //! adds half a unit; a weight other than 1 adds one unit (its rounding and the product's).
-//! Other hedges (in conditions or conclusions) are refused by name.
+//! The other built-in hedges (fuzzylite's, as `fuzzy_kernel::Hedge::apply` defines them),
+//! with an input error `e`:
+//!
+//! - `extremely` (`2x²` up to 1/2, `1 - 2(1-x)²` above): continuous and 2-Lipschitz on
+//!   `[0, 1]` (slope `4x` resp. `4(1-x)`, at most 2), computed as `2 fz_mul(x, x)` resp.
+//!   `1 - 2 fz_mul(1-x, 1-x)`: `2e` plus one unit (twice a product's half unit);
+//! - `somewhat` (`√x`): not Lipschitz at 0, but `√(x + e) <= √x + √e` (and `√x - √(x-e)
+//!   <= √e`), so the error is `√e` plus half a unit for the rounded integer square root
+//!   (`fz_isqrt(x << F)`, rounded to nearest);
+//! - `seldom` (`√(x/2)` up to 1/2, `1 - √((1-x)/2)` above): within one branch `√(e/2)`;
+//!   across 1/2 the two branches' moves add, `√(a/2) + √(b/2) <= √e` for `a + b <= e` (the
+//!   square root's concavity), so `√e` plus half a unit (`x/2` is exact as `x << (F-1)`).
+//!
+//! A conclusion's hedges apply to the rule's strength (the last written first, as
+//! `Hedges::apply`), each adding its error as above; expression hedges are refused by
+//! name (`emit_c::emit_system`).
 //!
 //! # Mamdani outputs: the centroid on samples
 //!
@@ -293,19 +308,9 @@ fn condition(
             let (c, e) = condition(sys, x, terms, errs, lsb)?;
             (format!("(FZ_ONE - {c})"), e)
         }
-        Antecedent::Hedge(Hedge::Very, x) => {
+        Antecedent::Hedge(h, x) => {
             let (c, e) = condition(sys, x, terms, errs, lsb)?;
-            (format!("fz_sq({c})"), 2.0 * e + e * e + 0.5 * lsb)
-        }
-        Antecedent::Hedge(Hedge::Not, x) => {
-            let (c, e) = condition(sys, x, terms, errs, lsb)?;
-            (format!("(FZ_ONE - {c})"), e)
-        }
-        Antecedent::Hedge(h, _) => {
-            return Err(format!(
-                "the hedge `{}` has no fixed-point form yet (only `very`, `not` and `any`)",
-                format!("{h:?}").to_lowercase()
-            ))
+            hedged(*h, c, e, lsb)
         }
         Antecedent::HedgeFunction(..) => return Err("an expression hedge has no fixed-point form".into()),
         Antecedent::Output { .. } => {
@@ -348,6 +353,31 @@ fn condition(
     })
 }
 
+/// `c` (error `e`, units of 1) under the built-in hedge `h`, as C text and its error (see
+/// the module doc, "Strengths").
+fn hedged(h: Hedge, c: String, e: f64, lsb: f64) -> (String, f64) {
+    match h {
+        Hedge::Not => (format!("(FZ_ONE - {c})"), e),
+        Hedge::Very => (format!("fz_sq({c})"), 2.0 * e + e * e + 0.5 * lsb),
+        Hedge::Extremely => (format!("fz_extremely({c})"), 2.0 * e + lsb),
+        Hedge::Somewhat => (format!("fz_somewhat({c})"), e.sqrt() + 0.5 * lsb),
+        Hedge::Seldom => (format!("fz_seldom({c})"), e.sqrt() + 0.5 * lsb),
+    }
+}
+
+/// A conclusion's strength: rule `r`'s strength `s_r` under the conclusion's hedges (the
+/// last written first), as C text and its error; an expression hedge is refused.
+fn concluded(r: usize, hedges: &Hedges, rules: &[RuleFixed], lsb: f64) -> Result<(String, f64), Refusal> {
+    hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .try_fold((format!("s_{r}"), rules[r].e), |(c, e), h| match h {
+            HedgeOp::Named(h) => Ok(hedged(*h, c, e, lsb)),
+            HedgeOp::Function(_) => Err("an expression hedge has no fixed-point form".to_string()),
+        })
+}
+
 /// One rule: its strength's C text (weight included) and error.
 pub(crate) struct RuleFixed {
     pub(crate) text: String,
@@ -356,8 +386,9 @@ pub(crate) struct RuleFixed {
 
 /// One Mamdani output's sampled centroid.
 pub(crate) struct SampledFixed {
-    /// Per set: the term, and the rules whose strengths it takes (max of them for `max`).
-    pub(crate) sets: Vec<(usize, Vec<usize>)>,
+    /// Per set: the term, and the (hedged) strengths it takes, as C text (max of them for
+    /// `max`).
+    pub(crate) sets: Vec<(usize, Vec<String>)>,
     /// Per used term: the tabled memberships at the samples (scale 2^F).
     pub(crate) mu: Vec<(usize, Vec<u64>)>,
     /// The samples' normalised positions at scale 2^U.
@@ -370,7 +401,7 @@ pub(crate) struct SampledFixed {
 pub(crate) enum GenOut {
     Constant,
     Sampled(SampledFixed),
-    Sugeno(super::fixed::OutFixed, Vec<usize>),
+    Sugeno(super::fixed::OutFixed, Vec<String>),
 }
 
 /// The whole integer plan of a general system.
@@ -393,9 +424,6 @@ pub(crate) fn plan(sys: &System, number: Number) -> Result<GenPlan, Refusal> {
     for r in &sys.rules {
         let errs = |i: usize, t: usize| -> Result<f64, Refusal> { term_fixed(&sys.inputs[i], t, fx).map(|p| p.e) };
         let (mut text, mut e) = condition(sys, &r.antecedent, &mut used_terms, &errs, lsb)?;
-        if r.consequents.iter().any(|c| !c.hedges.is_empty()) {
-            return Err("hedges in conclusions have no fixed-point form yet".into());
-        }
         if r.weight != 1.0 {
             let w = (r.weight * fx_one(fx)).round() as u64;
             text = format!("fz_mul({text}, {w}u)");
@@ -431,7 +459,7 @@ fn out_plan(
     let name = &out.var.name;
     let lsb = 1.0 / fx_one(fx);
     let ops = sys.output_ops(o);
-    // (rule, term) of every conclusion about the output.
+    // (rule, term) of every conclusion about the output, and its strength (hedged).
     let concl: Vec<(usize, usize)> = sys
         .rules
         .iter()
@@ -443,7 +471,19 @@ fn out_plan(
                 .map(move |c| (r, c.term))
         })
         .collect();
-    let e_s = concl.iter().map(|&(r, _)| rules[r].e).fold(0.0, f64::max);
+    let strengths: Vec<(String, f64)> = sys
+        .rules
+        .iter()
+        .enumerate()
+        .flat_map(|(r, rule)| {
+            rule.consequents
+                .iter()
+                .filter(|c| c.output == o)
+                .map(move |c| (r, c.hedges))
+        })
+        .map(|(r, h)| concluded(r, &h, rules, lsb))
+        .collect::<Result<_, _>>()?;
+    let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
     if ops.defuzzifier.is_sugeno() {
         let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
         let OutPlan::Sugeno {
@@ -464,7 +504,7 @@ fn out_plan(
             d_min: None,
         };
         let (of, stated) = sugeno_fixed(sys, o, &consts, coeffs.as_deref(), average, e_s, &sw, fx)?;
-        return Ok((GenOut::Sugeno(of, concl.iter().map(|c| c.0).collect()), stated));
+        return Ok((GenOut::Sugeno(of, strengths.into_iter().map(|s| s.0).collect()), stated));
     }
     if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
         return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
@@ -495,15 +535,22 @@ fn out_plan(
     let ys: Vec<f64> = (0..n).map(|k| grid.point(u.lo, u.hi, n, k)).collect();
     let us: Vec<f64> = ys.iter().map(|&y| norm(u, y, 0)).collect();
     // Sets: one per term for max (its level the max of the strengths), one per rule for sum.
-    let sets: Vec<(usize, Vec<usize>)> = if max {
+    let sets: Vec<(usize, Vec<String>)> = if max {
         let mut ts: Vec<usize> = concl.iter().map(|c| c.1).collect();
         ts.sort_unstable();
         ts.dedup();
         ts.iter()
-            .map(|&t| (t, concl.iter().filter(|c| c.1 == t).map(|c| c.0).collect()))
+            .map(|&t| {
+                let on_t = concl.iter().zip(&strengths).filter(|(c, _)| c.1 == t);
+                (t, on_t.map(|(_, s)| s.0.clone()).collect())
+            })
             .collect()
     } else {
-        concl.iter().map(|&(r, t)| (t, vec![r])).collect()
+        concl
+            .iter()
+            .zip(&strengths)
+            .map(|(&(_, t), s)| (t, vec![s.0.clone()]))
+            .collect()
     };
     let mut terms: Vec<usize> = sets.iter().map(|s| s.0).collect();
     terms.sort_unstable();
@@ -702,7 +749,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                 for (j, (_, rs)) in sf.sets.iter().enumerate() {
                     let lv = rs
                         .iter()
-                        .map(|r| format!("s_{r}"))
+                        .cloned()
                         .reduce(|a, b| format!("fz_max({a}, {b})"))
                         .unwrap_or_else(|| "0u".into());
                     let _ = writeln!(body, "        const {uty} l{j} = {lv};");
@@ -772,7 +819,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                     };
                     let _ = writeln!(
                         body,
-                        "        w = (int64_t)s_{r};\n        num += w * {z};\n        den += w;"
+                        "        w = (int64_t){r};\n        num += w * {z};\n        den += w;"
                     );
                 }
                 if sg.average {
@@ -802,8 +849,11 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
     let _ = writeln!(src, "#define FZ_ONE {one}u");
     let all = body.clone();
-    // `fz_sq` and `fz_probor` are written with `fz_mul`.
-    let needs = if all.contains("fz_sq(") || all.contains("fz_probor(") {
+    // `fz_sq`, `fz_extremely` and `fz_probor` are written with `fz_mul`.
+    let needs = if ["fz_sq(", "fz_probor(", "fz_extremely("]
+        .iter()
+        .any(|f| all.contains(f))
+    {
         format!("{all} fz_mul(")
     } else {
         all.clone()
@@ -823,6 +873,33 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     }
     if all.contains("fz_sq(") {
         let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
+    }
+    if all.contains("fz_extremely(") {
+        let _ = writeln!(
+            src,
+            "/* fuzzylite's extremely: 2 x^2 up to 1/2, else 1 - 2 (1 - x)^2, products rounded. */\nstatic {uty} fz_extremely({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? 2u * fz_mul(a, a) : FZ_ONE - 2u * fz_mul(FZ_ONE - a, FZ_ONE - a);\n}}"
+        );
+    }
+    let sqrt_of = all.contains("fz_somewhat(") || all.contains("fz_seldom(");
+    if sqrt_of {
+        let _ = writeln!(
+            src,
+            "/* round(sqrt(n)), digit by digit. */\nstatic uint64_t fz_isqrt(uint64_t n)\n{{\n    uint64_t r = 0u, bit = (uint64_t)1 << 62;\n    while (bit > n) {{\n        bit >>= 2;\n    }}\n    while (bit != 0u) {{\n        if (n >= r + bit) {{\n            n -= r + bit;\n            r = (r >> 1) + bit;\n        }} else {{\n            r >>= 1;\n        }}\n        bit >>= 2;\n    }}\n    return n > r ? r + 1u : r;\n}}"
+        );
+    }
+    if all.contains("fz_somewhat(") {
+        let _ = writeln!(
+            src,
+            "/* fuzzylite's somewhat: sqrt(x), rounded. */\nstatic {uty} fz_somewhat({uty} a) {{ return ({uty})fz_isqrt((uint64_t)a << {f}); }}",
+            f = fx.f
+        );
+    }
+    if all.contains("fz_seldom(") {
+        let _ = writeln!(
+            src,
+            "/* fuzzylite's seldom: sqrt(x / 2) up to 1/2, else 1 - sqrt((1 - x) / 2), rounded. */\nstatic {uty} fz_seldom({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? ({uty})fz_isqrt((uint64_t)a << {g}) : FZ_ONE - ({uty})fz_isqrt((uint64_t)(FZ_ONE - a) << {g});\n}}",
+            g = fx.f - 1
+        );
     }
     if all.contains("fz_probor(") {
         let _ = writeln!(
@@ -876,6 +953,32 @@ mod tests {
     }
 
     #[test]
+    fn hedges_in_conditions_and_conclusions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, mid, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is extremely lo or a is seldom hi then y is somewhat l\n if a is somewhat mid then y is very seldom h }",
+        );
+        for number in [Number::Q15, Number::Q31] {
+            let f = emit_system(&sys, number).unwrap();
+            for want in [
+                "fz_max(fz_extremely(m_0_0), fz_seldom(m_0_2))",
+                "fz_somewhat(m_0_1)",
+                "const uint",
+                "l0 = fz_somewhat(s_0);",
+                "l1 = fz_sq(fz_seldom(s_1));",
+                "static uint64_t fz_isqrt(uint64_t n)",
+            ] {
+                assert!(f.source.contains(want), "{want}\n{}", f.source);
+            }
+            // The square roots' error: at least sqrt of the memberships' error.
+            let [Stated::PerPoint(p)] = super::bounds(&sys, number).unwrap()[..] else {
+                panic!()
+            };
+            let e_mu = 2f64.powi(-(Fx::of(number).f as i32)) / 2.0;
+            assert!(p.e_den >= 2.0 * e_mu.sqrt(), "{p:?}");
+        }
+    }
+
+    #[test]
     fn what_is_not_covered_is_refused_by_name() {
         let src = |cond: &str, defuzz: &str| {
             format!(
@@ -885,7 +988,6 @@ mod tests {
         for (cond, defuzz, why) in [
             ("a is g", "centroid", "`bell` is not piecewise linear"),
             ("a is r", "centroid", "`rectangle` is discontinuous"),
-            ("a is somewhat lo", "centroid", "the hedge `somewhat`"),
             ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
             ("a is lo", "mom", "output `y`: the defuzzifier `mom` is discontinuous"),
             ("a is lo", "lom(100)", "the defuzzifier `lom` is discontinuous"),
