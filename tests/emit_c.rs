@@ -290,8 +290,9 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         .map(|o| match (number, stated.get(o)) {
             (Number::F64 | Number::F32, _) => String::new(),
             (_, Some(Stated::PerPoint(_))) => format!(
-                " (per-point bound: error/bound <= {:.2}, {} of {n_points} points without)",
-                ratio[o], unbound[o]
+                " (per-point bound: error/bound <= {}, {} of {n_points} points without)",
+                ratio_text(ratio[o]),
+                unbound[o]
             ),
             (_, _) => match bounds[o] {
                 Some(b) => format!(" (bound {b:.1e})"),
@@ -300,6 +301,16 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         })
         .collect();
     Ok((worst, notes))
+}
+
+/// A measured error/bound ratio: two decimals, one significant digit below 0.01 (so a loose
+/// bound does not read as 0).
+fn ratio_text(r: f64) -> String {
+    if r < 0.01 && r > 0.0 {
+        format!("{r:.0e}")
+    } else {
+        format!("{r:.2}")
+    }
 }
 
 /// Every output's f32 bound at `x` (as `codegen_f32`): its own (`own_bound_at`: `K u W /

@@ -852,7 +852,7 @@ pub fn stated_bounds(sys: &System, number: Number) -> Result<Vec<Stated>, super:
             let p = fixed_plan(sys, &grid, &plans, number).map_err(|why| super::refusal(sys, number, why))?;
             Ok(p.outputs.iter().map(grid_stated).collect())
         }
-        Err(e) if super::general_fixed(&e) => {
+        Err(e) if super::general_fixed(sys, &e) => {
             super::fixed_general::bounds(sys, number).map_err(|why| super::refusal(sys, number, why))
         }
         Err(e) => Err(e),

@@ -32,7 +32,17 @@
 //! The condition is written as it is: `min`/`max` are exact and keep the larger error,
 //! `product` adds the errors (`|ãb̃ - ab| <= e_a + e_b + e_a e_b`) and half a unit,
 //! `probor` (`a + b - ab`, 1-Lipschitz in each argument on `[0, 1]²`) adds the errors and
-//! half a unit, `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
+//! half a unit, `bounded_difference` (`max(0, a + b - 1)`) and `bounded_sum`
+//! (`min(1, a + b)`) are exact and 1-Lipschitz in each argument (they add the errors),
+//! `einstein_product` (`ab / (2 - (a + b - ab))`, the kernel's form) and `einstein_sum`
+//! (`(a + b) / (1 + ab)`) are 1-Lipschitz in each argument on `[0, 1]²` (`∂/∂a` is
+//! `b(2 - b) / D²` resp. `(1 - b²) / (1 + ab)²`, the denominators `D = 1 + (1-a)(1-b)` and
+//! `1 + ab` at least 1), and computed as one rounded product and one rounded division by a
+//! denominator of at least 1 (the product's half unit moves the quotient by at most half a
+//! unit, as `(D - P) / D <= 1` resp. `S / D <= 1`), clamped to 1 (the exact value is at
+//! most 1, so the clamp only brings it nearer): they add the errors and one unit. The
+//! Hamacher norms divide by `a + b - ab` resp. `1 - ab`, which vanish at a corner, so a
+//! rounding there has no bound in units; they are refused by name. `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
 //! adds half a unit; a weight other than 1 adds one unit (its rounding and the product's).
 //! The other built-in hedges (fuzzylite's, as `fuzzy_kernel::Hedge::apply` defines them),
 //! with an input error `e`:
@@ -319,16 +329,27 @@ fn condition(
         Antecedent::And(ps) | Antecedent::Or(ps) => {
             let and = matches!(a, Antecedent::And(_));
             let (f, prod) = if and {
+                use fuzzy_kernel::TNorm as T;
                 match sys.ops.and.named() {
-                    Some(fuzzy_kernel::TNorm::Min) => ("fz_min", false),
-                    Some(fuzzy_kernel::TNorm::Product) => ("fz_mul", true),
-                    _ => return Err("the system's `and` has no fixed-point form (min or product)".into()),
+                    Some(T::Min) => ("fz_min", Fold::Exact),
+                    Some(T::Product) => ("fz_mul", Fold::Product),
+                    Some(T::BoundedDifference) => ("fz_bdiff", Fold::Sum),
+                    Some(T::EinsteinProduct) => ("fz_eprod", Fold::Quotient),
+                    _ => return Err("the system's `and` has no fixed-point form yet (min, product, bounded_difference or einstein_product)".into()),
                 }
             } else {
+                use fuzzy_kernel::SNorm as S;
                 match sys.ops.or.named() {
-                    Some(fuzzy_kernel::SNorm::Max) => ("fz_max", false),
-                    Some(fuzzy_kernel::SNorm::ProbSum) => ("fz_probor", true),
-                    _ => return Err("the system's `or` has no fixed-point form yet (max or probor)".into()),
+                    Some(S::Max) => ("fz_max", Fold::Exact),
+                    Some(S::ProbSum) => ("fz_probor", Fold::Probor),
+                    Some(S::BoundedSum) => ("fz_bsum", Fold::Sum),
+                    Some(S::EinsteinSum) => ("fz_esum", Fold::Quotient),
+                    _ => {
+                        return Err(
+                            "the system's `or` has no fixed-point form yet (max, probor, bounded_sum or einstein_sum)"
+                                .into(),
+                        )
+                    }
                 }
             };
             let mut acc: Option<(String, f64)> = None;
@@ -337,12 +358,12 @@ fn condition(
                 acc = Some(match acc {
                     None => (c, e),
                     Some((ac, ae)) => {
-                        let err = if !prod {
-                            ae.max(e)
-                        } else if and {
-                            ae + e + ae * e + 0.5 * lsb
-                        } else {
-                            ae + e + 0.5 * lsb
+                        let err = match prod {
+                            Fold::Exact => ae.max(e),
+                            Fold::Product => ae + e + ae * e + 0.5 * lsb,
+                            Fold::Probor => ae + e + 0.5 * lsb,
+                            Fold::Sum => ae + e,
+                            Fold::Quotient => ae + e + lsb * (1.0 + 1e-6),
                         };
                         (format!("{f}({ac}, {c})"), err)
                     }
@@ -351,6 +372,21 @@ fn condition(
             acc.unwrap_or_else(|| ("FZ_ONE".into(), 0.0))
         }
     })
+}
+
+/// How a norm's error grows (see the module doc, "Strengths").
+#[derive(Clone, Copy)]
+enum Fold {
+    /// `min`, `max`: the larger error.
+    Exact,
+    /// `product`: `e_a + e_b + e_a e_b` and half a unit.
+    Product,
+    /// `probor`: the sum and half a unit.
+    Probor,
+    /// The bounded norms: the sum (exact integer arithmetic).
+    Sum,
+    /// The Einstein norms: the sum and one unit.
+    Quotient,
 }
 
 /// `c` (error `e`, units of 1) under the built-in hedge `h`, as C text and its error (see
@@ -849,8 +885,8 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
     let _ = writeln!(src, "#define FZ_ONE {one}u");
     let all = body.clone();
-    // `fz_sq`, `fz_extremely` and `fz_probor` are written with `fz_mul`.
-    let needs = if ["fz_sq(", "fz_probor(", "fz_extremely("]
+    // `fz_sq`, `fz_extremely`, `fz_probor` and the Einstein norms are written with `fz_mul`.
+    let needs = if ["fz_sq(", "fz_probor(", "fz_extremely(", "fz_eprod(", "fz_esum("]
         .iter()
         .any(|f| all.contains(f))
     {
@@ -873,6 +909,32 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     }
     if all.contains("fz_sq(") {
         let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
+    }
+    if all.contains("fz_bdiff(") {
+        let _ = writeln!(
+            src,
+            "/* max(0, a + b - 1), exact. */\nstatic {uty} fz_bdiff({uty} a, {uty} b) {{ return a + b > FZ_ONE ? a + b - FZ_ONE : 0u; }}"
+        );
+    }
+    if all.contains("fz_bsum(") {
+        let _ = writeln!(
+            src,
+            "/* min(1, a + b), exact. */\nstatic {uty} fz_bsum({uty} a, {uty} b) {{ return a + b < FZ_ONE ? a + b : FZ_ONE; }}"
+        );
+    }
+    if all.contains("fz_eprod(") {
+        let _ = writeln!(
+            src,
+            "/* a b / (2 - (a + b - a b)), the product and the quotient rounded (the denominator is\n * at least 1). */\nstatic {uty} fz_eprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)fz_mul(a, b);\n    const uint64_t d = 2u * (uint64_t)FZ_ONE - ((uint64_t)a + (uint64_t)b - p);\n    const uint64_t q = ((p << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}",
+            f = fx.f
+        );
+    }
+    if all.contains("fz_esum(") {
+        let _ = writeln!(
+            src,
+            "/* (a + b) / (1 + a b), the product and the quotient rounded (the denominator is at\n * least 1). */\nstatic {uty} fz_esum({uty} a, {uty} b)\n{{\n    const uint64_t d = (uint64_t)FZ_ONE + (uint64_t)fz_mul(a, b);\n    const uint64_t q = ((((uint64_t)a + (uint64_t)b) << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}",
+            f = fx.f
+        );
     }
     if all.contains("fz_extremely(") {
         let _ = writeln!(
@@ -976,6 +1038,30 @@ mod tests {
             let e_mu = 2f64.powi(-(Fx::of(number).f as i32)) / 2.0;
             assert!(p.e_den >= 2.0 * e_mu.sqrt(), "{p:?}");
         }
+    }
+
+    #[test]
+    fn bounded_and_einstein_norms() {
+        for (and, or, f_and, f_or) in [
+            ("einstein_product", "einstein_sum", "fz_eprod(", "fz_esum("),
+            ("bounded_difference", "bounded_sum", "fz_bdiff(", "fz_bsum("),
+        ] {
+            let sys = system(&format!(
+                "system s {{ input a in [0, 1] = triangles(lo, mid, hi)\n input b in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = {and}\n or = {or}\n if a is lo and b is hi then y is l\n if a is hi or b is lo then y is h }}"
+            ));
+            for number in [Number::Q15, Number::Q31] {
+                let f = emit_system(&sys, number).unwrap();
+                for want in [f_and, f_or, "general strategy"] {
+                    assert!(f.source.contains(want), "{want}\n{}", f.source);
+                }
+            }
+        }
+        // The Hamacher norms divide by a denominator vanishing at a corner: refused.
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = hamacher_product\n if a is lo and a is hi then y is l }",
+        );
+        let e = emit_system(&sys, Number::Q15).unwrap_err().to_string();
+        assert!(e.contains("the system's `and` has no fixed-point form yet"), "{e}");
     }
 
     #[test]

@@ -259,7 +259,7 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         }
         // Outside the grid strategy: the general one.
         Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
-        Err(e) if general_fixed(&e) => {
+        Err(e) if general_fixed(sys, &e) => {
             let source = fixed_general::source(sys, number).map_err(|why| refusal(sys, number, why))?;
             (source, vec![], true)
         }
@@ -323,11 +323,18 @@ pub(crate) fn discontinuity(sys: &System) -> Option<String> {
 }
 
 /// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
-/// to try: not a grid, or an output without a closed form on it.
-pub(crate) fn general_fixed(e: &EmitCError) -> bool {
+/// to try: not a grid, an output without a closed form on it, or an AND the grid's closed
+/// form does not have where every output's other operators are classic (the general
+/// strategy folds the conditions with it, or refuses it by name).
+pub(crate) fn general_fixed(sys: &System, e: &EmitCError) -> bool {
     match e {
         EmitCError::NotGrid { .. } => true,
         EmitCError::Output { why, .. } => why.starts_with("only "),
+        EmitCError::Operators { setting: "and", .. } => (0..sys.outputs.len().max(1)).all(|o| {
+            let mut ops = sys.output_ops(o);
+            ops.and = AndOp::Min;
+            crate::plan::classic_operators(&ops)
+        }),
         _ => false,
     }
 }
