@@ -568,3 +568,42 @@ fn expression_norms_everywhere_agree() {
         );
     }
 }
+
+/// The fixed-point general strategy's tabled inputs beyond the fixtures (`cosine`,
+/// `psigmoid`: their `h²/8·max|μ''|`, see `fuzzy_dsl::emit_c::fixed_general`), and its
+/// Einstein and bounded norms and `extremely`/`somewhat`/`seldom` hedges together: q15 and
+/// q31 within the per-point bound at every one of the 100,000 points where it holds
+/// (asserted by `agree`), and it holds at most of them.
+#[test]
+fn fixed_general_tables_norms_and_hedges_agree() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc)");
+        return;
+    };
+    let dir = out_dir("emit_c_fixed_general_more");
+    let src = "system fixed_general_more {
+        input a in [0, 4] { c = cosine(2, 3)  p = psigmoid(4, 1, -4, 3)  lo = ramp(1, 0) }
+        input b in [-1, 1] = triangles(neg, zero, pos)
+        output y in [0, 1] default 0.5 = triangles(s, m, l)
+        and = einstein_product
+        or  = bounded_sum
+        if a is c and b is somewhat neg           then y is s
+        if a is extremely p or b is seldom zero   then y is seldom m
+        if a is lo or b is pos                    then y is extremely l
+    }";
+    let (model, _) = fuzzy_dsl::load("fixed_general_more.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
+    let sys = &model.systems[0];
+    for number in [Number::Q15, Number::Q31] {
+        let (worst, notes) = agree(&cc, &dir, sys, number).unwrap();
+        eprintln!("fixed_general_more {} y {:.1e}{}", number.name(), worst[0], notes[0]);
+        // Points without a bound: where almost nothing fires (the exact area at most its
+        // error, which the square roots' `√e` widen); the bound must cover most points.
+        let without: usize = notes[0]
+            .split(", ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .expect("a per-point note");
+        assert!(without < 5_000, "{}", notes[0]);
+    }
+}

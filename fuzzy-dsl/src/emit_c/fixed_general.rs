@@ -20,11 +20,13 @@
 //! A smooth term whose second derivative is bounded by its analytic form (`gaussian`:
 //! `1/σ²`; `sigmoid`: `a²/(6√3)`, the peak of `s(1-s)(1-2s)`; `s_shape`, `z_shape`:
 //! `4/(b-a)²`; `pi_shape` with `b <= c` and `gauss2` with `mean1 <= mean2`: the larger of
-//! its flanks'; each is continuously differentiable) becomes a table of `1025` values at
+//! its flanks'; `cosine`: `2π²/w²`; `psigmoid`: `(a1² + a2²)/(6√3) + |a1 a2|/8`, from
+//! `(s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2''` and `|s'| <= |a|/4`; each is continuously
+//! differentiable, which the interpolation bound needs where `μ''` jumps) becomes a table of `1025` values at
 //! every `2^k`-th integer (`k = B + 1 - 10`), rounded to `F` bits, interpolated linearly
 //! and rounded: error `h²/8 max|μ''|` (`h` the knots' spacing in the input's units) plus
-//! one unit. Other shapes (`bell`, `cosine`, `spike`, `concave`, `dsigmoid`, `psigmoid`,
-//! ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
+//! one unit. Other shapes (`bell`: no bound on `μ''` derived yet; `spike` and `dsigmoid`
+//! (`|s1 - s2|`): a kink, where `μ''` is unbounded; `concave`, ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
 //! name.
 //!
 //! # Strengths
@@ -148,6 +150,14 @@ fn curvature(shape: &Shape) -> Option<f64> {
             mean2,
             sigma2,
         } if mean1 <= mean2 => (1.0 / (sigma1 * sigma1)).max(1.0 / (sigma2 * sigma2)),
+        // 1/2 (1 + cos(2π (x - c) / w)) on the support, 0 outside: continuously
+        // differentiable (its slope vanishes at the support's ends), |μ''| <= 2π² / w².
+        Shape::Cosine { width, .. } => 2.0 * std::f64::consts::PI.powi(2) / (width * width),
+        // s1 s2: (s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2'', with |s| <= 1, |s'| <= |a| / 4
+        // and |s''| <= a² / (6√3) for each sigmoid.
+        Shape::ProdSigmoid { slope1, slope2, .. } => {
+            (slope1 * slope1 + slope2 * slope2) / (6.0 * 3f64.sqrt()) + (slope1 * slope2).abs() / 8.0
+        }
         _ => return None,
     })
 }
@@ -437,7 +447,7 @@ pub(crate) struct SampledFixed {
 pub(crate) enum GenOut {
     Constant,
     Sampled(SampledFixed),
-    Sugeno(super::fixed::OutFixed, Vec<String>),
+    Sugeno(Box<super::fixed::OutFixed>, Vec<String>),
 }
 
 /// The whole integer plan of a general system.
@@ -540,7 +550,10 @@ fn out_plan(
             d_min: None,
         };
         let (of, stated) = sugeno_fixed(sys, o, &consts, coeffs.as_deref(), average, e_s, &sw, fx)?;
-        return Ok((GenOut::Sugeno(of, strengths.into_iter().map(|s| s.0).collect()), stated));
+        return Ok((
+            GenOut::Sugeno(Box::new(of), strengths.into_iter().map(|s| s.0).collect()),
+            stated,
+        ));
     }
     if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
         return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
@@ -1037,6 +1050,29 @@ mod tests {
             };
             let e_mu = 2f64.powi(-(Fx::of(number).f as i32)) / 2.0;
             assert!(p.e_den >= 2.0 * e_mu.sqrt(), "{p:?}");
+        }
+    }
+
+    #[test]
+    fn cosine_and_psigmoid_are_tables() {
+        let sys = system(
+            "system s { input a in [0, 4] { c = cosine(2, 3) p = psigmoid(4, 1, -4, 3) }\n output y in [0, 1] default 0 = triangles(l, h)\n if a is c then y is l\n if a is p then y is h }",
+        );
+        for number in [Number::Q15, Number::Q31] {
+            let fx = Fx::of(number);
+            let v = &sys.inputs[0];
+            for (t, m2) in [
+                (0, 2.0 * std::f64::consts::PI.powi(2) / 9.0),
+                (1, 32.0 / (6.0 * 3f64.sqrt()) + 2.0),
+            ] {
+                assert_eq!(curvature(&v.terms[t].shape), Some(m2));
+                let tf = term_fixed(v, t, fx).unwrap();
+                assert!(tf.lut.is_some());
+                // Linear interpolation on the knots (4 / 1024 apart) against the shape.
+                let h = 4.0 / 1024.0;
+                assert!(tf.e >= h * h / 8.0 * m2, "{}", tf.e);
+            }
+            assert!(emit_system(&sys, number).unwrap().source.contains("fz_lut("));
         }
     }
 
