@@ -694,8 +694,11 @@ fn chained_reads_see_the_conclusions_hedges_as_in_pyfuzzylite() {
     assert!((w[r] - 0.1).abs() < 1e-12, "{w:?}");
     let back = fll(&export(&m, Format::Fll).unwrap());
     same_outputs(s, &back.systems[0], 300);
-    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64) else {
-        panic!("the C emitter refuses it")
+    // The C emitter folds the hedged strengths where a rule reads the term (f64, f32);
+    // fixed point reads bare strengths and refuses, naming the read.
+    assert!(fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64).is_ok());
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::Q15) else {
+        panic!("fixed point refuses it")
     };
     let e = e.to_string();
     assert!(
@@ -1069,8 +1072,11 @@ fn conclusion_expression_hedges_match_pyfuzzylite() {
         let e = export(&m, format).unwrap_err().to_string();
         assert!(e.contains("the expression hedge `barely`"), "{format:?}: {e}");
     }
-    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64) else {
-        panic!("the C emitter refuses it")
+    // The C emitter applies them in f64 and f32 (`tests/emit_c.rs` compares it on
+    // `conclusion_hedges.fz`); fixed point refuses, naming the hedge.
+    assert!(fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::F64).is_ok());
+    let Err(e) = fuzzy_dsl::emit_c::emit_system(s, fuzzy_dsl::emit_c::Number::Q15) else {
+        panic!("fixed point refuses it")
     };
     let e = e.to_string();
     assert!(
