@@ -923,58 +923,23 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     if all.contains("fz_sq(") {
         let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
     }
-    if all.contains("fz_bdiff(") {
-        let _ = writeln!(
-            src,
-            "/* max(0, a + b - 1), exact. */\nstatic {uty} fz_bdiff({uty} a, {uty} b) {{ return a + b > FZ_ONE ? a + b - FZ_ONE : 0u; }}"
-        );
-    }
-    if all.contains("fz_bsum(") {
-        let _ = writeln!(
-            src,
-            "/* min(1, a + b), exact. */\nstatic {uty} fz_bsum({uty} a, {uty} b) {{ return a + b < FZ_ONE ? a + b : FZ_ONE; }}"
-        );
-    }
-    if all.contains("fz_eprod(") {
-        let _ = writeln!(
-            src,
-            "/* a b / (2 - (a + b - a b)), the product and the quotient rounded (the denominator is\n * at least 1). */\nstatic {uty} fz_eprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)fz_mul(a, b);\n    const uint64_t d = 2u * (uint64_t)FZ_ONE - ((uint64_t)a + (uint64_t)b - p);\n    const uint64_t q = ((p << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}",
-            f = fx.f
-        );
-    }
-    if all.contains("fz_esum(") {
-        let _ = writeln!(
-            src,
-            "/* (a + b) / (1 + a b), the product and the quotient rounded (the denominator is at\n * least 1). */\nstatic {uty} fz_esum({uty} a, {uty} b)\n{{\n    const uint64_t d = (uint64_t)FZ_ONE + (uint64_t)fz_mul(a, b);\n    const uint64_t q = ((((uint64_t)a + (uint64_t)b) << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}",
-            f = fx.f
-        );
-    }
-    if all.contains("fz_extremely(") {
-        let _ = writeln!(
-            src,
-            "/* fuzzylite's extremely: 2 x^2 up to 1/2, else 1 - 2 (1 - x)^2, products rounded. */\nstatic {uty} fz_extremely({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? 2u * fz_mul(a, a) : FZ_ONE - 2u * fz_mul(FZ_ONE - a, FZ_ONE - a);\n}}"
-        );
-    }
     let sqrt_of = all.contains("fz_somewhat(") || all.contains("fz_seldom(");
-    if sqrt_of {
-        let _ = writeln!(
-            src,
-            "/* round(sqrt(n)), digit by digit. */\nstatic uint64_t fz_isqrt(uint64_t n)\n{{\n    uint64_t r = 0u, bit = (uint64_t)1 << 62;\n    while (bit > n) {{\n        bit >>= 2;\n    }}\n    while (bit != 0u) {{\n        if (n >= r + bit) {{\n            n -= r + bit;\n            r = (r >> 1) + bit;\n        }} else {{\n            r >>= 1;\n        }}\n        bit >>= 2;\n    }}\n    return n > r ? r + 1u : r;\n}}"
-        );
-    }
-    if all.contains("fz_somewhat(") {
-        let _ = writeln!(
-            src,
-            "/* fuzzylite's somewhat: sqrt(x), rounded. */\nstatic {uty} fz_somewhat({uty} a) {{ return ({uty})fz_isqrt((uint64_t)a << {f}); }}",
-            f = fx.f
-        );
-    }
-    if all.contains("fz_seldom(") {
-        let _ = writeln!(
-            src,
-            "/* fuzzylite's seldom: sqrt(x / 2) up to 1/2, else 1 - sqrt((1 - x) / 2), rounded. */\nstatic {uty} fz_seldom({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? ({uty})fz_isqrt((uint64_t)a << {g}) : FZ_ONE - ({uty})fz_isqrt((uint64_t)(FZ_ONE - a) << {g});\n}}",
-            g = fx.f - 1
-        );
+    // The norms' and hedges' helpers, each where the code calls it (`fz_isqrt` before the
+    // hedges written with it).
+    let sections = [
+        (all.contains("fz_bdiff("), format!("/* max(0, a + b - 1), exact. */\nstatic {uty} fz_bdiff({uty} a, {uty} b) {{ return a + b > FZ_ONE ? a + b - FZ_ONE : 0u; }}")),
+        (all.contains("fz_bsum("), format!("/* min(1, a + b), exact. */\nstatic {uty} fz_bsum({uty} a, {uty} b) {{ return a + b < FZ_ONE ? a + b : FZ_ONE; }}")),
+        (all.contains("fz_eprod("), format!("/* a b / (2 - (a + b - a b)), the product and the quotient rounded (the denominator is\n * at least 1). */\nstatic {uty} fz_eprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)fz_mul(a, b);\n    const uint64_t d = 2u * (uint64_t)FZ_ONE - ((uint64_t)a + (uint64_t)b - p);\n    const uint64_t q = ((p << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
+        (all.contains("fz_esum("), format!("/* (a + b) / (1 + a b), the product and the quotient rounded (the denominator is at\n * least 1). */\nstatic {uty} fz_esum({uty} a, {uty} b)\n{{\n    const uint64_t d = (uint64_t)FZ_ONE + (uint64_t)fz_mul(a, b);\n    const uint64_t q = ((((uint64_t)a + (uint64_t)b) << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
+        (all.contains("fz_extremely("), format!("/* fuzzylite's extremely: 2 x^2 up to 1/2, else 1 - 2 (1 - x)^2, products rounded. */\nstatic {uty} fz_extremely({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? 2u * fz_mul(a, a) : FZ_ONE - 2u * fz_mul(FZ_ONE - a, FZ_ONE - a);\n}}")),
+        (sqrt_of, format!("/* round(sqrt(n)), digit by digit. */\nstatic uint64_t fz_isqrt(uint64_t n)\n{{\n    uint64_t r = 0u, bit = (uint64_t)1 << 62;\n    while (bit > n) {{\n        bit >>= 2;\n    }}\n    while (bit != 0u) {{\n        if (n >= r + bit) {{\n            n -= r + bit;\n            r = (r >> 1) + bit;\n        }} else {{\n            r >>= 1;\n        }}\n        bit >>= 2;\n    }}\n    return n > r ? r + 1u : r;\n}}")),
+        (all.contains("fz_somewhat("), format!("/* fuzzylite's somewhat: sqrt(x), rounded. */\nstatic {uty} fz_somewhat({uty} a) {{ return ({uty})fz_isqrt((uint64_t)a << {f}); }}", f = fx.f)),
+        (all.contains("fz_seldom("), format!("/* fuzzylite's seldom: sqrt(x / 2) up to 1/2, else 1 - sqrt((1 - x) / 2), rounded. */\nstatic {uty} fz_seldom({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? ({uty})fz_isqrt((uint64_t)a << {g}) : FZ_ONE - ({uty})fz_isqrt((uint64_t)(FZ_ONE - a) << {g});\n}}", g = fx.f - 1)),
+    ];
+    for (used, text) in sections {
+        if used {
+            let _ = writeln!(src, "{text}");
+        }
     }
     if all.contains("fz_probor(") {
         let _ = writeln!(
