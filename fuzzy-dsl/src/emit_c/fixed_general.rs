@@ -384,6 +384,9 @@ fn condition(
     })
 }
 
+/// A strength as C text and its error (units of 1).
+type Strength = (String, f64);
+
 /// How a norm's error grows (see the module doc, "Strengths").
 #[derive(Clone, Copy)]
 enum Fold {
@@ -506,29 +509,15 @@ fn out_plan(
     let lsb = 1.0 / fx_one(fx);
     let ops = sys.output_ops(o);
     // (rule, term) of every conclusion about the output, and its strength (hedged).
-    let concl: Vec<(usize, usize)> = sys
+    let (concl, strengths): (Vec<(usize, usize)>, Vec<Strength>) = sys
         .rules
         .iter()
         .enumerate()
-        .flat_map(|(r, rule)| {
-            rule.consequents
-                .iter()
-                .filter(|c| c.output == o)
-                .map(move |c| (r, c.term))
-        })
-        .collect();
-    let strengths: Vec<(String, f64)> = sys
-        .rules
-        .iter()
-        .enumerate()
-        .flat_map(|(r, rule)| {
-            rule.consequents
-                .iter()
-                .filter(|c| c.output == o)
-                .map(move |c| (r, c.hedges))
-        })
-        .map(|(r, h)| concluded(r, &h, rules, lsb))
-        .collect::<Result<_, _>>()?;
+        .flat_map(|(r, rule)| rule.consequents.iter().filter(|c| c.output == o).map(move |c| (r, c)))
+        .map(|(r, c)| Ok(((r, c.term), concluded(r, &c.hedges, rules, lsb)?)))
+        .collect::<Result<Vec<_>, Refusal>>()?
+        .into_iter()
+        .unzip();
     let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
     if ops.defuzzifier.is_sugeno() {
         let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
