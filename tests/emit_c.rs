@@ -11,7 +11,12 @@
 //!   errors, `W` for maximum-based defuzzifiers, plus the bounds of the outputs an output's
 //!   formulas read);
 //! - `q15` and `q31` within the bound the generator states for each output (see
-//!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range.
+//!   `fuzzy_dsl::emit_c::fixed`), over the whole integer range: for every input, or per
+//!   point from the exact area (or `Σ w`) there, on the general strategy and on a grid with
+//!   cells without a rule (`grid_product`: the output jumps to its default where nothing
+//!   fires, so no bound holds for every input). A per-point bound holds where the exact
+//!   area exceeds its computed error; the snapshot counts the points where it does not
+//!   (the integer neighbourhood of the jump, which the sampler visits on purpose).
 //!
 //! The worst error measured per system, number type and output is snapshotted
 //! (`tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
@@ -39,6 +44,7 @@ const FIXTURES: &[&str] = &[
     "tests/fixtures/structure.fz",
     "tests/fixtures/norms.fz",
     "tests/fixtures/hedges.fz",
+    "tests/fixtures/conclusion_hedges.fz",
     "tests/fixtures/activation.fz",
     "tests/fixtures/functions.fz",
     "tests/fixtures/grid3.fz",
@@ -284,8 +290,9 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         .map(|o| match (number, stated.get(o)) {
             (Number::F64 | Number::F32, _) => String::new(),
             (_, Some(Stated::PerPoint(_))) => format!(
-                " (per-point bound: error/bound <= {:.2}, {} of {n_points} points without)",
-                ratio[o], unbound[o]
+                " (per-point bound: error/bound <= {}, {} of {n_points} points without)",
+                ratio_text(ratio[o]),
+                unbound[o]
             ),
             (_, _) => match bounds[o] {
                 Some(b) => format!(" (bound {b:.1e})"),
@@ -294,6 +301,16 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
         })
         .collect();
     Ok((worst, notes))
+}
+
+/// A measured error/bound ratio: two decimals, one significant digit below 0.01 (so a loose
+/// bound does not read as 0).
+fn ratio_text(r: f64) -> String {
+    if r < 0.01 && r > 0.0 {
+        format!("{r:.0e}")
+    } else {
+        format!("{r:.2}")
+    }
 }
 
 /// Every output's f32 bound at `x` (as `codegen_f32`): its own (`own_bound_at`: `K u W /
@@ -549,5 +566,44 @@ fn expression_norms_everywhere_agree() {
             ),
             "{e}"
         );
+    }
+}
+
+/// The fixed-point general strategy's tabled inputs beyond the fixtures (`cosine`,
+/// `psigmoid`: their `h²/8·max|μ''|`, see `fuzzy_dsl::emit_c::fixed_general`), and its
+/// Einstein and bounded norms and `extremely`/`somewhat`/`seldom` hedges together: q15 and
+/// q31 within the per-point bound at every one of the 100,000 points where it holds
+/// (asserted by `agree`), and it holds at most of them.
+#[test]
+fn fixed_general_tables_norms_and_hedges_agree() {
+    let Some(cc) = compiler() else {
+        eprintln!("SKIPPED: no C compiler (set CC or install cc)");
+        return;
+    };
+    let dir = out_dir("emit_c_fixed_general_more");
+    let src = "system fixed_general_more {
+        input a in [0, 4] { c = cosine(2, 3)  p = psigmoid(4, 1, -4, 3)  lo = ramp(1, 0) }
+        input b in [-1, 1] = triangles(neg, zero, pos)
+        output y in [0, 1] default 0.5 = triangles(s, m, l)
+        and = einstein_product
+        or  = bounded_sum
+        if a is c and b is somewhat neg           then y is s
+        if a is extremely p or b is seldom zero   then y is seldom m
+        if a is lo or b is pos                    then y is extremely l
+    }";
+    let (model, _) = fuzzy_dsl::load("fixed_general_more.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
+    let sys = &model.systems[0];
+    for number in [Number::Q15, Number::Q31] {
+        let (worst, notes) = agree(&cc, &dir, sys, number).unwrap();
+        eprintln!("fixed_general_more {} y {:.1e}{}", number.name(), worst[0], notes[0]);
+        // Points without a bound: where almost nothing fires (the exact area at most its
+        // error, which the square roots' `√e` widen); the bound must cover most points.
+        let without: usize = notes[0]
+            .split(", ")
+            .nth(1)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|n| n.parse().ok())
+            .expect("a per-point note");
+        assert!(without < 5_000, "{}", notes[0]);
     }
 }

@@ -20,11 +20,13 @@
 //! A smooth term whose second derivative is bounded by its analytic form (`gaussian`:
 //! `1/σ²`; `sigmoid`: `a²/(6√3)`, the peak of `s(1-s)(1-2s)`; `s_shape`, `z_shape`:
 //! `4/(b-a)²`; `pi_shape` with `b <= c` and `gauss2` with `mean1 <= mean2`: the larger of
-//! its flanks'; each is continuously differentiable) becomes a table of `1025` values at
+//! its flanks'; `cosine`: `2π²/w²`; `psigmoid`: `(a1² + a2²)/(6√3) + |a1 a2|/8`, from
+//! `(s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2''` and `|s'| <= |a|/4`; each is continuously
+//! differentiable, which the interpolation bound needs where `μ''` jumps) becomes a table of `1025` values at
 //! every `2^k`-th integer (`k = B + 1 - 10`), rounded to `F` bits, interpolated linearly
 //! and rounded: error `h²/8 max|μ''|` (`h` the knots' spacing in the input's units) plus
-//! one unit. Other shapes (`bell`, `cosine`, `spike`, `concave`, `dsigmoid`, `psigmoid`,
-//! ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
+//! one unit. Other shapes (`bell`: no bound on `μ''` derived yet; `spike` and `dsigmoid`
+//! (`|s1 - s2|`): a kink, where `μ''` is unbounded; `concave`, ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
 //! name.
 //!
 //! # Strengths
@@ -32,9 +34,34 @@
 //! The condition is written as it is: `min`/`max` are exact and keep the larger error,
 //! `product` adds the errors (`|ãb̃ - ab| <= e_a + e_b + e_a e_b`) and half a unit,
 //! `probor` (`a + b - ab`, 1-Lipschitz in each argument on `[0, 1]²`) adds the errors and
-//! half a unit, `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
+//! half a unit, `bounded_difference` (`max(0, a + b - 1)`) and `bounded_sum`
+//! (`min(1, a + b)`) are exact and 1-Lipschitz in each argument (they add the errors),
+//! `einstein_product` (`ab / (2 - (a + b - ab))`, the kernel's form) and `einstein_sum`
+//! (`(a + b) / (1 + ab)`) are 1-Lipschitz in each argument on `[0, 1]²` (`∂/∂a` is
+//! `b(2 - b) / D²` resp. `(1 - b²) / (1 + ab)²`, the denominators `D = 1 + (1-a)(1-b)` and
+//! `1 + ab` at least 1), and computed as one rounded product and one rounded division by a
+//! denominator of at least 1 (the product's half unit moves the quotient by at most half a
+//! unit, as `(D - P) / D <= 1` resp. `S / D <= 1`), clamped to 1 (the exact value is at
+//! most 1, so the clamp only brings it nearer): they add the errors and one unit. The
+//! Hamacher norms divide by `a + b - ab` resp. `1 - ab`, which vanish at a corner, so a
+//! rounding there has no bound in units; they are refused by name. `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
 //! adds half a unit; a weight other than 1 adds one unit (its rounding and the product's).
-//! Other hedges (in conditions or conclusions) are refused by name.
+//! The other built-in hedges (fuzzylite's, as `fuzzy_kernel::Hedge::apply` defines them),
+//! with an input error `e`:
+//!
+//! - `extremely` (`2x²` up to 1/2, `1 - 2(1-x)²` above): continuous and 2-Lipschitz on
+//!   `[0, 1]` (slope `4x` resp. `4(1-x)`, at most 2), computed as `2 fz_mul(x, x)` resp.
+//!   `1 - 2 fz_mul(1-x, 1-x)`: `2e` plus one unit (twice a product's half unit);
+//! - `somewhat` (`√x`): not Lipschitz at 0, but `√(x + e) <= √x + √e` (and `√x - √(x-e)
+//!   <= √e`), so the error is `√e` plus half a unit for the rounded integer square root
+//!   (`fz_isqrt(x << F)`, rounded to nearest);
+//! - `seldom` (`√(x/2)` up to 1/2, `1 - √((1-x)/2)` above): within one branch `√(e/2)`;
+//!   across 1/2 the two branches' moves add, `√(a/2) + √(b/2) <= √e` for `a + b <= e` (the
+//!   square root's concavity), so `√e` plus half a unit (`x/2` is exact as `x << (F-1)`).
+//!
+//! A conclusion's hedges apply to the rule's strength (the last written first, as
+//! `Hedges::apply`), each adding its error as above; expression hedges are refused by
+//! name (`emit_c::emit_system`).
 //!
 //! # Mamdani outputs: the centroid on samples
 //!
@@ -77,7 +104,11 @@
 //! `e_z + R e_w S / (D - R e_w)` at a point whose exact `Σ w` is `D > R e_w`.
 //!
 //! Refused by name: rule blocks, rules reading outputs, defuzzifiers other than the
-//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses.
+//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses. The
+//! discontinuous constructs are refused with that reason (`emit_c::discontinuity`): the
+//! drastic and nilpotent norms and the maximum-based defuzzifiers (`mom`, `som`, `lom`),
+//! where a rounding of one unit can move the result by a finite jump, so no bound in units
+//! of the last place can hold.
 
 use super::fixed::{norm, sugeno_fixed, Fx, PerPoint, Refusal, Stated, SumWeights};
 use super::{Number, OutPlan};
@@ -119,6 +150,14 @@ fn curvature(shape: &Shape) -> Option<f64> {
             mean2,
             sigma2,
         } if mean1 <= mean2 => (1.0 / (sigma1 * sigma1)).max(1.0 / (sigma2 * sigma2)),
+        // 1/2 (1 + cos(2π (x - c) / w)) on the support, 0 outside: continuously
+        // differentiable (its slope vanishes at the support's ends), |μ''| <= 2π² / w².
+        Shape::Cosine { width, .. } => 2.0 * std::f64::consts::PI.powi(2) / (width * width),
+        // s1 s2: (s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2'', with |s| <= 1, |s'| <= |a| / 4
+        // and |s''| <= a² / (6√3) for each sigmoid.
+        Shape::ProdSigmoid { slope1, slope2, .. } => {
+            (slope1 * slope1 + slope2 * slope2) / (6.0 * 3f64.sqrt()) + (slope1 * slope2).abs() / 8.0
+        }
         _ => return None,
     })
 }
@@ -289,19 +328,9 @@ fn condition(
             let (c, e) = condition(sys, x, terms, errs, lsb)?;
             (format!("(FZ_ONE - {c})"), e)
         }
-        Antecedent::Hedge(Hedge::Very, x) => {
+        Antecedent::Hedge(h, x) => {
             let (c, e) = condition(sys, x, terms, errs, lsb)?;
-            (format!("fz_sq({c})"), 2.0 * e + e * e + 0.5 * lsb)
-        }
-        Antecedent::Hedge(Hedge::Not, x) => {
-            let (c, e) = condition(sys, x, terms, errs, lsb)?;
-            (format!("(FZ_ONE - {c})"), e)
-        }
-        Antecedent::Hedge(h, _) => {
-            return Err(format!(
-                "the hedge `{}` has no fixed-point form yet (only `very`, `not` and `any`)",
-                format!("{h:?}").to_lowercase()
-            ))
+            hedged(*h, c, e, lsb)
         }
         Antecedent::HedgeFunction(..) => return Err("an expression hedge has no fixed-point form".into()),
         Antecedent::Output { .. } => {
@@ -310,16 +339,27 @@ fn condition(
         Antecedent::And(ps) | Antecedent::Or(ps) => {
             let and = matches!(a, Antecedent::And(_));
             let (f, prod) = if and {
+                use fuzzy_kernel::TNorm as T;
                 match sys.ops.and.named() {
-                    Some(fuzzy_kernel::TNorm::Min) => ("fz_min", false),
-                    Some(fuzzy_kernel::TNorm::Product) => ("fz_mul", true),
-                    _ => return Err("the system's `and` has no fixed-point form (min or product)".into()),
+                    Some(T::Min) => ("fz_min", Fold::Exact),
+                    Some(T::Product) => ("fz_mul", Fold::Product),
+                    Some(T::BoundedDifference) => ("fz_bdiff", Fold::Sum),
+                    Some(T::EinsteinProduct) => ("fz_eprod", Fold::Quotient),
+                    _ => return Err("the system's `and` has no fixed-point form yet (min, product, bounded_difference or einstein_product)".into()),
                 }
             } else {
+                use fuzzy_kernel::SNorm as S;
                 match sys.ops.or.named() {
-                    Some(fuzzy_kernel::SNorm::Max) => ("fz_max", false),
-                    Some(fuzzy_kernel::SNorm::ProbSum) => ("fz_probor", true),
-                    _ => return Err("the system's `or` has no fixed-point form yet (max or probor)".into()),
+                    Some(S::Max) => ("fz_max", Fold::Exact),
+                    Some(S::ProbSum) => ("fz_probor", Fold::Probor),
+                    Some(S::BoundedSum) => ("fz_bsum", Fold::Sum),
+                    Some(S::EinsteinSum) => ("fz_esum", Fold::Quotient),
+                    _ => {
+                        return Err(
+                            "the system's `or` has no fixed-point form yet (max, probor, bounded_sum or einstein_sum)"
+                                .into(),
+                        )
+                    }
                 }
             };
             let mut acc: Option<(String, f64)> = None;
@@ -328,12 +368,12 @@ fn condition(
                 acc = Some(match acc {
                     None => (c, e),
                     Some((ac, ae)) => {
-                        let err = if !prod {
-                            ae.max(e)
-                        } else if and {
-                            ae + e + ae * e + 0.5 * lsb
-                        } else {
-                            ae + e + 0.5 * lsb
+                        let err = match prod {
+                            Fold::Exact => ae.max(e),
+                            Fold::Product => ae + e + ae * e + 0.5 * lsb,
+                            Fold::Probor => ae + e + 0.5 * lsb,
+                            Fold::Sum => ae + e,
+                            Fold::Quotient => ae + e + lsb * (1.0 + 1e-6),
                         };
                         (format!("{f}({ac}, {c})"), err)
                     }
@@ -344,6 +384,49 @@ fn condition(
     })
 }
 
+/// A strength as C text and its error (units of 1).
+type Strength = (String, f64);
+
+/// How a norm's error grows (see the module doc, "Strengths").
+#[derive(Clone, Copy)]
+enum Fold {
+    /// `min`, `max`: the larger error.
+    Exact,
+    /// `product`: `e_a + e_b + e_a e_b` and half a unit.
+    Product,
+    /// `probor`: the sum and half a unit.
+    Probor,
+    /// The bounded norms: the sum (exact integer arithmetic).
+    Sum,
+    /// The Einstein norms: the sum and one unit.
+    Quotient,
+}
+
+/// `c` (error `e`, units of 1) under the built-in hedge `h`, as C text and its error (see
+/// the module doc, "Strengths").
+fn hedged(h: Hedge, c: String, e: f64, lsb: f64) -> (String, f64) {
+    match h {
+        Hedge::Not => (format!("(FZ_ONE - {c})"), e),
+        Hedge::Very => (format!("fz_sq({c})"), 2.0 * e + e * e + 0.5 * lsb),
+        Hedge::Extremely => (format!("fz_extremely({c})"), 2.0 * e + lsb),
+        Hedge::Somewhat => (format!("fz_somewhat({c})"), e.sqrt() + 0.5 * lsb),
+        Hedge::Seldom => (format!("fz_seldom({c})"), e.sqrt() + 0.5 * lsb),
+    }
+}
+
+/// A conclusion's strength: rule `r`'s strength `s_r` under the conclusion's hedges (the
+/// last written first), as C text and its error; an expression hedge is refused.
+fn concluded(r: usize, hedges: &Hedges, rules: &[RuleFixed], lsb: f64) -> Result<(String, f64), Refusal> {
+    hedges
+        .as_slice()
+        .iter()
+        .rev()
+        .try_fold((format!("s_{r}"), rules[r].e), |(c, e), h| match h {
+            HedgeOp::Named(h) => Ok(hedged(*h, c, e, lsb)),
+            HedgeOp::Function(_) => Err("an expression hedge has no fixed-point form".to_string()),
+        })
+}
+
 /// One rule: its strength's C text (weight included) and error.
 pub(crate) struct RuleFixed {
     pub(crate) text: String,
@@ -352,8 +435,9 @@ pub(crate) struct RuleFixed {
 
 /// One Mamdani output's sampled centroid.
 pub(crate) struct SampledFixed {
-    /// Per set: the term, and the rules whose strengths it takes (max of them for `max`).
-    pub(crate) sets: Vec<(usize, Vec<usize>)>,
+    /// Per set: the term, and the (hedged) strengths it takes, as C text (max of them for
+    /// `max`).
+    pub(crate) sets: Vec<(usize, Vec<String>)>,
     /// Per used term: the tabled memberships at the samples (scale 2^F).
     pub(crate) mu: Vec<(usize, Vec<u64>)>,
     /// The samples' normalised positions at scale 2^U.
@@ -366,7 +450,7 @@ pub(crate) struct SampledFixed {
 pub(crate) enum GenOut {
     Constant,
     Sampled(SampledFixed),
-    Sugeno(super::fixed::OutFixed, Vec<usize>),
+    Sugeno(Box<super::fixed::OutFixed>, Vec<String>),
 }
 
 /// The whole integer plan of a general system.
@@ -389,9 +473,6 @@ pub(crate) fn plan(sys: &System, number: Number) -> Result<GenPlan, Refusal> {
     for r in &sys.rules {
         let errs = |i: usize, t: usize| -> Result<f64, Refusal> { term_fixed(&sys.inputs[i], t, fx).map(|p| p.e) };
         let (mut text, mut e) = condition(sys, &r.antecedent, &mut used_terms, &errs, lsb)?;
-        if r.consequents.iter().any(|c| !c.hedges.is_empty()) {
-            return Err("hedges in conclusions have no fixed-point form yet".into());
-        }
         if r.weight != 1.0 {
             let w = (r.weight * fx_one(fx)).round() as u64;
             text = format!("fz_mul({text}, {w}u)");
@@ -427,19 +508,17 @@ fn out_plan(
     let name = &out.var.name;
     let lsb = 1.0 / fx_one(fx);
     let ops = sys.output_ops(o);
-    // (rule, term) of every conclusion about the output.
-    let concl: Vec<(usize, usize)> = sys
+    // (rule, term) of every conclusion about the output, and its strength (hedged).
+    let (concl, strengths): (Vec<(usize, usize)>, Vec<Strength>) = sys
         .rules
         .iter()
         .enumerate()
-        .flat_map(|(r, rule)| {
-            rule.consequents
-                .iter()
-                .filter(|c| c.output == o)
-                .map(move |c| (r, c.term))
-        })
-        .collect();
-    let e_s = concl.iter().map(|&(r, _)| rules[r].e).fold(0.0, f64::max);
+        .flat_map(|(r, rule)| rule.consequents.iter().filter(|c| c.output == o).map(move |c| (r, c)))
+        .map(|(r, c)| Ok(((r, c.term), concluded(r, &c.hedges, rules, lsb)?)))
+        .collect::<Result<Vec<_>, Refusal>>()?
+        .into_iter()
+        .unzip();
+    let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
     if ops.defuzzifier.is_sugeno() {
         let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
         let OutPlan::Sugeno {
@@ -460,7 +539,10 @@ fn out_plan(
             d_min: None,
         };
         let (of, stated) = sugeno_fixed(sys, o, &consts, coeffs.as_deref(), average, e_s, &sw, fx)?;
-        return Ok((GenOut::Sugeno(of, concl.iter().map(|c| c.0).collect()), stated));
+        return Ok((
+            GenOut::Sugeno(Box::new(of), strengths.into_iter().map(|s| s.0).collect()),
+            stated,
+        ));
     }
     if out.var.terms.iter().any(|t| t.shape.is_sugeno()) {
         return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
@@ -491,15 +573,22 @@ fn out_plan(
     let ys: Vec<f64> = (0..n).map(|k| grid.point(u.lo, u.hi, n, k)).collect();
     let us: Vec<f64> = ys.iter().map(|&y| norm(u, y, 0)).collect();
     // Sets: one per term for max (its level the max of the strengths), one per rule for sum.
-    let sets: Vec<(usize, Vec<usize>)> = if max {
+    let sets: Vec<(usize, Vec<String>)> = if max {
         let mut ts: Vec<usize> = concl.iter().map(|c| c.1).collect();
         ts.sort_unstable();
         ts.dedup();
         ts.iter()
-            .map(|&t| (t, concl.iter().filter(|c| c.1 == t).map(|c| c.0).collect()))
+            .map(|&t| {
+                let on_t = concl.iter().zip(&strengths).filter(|(c, _)| c.1 == t);
+                (t, on_t.map(|(_, s)| s.0.clone()).collect())
+            })
             .collect()
     } else {
-        concl.iter().map(|&(r, t)| (t, vec![r])).collect()
+        concl
+            .iter()
+            .zip(&strengths)
+            .map(|(&(_, t), s)| (t, vec![s.0.clone()]))
+            .collect()
     };
     let mut terms: Vec<usize> = sets.iter().map(|s| s.0).collect();
     terms.sort_unstable();
@@ -698,7 +787,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                 for (j, (_, rs)) in sf.sets.iter().enumerate() {
                     let lv = rs
                         .iter()
-                        .map(|r| format!("s_{r}"))
+                        .cloned()
                         .reduce(|a, b| format!("fz_max({a}, {b})"))
                         .unwrap_or_else(|| "0u".into());
                     let _ = writeln!(body, "        const {uty} l{j} = {lv};");
@@ -768,7 +857,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                     };
                     let _ = writeln!(
                         body,
-                        "        w = (int64_t)s_{r};\n        num += w * {z};\n        den += w;"
+                        "        w = (int64_t){r};\n        num += w * {z};\n        den += w;"
                     );
                 }
                 if sg.average {
@@ -798,8 +887,11 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     let _ = writeln!(src, "#include \"{name}{sfx}.h\"\n");
     let _ = writeln!(src, "#define FZ_ONE {one}u");
     let all = body.clone();
-    // `fz_sq` and `fz_probor` are written with `fz_mul`.
-    let needs = if all.contains("fz_sq(") || all.contains("fz_probor(") {
+    // `fz_sq`, `fz_extremely`, `fz_probor` and the Einstein norms are written with `fz_mul`.
+    let needs = if ["fz_sq(", "fz_probor(", "fz_extremely(", "fz_eprod(", "fz_esum("]
+        .iter()
+        .any(|f| all.contains(f))
+    {
         format!("{all} fz_mul(")
     } else {
         all.clone()
@@ -819,6 +911,24 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     }
     if all.contains("fz_sq(") {
         let _ = writeln!(src, "static {uty} fz_sq({uty} a) {{ return fz_mul(a, a); }}");
+    }
+    let sqrt_of = all.contains("fz_somewhat(") || all.contains("fz_seldom(");
+    // The norms' and hedges' helpers, each where the code calls it (`fz_isqrt` before the
+    // hedges written with it).
+    let sections = [
+        (all.contains("fz_bdiff("), format!("/* max(0, a + b - 1), exact. */\nstatic {uty} fz_bdiff({uty} a, {uty} b) {{ return a + b > FZ_ONE ? a + b - FZ_ONE : 0u; }}")),
+        (all.contains("fz_bsum("), format!("/* min(1, a + b), exact. */\nstatic {uty} fz_bsum({uty} a, {uty} b) {{ return a + b < FZ_ONE ? a + b : FZ_ONE; }}")),
+        (all.contains("fz_eprod("), format!("/* a b / (2 - (a + b - a b)), the product and the quotient rounded (the denominator is\n * at least 1). */\nstatic {uty} fz_eprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)fz_mul(a, b);\n    const uint64_t d = 2u * (uint64_t)FZ_ONE - ((uint64_t)a + (uint64_t)b - p);\n    const uint64_t q = ((p << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
+        (all.contains("fz_esum("), format!("/* (a + b) / (1 + a b), the product and the quotient rounded (the denominator is at\n * least 1). */\nstatic {uty} fz_esum({uty} a, {uty} b)\n{{\n    const uint64_t d = (uint64_t)FZ_ONE + (uint64_t)fz_mul(a, b);\n    const uint64_t q = ((((uint64_t)a + (uint64_t)b) << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
+        (all.contains("fz_extremely("), format!("/* fuzzylite's extremely: 2 x^2 up to 1/2, else 1 - 2 (1 - x)^2, products rounded. */\nstatic {uty} fz_extremely({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? 2u * fz_mul(a, a) : FZ_ONE - 2u * fz_mul(FZ_ONE - a, FZ_ONE - a);\n}}")),
+        (sqrt_of, "/* round(sqrt(n)), digit by digit. */\nstatic uint64_t fz_isqrt(uint64_t n)\n{\n    uint64_t r = 0u, bit = (uint64_t)1 << 62;\n    while (bit > n) {\n        bit >>= 2;\n    }\n    while (bit != 0u) {\n        if (n >= r + bit) {\n            n -= r + bit;\n            r = (r >> 1) + bit;\n        } else {\n            r >>= 1;\n        }\n        bit >>= 2;\n    }\n    return n > r ? r + 1u : r;\n}".to_string()),
+        (all.contains("fz_somewhat("), format!("/* fuzzylite's somewhat: sqrt(x), rounded. */\nstatic {uty} fz_somewhat({uty} a) {{ return ({uty})fz_isqrt((uint64_t)a << {f}); }}", f = fx.f)),
+        (all.contains("fz_seldom("), format!("/* fuzzylite's seldom: sqrt(x / 2) up to 1/2, else 1 - sqrt((1 - x) / 2), rounded. */\nstatic {uty} fz_seldom({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? ({uty})fz_isqrt((uint64_t)a << {g}) : FZ_ONE - ({uty})fz_isqrt((uint64_t)(FZ_ONE - a) << {g});\n}}", g = fx.f - 1)),
+    ];
+    for (used, text) in sections {
+        if used {
+            let _ = writeln!(src, "{text}");
+        }
     }
     if all.contains("fz_probor(") {
         let _ = writeln!(
@@ -872,6 +982,79 @@ mod tests {
     }
 
     #[test]
+    fn hedges_in_conditions_and_conclusions() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, mid, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n if a is extremely lo or a is seldom hi then y is somewhat l\n if a is somewhat mid then y is very seldom h }",
+        );
+        for number in [Number::Q15, Number::Q31] {
+            let f = emit_system(&sys, number).unwrap();
+            for want in [
+                "fz_max(fz_extremely(m_0_0), fz_seldom(m_0_2))",
+                "fz_somewhat(m_0_1)",
+                "const uint",
+                "l0 = fz_somewhat(s_0);",
+                "l1 = fz_sq(fz_seldom(s_1));",
+                "static uint64_t fz_isqrt(uint64_t n)",
+            ] {
+                assert!(f.source.contains(want), "{want}\n{}", f.source);
+            }
+            // The square roots' error: at least sqrt of the memberships' error.
+            let [Stated::PerPoint(p)] = super::bounds(&sys, number).unwrap()[..] else {
+                panic!()
+            };
+            let e_mu = 2f64.powi(-(Fx::of(number).f as i32)) / 2.0;
+            assert!(p.e_den >= 2.0 * e_mu.sqrt(), "{p:?}");
+        }
+    }
+
+    #[test]
+    fn cosine_and_psigmoid_are_tables() {
+        let sys = system(
+            "system s { input a in [0, 4] { c = cosine(2, 3) p = psigmoid(4, 1, -4, 3) }\n output y in [0, 1] default 0 = triangles(l, h)\n if a is c then y is l\n if a is p then y is h }",
+        );
+        for number in [Number::Q15, Number::Q31] {
+            let fx = Fx::of(number);
+            let v = &sys.inputs[0];
+            for (t, m2) in [
+                (0, 2.0 * std::f64::consts::PI.powi(2) / 9.0),
+                (1, 32.0 / (6.0 * 3f64.sqrt()) + 2.0),
+            ] {
+                assert_eq!(curvature(&v.terms[t].shape), Some(m2));
+                let tf = term_fixed(v, t, fx).unwrap();
+                assert!(tf.lut.is_some());
+                // Linear interpolation on the knots (4 / 1024 apart) against the shape.
+                let h = 4.0 / 1024.0;
+                assert!(tf.e >= h * h / 8.0 * m2, "{}", tf.e);
+            }
+            assert!(emit_system(&sys, number).unwrap().source.contains("fz_lut("));
+        }
+    }
+
+    #[test]
+    fn bounded_and_einstein_norms() {
+        for (and, or, f_and, f_or) in [
+            ("einstein_product", "einstein_sum", "fz_eprod(", "fz_esum("),
+            ("bounded_difference", "bounded_sum", "fz_bdiff(", "fz_bsum("),
+        ] {
+            let sys = system(&format!(
+                "system s {{ input a in [0, 1] = triangles(lo, mid, hi)\n input b in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = {and}\n or = {or}\n if a is lo and b is hi then y is l\n if a is hi or b is lo then y is h }}"
+            ));
+            for number in [Number::Q15, Number::Q31] {
+                let f = emit_system(&sys, number).unwrap();
+                for want in [f_and, f_or, "general strategy"] {
+                    assert!(f.source.contains(want), "{want}\n{}", f.source);
+                }
+            }
+        }
+        // The Hamacher norms divide by a denominator vanishing at a corner: refused.
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = hamacher_product\n if a is lo and a is hi then y is l }",
+        );
+        let e = emit_system(&sys, Number::Q15).unwrap_err().to_string();
+        assert!(e.contains("the system's `and` has no fixed-point form yet"), "{e}");
+    }
+
+    #[test]
     fn what_is_not_covered_is_refused_by_name() {
         let src = |cond: &str, defuzz: &str| {
             format!(
@@ -881,8 +1064,19 @@ mod tests {
         for (cond, defuzz, why) in [
             ("a is g", "centroid", "`bell` is not piecewise linear"),
             ("a is r", "centroid", "`rectangle` is discontinuous"),
-            ("a is somewhat lo", "centroid", "the hedge `somewhat`"),
             ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
+            ("a is lo", "mom", "output `y`: the defuzzifier `mom` is discontinuous"),
+            ("a is lo", "lom(100)", "the defuzzifier `lom` is discontinuous"),
+            (
+                "a is lo",
+                "centroid\n and = drastic_product",
+                "`and = drastic_product` is discontinuous",
+            ),
+            (
+                "a is lo",
+                "centroid\n aggregation = nilpotent_max",
+                "`aggregation = nilpotent_maximum` is discontinuous",
+            ),
         ] {
             let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)
                 .unwrap_err()

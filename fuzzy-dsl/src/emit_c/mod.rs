@@ -222,22 +222,28 @@ pub enum EmitCError {
 
 /// The C files of `sys` in the number type `number`.
 pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
-    if let Some(construct) = sys
-        .conclusion_hedge_refusal("the C emitter does not apply expression hedges to rule strengths")
-        .or_else(|| sys.hedged_read_refusal("the C emitter reads the bare strengths"))
-    {
-        return Err(EmitCError::Construct {
-            system: sys.name.clone(),
-            number: number.name(),
-            construct,
-        });
-    }
     let float = matches!(number, Number::F64 | Number::F32);
+    // The general float strategy applies a conclusion's hedges (expression ones included) to
+    // the rule's strength and folds the hedged strengths where a rule reads the term; the
+    // fixed-point strategies fold bare strengths.
+    if !float {
+        if let Some(construct) = sys
+            .conclusion_hedge_refusal("fixed point does not apply expression hedges to rule strengths")
+            .or_else(|| sys.hedged_read_refusal("fixed point reads the bare strengths"))
+        {
+            return Err(refusal(sys, number, construct));
+        }
+    }
     // Formula norms and hedges are written as C functions in double (general strategy);
     // the fixed-point scheme has no formula.
     if !float {
         if let Some(what) = sys.formula_refusal("fixed point cannot write a formula; `--number f64` or `f32` can") {
             return Err(refusal(sys, number, what));
+        }
+    }
+    if !float {
+        if let Some(why) = discontinuity(sys) {
+            return Err(refusal(sys, number, why));
         }
     }
     let base = format!("{}{}", sys.name, number.suffix());
@@ -253,7 +259,7 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         }
         // Outside the grid strategy: the general one.
         Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
-        Err(e) if general_fixed(&e) => {
+        Err(e) if general_fixed(sys, &e) => {
             let source = fixed_general::source(sys, number).map_err(|why| refusal(sys, number, why))?;
             (source, vec![], true)
         }
@@ -268,12 +274,67 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
     })
 }
 
+/// The first operator or defuzzifier of `sys` that is discontinuous, as fixed point's
+/// refusal says it; `None` without. A rounding of one unit there can move the result by a
+/// finite jump, so no error bound in units of the last place holds: the drastic and
+/// nilpotent norms (`drastic_product` is `min(a, b)` only where `max(a, b) = 1`, else 0;
+/// `nilpotent_min` is `min(a, b)` only where `a + b > 1`; their S-norms likewise) and the
+/// maximum-based defuzzifiers (`mom`, `som`, `lom`, exact or sampled: the result jumps
+/// across the universe where two maxima tie, and a rounding decides the tie).
+pub(crate) fn discontinuity(sys: &System) -> Option<String> {
+    use fuzzy_kernel::{SNorm, TNorm};
+    let t_jumps = |t: AndOp| matches!(t.named(), Some(TNorm::DrasticProduct | TNorm::NilpotentMin));
+    let s_jumps = |s: OrOp| matches!(s.named(), Some(SNorm::DrasticSum | SNorm::NilpotentMax));
+    let norm = |setting: &str, name: &str| {
+        format!("`{setting} = {name}` is discontinuous (a rounding of one unit can move a strength by a finite jump), so fixed point states no error bound for it")
+    };
+    let mut blocks: Vec<(AndOp, OrOp)> = vec![(sys.ops.and, sys.ops.or)];
+    blocks.extend(sys.blocks.iter().map(|b| (b.and, b.or)));
+    for (and, or) in blocks {
+        if t_jumps(and) {
+            return Some(norm("and", crate::norms::tnorm(and).fz));
+        }
+        if s_jumps(or) {
+            return Some(norm("or", crate::norms::snorm(or).fz));
+        }
+    }
+    for (o, out) in sys.outputs.iter().enumerate() {
+        let ops = sys.output_ops(o);
+        if t_jumps(ops.implication) {
+            return Some(norm("implication", crate::norms::tnorm(ops.implication).fz));
+        }
+        if s_jumps(ops.aggregation) {
+            return Some(norm("aggregation", crate::norms::snorm(ops.aggregation).fz));
+        }
+        let maximum = match ops.defuzzifier {
+            Defuzzifier::MeanOfMaximum(_) => Some("mom"),
+            Defuzzifier::SmallestOfMaximum(_) => Some("som"),
+            Defuzzifier::LargestOfMaximum(_) => Some("lom"),
+            _ => None,
+        };
+        if let Some(d) = maximum {
+            return Some(format!(
+                "output `{}`: the defuzzifier `{d}` is discontinuous (the result jumps across the universe where two maxima tie, and a rounding decides the tie), so fixed point states no error bound for it",
+                out.var.name
+            ));
+        }
+    }
+    None
+}
+
 /// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
-/// to try: not a grid, or an output without a closed form on it.
-pub(crate) fn general_fixed(e: &EmitCError) -> bool {
+/// to try: not a grid, an output without a closed form on it, or an AND the grid's closed
+/// form does not have where every output's other operators are classic (the general
+/// strategy folds the conditions with it, or refuses it by name).
+pub(crate) fn general_fixed(sys: &System, e: &EmitCError) -> bool {
     match e {
         EmitCError::NotGrid { .. } => true,
         EmitCError::Output { why, .. } => why.starts_with("only "),
+        EmitCError::Operators { setting: "and", .. } => (0..sys.outputs.len().max(1)).all(|o| {
+            let mut ops = sys.output_ops(o);
+            ops.and = AndOp::Min;
+            crate::plan::classic_operators(&ops)
+        }),
         _ => false,
     }
 }
@@ -875,6 +936,29 @@ mod tests {
         assert!(f.source.contains("fz_smooth("), "{}", f.source);
         assert!(f.source.contains("#define FZ_EXP(x) expf(x)"));
         assert!(!f.source.contains("static int fz_pwl("));
+    }
+
+    #[test]
+    fn expression_hedges_in_conclusions_apply_to_the_strengths() {
+        let sys = system(
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] = triangles(l, h)\n output q in [0, 1] = triangles(off, on)\n hedge barely = function(\"x ^ 1.3\")\n if a is lo then y is very barely l\n if a is hi then y is h\n if y is l then q is on }",
+        );
+        let f = emit_system(&sys, Number::F64).unwrap();
+        // The hedged strength where the output folds it and where a rule reads the term
+        // (`very` applied last, as written first).
+        for want in [
+            "fz_h_very(fz_hedge_0(f->w[0]))",
+            "fz_accumulate(FZ_S_MAX, FZ_C(0), fz_h_very(fz_hedge_0(fz_f.w[0])))",
+        ] {
+            assert!(f.source.contains(want), "{want}\n{}", f.source);
+        }
+        for number in [Number::Q15, Number::Q31] {
+            let e = emit_system(&sys, number).unwrap_err().to_string();
+            assert!(
+                e.contains("the expression hedge `barely` in the conclusion of `if a is lo then y is very barely l` (fixed point does not apply expression hedges to rule strengths)"),
+                "{e}"
+            );
+        }
     }
 
     #[test]
