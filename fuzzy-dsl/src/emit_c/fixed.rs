@@ -975,6 +975,20 @@ pub(crate) fn header_doc(sys: &System, number: Number, plans: &[OutPlan], genera
     h
 }
 
+/// The C literal of `x` for the integer type of `fx`: `LL` for Q31's 64-bit constants
+/// (negative ones written as a negated positive), `INT64_MIN` by name.
+fn c_int(x: i64, fx: Fx) -> String {
+    if x == i64::MIN {
+        "INT64_MIN".to_string()
+    } else if x < 0 && fx.b == 31 {
+        format!("-{}LL", -(x as i128))
+    } else if fx.b == 31 {
+        format!("{x}LL")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// The helper functions the code `all` calls, as `static` C functions over `fx`'s types
 /// (shared by the grid and the general fixed-point sources).
 pub(crate) fn helpers(all: &str, fx: Fx, io: &str) -> String {
@@ -983,17 +997,7 @@ pub(crate) fn helpers(all: &str, fx: Fx, io: &str) -> String {
     let one = 1u64 << fx.f;
     let top = 1i64 << fx.b;
     let half_f = format!("{}u", one / 2);
-    let il = |x: i64| {
-        if x == i64::MIN {
-            "INT64_MIN".to_string()
-        } else if x < 0 && fx.b == 31 {
-            format!("-{}LL", -(x as i128))
-        } else if fx.b == 31 {
-            format!("{x}LL")
-        } else {
-            format!("{x}")
-        }
-    };
+    let il = |x: i64| c_int(x, fx);
     if all.contains("fz_min(") {
         let _ = writeln!(src, "static {uty} fz_min({uty} a, {uty} b) {{ return a < b ? a : b; }}");
     }
@@ -1051,17 +1055,7 @@ pub(crate) fn source(sys: &System, grid: &Grid, plans: &[OutPlan], number: Numbe
     let n = grid.m.len();
     let nc = grid.corners();
     let ul = |x: u64| format!("{x}u");
-    let il = |x: i64| {
-        if x == i64::MIN {
-            "INT64_MIN".to_string()
-        } else if x < 0 && fx.b == 31 {
-            format!("-{}LL", -(x as i128))
-        } else if fx.b == 31 {
-            format!("{x}LL")
-        } else {
-            format!("{x}")
-        }
-    };
+    let il = |x: i64| c_int(x, fx);
     let mut tables = String::new();
     let mut fire = String::new();
     for (i, (v, p)) in sys.inputs.iter().zip(&plan.inputs).enumerate() {
