@@ -570,10 +570,11 @@ fn expression_norms_everywhere_agree() {
 }
 
 /// The fixed-point general strategy's tabled inputs beyond the fixtures (`cosine`,
-/// `psigmoid`: their `h²/8·max|μ''|`, see `fuzzy_dsl::emit_c::fixed_general`), and its
-/// Einstein and bounded norms and `extremely`/`somewhat`/`seldom` hedges together: q15 and
-/// q31 within the per-point bound at every one of the 100,000 points where it holds
-/// (asserted by `agree`), and it holds at most of them.
+/// `psigmoid`; `spike`, `dsigmoid`, `concave`, split at their kinks; `bell`, `gauss2` with
+/// crossed means: their `h²/8·max|μ''|`, see `fuzzy_dsl::emit_c::fixed_general`), and its
+/// Einstein, bounded and Hamacher norms and `extremely`/`somewhat`/`seldom` hedges
+/// together: q15 and q31 within the per-point bound at every one of the 100,000 points
+/// where it holds (asserted by `agree`), and it holds at most of them.
 #[test]
 fn fixed_general_tables_norms_and_hedges_agree() {
     let Some(cc) = compiler() else {
@@ -581,7 +582,7 @@ fn fixed_general_tables_norms_and_hedges_agree() {
         return;
     };
     let dir = out_dir("emit_c_fixed_general_more");
-    let src = "system fixed_general_more {
+    let einstein = "system fixed_general_more {
         input a in [0, 4] { c = cosine(2, 3)  p = psigmoid(4, 1, -4, 3)  lo = ramp(1, 0) }
         input b in [-1, 1] = triangles(neg, zero, pos)
         output y in [0, 1] default 0.5 = triangles(s, m, l)
@@ -591,19 +592,33 @@ fn fixed_general_tables_norms_and_hedges_agree() {
         if a is extremely p or b is seldom zero   then y is seldom m
         if a is lo or b is pos                    then y is extremely l
     }";
-    let (model, _) = fuzzy_dsl::load("fixed_general_more.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
-    let sys = &model.systems[0];
-    for number in [Number::Q15, Number::Q31] {
-        let (worst, notes) = agree(&cc, &dir, sys, number).unwrap();
-        eprintln!("fixed_general_more {} y {:.1e}{}", number.name(), worst[0], notes[0]);
-        // Points without a bound: where almost nothing fires (the exact area at most its
-        // error, which the square roots' `√e` widen); the bound must cover most points.
-        let without: usize = notes[0]
-            .split(", ")
-            .nth(1)
-            .and_then(|t| t.split(' ').next())
-            .and_then(|n| n.parse().ok())
-            .expect("a per-point note");
-        assert!(without < 5_000, "{}", notes[0]);
+    // The kinks inside the universes, the spike's at an integer of neither q15 nor q31.
+    let hamacher = "system fixed_general_hamacher {
+        input a in [0, 4] { sp = spike(1.3, 2)  ds = dsigmoid(3, 1, 6, 2.5)  b = bell(0.8, 2, 2.5)  cv = concave(3, 3.6) }
+        input b in [-1, 1] { g = gauss2(0.2, 0.3, -0.1, 0.4)  cx = concave(0.2, -0.4)  n = ramp(0, -1) }
+        output y in [0, 1] default 0.5 = triangles(s, m, l)
+        and = hamacher_product
+        or  = hamacher_sum
+        if a is sp and b is g                     then y is s
+        if a is ds or b is cx                     then y is m
+        if a is b and b is not n or a is cv       then y is l with 0.8
+        if a is very sp and b is n                then y is m
+    }";
+    for src in [einstein, hamacher] {
+        let (model, _) = fuzzy_dsl::load("fixed_general_more.fz", src).unwrap_or_else(|d| panic!("{}", d.render()));
+        let sys = &model.systems[0];
+        for number in [Number::Q15, Number::Q31] {
+            let (worst, notes) = agree(&cc, &dir, sys, number).unwrap();
+            eprintln!("{} {} y {:.1e}{}", sys.name, number.name(), worst[0], notes[0]);
+            // Points without a bound: where almost nothing fires (the exact area at most its
+            // error, which the square roots' `√e` widen); the bound must cover most points.
+            let without: usize = notes[0]
+                .split(", ")
+                .nth(1)
+                .and_then(|t| t.split(' ').next())
+                .and_then(|n| n.parse().ok())
+                .expect("a per-point note");
+            assert!(without < 5_000, "{}", notes[0]);
+        }
     }
 }

@@ -852,7 +852,7 @@ pub fn stated_bounds(sys: &System, number: Number) -> Result<Vec<Stated>, super:
             let p = fixed_plan(sys, &grid, &plans, number).map_err(|why| super::refusal(sys, number, why))?;
             Ok(p.outputs.iter().map(grid_stated).collect())
         }
-        Err(e) if super::general_fixed(sys, &e) => {
+        Err(e) if super::general_fixed(&e) => {
             super::fixed_general::bounds(sys, number).map_err(|why| super::refusal(sys, number, why))
         }
         Err(e) => Err(e),
@@ -871,7 +871,8 @@ fn grid_stated(o: &Option<OutFixed>) -> Stated {
 }
 
 /// The exact quantity a [`PerPoint`] bound of output `o` reads at the inputs `x`, from the
-/// interpreter's implied sets and the kernel: a Sugeno output's `Σ w`; a Mamdani output's
+/// interpreter's implied sets and the kernel: a Sugeno output's `Σ w` (before a
+/// proportional activation divides it out); a Mamdani output's
 /// normalised area, `(2/N) Σ_k agg(y_k)` over the interpreter's `N` samples for
 /// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms: the
 /// kernel's segments of the aggregate); 0 where an input is NaN.
@@ -881,6 +882,13 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     };
     let ops = sys.output_ops(o);
     if ops.defuzzifier.is_sugeno() {
+        // A proportional activation divides the strengths by their sum: the bound reads
+        // the sum before it (the general strategy's weighted average, `fixed_general`).
+        if sys.blocks.is_empty() && sys.ops.activation == fuzzy_kernel::Activation::Proportional {
+            let mut raw = sys.clone();
+            raw.ops.activation = fuzzy_kernel::Activation::General;
+            return mass_at(&raw, o, x);
+        }
         return sets.iter().map(|s| s.strength).sum();
     }
     let out = &sys.outputs[o];

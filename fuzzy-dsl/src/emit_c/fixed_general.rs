@@ -20,14 +20,22 @@
 //! A smooth term whose second derivative is bounded by its analytic form (`gaussian`:
 //! `1/σ²`; `sigmoid`: `a²/(6√3)`, the peak of `s(1-s)(1-2s)`; `s_shape`, `z_shape`:
 //! `4/(b-a)²`; `pi_shape` with `b <= c` and `gauss2` with `mean1 <= mean2`: the larger of
-//! its flanks'; `cosine`: `2π²/w²`; `psigmoid`: `(a1² + a2²)/(6√3) + |a1 a2|/8`, from
-//! `(s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2''` and `|s'| <= |a|/4`; each is continuously
-//! differentiable, which the interpolation bound needs where `μ''` jumps) becomes a table of `1025` values at
-//! every `2^k`-th integer (`k = B + 1 - 10`), rounded to `F` bits, interpolated linearly
-//! and rounded: error `h²/8 max|μ''|` (`h` the knots' spacing in the input's units) plus
-//! one unit. Other shapes (`bell`: no bound on `μ''` derived yet; `spike` and `dsigmoid`
-//! (`|s1 - s2|`): a kink, where `μ''` is unbounded; `concave`, ...), and discontinuous ones (`rectangle`, `binary`, vertical edges), are refused by
-//! name.
+//! its flanks'; `gauss2` with `mean1 > mean2`: `1/σ1² + 1/σ2² + 2/(e σ1 σ2)`; `cosine`:
+//! `2π²/w²`; `psigmoid`: `(a1² + a2²)/(6√3) + |a1 a2|/8`, from
+//! `(s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2''` and `|s'| <= |a|/4`; `bell` with `b >= 1`:
+//! `n (n+1) α^α (2-α)^(2-α) / (4a²)`, `n = 2b`, `α = 1 - 2/n`; on each side of a kink,
+//! `spike`: `100/w²`, `dsigmoid`: `(a1² + a2²)/(6√3)`, `concave`: `2/(end - inflection)²`;
+//! the derivations are at `curvature`) becomes a table of `1025` values at every `2^k`-th
+//! integer (`k = B + 1 - 10`), rounded to `F` bits, interpolated linearly and rounded:
+//! error `h²/8 max|μ''|` (`h` the knots' spacing in the input's units) plus one unit. The
+//! bound needs `μ` continuously differentiable on each cell; where the slope jumps (a
+//! `spike`'s centre, where a `dsigmoid`'s sigmoids cross, a `concave`'s end) the table is
+//! split: one table left of the kink anchored at the integer below it, read at the
+//! distance from there, one right of it anchored at the integer above, so no cell straddles
+//! it. Refused by name: shapes with an unbounded slope or second derivative (`semi_ellipse`,
+//! `arc`, `bell` with `b < 1`), discontinuous ones (`rectangle`, `binary`, vertical edges:
+//! a rounding of one unit of the input can move the membership by a finite jump), and
+//! `function` terms.
 //!
 //! # Strengths
 //!
@@ -43,8 +51,14 @@
 //! denominator of at least 1 (the product's half unit moves the quotient by at most half a
 //! unit, as `(D - P) / D <= 1` resp. `S / D <= 1`), clamped to 1 (the exact value is at
 //! most 1, so the clamp only brings it nearer): they add the errors and one unit. The
-//! Hamacher norms divide by `a + b - ab` resp. `1 - ab`, which vanish at a corner, so a
-//! rounding there has no bound in units; they are refused by name. `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
+//! Hamacher product `H = ab / (a + b - ab)` (0 at `a = b = 0`, its limit: `H <= min(a, b)`)
+//! is 1-Lipschitz in each argument on `[0, 1]²`: `∂H/∂a = b² / (a + b - ab)²` and
+//! `a + b - ab = a(1 - b) + b >= b`; along `b = 0` it is constant 0. It is computed as the
+//! exact product `p = AB` over the exact denominator `d = (A + B) 2^F - AB` (no rounding
+//! before the one of the quotient, by a long division: half a unit; `d = 0` only at the
+//! corner, written as 0). The Hamacher sum is its dual, `1 - H(1 - a, 1 - b)` (the
+//! kernel's `1 - (1-a)(1-b) / (1 - ab)`, 1 at `a = b = 1`), so the same: both add the
+//! errors and half a unit. `not` keeps it, `any` is exact, `very` (`x²`) doubles it (`2e + e²`) and
 //! adds half a unit; a weight other than 1 adds one unit (its rounding and the product's).
 //! The other built-in hedges (fuzzylite's, as `fuzzy_kernel::Hedge::apply` defines them),
 //! with an input error `e`:
@@ -103,10 +117,22 @@
 //! holds everywhere (`D_max` the sum of their weights); the weighted average's is
 //! `e_z + R e_w S / (D - R e_w)` at a point whose exact `Σ w` is `D > R e_w`.
 //!
-//! Refused by name: rule blocks, rules reading outputs, defuzzifiers other than the
-//! centroid and the Sugeno ones, other aggregations, and what the grid path refuses. The
-//! discontinuous constructs are refused with that reason (`emit_c::discontinuity`): the
-//! drastic and nilpotent norms and the maximum-based defuzzifiers (`mom`, `som`, `lom`),
+//! `activation = proportional` (each strength divided by the sum over every rule) on a
+//! Sugeno output where every rule concludes it once, unhedged: `Σ (w_i / S) z_i` is then
+//! the weighted average of the rules' values (and a weighted average is unchanged by the
+//! division), so it is written and bounded as one, per point from the exact `Σ w` before
+//! the division ([`super::fixed::mass_at`]); on a Mamdani output it is refused.
+//!
+//! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
+//! other than the centroid and the Sugeno ones, other implications and aggregations (the
+//! exact centroid with an implication or aggregation that leaves the aggregate curved —
+//! Einstein or Hamacher implication, probor, Einstein or Hamacher aggregation — with that
+//! reason: its discretisation bound needs a piecewise-linear aggregate), and what the
+//! grid path refuses. The discontinuous constructs are refused with that reason
+//! (`emit_c::discontinuity`): the drastic and nilpotent norms, the maximum-based
+//! defuzzifiers (`mom`, `som`, `lom`), and the activation methods that choose rules by
+//! comparing strengths (`highest`, `lowest`, `first`, `last`, `threshold`: where two
+//! strengths tie or one crosses the threshold, a rule's strength jumps to or from 0),
 //! where a rounding of one unit can move the result by a finite jump, so no bound in units
 //! of the last place can hold.
 
@@ -126,22 +152,34 @@ pub(crate) struct TermFixed {
     pub(crate) s: u32,
     /// Error in units of 1.
     pub(crate) e: f64,
-    /// A smooth term instead: its values at every `2^k`-th integer from `-2^B` (scale 2^F)
-    /// and `k`, interpolated linearly.
-    pub(crate) lut: Option<(Vec<u64>, u32)>,
+    /// A smooth term instead: its tables (one, or one each side of a kink) and `k`, the
+    /// knots every `2^k`-th integer, interpolated linearly.
+    pub(crate) lut: Option<(Vec<LutPiece>, u32)>,
+}
+
+/// One table of a smooth input term: the integers on one side of its kink (or all of
+/// them), read at the distance `z = |q - anchor|` from `anchor` towards `left`'s side;
+/// `tab[j]` is the membership at `anchor ± j 2^k` (scale 2^F), every knot on that side.
+pub(crate) struct LutPiece {
+    pub(crate) anchor: i64,
+    /// The piece lies left of `anchor` (`z = anchor - q`), else right (`z = q - anchor`).
+    pub(crate) left: bool,
+    pub(crate) tab: Vec<u64>,
 }
 
 /// Knots of a smooth input term's table (one more than this).
 const LUT_CELLS: u32 = 1024;
 
 /// The largest `|μ''|` of a smooth shape over the line, from its analytic form, where `μ`
-/// is continuously differentiable with a bounded second derivative (what linear
-/// interpolation's `h²/8 max|μ''|` needs).
+/// is continuously differentiable with a bounded second derivative on each side of its
+/// [`kink`] (what linear interpolation's `h²/8 max|μ''|` needs on a cell that does not
+/// straddle the kink).
 fn curvature(shape: &Shape) -> Option<f64> {
+    let sig2 = |a: f64| a * a / (6.0 * 3f64.sqrt());
     Some(match *shape {
         Shape::Gaussian { sigma, .. } => 1.0 / (sigma * sigma),
         // s(1 - s)(1 - 2s) peaks at 1 / (6 sqrt 3).
-        Shape::Sigmoid { slope, .. } => slope * slope / (6.0 * 3f64.sqrt()),
+        Shape::Sigmoid { slope, .. } => sig2(slope),
         Shape::SShape { a, b } | Shape::ZShape { a, b } => 4.0 / ((b - a) * (b - a)),
         Shape::PiShape { a, b, c, d } if b <= c => (4.0 / ((b - a) * (b - a))).max(4.0 / ((d - c) * (d - c))),
         Shape::Gauss2 {
@@ -150,28 +188,100 @@ fn curvature(shape: &Shape) -> Option<f64> {
             mean2,
             sigma2,
         } if mean1 <= mean2 => (1.0 / (sigma1 * sigma1)).max(1.0 / (sigma2 * sigma2)),
+        // mean1 > mean2: both flanks at once between the means, (g1 g2)'' = g1'' g2 +
+        // 2 g1' g2' + g1 g2'' with |g''| <= 1/σ² and |g'| <= e^(-1/2)/σ; C¹ at the means,
+        // where each flank's slope is 0.
+        Shape::Gauss2 { sigma1, sigma2, .. } => {
+            1.0 / (sigma1 * sigma1) + 1.0 / (sigma2 * sigma2) + 2.0 * (-1f64).exp() / (sigma1 * sigma2)
+        }
         // 1/2 (1 + cos(2π (x - c) / w)) on the support, 0 outside: continuously
         // differentiable (its slope vanishes at the support's ends), |μ''| <= 2π² / w².
         Shape::Cosine { width, .. } => 2.0 * std::f64::consts::PI.powi(2) / (width * width),
         // s1 s2: (s1 s2)'' = s1'' s2 + 2 s1' s2' + s1 s2'', with |s| <= 1, |s'| <= |a| / 4
         // and |s''| <= a² / (6√3) for each sigmoid.
-        Shape::ProdSigmoid { slope1, slope2, .. } => {
-            (slope1 * slope1 + slope2 * slope2) / (6.0 * 3f64.sqrt()) + (slope1 * slope2).abs() / 8.0
+        Shape::ProdSigmoid { slope1, slope2, .. } => sig2(slope1) + sig2(slope2) + (slope1 * slope2).abs() / 8.0,
+        // |s1 - s2|: on each side of the kink ±(s1'' - s2''), at most the sum of the two.
+        Shape::DiffSigmoid { slope1, slope2, .. } => sig2(slope1) + sig2(slope2),
+        // exp(-10 |x - c| / w): on each side of the kink at c, μ'' = (10/w)² μ.
+        Shape::Spike { width, .. } => 100.0 / (width * width),
+        // (e - i) / (2e - i - x) on the inflection's side of `end` (1 beyond, the kink):
+        // μ'' = 2 (e - i) / (2e - i - x)³ with |2e - i - x| >= |e - i| there.
+        Shape::Concave { inflection, end } => 2.0 / ((end - inflection) * (end - inflection)),
+        // 1 / (1 + u), u = t^n, t = |x - c| / a, n = 2b: a² μ'' = n u^α / (1 + u)² ·
+        // ((n + 1) u - (n - 1)) / (1 + u) with α = 1 - 2/n; the last factor increases from
+        // -(n - 1) to n + 1, and u^α / (1 + u)² peaks at u = α / (2 - α) at
+        // α^α (2 - α)^(2 - α) / 4. So |μ''| <= n (n + 1) α^α (2 - α)^(2 - α) / (4 a²), for
+        // b >= 1 (`untabled` refuses a smaller b: μ'' is unbounded at c).
+        Shape::Bell { a, b, .. } if b >= 1.0 => {
+            let n = 2.0 * b;
+            let al = 1.0 - 2.0 / n;
+            n * (n + 1.0) * al.powf(al) * (2.0 - al).powf(2.0 - al) / (4.0 * a * a)
         }
         _ => return None,
     })
 }
 
-/// A smooth input term as a table with linear interpolation (see the module doc).
-fn term_lut(v: &Variable, term: usize, m2: f64, fx: Fx) -> TermFixed {
+/// Where a tabled shape is continuous but not differentiable (its slope jumps there), so
+/// its table is split there (see [`term_lut`]): a spike's centre, the point where a
+/// dsigmoid's two sigmoids cross (`slope1 (x - center1) = slope2 (x - center2)`), a
+/// concave's end.
+fn kink(shape: &Shape) -> Option<f64> {
+    match *shape {
+        Shape::Spike { center, .. } => Some(center),
+        Shape::DiffSigmoid {
+            slope1,
+            center1,
+            slope2,
+            center2,
+        } if slope1 != slope2 => Some((slope1 * center1 - slope2 * center2) / (slope1 - slope2)),
+        Shape::Concave { end, .. } => Some(end),
+        _ => None,
+    }
+}
+
+/// Why a smooth shape has no table with an error bound: where its slope or its second
+/// derivative is unbounded, so linear interpolation errs by more than any `h²` term there.
+fn untabled(shape: &Shape) -> Option<&'static str> {
+    Some(match *shape {
+        Shape::Bell { b, .. } if b < 1.0 => {
+            "`bell` with a slope exponent below 1 has an unbounded second derivative at its centre"
+        }
+        Shape::SemiEllipse { .. } => "`semi_ellipse` has vertical tangents at its ends (an unbounded slope)",
+        Shape::Arc { .. } => "`arc` has a vertical tangent at its start (an unbounded slope)",
+        _ => return None,
+    })
+}
+
+/// A smooth input term as tables with linear interpolation (see the module doc): one
+/// anchored at `-2^B`, or with a kink at (real, normalised) `p`, one left of it anchored at
+/// `floor(p)` and one right of it anchored at `floor(p) + 1`, so that no cell straddles
+/// the kink (each piece's knots all lie on its side, some beyond the integer range).
+fn term_lut(v: &Variable, term: usize, m2: f64, kink: Option<f64>, fx: Fx) -> TermFixed {
     let u = v.universe;
     let k = fx.b + 1 - LUT_CELLS.trailing_zeros();
     let one = fx_one(fx);
-    let tab: Vec<u64> = (0..=LUT_CELLS)
-        .map(|j| {
-            let q = -(2f64.powi(fx.b as i32)) + f64::from(j) * 2f64.powi(k as i32);
-            let x = 0.5 * (u.lo + u.hi) + 0.5 * u.width() * q / 2f64.powi(fx.b as i32);
-            (crate::interpret::membership(&v.terms[term].shape, x).clamp(0.0, 1.0) * one).round() as u64
+    let top = 1i64 << fx.b;
+    let shape = &v.terms[term].shape;
+    // (anchor, left, the largest z of the piece's integers).
+    let pieces: Vec<(i64, bool, i64)> = match kink.map(|x| norm(u, x, fx.b)) {
+        Some(p) if p >= -(top as f64) && p < (top - 1) as f64 => {
+            let q0 = p.floor() as i64;
+            vec![(q0, true, q0 + top), (q0 + 1, false, top - 1 - (q0 + 1))]
+        }
+        Some(p) if p >= (top - 1) as f64 => vec![(top - 1, true, 2 * top - 1)],
+        _ => vec![(-top, false, 2 * top - 1)],
+    };
+    let lut = pieces
+        .into_iter()
+        .map(|(anchor, left, zmax)| {
+            let tab = (0..(zmax >> k) + 2)
+                .map(|j| {
+                    let q = anchor + if left { -(j << k) } else { j << k };
+                    let x = 0.5 * (u.lo + u.hi) + 0.5 * u.width() * q as f64 / top as f64;
+                    (crate::interpret::membership(shape, x).clamp(0.0, 1.0) * one).round() as u64
+                })
+                .collect();
+            LutPiece { anchor, left, tab }
         })
         .collect();
     let h = u.width() / f64::from(LUT_CELLS);
@@ -181,23 +291,39 @@ fn term_lut(v: &Variable, term: usize, m2: f64, fx: Fx) -> TermFixed {
         o: vec![],
         s: 0,
         e: h * h / 8.0 * m2 + (1.0 + 1e-6) / one,
-        lut: Some((tab, k)),
+        lut: Some((lut, k)),
+    }
+}
+
+/// Why a shape has no continuous piecewise-linear form (the text names the shape).
+enum NotPwl {
+    /// It jumps (a vertical edge inside the universe, a step, a point).
+    Jumps(String),
+    /// It is curved.
+    Curved(String),
+}
+
+impl std::fmt::Display for NotPwl {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NotPwl::Jumps(why) | NotPwl::Curved(why) => f.write_str(why),
+        }
     }
 }
 
 /// The breakpoints `(x, μ)` of a continuous piecewise-linear shape over `[lo, hi]`, with
 /// the value held constant before the first and after the last, or why there are none.
-fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, String> {
+fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, NotPwl> {
     let pts: Vec<(f64, f64)> = match shape {
         Shape::Triangle { a, b, c } => vec![(*a, 0.0), (*b, 1.0), (*c, 0.0)],
         Shape::Trapezoid { a, b, c, d } => vec![(*a, 0.0), (*b, 1.0), (*c, 1.0), (*d, 0.0)],
         Shape::Ramp { start, end } if start < end => vec![(*start, 0.0), (*end, 1.0)],
         Shape::Ramp { start, end } => vec![(*end, 1.0), (*start, 0.0)],
         Shape::Points { points } => points.clone(),
-        Shape::Rectangle { .. } | Shape::Binary { .. } => {
-            return Err(format!("`{}` is discontinuous", shape.keyword()))
+        Shape::Rectangle { .. } | Shape::Binary { .. } | Shape::Singleton { .. } => {
+            return Err(NotPwl::Jumps(format!("`{}` is discontinuous", shape.keyword())))
         }
-        other => return Err(format!("`{}` is not piecewise linear", other.keyword())),
+        other => return Err(NotPwl::Curved(format!("`{}` is not piecewise linear", other.keyword()))),
     };
     // A vertical edge (two points at one x) is allowed at or beyond the universe's ends.
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -205,7 +331,10 @@ fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, Strin
         if let Some(&(px, py)) = out.last() {
             if x == px {
                 if y != py && x > lo && x < hi {
-                    return Err(format!("`{}` has a vertical edge inside the universe", shape.keyword()));
+                    return Err(NotPwl::Jumps(format!(
+                        "`{}` has a vertical edge inside the universe",
+                        shape.keyword()
+                    )));
                 }
                 // Keep the value the shape takes on the universe's side.
                 if x <= lo {
@@ -226,14 +355,20 @@ fn breakpoints(shape: &Shape, lo: f64, hi: f64) -> Result<Vec<(f64, f64)>, Strin
 fn term_fixed(v: &Variable, term: usize, fx: Fx) -> Result<TermFixed, Refusal> {
     let t = &v.terms[term];
     let u = v.universe;
+    let refuse = |why: String| format!("the input term `{} is {}`: {why}", v.name, t.name);
+    if let Some(why) = untabled(&t.shape) {
+        return Err(refuse(format!(
+            "{why}, so linear interpolation states no error bound there and fixed point cannot evaluate it"
+        )));
+    }
     if let Some(m2) = curvature(&t.shape) {
-        return Ok(term_lut(v, term, m2, fx));
+        return Ok(term_lut(v, term, m2, kink(&t.shape), fx));
     }
     let pts = breakpoints(&t.shape, u.lo, u.hi).map_err(|why| {
-        format!(
-            "the input term `{} is {}`: {why}, which fixed point cannot evaluate yet",
-            v.name, t.name
-        )
+        refuse(match why {
+            NotPwl::Jumps(why) => format!("{why} (a rounding of one unit of the input can move the membership by a finite jump), so fixed point states no error bound for it"),
+            NotPwl::Curved(why) => format!("{why}, which fixed point cannot evaluate yet"),
+        })
     })?;
     let top = 1i64 << fx.b;
     let xs: Vec<f64> = pts.iter().map(|p| norm(u, p.0, fx.b)).collect();
@@ -345,7 +480,8 @@ fn condition(
                     Some(T::Product) => ("fz_mul", Fold::Product),
                     Some(T::BoundedDifference) => ("fz_bdiff", Fold::Sum),
                     Some(T::EinsteinProduct) => ("fz_eprod", Fold::Quotient),
-                    _ => return Err("the system's `and` has no fixed-point form yet (min, product, bounded_difference or einstein_product)".into()),
+                    Some(T::HamacherProduct) => ("fz_hprod", Fold::Hamacher),
+                    _ => return Err("the system's `and` has no fixed-point form yet (min, product, bounded_difference, einstein_product or hamacher_product)".into()),
                 }
             } else {
                 use fuzzy_kernel::SNorm as S;
@@ -354,12 +490,8 @@ fn condition(
                     Some(S::ProbSum) => ("fz_probor", Fold::Probor),
                     Some(S::BoundedSum) => ("fz_bsum", Fold::Sum),
                     Some(S::EinsteinSum) => ("fz_esum", Fold::Quotient),
-                    _ => {
-                        return Err(
-                            "the system's `or` has no fixed-point form yet (max, probor, bounded_sum or einstein_sum)"
-                                .into(),
-                        )
-                    }
+                    Some(S::HamacherSum) => ("fz_hsum", Fold::Hamacher),
+                    _ => return Err("the system's `or` has no fixed-point form yet (max, probor, bounded_sum, einstein_sum or hamacher_sum)".into()),
                 }
             };
             let mut acc: Option<(String, f64)> = None;
@@ -374,6 +506,7 @@ fn condition(
                             Fold::Probor => ae + e + 0.5 * lsb,
                             Fold::Sum => ae + e,
                             Fold::Quotient => ae + e + lsb * (1.0 + 1e-6),
+                            Fold::Hamacher => ae + e + 0.5 * lsb * (1.0 + 1e-6),
                         };
                         (format!("{f}({ac}, {c})"), err)
                     }
@@ -400,6 +533,8 @@ enum Fold {
     Sum,
     /// The Einstein norms: the sum and one unit.
     Quotient,
+    /// The Hamacher norms: the sum and half a unit (one exact quotient, rounded).
+    Hamacher,
 }
 
 /// `c` (error `e`, units of 1) under the built-in hedge `h`, as C text and its error (see
@@ -467,6 +602,9 @@ pub(crate) fn plan(sys: &System, number: Number) -> Result<GenPlan, Refusal> {
     if sys.blocks.len() > 1 || sys.blocks.iter().any(|b| !b.name.is_empty()) {
         return Err("rule blocks have no fixed-point form yet".into());
     }
+    if let Some(why) = super::discontinuity(sys) {
+        return Err(why);
+    }
     let mut cache: std::collections::BTreeMap<(usize, usize), TermFixed> = Default::default();
     let mut used_terms: Vec<(usize, usize)> = Vec::new();
     let mut rules = Vec::new();
@@ -519,16 +657,33 @@ fn out_plan(
         .into_iter()
         .unzip();
     let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
+    if sys.is_tsukamoto(o) || sys.is_inverse_tsukamoto(o) {
+        return Err(format!("output `{name}`: a Tsukamoto output (a weighted mean of where its monotone terms reach the strengths: the terms' inverses) has no fixed-point form yet"));
+    }
+    let proportional = sys.ops.activation == fuzzy_kernel::Activation::Proportional;
     if ops.defuzzifier.is_sugeno() {
         let plan = super::plan_output(sys, out, number).map_err(|e| e.to_string())?;
         let OutPlan::Sugeno {
             consts,
             coeffs,
-            average,
+            mut average,
         } = plan
         else {
             return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
         };
+        if proportional {
+            // Σ (w_i / S) z_i with S = Σ w_i over every rule is the weighted average of the
+            // rules' values when each rule concludes the output once, unhedged (and the
+            // weighted average is unchanged by the division): per point from the exact Σ w.
+            let once = sys.rules.iter().all(|r| {
+                let on_o: Vec<_> = r.consequents.iter().filter(|c| c.output == o).collect();
+                on_o.len() == 1 && on_o[0].hedges.as_slice().is_empty()
+            });
+            if !once {
+                return Err(format!("output `{name}`: `activation = proportional` divides each strength by the sum over every rule, which fixed point writes as a weighted average only where every rule concludes the output once, without hedges"));
+            }
+            average = true;
+        }
         let mut used: Vec<usize> = concl.iter().map(|c| c.1).collect();
         used.sort_unstable();
         used.dedup();
@@ -548,13 +703,21 @@ fn out_plan(
         return Ok((GenOut::Constant, Stated::Global(Some(0.0))));
     }
     let refuse = |why: &str| Err(format!("output `{name}`: {why}"));
+    if proportional {
+        return refuse("`activation = proportional` divides each strength by the sum over every rule, which fixed point writes only for a Sugeno output (as a weighted average)");
+    }
     let Defuzzifier::Centroid(res) = ops.defuzzifier else {
         return refuse("only the centroid and the Sugeno defuzzifiers have a fixed-point form yet");
     };
+    if res.is_none() {
+        if let Some(why) = curved_aggregate(ops) {
+            return refuse(&why);
+        }
+    }
     let product = match ops.implication {
         Implication::Min => false,
         Implication::Product => true,
-        _ => return refuse("only min and product implication have a fixed-point form"),
+        _ => return refuse("only min and product implication have a fixed-point form yet"),
     };
     let (max, probor) = match ops.aggregation {
         Aggregation::Max => (true, false),
@@ -671,6 +834,40 @@ fn out_plan(
     ))
 }
 
+/// Why the exact centroid of an output with these operators has no fixed-point form: its
+/// discretisation bound (see the module doc) needs a piecewise-linear aggregate, which an
+/// implication rational in the term's membership (`einstein_product`, `hamacher_product`:
+/// `w μ / (w + μ - w μ)` is not linear in `μ`) or an aggregation with a product or quotient
+/// of the sets (`probor`, `einstein_sum`, `hamacher_sum`) does not leave; `None` otherwise.
+fn curved_aggregate(ops: Operators) -> Option<String> {
+    use fuzzy_kernel::{SNorm, TNorm};
+    let then = "so the midpoint rule's error has no bound here";
+    if matches!(
+        ops.implication.named(),
+        Some(TNorm::EinsteinProduct | TNorm::HamacherProduct)
+    ) {
+        return Some(format!(
+            "the exact centroid needs a piecewise-linear aggregate, and `implication = {}` makes each implied set a rational, not linear, function of its term's membership, {then}",
+            crate::norms::tnorm(ops.implication).fz
+        ));
+    }
+    if matches!(
+        ops.aggregation.named(),
+        Some(SNorm::ProbSum | SNorm::EinsteinSum | SNorm::HamacherSum)
+    ) {
+        let sampled = if ops.aggregation.named() == Some(SNorm::ProbSum) {
+            " (`centroid(N)` samples it)"
+        } else {
+            ""
+        };
+        return Some(format!(
+            "the exact centroid needs a piecewise-linear aggregate, and `aggregation = {}` multiplies or divides the implied sets, which makes it curved, {then}{sampled}",
+            crate::norms::snorm(ops.aggregation).fz
+        ));
+    }
+    None
+}
+
 /// The stated bounds of a general system's outputs.
 pub(crate) fn bounds(sys: &System, number: Number) -> Result<Vec<Stated>, Refusal> {
     Ok(plan(sys, number)?.outputs.into_iter().map(|(_, s)| s).collect())
@@ -718,21 +915,37 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     for ((i, t), tf) in &p.terms {
         let v = &sys.inputs[*i];
         let id = format!("IN_{i}_{t}");
-        if let Some((tab, k)) = &tf.lut {
-            let _ = writeln!(
-                tables,
-                "/* `{} is {}` at every 2^{k}-th integer from -2^{} (scale 2^F). */\nstatic const uint32_t {id}_TAB[{}] = {{{}}};",
-                v.name,
-                v.terms[*t].name,
-                fx.b,
-                tab.len(),
-                tab.iter().map(|x| format!("{x}u")).collect::<Vec<_>>().join(", ")
-            );
-            let _ = writeln!(
-                body,
-                "    const {uty} m_{i}_{t} = ({uty})fz_lut((int64_t){}, {id}_TAB, {k});",
-                v.name
-            );
+        if let Some((pieces, k)) = &tf.lut {
+            let mut reads = Vec::new();
+            for (j, pc) in pieces.iter().enumerate() {
+                let tab_id = if pieces.len() == 1 {
+                    format!("{id}_TAB")
+                } else {
+                    format!("{id}_TAB{j}")
+                };
+                let (dir, z) = if pc.left {
+                    ("-", format!("{}LL - (int64_t){}", pc.anchor, v.name))
+                } else if pc.anchor < 0 {
+                    ("+", format!("(int64_t){} + {}LL", v.name, -pc.anchor))
+                } else {
+                    ("+", format!("(int64_t){} - {}LL", v.name, pc.anchor))
+                };
+                let _ = writeln!(
+                    tables,
+                    "/* `{} is {}` at {} {dir} j 2^{k} (scale 2^F). */\nstatic const uint32_t {tab_id}[{}] = {{{}}};",
+                    v.name,
+                    v.terms[*t].name,
+                    pc.anchor,
+                    pc.tab.len(),
+                    pc.tab.iter().map(|x| format!("{x}u")).collect::<Vec<_>>().join(", ")
+                );
+                reads.push(format!("fz_lut({z}, {tab_id}, {k})"));
+            }
+            let read = match &pieces[..] {
+                [l, _] => format!("(int64_t){} <= {}LL ? {} : {}", v.name, l.anchor, reads[0], reads[1]),
+                _ => reads.join(""),
+            };
+            let _ = writeln!(body, "    const {uty} m_{i}_{t} = ({uty})({read});");
             continue;
         }
         let list = |x: &[i64]| x.iter().map(|&y| il(y)).collect::<Vec<_>>().join(", ");
@@ -906,7 +1119,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     if all.contains("fz_lut(") {
         let _ = writeln!(
             src,
-            "/* A smooth membership at q (scale 2^F): its table's two neighbouring knots (every\n * 2^k-th integer), interpolated linearly, rounded. */\nstatic uint64_t fz_lut(int64_t q, const uint32_t *tab, int k)\n{{\n    const int64_t z = q + {top}LL;\n    const int64_t i = z >> k;\n    const int64_t d = z - (i << k);\n    return (uint64_t)(((int64_t)tab[i] * (((int64_t)1 << k) - d) + (int64_t)tab[i + 1] * d + ((int64_t)1 << (k - 1))) >> k);\n}}\n"
+            "/* A smooth membership at the distance z >= 0 from its table's anchor (scale 2^F): the\n * two neighbouring knots (every 2^k-th integer), interpolated linearly, rounded. */\nstatic uint64_t fz_lut(int64_t z, const uint32_t *tab, int k)\n{{\n    const int64_t i = z >> k;\n    const int64_t d = z - (i << k);\n    return (uint64_t)(((int64_t)tab[i] * (((int64_t)1 << k) - d) + (int64_t)tab[i + 1] * d + ((int64_t)1 << (k - 1))) >> k);\n}}\n"
         );
     }
     if all.contains("fz_sq(") {
@@ -920,6 +1133,8 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
         (all.contains("fz_bsum("), format!("/* min(1, a + b), exact. */\nstatic {uty} fz_bsum({uty} a, {uty} b) {{ return a + b < FZ_ONE ? a + b : FZ_ONE; }}")),
         (all.contains("fz_eprod("), format!("/* a b / (2 - (a + b - a b)), the product and the quotient rounded (the denominator is\n * at least 1). */\nstatic {uty} fz_eprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)fz_mul(a, b);\n    const uint64_t d = 2u * (uint64_t)FZ_ONE - ((uint64_t)a + (uint64_t)b - p);\n    const uint64_t q = ((p << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
         (all.contains("fz_esum("), format!("/* (a + b) / (1 + a b), the product and the quotient rounded (the denominator is at\n * least 1). */\nstatic {uty} fz_esum({uty} a, {uty} b)\n{{\n    const uint64_t d = (uint64_t)FZ_ONE + (uint64_t)fz_mul(a, b);\n    const uint64_t q = ((((uint64_t)a + (uint64_t)b) << {f}) + d / 2u) / d;\n    return ({uty})(q < (uint64_t)FZ_ONE ? q : (uint64_t)FZ_ONE);\n}}", f = fx.f)),
+        (all.contains("fz_hprod(") || all.contains("fz_hsum("), format!("/* a b / (a + b - a b), 0 at a = b = 0 (its limit there): the exact product over the exact\n * denominator (both at scale 2^(2F), p <= d), rounded to nearest by a long division. */\nstatic {uty} fz_hprod({uty} a, {uty} b)\n{{\n    const uint64_t p = (uint64_t)a * (uint64_t)b;\n    const uint64_t d = (((uint64_t)a + (uint64_t)b) << {f}) - p;\n    uint64_t q, r;\n    int i;\n    if (d == 0u) {{\n        return 0u;\n    }}\n    q = p >= d ? 1u : 0u;\n    r = p - q * d;\n    for (i = 0; i < {f}; i++) {{\n        r <<= 1;\n        q <<= 1;\n        if (r >= d) {{\n            r -= d;\n            q |= 1u;\n        }}\n    }}\n    return ({uty})(2u * r >= d ? q + 1u : q);\n}}", f = fx.f)),
+        (all.contains("fz_hsum("), format!("/* (a + b - 2 a b) / (1 - a b) = 1 - H(1 - a, 1 - b), H the Hamacher product (1 at\n * a = b = 1, its limit there). */\nstatic {uty} fz_hsum({uty} a, {uty} b) {{ return FZ_ONE - fz_hprod(FZ_ONE - a, FZ_ONE - b); }}")),
         (all.contains("fz_extremely("), format!("/* fuzzylite's extremely: 2 x^2 up to 1/2, else 1 - 2 (1 - x)^2, products rounded. */\nstatic {uty} fz_extremely({uty} a)\n{{\n    return a <= FZ_ONE / 2u ? 2u * fz_mul(a, a) : FZ_ONE - 2u * fz_mul(FZ_ONE - a, FZ_ONE - a);\n}}")),
         (sqrt_of, "/* round(sqrt(n)), digit by digit. */\nstatic uint64_t fz_isqrt(uint64_t n)\n{\n    uint64_t r = 0u, bit = (uint64_t)1 << 62;\n    while (bit > n) {\n        bit >>= 2;\n    }\n    while (bit != 0u) {\n        if (n >= r + bit) {\n            n -= r + bit;\n            r = (r >> 1) + bit;\n        } else {\n            r >>= 1;\n        }\n        bit >>= 2;\n    }\n    return n > r ? r + 1u : r;\n}".to_string()),
         (all.contains("fz_somewhat("), format!("/* fuzzylite's somewhat: sqrt(x), rounded. */\nstatic {uty} fz_somewhat({uty} a) {{ return ({uty})fz_isqrt((uint64_t)a << {f}); }}", f = fx.f)),
@@ -1030,6 +1245,71 @@ mod tests {
         }
     }
 
+    /// The C's `fz_lut` on a term's tables at integer `q` (the piece left of a kink up to
+    /// its anchor).
+    fn lut_at(pieces: &[LutPiece], k: u32, q: i64) -> u64 {
+        let pc = match pieces {
+            [l, r] => {
+                if q <= l.anchor {
+                    l
+                } else {
+                    r
+                }
+            }
+            _ => &pieces[0],
+        };
+        let z = if pc.left { pc.anchor - q } else { q - pc.anchor };
+        let (i, d) = ((z >> k) as usize, z & ((1 << k) - 1));
+        ((pc.tab[i] as i64 * ((1 << k) - d) + pc.tab[i + 1] as i64 * d + (1 << (k - 1))) >> k) as u64
+    }
+
+    #[test]
+    fn kinked_and_curved_terms_are_split_tables_within_their_bound() {
+        let sys = system(
+            "system s { input a in [-1, 3] { sp = spike(0.3, 2) ds = dsigmoid(3, 0.5, 8, 2) cv = concave(1, 2.2) cx = concave(1, -0.5) b = bell(0.7, 3, 1) g = gauss2(1.5, 0.4, 0.5, 0.3) }\n output y in [0, 1] default 0 = triangles(l, h)\n if a is sp or a is ds or a is cv or a is cx then y is l\n if a is b or a is g then y is h }",
+        );
+        let v = &sys.inputs[0];
+        let fx = Fx::of(Number::Q15);
+        let one = fx_one(fx);
+        for t in 0..v.terms.len() {
+            let tf = term_fixed(v, t, fx).unwrap();
+            let Some((pieces, k)) = &tf.lut else {
+                panic!("{t}: a table")
+            };
+            assert_eq!(pieces.len(), if t < 4 { 2 } else { 1 }, "{t}");
+            let mut worst = 0.0f64;
+            for q in -32768i64..32768 {
+                let x = 1.0 + 2.0 * q as f64 / 32768.0;
+                let want = crate::interpret::membership(&v.terms[t].shape, x);
+                let got = lut_at(pieces, *k, q) as f64 / one;
+                worst = worst.max((got - want).abs());
+            }
+            assert!(worst <= tf.e, "{}: {worst:e} > {:e}", v.terms[t].name, tf.e);
+            // Not a loose bound: within a factor of a hundred.
+            assert!(worst * 100.0 > tf.e, "{}: {worst:e} vs {:e}", v.terms[t].name, tf.e);
+        }
+        let f = emit_system(&sys, Number::Q31).unwrap();
+        assert!(f.source.contains("IN_0_0_TAB1"), "{}", f.source);
+    }
+
+    #[test]
+    fn proportional_sugeno_is_a_weighted_average() {
+        let src = |concl: &str| {
+            format!(
+                "system s {{ input a in [0, 1] = triangles(lo, hi)\n output y in [0, 10] default 5 with defuzzifier = weighted_sum {{ c = constant(1) k = linear(2, 3) }}\n activation = proportional\n if a is lo then y is c\n if a is hi then y is {concl} }}"
+            )
+        };
+        for number in [Number::Q15, Number::Q31] {
+            let f = emit_system(&system(&src("k")), number).unwrap();
+            assert!(f.source.contains("fz_wavg("), "{}", f.source);
+            let e = emit_system(&system(&src("very k")), number).unwrap_err().to_string();
+            assert!(
+                e.contains("every rule concludes the output once, without hedges"),
+                "{e}"
+            );
+        }
+    }
+
     #[test]
     fn bounded_and_einstein_norms() {
         for (and, or, f_and, f_or) in [
@@ -1046,24 +1326,33 @@ mod tests {
                 }
             }
         }
-        // The Hamacher norms divide by a denominator vanishing at a corner: refused.
+        // The Hamacher norms: the corner a = b = 0 (resp. 1) by its limit, written apart.
         let sys = system(
-            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = hamacher_product\n if a is lo and a is hi then y is l }",
+            "system s { input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n and = hamacher_product\n or = hamacher_sum\n if a is lo and a is hi then y is l\n if a is lo or a is hi then y is h }",
         );
-        let e = emit_system(&sys, Number::Q15).unwrap_err().to_string();
-        assert!(e.contains("the system's `and` has no fixed-point form yet"), "{e}");
+        for number in [Number::Q15, Number::Q31] {
+            let f = emit_system(&sys, number).unwrap();
+            for want in ["fz_hprod(m_0_0, m_0_1)", "fz_hsum(m_0_0, m_0_1)", "if (d == 0u) {"] {
+                assert!(f.source.contains(want), "{want}\n{}", f.source);
+            }
+        }
     }
 
     #[test]
     fn what_is_not_covered_is_refused_by_name() {
         let src = |cond: &str, defuzz: &str| {
             format!(
-                "system s {{ input a in [0, 1] {{ lo = triangle(0, 0, 1) g = bell(0.2, 2, 0.5) r = rectangle(0.2, 0.6) }}\n output y in [0, 1] default 0 = triangles(l, h)\n defuzzifier = {defuzz}\n if {cond} then y is h }}"
+                "system s {{ input a in [0, 1] {{ lo = triangle(0, 0, 1) g = bell(0.2, 0.8, 0.5) r = rectangle(0.2, 0.6) e = semi_ellipse(0.1, 0.9) }}\n output y in [0, 1] default 0 = triangles(l, h)\n defuzzifier = {defuzz}\n if {cond} then y is h }}"
             )
         };
         for (cond, defuzz, why) in [
-            ("a is g", "centroid", "`bell` is not piecewise linear"),
-            ("a is r", "centroid", "`rectangle` is discontinuous"),
+            ("a is g", "centroid", "`bell` with a slope exponent below 1 has an unbounded second derivative"),
+            ("a is e", "centroid", "`semi_ellipse` has vertical tangents at its ends"),
+            (
+                "a is r",
+                "centroid",
+                "`rectangle` is discontinuous (a rounding of one unit of the input can move the membership by a finite jump)",
+            ),
             ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
             ("a is lo", "mom", "output `y`: the defuzzifier `mom` is discontinuous"),
             ("a is lo", "lom(100)", "the defuzzifier `lom` is discontinuous"),
@@ -1076,6 +1365,31 @@ mod tests {
                 "a is lo",
                 "centroid\n aggregation = nilpotent_max",
                 "`aggregation = nilpotent_maximum` is discontinuous",
+            ),
+            (
+                "a is lo",
+                "centroid\n activation = highest(1)",
+                "`activation = highest(1)` is discontinuous (it keeps the rule with the largest positive strength: where two strengths tie",
+            ),
+            (
+                "a is lo",
+                "centroid\n activation = threshold(< 0.5)",
+                "`activation = threshold(< 0.5)` is discontinuous (a rule fires only while its strength satisfies the comparison: where a strength crosses 0.5",
+            ),
+            (
+                "a is lo",
+                "centroid(100)\n activation = proportional",
+                "output `y`: `activation = proportional` divides each strength by the sum over every rule, which fixed point writes only for a Sugeno output",
+            ),
+            (
+                "a is lo",
+                "centroid\n implication = hamacher_product",
+                "output `y`: the exact centroid needs a piecewise-linear aggregate, and `implication = hamacher_product` makes each implied set a rational",
+            ),
+            (
+                "a is lo",
+                "centroid\n aggregation = einstein_sum",
+                "`aggregation = einstein_sum` multiplies or divides the implied sets",
             ),
         ] {
             let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)

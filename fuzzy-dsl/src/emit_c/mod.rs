@@ -259,7 +259,7 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
         }
         // Outside the grid strategy: the general one.
         Err(e) if float && !matches!(e, EmitCError::Name { .. }) => (general::source(sys, number)?, vec![], true),
-        Err(e) if general_fixed(sys, &e) => {
+        Err(e) if general_fixed(&e) => {
             let source = fixed_general::source(sys, number).map_err(|why| refusal(sys, number, why))?;
             (source, vec![], true)
         }
@@ -298,6 +298,9 @@ pub(crate) fn discontinuity(sys: &System) -> Option<String> {
             return Some(norm("or", crate::norms::snorm(or).fz));
         }
     }
+    if let Some(why) = sys.activations().into_iter().find_map(|(_, a)| activation_jumps(a)) {
+        return Some(why);
+    }
     for (o, out) in sys.outputs.iter().enumerate() {
         let ops = sys.output_ops(o);
         if t_jumps(ops.implication) {
@@ -322,19 +325,52 @@ pub(crate) fn discontinuity(sys: &System) -> Option<String> {
     None
 }
 
+/// Why an activation method that chooses rules by their strengths is discontinuous, as
+/// fixed point's refusal says it; `None` for `general` and `proportional` (continuous
+/// where the strengths' sum is positive). `highest`/`lowest` compare the strengths with
+/// each other, `first`/`last` and `threshold` with a threshold: where two strengths tie,
+/// or one crosses the threshold, the chosen rules change and a strength jumps (to or from
+/// 0) with the output, and a rounding of one unit decides which side a point is on.
+fn activation_jumps(a: fuzzy_kernel::Activation) -> Option<String> {
+    use fuzzy_kernel::Activation as A;
+    let n = crate::show::number;
+    let how = match a {
+        A::General | A::Proportional => return None,
+        A::Highest { n: k } | A::Lowest { n: k } => {
+            let most = if matches!(a, A::Highest { .. }) { "largest" } else { "smallest" };
+            let which = if k == 1 {
+                format!("the rule with the {most} positive strength")
+            } else {
+                format!("the {k} rules with the {most} positive strengths")
+            };
+            format!("it keeps {which}: where two strengths tie, the chosen rules change and the output jumps")
+        }
+        A::First { n: k, threshold } | A::Last { n: k, threshold } => format!(
+            "it keeps the {} {k} rules whose strength is positive and at least {}: where a strength crosses that, the chosen rules change and the output jumps",
+            if matches!(a, A::First { .. }) { "first" } else { "last" },
+            n(threshold)
+        ),
+        A::Threshold { threshold, .. } => format!(
+            "a rule fires only while its strength satisfies the comparison: where a strength crosses {}, it jumps between {} and 0 and so does the output",
+            n(threshold),
+            n(threshold)
+        ),
+    };
+    Some(format!(
+        "`activation = {}` is discontinuous ({how}; a rounding of one unit decides which side a point is on), so fixed point states no error bound for it",
+        crate::norms::activation_text(a).0
+    ))
+}
+
 /// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
-/// to try: not a grid, an output without a closed form on it, or an AND the grid's closed
-/// form does not have where every output's other operators are classic (the general
-/// strategy folds the conditions with it, or refuses it by name).
-pub(crate) fn general_fixed(sys: &System, e: &EmitCError) -> bool {
+/// to try: not a grid, an output without a closed form on it, or operators the grid's
+/// closed form does not have (the general strategy folds the conditions with the `and`,
+/// implies and aggregates with the output's operators and applies the activation method,
+/// or refuses each by name with its reason).
+pub(crate) fn general_fixed(e: &EmitCError) -> bool {
     match e {
-        EmitCError::NotGrid { .. } => true,
+        EmitCError::NotGrid { .. } | EmitCError::Operators { .. } => true,
         EmitCError::Output { why, .. } => why.starts_with("only "),
-        EmitCError::Operators { setting: "and", .. } => (0..sys.outputs.len().max(1)).all(|o| {
-            let mut ops = sys.output_ops(o);
-            ops.and = AndOp::Min;
-            crate::plan::classic_operators(&ops)
-        }),
         _ => false,
     }
 }
@@ -778,7 +814,11 @@ mod tests {
         }
         // Fixed point: the general strategy in integers (the gaussian as a table).
         let f = emit_system(&sys, Number::Q15).unwrap();
-        assert!(f.source.contains("fz_lut((int64_t)a, IN_0_0_TAB, 6)"), "{}", f.source);
+        assert!(
+            f.source.contains("fz_lut((int64_t)a + 32768LL, IN_0_0_TAB, 6)"),
+            "{}",
+            f.source
+        );
         assert!(f.header.contains("E_NUM = "), "{}", f.header);
     }
 
