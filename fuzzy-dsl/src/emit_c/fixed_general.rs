@@ -1311,6 +1311,28 @@ mod tests {
     }
 
     #[test]
+    fn activations_choosing_every_positive_rule_are_general() {
+        let src = |act: &str| {
+            format!(
+                "system s {{ input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 = triangles(l, h)\n activation = {act}\n if a is lo then y is l\n if a is hi then y is h }}"
+            )
+        };
+        for act in [
+            "threshold(> 0)",
+            "threshold(>= -1)",
+            "first(2, 0)",
+            "last(3, 0)",
+            "highest(2)",
+        ] {
+            assert!(emit_system(&system(&src(act)), Number::Q15).is_ok(), "{act}");
+        }
+        for act in ["threshold(> 0.1)", "first(1, 0)", "last(2, 0.3)", "lowest(1)"] {
+            let e = emit_system(&system(&src(act)), Number::Q15).unwrap_err().to_string();
+            assert!(e.contains("is discontinuous"), "{act}: {e}");
+        }
+    }
+
+    #[test]
     fn bounded_and_einstein_norms() {
         for (and, or, f_and, f_or) in [
             ("einstein_product", "einstein_sum", "fz_eprod(", "fz_esum("),
@@ -1368,8 +1390,8 @@ mod tests {
             ),
             (
                 "a is lo",
-                "centroid\n activation = highest(1)",
-                "`activation = highest(1)` is discontinuous (it keeps the rule with the largest positive strength: where two strengths tie",
+                "centroid\n activation = first(1, 0.3)",
+                "`activation = first(1, 0.3)` is discontinuous (it keeps the first rule whose strength is positive and at least 0.3: where a strength crosses that",
             ),
             (
                 "a is lo",

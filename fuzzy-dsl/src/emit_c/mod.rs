@@ -280,7 +280,8 @@ pub fn emit_system(sys: &System, number: Number) -> Result<CFiles, EmitCError> {
 /// nilpotent norms (`drastic_product` is `min(a, b)` only where `max(a, b) = 1`, else 0;
 /// `nilpotent_min` is `min(a, b)` only where `a + b > 1`; their S-norms likewise) and the
 /// maximum-based defuzzifiers (`mom`, `som`, `lom`, exact or sampled: the result jumps
-/// across the universe where two maxima tie, and a rounding decides the tie).
+/// across the universe where two maxima tie, and a rounding decides the tie), and the
+/// activation methods that choose rules by comparing strengths ([`activation_jumps`]).
 pub(crate) fn discontinuity(sys: &System) -> Option<String> {
     use fuzzy_kernel::{SNorm, TNorm};
     let t_jumps = |t: AndOp| matches!(t.named(), Some(TNorm::DrasticProduct | TNorm::NilpotentMin));
@@ -298,7 +299,11 @@ pub(crate) fn discontinuity(sys: &System) -> Option<String> {
             return Some(norm("or", crate::norms::snorm(or).fz));
         }
     }
-    if let Some(why) = sys.activations().into_iter().find_map(|(_, a)| activation_jumps(a)) {
+    if let Some(why) = sys
+        .activations()
+        .into_iter()
+        .find_map(|(rules, a)| activation_jumps(a, rules.len()))
+    {
         return Some(why);
     }
     for (o, out) in sys.outputs.iter().enumerate() {
@@ -325,17 +330,28 @@ pub(crate) fn discontinuity(sys: &System) -> Option<String> {
     None
 }
 
-/// Why an activation method that chooses rules by their strengths is discontinuous, as
-/// fixed point's refusal says it; `None` for `general` and `proportional` (continuous
-/// where the strengths' sum is positive). `highest`/`lowest` compare the strengths with
-/// each other, `first`/`last` and `threshold` with a threshold: where two strengths tie,
-/// or one crosses the threshold, the chosen rules change and a strength jumps (to or from
-/// 0) with the output, and a rounding of one unit decides which side a point is on.
-fn activation_jumps(a: fuzzy_kernel::Activation) -> Option<String> {
-    use fuzzy_kernel::Activation as A;
+/// Why an activation method that chooses among `rules` rules by their strengths is
+/// discontinuous, as fixed point's refusal says it; `None` for `general`, for the
+/// methods that then choose every rule with a positive strength (`threshold(> t)` or
+/// `threshold(>= t)` with `t <= 0`, `first`/`last` with a threshold `<= 0` and room for
+/// every rule, `highest`/`lowest` with room for every rule: the same as `general`) and for `proportional` (continuous where the
+/// strengths' sum is positive). `highest`/`lowest` compare the strengths with each other,
+/// `first`/`last` and `threshold` with a threshold: where two strengths tie, or one
+/// crosses the threshold, the chosen rules change and a strength jumps (to or from 0) with
+/// the output, and a rounding of one unit decides which side a point is on.
+fn activation_jumps(a: fuzzy_kernel::Activation, rules: usize) -> Option<String> {
+    use fuzzy_kernel::{Activation as A, Comparator as C};
     let n = crate::show::number;
     let how = match a {
         A::General | A::Proportional => return None,
+        A::Threshold {
+            op: C::Greater | C::GreaterEqual,
+            threshold,
+        } if threshold <= 0.0 => return None,
+        A::First { n: k, threshold } | A::Last { n: k, threshold } if threshold <= 0.0 && k as usize >= rules => {
+            return None
+        }
+        A::Highest { n: k } | A::Lowest { n: k } if k as usize >= rules => return None,
         A::Highest { n: k } | A::Lowest { n: k } => {
             let most = if matches!(a, A::Highest { .. }) { "largest" } else { "smallest" };
             let which = if k == 1 {
@@ -345,11 +361,18 @@ fn activation_jumps(a: fuzzy_kernel::Activation) -> Option<String> {
             };
             format!("it keeps {which}: where two strengths tie, the chosen rules change and the output jumps")
         }
-        A::First { n: k, threshold } | A::Last { n: k, threshold } => format!(
-            "it keeps the {} {k} rules whose strength is positive and at least {}: where a strength crosses that, the chosen rules change and the output jumps",
-            if matches!(a, A::First { .. }) { "first" } else { "last" },
-            n(threshold)
-        ),
+        A::First { n: k, threshold } | A::Last { n: k, threshold } => {
+            let end = if matches!(a, A::First { .. }) { "first" } else { "last" };
+            let which = if k == 1 {
+                format!("the {end} rule whose strength is")
+            } else {
+                format!("the {end} {k} rules whose strength is")
+            };
+            format!(
+                "it keeps {which} positive and at least {}: where a strength crosses that, the chosen rules change and the output jumps",
+                n(threshold)
+            )
+        }
         A::Threshold { threshold, .. } => format!(
             "a rule fires only while its strength satisfies the comparison: where a strength crosses {}, it jumps between {} and 0 and so does the output",
             n(threshold),
