@@ -1,7 +1,7 @@
 //! `fuzzy!` checks a file's properties at build time (issue 13): this file compiles only
 //! because every property of `tests/properties/pass.fz` (and of `rules/self_tuning.fz`, the
-//! paper's readings) holds; each failing fixture `tests/ui/property_*.fz` is a trybuild case
-//! in `codegen_ui` (a located compile error at the property's line).
+//! paper's readings) holds; each failing fixture `fuzzy/tests/ui/property_*.fz` is a trybuild case
+//! in `fuzzy/tests/ui.rs` (a located compile error at the property's line).
 
 fuzzy_macros::fuzzy!("properties/pass.fz");
 fuzzy_macros::fuzzy!("../rules/self_tuning.fz");

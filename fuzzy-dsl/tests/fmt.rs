@@ -98,7 +98,7 @@ fn every_repo_file_formats_faithfully() {
             formatted += 1;
         }
     }
-    // Only the deliberate syntax errors of tests/broken and tests/ui do not parse.
+    // Only the deliberate syntax errors of tests/broken and fuzzy/tests/ui do not parse.
     assert!(formatted + 7 >= files.len(), "{formatted} of {} formatted", files.len());
 }
 

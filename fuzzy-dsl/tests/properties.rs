@@ -1,6 +1,6 @@
 //! `fz test` on the property fixtures (issue 13): every kind passes in
 //! `tests/properties/pass.fz` and `rules/self_tuning.fz`; each failing fixture
-//! `tests/ui/property_*.fz` exits 1 with an error at the property's line. How each kind is
+//! `fuzzy/tests/ui/property_*.fz` exits 1 with an error at the property's line. How each kind is
 //! checked (exact, by structure, by dense search) is pinned here too.
 
 use fuzzy_dsl::diagnostic::SourceFile;
@@ -115,7 +115,7 @@ fn failing_fixtures_are_located_at_the_property() {
         ("monotone", "dense search"),
         ("bounds", "dense search"),
     ] {
-        let file = format!("tests/ui/property_{kind}.fz");
+        let file = format!("fuzzy/tests/ui/property_{kind}.fz");
         let (ok, stdout, stderr) = fz_test(&file);
         assert!(!ok, "{file} should fail:\n{stdout}");
         assert!(stdout.contains(&format!("FAIL {file}:12  ")), "{file}:\n{stdout}");

@@ -5,7 +5,9 @@
 //!
 //! trybuild compiles the cases in its own crate under the target directory, and `fuzzy!`
 //! resolves paths against the invoking crate's `CARGO_MANIFEST_DIR`, so the `.fz` files
-//! are copied there first (under `ui/`, the path the cases use).
+//! are copied there first (under `ui/`, the path the cases use). That crate depends on
+//! everything this package does, dev-dependencies included, which is why the cases are
+//! here, in the facade, and not in `integration-tests`.
 
 use std::path::PathBuf;
 
@@ -33,12 +35,12 @@ fn ui() {
         .join(env!("CARGO_PKG_NAME"))
         .join("ui");
     std::fs::create_dir_all(&project).unwrap();
-    for entry in std::fs::read_dir(here.join("ui")).unwrap() {
+    for entry in std::fs::read_dir(here.join("tests/ui")).unwrap() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "fz") {
             std::fs::copy(&p, project.join(p.file_name().unwrap())).unwrap();
         }
     }
     let t = trybuild::TestCases::new();
-    t.compile_fail("ui/*.rs");
+    t.compile_fail("tests/ui/*.rs");
 }
