@@ -72,12 +72,18 @@ src_readers=$(grep -rl 'rules/self_tuning.fz")' fuzzy-dsl/src | LC_ALL=C sort | 
     || fail "the unit tests that read rules/ changed: [$src_readers]"
 
 # Run `cargo test` (not as CI: insta writes .snap.new, as on a reader's machine) on the
-# binaries named in $1 (a subset of $dsl_tests and $int_tests); print "target test" for each
-# failing test, sorted.
+# binaries named in $1 (a subset of $dsl_tests and $int_tests), or with `all` on every one of
+# them, the long codegen_agree and fuzzy-dsl's unit tests only on their tests of the paper's
+# file (the other tests cannot see the edit); print "target test" for each failing test,
+# sorted.
 run_tests() {
     local which=$1 log=$tmp/test.log args=()
     for t in $dsl_tests $int_tests; do
-        case " $which " in *" $t "*) args+=(--test "$t") ;; esac
+        if [ "$which" = all ]; then
+            [ "$t" = codegen_agree ] || args+=(--test "$t")
+        else
+            case " $which " in *" $t "*) args+=(--test "$t") ;; esac
+        fi
     done
     : > "$log"
     set +e
