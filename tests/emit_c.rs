@@ -16,7 +16,9 @@
 //!   cells without a rule (`grid_product`: the output jumps to its default where nothing
 //!   fires, so no bound holds for every input). A per-point bound holds where the exact
 //!   area exceeds its computed error; the snapshot counts the points where it does not
-//!   (the integer neighbourhood of the jump, which the sampler visits on purpose).
+//!   (the integer neighbourhood of the jump, which the sampler visits on purpose). A
+//!   `lock_previous` output steps one state through the points in order: where nothing
+//!   fires, the value kept is checked against the bound of the step that computed it.
 //!
 //! The worst error measured per system, number type and output is snapshotted
 //! (`tests/snapshots/emit_c__worst_errors.snap`; the README quotes it). Systems the C emitter
@@ -234,6 +236,10 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
     let mut ev = Evaluator::new(sys);
     let mut sets = Evaluator::general(sys);
     let mut worst = vec![0.0f64; no];
+    // A `lock_previous` output (per point): where nothing fires (exact mass 0) the value kept
+    // is within the bound of the step that computed it (none before the first, or where
+    // that step had none).
+    let mut kept: Vec<Option<f64>> = vec![None; no];
     for k in 0..n_points {
         let x = &phys_in[k * ni..(k + 1) * ni];
         let want = ev.evaluate(x).unwrap().to_vec();
@@ -254,7 +260,15 @@ fn agree(cc: &str, dir: &Path, sys: &System, number: Number) -> Result<(Vec<f64>
             };
             let per_point = matches!(stated.get(o), Some(Stated::PerPoint(_)));
             let b = if per_point {
-                let b = stated[o].at(fixed::mass_at(sys, o, x));
+                let mass = fixed::mass_at(sys, o, x);
+                let b = if sys.outputs[o].ops.lock_previous && mass == 0.0 {
+                    kept[o]
+                } else {
+                    stated[o].at(mass)
+                };
+                if sys.outputs[o].ops.lock_previous && mass != 0.0 {
+                    kept[o] = b;
+                }
                 if b.is_none() {
                     unbound[o] += 1;
                 }

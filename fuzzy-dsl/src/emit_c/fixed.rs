@@ -68,8 +68,9 @@
 //!
 //! Every output may set its own implication, aggregation and defuzzifier (`with ...`), each
 //! planned as above; `lock_range` is the saturation (Mamdani values lie in the universe
-//! anyway); `lock_previous` (state) and Sugeno outputs with an aggregation of their own are
-//! refused by name.
+//! anyway); an output with `lock_previous` (state) makes the system general
+//! ([`super::fixed_general`] keeps the state), Sugeno outputs with an aggregation of their
+//! own are refused by name.
 //!
 //! # Sugeno outputs
 //!
@@ -348,26 +349,37 @@ pub(crate) fn weighted(sys: &System, grid: &Grid, o: usize) -> bool {
         || grid.by_output[o].iter().any(|c| matches!(c, Some((_, w)) if *w != 1.0))
 }
 
+/// The `EmitCError::Output` of output `o` with reason `why`.
+fn output_error(sys: &System, o: usize, number: Number, why: &str) -> EmitCError {
+    EmitCError::Output {
+        system: sys.name.clone(),
+        output: sys.outputs[o].var.name.clone(),
+        number: number.name(),
+        why: why.into(),
+    }
+}
+
 /// The output settings fixed point refuses, by name (before the grid is looked for).
 pub(crate) fn check_output_ops(sys: &System, number: Number) -> Result<(), EmitCError> {
-    for (o, out) in sys.outputs.iter().enumerate() {
-        let why = if out.ops.lock_previous {
-            Some("`lock_previous` (a state) has no fixed-point form yet")
-        } else if sys.sugeno_aggregation(o).is_some() {
-            Some("a Sugeno output with an aggregation of its own (terms grouped before the weighted mean) has no fixed-point form yet")
-        } else {
-            None
-        };
-        if let Some(why) = why {
-            return Err(EmitCError::Output {
-                system: sys.name.clone(),
-                output: out.var.name.clone(),
-                number: number.name(),
-                why: why.into(),
-            });
-        }
+    if let Some(o) = (0..sys.outputs.len()).find(|&o| sys.sugeno_aggregation(o).is_some()) {
+        return Err(output_error(sys, o, number, "a Sugeno output with an aggregation of its own (terms grouped before the weighted mean) has no fixed-point form yet"));
     }
     Ok(())
+}
+
+/// An output with `lock_previous` (a state) sends the system to the general strategy
+/// ([`super::general_fixed`]: the reason starts with "only"), which keeps the state; checked
+/// after the refusals both strategies share (function terms).
+pub(crate) fn check_state(sys: &System, number: Number) -> Result<(), EmitCError> {
+    match sys.outputs.iter().position(|out| out.ops.lock_previous) {
+        Some(o) => Err(output_error(
+            sys,
+            o,
+            number,
+            "only the general strategy keeps a state (`lock_previous`)",
+        )),
+        None => Ok(()),
+    }
 }
 
 fn out_fixed(
@@ -1461,13 +1473,34 @@ mod tests {
     }
 
     #[test]
-    fn state_and_grouped_sugeno_outputs_are_refused_by_name() {
+    fn state_is_general_and_grouped_sugeno_outputs_are_refused_by_name() {
         let held = system(&format!(
             "system s {{ {GRID} output y in [0, 1] default 0 with lock_previous = triangles(l, h)\n if a is L and b is N then y is l }}"
         ));
-        let e = emit_system(&held, Number::Q15).unwrap_err().to_string();
+        // The general strategy keeps the state: the value kept where nothing fires.
+        let f = emit_system(&held, Number::Q15).unwrap();
+        assert!(f.header.contains("unsigned char fz_set_y;"), "{}", f.header);
         assert!(
-            e.contains("output `y` of system `s` cannot be emitted as q15: `lock_previous` (a state)"),
+            f.header.contains("void s_step_q15(s_state_q15 *state, "),
+            "{}",
+            f.header
+        );
+        assert!(
+            f.source.contains("if (area > 0) {") && f.source.contains("fz_out->y = fz_s->y;"),
+            "{}",
+            f.source
+        );
+        assert!(matches!(
+            stated_bounds(&held, Number::Q15).unwrap()[..],
+            [Stated::PerPoint(_)]
+        ));
+        // A strength off by a unit or more (a table) need not be 0 where the exact one is.
+        let smooth = system(
+            "system s { input a in [0, 1] { p = gaussian(0.5, 0.1) }\n output y in [0, 1] default 0 with lock_previous = triangles(l, h)\n if a is p then y is l }",
+        );
+        let e = emit_system(&smooth, Number::Q31).unwrap_err().to_string();
+        assert!(
+            e.contains("output `y`: `lock_previous` keeps the previous value where nothing fires, and a strength concluding it may be off by"),
             "{e}"
         );
         let grouped = system(&format!(

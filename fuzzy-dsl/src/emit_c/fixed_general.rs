@@ -123,6 +123,17 @@
 //! division), so it is written and bounded as one, per point from the exact `Σ w` before
 //! the division ([`super::fixed::mass_at`]); on a Mamdani output it is refused.
 //!
+//! # State (`lock_previous`)
+//!
+//! The C API has `S_state`, `S_init` and `S_step` (as the float C's); where nothing fires
+//! (the integer area or `Σ w` is 0) an output with `lock_previous` keeps its previous
+//! value (`fz_set_<output>` says whether there is one; none before the first step or after
+//! a NaN default), else takes its default, as the interpreter's `settle`. Where every
+//! strength concluding it is within one unit (`e_s < 2^-F`), an integer strength is 0
+//! wherever the exact one is, so the C keeps its value wherever the interpreter does, and
+//! the value kept is within the bound of the step that computed it (none where that step
+//! had none). With `e_s` of a unit or more it is refused, with that reason.
+//!
 //! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
 //! other than the centroid and the Sugeno ones, other implications and aggregations (the
 //! exact centroid with an implication or aggregation that leaves the aggregate curved —
@@ -657,6 +668,9 @@ fn out_plan(
         .into_iter()
         .unzip();
     let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
+    if out.ops.lock_previous && e_s >= lsb {
+        return Err(format!("output `{name}`: `lock_previous` keeps the previous value where nothing fires, and a strength concluding it may be off by {:.2} units, so an integer strength need not be 0 where the exact one is: the C could compute a value where the interpreter keeps its own, and fixed point states no bound for the value kept", e_s / lsb));
+    }
     if sys.is_tsukamoto(o) || sys.is_inverse_tsukamoto(o) {
         return Err(format!("output `{name}`: a Tsukamoto output (a weighted mean of where its monotone terms reach the strengths: the terms' inverses) has no fixed-point form yet"));
     }
@@ -891,8 +905,31 @@ pub(crate) fn header_doc(sys: &System, number: Number) -> String {
                 out.var.name, pp.e_const, pp.e_num, pp.e_den
             ),
         };
+        if out.ops.lock_previous {
+            let _ = writeln!(
+                h,
+                " * {:<10} where nothing fires: the value kept, within the bound of the step that
+ *            computed it (the integer strengths are 0 exactly where the exact ones are)",
+                ""
+            );
+        }
     }
     h
+}
+
+/// The lines writing output `out` from `value` (its integer, `dflt` where `mass <= 0`:
+/// nothing fired), as the interpreter's `settle` does for `lock_previous`: where nothing
+/// fired, the previous value if the state has one, else the default (which gives the state
+/// a value unless it is NaN). Without `lock_previous`, the value as it is.
+fn settle(out: &Output, mass: &str, value: &str, dflt: &str) -> String {
+    let name = &out.var.name;
+    if !out.ops.lock_previous {
+        return format!("        fz_out->{name} = {value};\n");
+    }
+    let finite = u8::from(out.default.is_finite());
+    format!(
+        "        if ({mass} > 0) {{\n            fz_s->{name} = {value};\n            fz_s->fz_set_{name} = 1;\n        }} else if (!fz_s->fz_set_{name}) {{\n            fz_s->{name} = {dflt};\n            fz_s->fz_set_{name} = {finite};\n        }}\n        fz_out->{name} = fz_s->{name};\n"
+    )
 }
 
 /// The C source of a general system in fixed point.
@@ -908,10 +945,21 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
     let uty = fx.uty;
     let mut tables = String::new();
     let mut body = String::new();
-    let _ = writeln!(body, "void {name}_infer{sfx}({}, {name}_output{sfx} *fz_out)\n{{", {
-        let ps: Vec<String> = sys.inputs.iter().map(|v| format!("{io} {}", v.name)).collect();
-        ps.join(", ")
-    });
+    let params: String = sys.inputs.iter().map(|v| format!("{io} {}, ", v.name)).collect();
+    let state = super::general::has_state(sys);
+    if state {
+        let _ = writeln!(body, "void {name}_init{sfx}({name}_state{sfx} *fz_s)\n{{");
+        for out in sys.outputs.iter().filter(|o| o.ops.lock_previous) {
+            let _ = writeln!(body, "    fz_s->{0} = 0;\n    fz_s->fz_set_{0} = 0;", out.var.name);
+        }
+        body.push_str("}\n\n");
+        let _ = writeln!(
+            body,
+            "void {name}_step{sfx}({name}_state{sfx} *fz_s, {params}{name}_output{sfx} *fz_out)\n{{"
+        );
+    } else {
+        let _ = writeln!(body, "void {name}_infer{sfx}({params}{name}_output{sfx} *fz_out)\n{{");
+    }
     for ((i, t), tf) in &p.terms {
         let v = &sys.inputs[*i];
         let id = format!("IN_{i}_{t}");
@@ -1023,9 +1071,13 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                 }
                 let _ = writeln!(
                     body,
-                    "            area += (int64_t)v;\n            moment += (int64_t)v * OUT_{o}_U[k];\n        }}\n        fz_out->{oname} = fz_quot(moment, area, {}, ({io}){});\n    }}",
-                    fx.b as i32 - sf.u_bits as i32,
-                    qd
+                    "            area += (int64_t)v;\n            moment += (int64_t)v * OUT_{o}_U[k];\n        }}\n{}    }}",
+                    settle(
+                        out,
+                        "area",
+                        &format!("fz_quot(moment, area, {}, ({io}){qd})", fx.b as i32 - sf.u_bits as i32),
+                        &format!("({io}){qd}")
+                    )
                 );
             }
             GenOut::Sugeno(of, rs) => {
@@ -1074,23 +1126,23 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                     );
                 }
                 if sg.average {
-                    let _ = writeln!(
-                        body,
-                        "        fz_out->{oname} = fz_wavg(num, den, {}, ({io}){qd});\n    }}",
-                        sg.g
-                    );
+                    let v = format!("fz_wavg(num, den, {}, ({io}){qd})", sg.g);
+                    let _ = writeln!(body, "{}    }}", settle(out, "den", &v, &format!("({io}){qd}")));
                 } else {
-                    let _ = writeln!(
-                        body,
-                        "        fz_out->{oname} = fz_wsum(num, den, {}LL, {}, ({io}){qd});\n    }}",
-                        sg.offset,
-                        fx.f as i32 + sg.g
-                    );
+                    let v = format!("fz_wsum(num, den, {}LL, {}, ({io}){qd})", sg.offset, fx.f as i32 + sg.g);
+                    let _ = writeln!(body, "{}    }}", settle(out, "den", &v, &format!("({io}){qd}")));
                 }
             }
         }
     }
     body.push_str("}\n");
+    if state {
+        let args: String = sys.inputs.iter().map(|v| format!("{}, ", v.name)).collect();
+        let _ = writeln!(
+            body,
+            "\nvoid {name}_infer{sfx}({params}{name}_output{sfx} *fz_out)\n{{\n    {name}_state{sfx} fz_s;\n    {name}_init{sfx}(&fz_s);\n    {name}_step{sfx}(&fz_s, {args}fz_out);\n}}"
+        );
+    }
     let mut src = String::new();
     let _ = writeln!(
         src,

@@ -431,6 +431,9 @@ pub(crate) fn prepare(sys: &System, number: Number) -> Result<(Grid, Vec<OutPlan
             term,
         });
     }
+    if fixed {
+        fixed::check_state(sys, number)?;
+    }
     for o in 0..sys.outputs.len().max(1) {
         let ops = sys.output_ops(o);
         if !crate::plan::classic_operators(&ops) {
@@ -774,9 +777,17 @@ fn header(sys: &System, number: Number, plans: &[OutPlan], general: bool) -> Str
     let _ = writeln!(h, "}} {name}_output{sfx};\n");
     let params: String = sys.inputs.iter().map(|v| format!("{ty} {}, ", v.name)).collect();
     if general && general::has_state(sys) {
-        h.push_str("/* The previous value of each output that keeps it (`lock_previous`): where it would\n * take its default (no rule fires, an input is NaN) it keeps this value instead, unless\n * that is NaN (as before the first step). */\ntypedef struct {\n");
+        h.push_str("/* The previous value of each output that keeps it (`lock_previous`): where it would\n * take its default (no rule fires, an input is NaN) it keeps this value instead, unless\n * that is NaN (as before the first step).");
+        let fixed = matches!(number, Number::Q15 | Number::Q31);
+        if fixed {
+            h.push_str(" In fixed point (no NaN) fz_set_<output> says\n * whether <output> holds a value: none before the first step, or after a NaN default.");
+        }
+        h.push_str(" */\ntypedef struct {\n");
         for o in sys.outputs.iter().filter(|o| o.ops.lock_previous) {
             let _ = writeln!(h, "    {ty} {};", o.var.name);
+            if fixed {
+                let _ = writeln!(h, "    unsigned char fz_set_{};", o.var.name);
+            }
         }
         let _ = writeln!(h, "}} {name}_state{sfx};\n");
         let _ = writeln!(
