@@ -50,7 +50,7 @@ pub use smooth::{Piece, CROSS_SAMPLES, MAX_SAMPLES, QUADRATURE_SPLITS};
 pub mod defuzzify {
     pub use crate::pwl::{defuzzify as pwl, segments, PwlScratch};
     pub use crate::sampled::defuzzify as sampled;
-    pub use crate::smooth::{defuzzify as smooth, SmoothScratch};
+    pub use crate::smooth::{area as smooth_area, defuzzify as smooth, SmoothScratch};
 }
 
 /// How a Mamdani output is defuzzified.

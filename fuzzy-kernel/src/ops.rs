@@ -541,6 +541,12 @@ impl<'b, T: Copy> List<'b, T> {
     pub(crate) fn as_slice(&self) -> &[T] {
         &self.v[..self.n]
     }
+    /// The pushed elements, for as long as the buffer is borrowed.
+    #[inline]
+    pub(crate) fn into_slice(self) -> &'b [T] {
+        let v: &'b [T] = self.v;
+        &v[..self.n]
+    }
     #[inline]
     pub(crate) fn as_mut_slice(&mut self) -> &mut [T] {
         &mut self.v[..self.n]

@@ -118,7 +118,46 @@ pub fn defuzzify<F: Float, I: TNormOp<F>, A: SNormOp<F>>(
     scratch: &mut SmoothScratch<'_, F>,
 ) -> Option<F> {
     let f = |y: F| aggregate_at(terms, sets, imp, agg, y);
-    let mut pts = List::new(&mut *scratch.points);
+    let pts = seed_points(terms, sets, imp, agg, lo, hi, &mut *scratch.points);
+    match kind {
+        Kind::Centroid => centroid(&f, pts, scratch.pieces),
+        Kind::Bisector => bisector(&f, pts, scratch.pieces),
+        Kind::Smallest | Kind::Largest => maxima(&f, pts, lo, hi).map(|(som, lom)| pick(kind, som, lom)),
+        Kind::Mean => maxima(&f, pts, lo, hi).map(|(som, lom)| mean_of_maximum(&f, lo, hi, som, lom)),
+    }
+}
+
+/// `∫ agg` over `[lo, hi]` by the centroid's adaptive quadrature (to its tolerance,
+/// `max(1e-10, 1e-13 |∫|)`), for a caller that needs the area itself (the fixed-point
+/// emitter's per-point bounds read the exact area).
+#[allow(clippy::too_many_arguments)]
+pub fn area<F: Float, I: TNormOp<F>, A: SNormOp<F>>(
+    terms: &[Mf<'_, F>],
+    sets: &[ImpliedSet<F>],
+    imp: I,
+    agg: A,
+    lo: F,
+    hi: F,
+    scratch: &mut SmoothScratch<'_, F>,
+) -> F {
+    let f = |y: F| aggregate_at(terms, sets, imp, agg, y);
+    let pts = seed_points(terms, sets, imp, agg, lo, hi, &mut *scratch.points);
+    integrate(&f, pts, scratch.pieces).1
+}
+
+/// The points that seed the quadrature and the maximum search (see [`defuzzify`]), sorted
+/// and distinct, in `points`.
+fn seed_points<'p, F: Float, I: TNormOp<F>, A: SNormOp<F>>(
+    terms: &[Mf<'_, F>],
+    sets: &[ImpliedSet<F>],
+    imp: I,
+    agg: A,
+    lo: F,
+    hi: F,
+    points: &'p mut [F],
+) -> &'p [F] {
+    let f = |y: F| aggregate_at(terms, sets, imp, agg, y);
+    let mut pts = List::new(points);
     special_points(terms, sets, imp, lo, hi, &mut pts);
     // A caller's function has no known special points: the universe is cut into
     // `FN_SPLITS` equal parts, and where it becomes positive (the end of a piece written as
@@ -151,13 +190,7 @@ pub fn defuzzify<F: Float, I: TNormOp<F>, A: SNormOp<F>>(
         }
         Some(Agg::Sum | Agg::ProbSum | Agg::EinsteinSum | Agg::HamacherSum) | None => {}
     }
-    let pts = pts.as_slice();
-    match kind {
-        Kind::Centroid => centroid(&f, pts, scratch.pieces),
-        Kind::Bisector => bisector(&f, pts, scratch.pieces),
-        Kind::Smallest | Kind::Largest => maxima(&f, pts, lo, hi).map(|(som, lom)| pick(kind, som, lom)),
-        Kind::Mean => maxima(&f, pts, lo, hi).map(|(som, lom)| mean_of_maximum(&f, lo, hi, som, lom)),
-    }
+    pts.into_slice()
 }
 
 /// Adds to `pts` (sorted, distinct; left so) the kinks of the aggregate that are not

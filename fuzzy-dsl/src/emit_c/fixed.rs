@@ -886,8 +886,9 @@ fn grid_stated(o: &Option<OutFixed>) -> Stated {
 /// interpreter's implied sets and the kernel: a Sugeno output's `Σ w` (before a
 /// proportional activation divides it out); a Mamdani output's
 /// normalised area, `(2/N) Σ_k agg(y_k)` over the interpreter's `N` samples for
-/// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms: the
-/// kernel's segments of the aggregate); 0 where an input is NaN.
+/// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms and
+/// norms: the kernel's segments of the aggregate; else its adaptive quadrature, to within
+/// `1e-10`); 0 where an input is NaN.
 pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     let Ok(sets) = crate::interpret::implied_sets(sys, o, x) else {
         return 0.0;
@@ -915,6 +916,16 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
         return 2.0 * sum / n as f64;
     }
     use fuzzy_kernel::{SNormOp as _, TNormOp as _};
+    if !crate::interpret::closed_form(out, ops.implication, ops.aggregation) {
+        let sizes = crate::interpret::scratch_sizes(out, ops, sets.len());
+        let (mut points, mut pieces) = (vec![0.0; sizes.points], vec![fuzzy_kernel::Piece::ZERO; sizes.pieces]);
+        let mut scratch = fuzzy_kernel::defuzzify::SmoothScratch {
+            points: &mut points,
+            pieces: &mut pieces,
+        };
+        let area = fuzzy_kernel::defuzzify::smooth_area(&mf, &sets, imp, agg, u.lo, u.hi, &mut scratch);
+        return area / (0.5 * u.width());
+    }
     let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
         return 0.0;
     };

@@ -91,16 +91,31 @@
 //!   one sample (the levels' `e_s`, plus half a unit for the table, plus half for a
 //!   product implication; `max` keeps it, `sum` adds it per set), `E_A = 2 e_v` and
 //!   `E_M = 2 e_v + (2/N) Σ v_k |U_k 2^-U - u_k|`.
-//! - `centroid` (exact): `N = 1024` midpoints, and the discretisation on top. The aggregate
-//!   `f` is then piecewise linear (the output terms must be: continuous piecewise-linear
-//!   shapes; `max` or `sum` aggregation) and `L`-Lipschitz in `u` (`L` the largest slope of
-//!   a used term, times the number of sets for `sum`); the midpoint rule is exact on a
-//!   line, and on a cell of width `h = 2/N` it errs by at most `h²/8` times the total
-//!   variation of `f'` there. `f'` jumps (by at most `2L`) only at its `K` kinks, `K` at most
-//!   `P + (P + 1)(m - 1)` for `max` of `m` sets and `P` for `sum`, with `P` the sets'
-//!   breakpoints and level crossings (one per straight piece of a term, min implication).
-//!   So `|A_N - A| <= K L h²/4` and, `u f` having `(u f)'' = 2 f'` between kinks,
-//!   `|M_N - M| <= (2K + 4) L h²/8`; both are added to `E_A`, `E_M`.
+//! - `centroid` (exact): `N = 1024` midpoints, and the discretisation on top. On a cell of
+//!   width `h = 2/N` the midpoint rule errs by at most `h²/8` times the total variation of
+//!   `f'` there (`f(x) - f(m) - c (x - m)` with `c` the midrange of `f'` on the cell is at
+//!   most `|x - m|` times half that variation), and by at most `J h/2` more where `f` jumps
+//!   by `J` (`J h/2 (1 + h)` for the moment). Two bounds, the smaller taken:
+//!   - *kinks* (continuous piecewise-linear terms, `max` or `sum`): `f` is `L`-Lipschitz in
+//!     `u` (`L` the largest slope of a used term, times the number of sets for `sum`) and
+//!     `f'` jumps (by at most `2L`) only at its `K` kinks, `K` at most `P + (P + 1)(m - 1)`
+//!     for `max` of `m` sets and `P` for `sum`, with `P` the sets' breakpoints and level
+//!     crossings (one per straight piece of a term, min implication). So
+//!     `|A_N - A| <= K L h²/4` and, `u f` having `(u f)'' = 2 f'` between kinks,
+//!     `|M_N - M| <= (2K + 4) L h²/8`;
+//!   - *variation* (any term whose slope has a bounded variation: piecewise linear, with
+//!     vertical edges or not, or a smooth shape of the table list above): a bound `tv` on
+//!     the variation of `f'` and `l` on `|f'|` ([`term_variation`]: a smooth term's from
+//!     its curvature bound `C`, `tv = 2C`, `l = √(2C)`), carried through the implication
+//!     ([`implied_variation`]: `min` adds the slope jumps where a term crosses its level,
+//!     at most `tv/2 + l` plus `l` per jump) and the aggregation
+//!     ([`aggregate_variation`]: `sum` adds; `max` switches upwards only, so at most
+//!     `2 Σ tv + 2 l` plus `4 l` per jump; `probor` adds `l_a TV(b) + l_b TV(a)`); then
+//!     `|A_N - A| <= h²/8 tv + J h/2` and `|M_N - M| <= h²/8 (tv + 4 l + J) + J h/2 (1 + h)`
+//!     (`(u f)' = f + u f'`).
+//!
+//!   Both are added to `E_A`, `E_M`; a unit test checks them against the kernel's
+//!   quadrature in exact arithmetic.
 //!
 //! Then, `c = M / A` lying in `[-1, 1]` and `Ã >= A - E_A`,
 //! `|M̃/Ã - M/A| <= (E_M + E_A) / (A - E_A)`, plus one unit of the last place (the
@@ -135,11 +150,10 @@
 //! had none). With `e_s` of a unit or more it is refused, with that reason.
 //!
 //! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
-//! other than the centroid and the Sugeno ones, other implications and aggregations (the
-//! exact centroid with an implication or aggregation that leaves the aggregate curved —
-//! Einstein or Hamacher implication, probor, Einstein or Hamacher aggregation — with that
-//! reason: its discretisation bound needs a piecewise-linear aggregate), and what the
-//! grid path refuses. The discontinuous constructs are refused with that reason
+//! other than the centroid and the Sugeno ones, implications other than min and product,
+//! aggregations other than max, sum and probor, output terms whose slope has no bounded
+//! variation (`semi_ellipse`, `arc`, `bell` with `b < 1`, `binary`, singletons, function
+//! terms) with the exact centroid, and what the grid path refuses. The discontinuous constructs are refused with that reason
 //! (`emit_c::discontinuity`): the drastic and nilpotent norms, the maximum-based
 //! defuzzifiers (`mom`, `som`, `lom`), and the activation methods that choose rules by
 //! comparing strengths (`highest`, `lowest`, `first`, `last`, `threshold`: where two
@@ -723,11 +737,6 @@ fn out_plan(
     let Defuzzifier::Centroid(res) = ops.defuzzifier else {
         return refuse("only the centroid and the Sugeno defuzzifiers have a fixed-point form yet");
     };
-    if res.is_none() {
-        if let Some(why) = curved_aggregate(ops) {
-            return refuse(&why);
-        }
-    }
     let product = match ops.implication {
         Implication::Min => false,
         Implication::Product => true,
@@ -736,8 +745,8 @@ fn out_plan(
     let (max, probor) = match ops.aggregation {
         Aggregation::Max => (true, false),
         Aggregation::Sum => (false, false),
-        Aggregation::ProbSum if res.is_some() => (false, true),
-        _ => return refuse("only max and sum aggregation (and probor with `centroid(N)`) have a fixed-point form yet"),
+        Aggregation::ProbSum => (false, true),
+        _ => return refuse("only max, sum and probor aggregation have a fixed-point form yet"),
     };
     let u = out.var.universe;
     let (n, grid) = match res {
@@ -808,27 +817,9 @@ fn out_plan(
     let mut e_a = 2.0 * e_agg;
     let mut e_m = 2.0 * e_agg + 2.0 * agg_max * u_err;
     if res.is_none() {
-        // The discretisation of the exact centroid (see the module doc).
-        let mut l = 0.0f64;
-        let mut p = 0.0f64;
-        for &(t, _) in &sets {
-            let sh = &out.var.terms[t].shape;
-            let pts = breakpoints(sh, u.lo, u.hi).map_err(|why| {
-                format!("output `{name}`: the exact centroid needs continuous piecewise-linear terms ({why}); `centroid(N)` samples any")
-            })?;
-            let xs: Vec<f64> = pts.iter().map(|q| norm(u, q.0, 0)).collect();
-            let mut slope = 0.0f64;
-            for k in 0..pts.len() - 1 {
-                slope = slope.max(((pts[k + 1].1 - pts[k].1) / (xs[k + 1] - xs[k])).abs());
-            }
-            l = if max { l.max(slope) } else { l + slope };
-            p += (2 * pts.len()) as f64;
-        }
-        let m = sets.len() as f64;
-        let k = if max { p + (p + 1.0) * (m - 1.0).max(0.0) } else { p };
-        let h = 2.0 / n as f64;
-        e_a += k * l * h * h / 4.0;
-        e_m += (2.0 * k + 4.0) * l * h * h / 8.0;
+        let (d_a, d_m) = discretisation(sys, o, out, &sets, max, probor, n)?;
+        e_a += d_a;
+        e_m += d_m;
     }
     let stated = Stated::PerPoint(PerPoint {
         e_const: 2f64.powi(-(fx.b as i32)) + 1e-12,
@@ -848,38 +839,181 @@ fn out_plan(
     ))
 }
 
-/// Why the exact centroid of an output with these operators has no fixed-point form: its
-/// discretisation bound (see the module doc) needs a piecewise-linear aggregate, which an
-/// implication rational in the term's membership (`einstein_product`, `hamacher_product`:
-/// `w μ / (w + μ - w μ)` is not linear in `μ`) or an aggregation with a product or quotient
-/// of the sets (`probor`, `einstein_sum`, `hamacher_sum`) does not leave; `None` otherwise.
-fn curved_aggregate(ops: Operators) -> Option<String> {
-    use fuzzy_kernel::{SNorm, TNorm};
-    let then = "so the midpoint rule's error has no bound here";
-    if matches!(
-        ops.implication.named(),
-        Some(TNorm::EinsteinProduct | TNorm::HamacherProduct)
-    ) {
-        return Some(format!(
-            "the exact centroid needs a piecewise-linear aggregate, and `implication = {}` makes each implied set a rational, not linear, function of its term's membership, {then}",
-            crate::norms::tnorm(ops.implication).fz
-        ));
+/// The midpoint rule's errors `(|A_N - A|, |M_N - M|)` for the exact centroid of output `o`
+/// (see the module doc): the smaller of the kink count's bound (piecewise-linear terms,
+/// `max` or `sum`) and the total variation's (any term [`term_variation`] bounds).
+fn discretisation(
+    sys: &System,
+    o: usize,
+    out: &Output,
+    sets: &[(usize, Vec<String>)],
+    max: bool,
+    probor: bool,
+    n: u32,
+) -> Result<(f64, f64), Refusal> {
+    let name = &out.var.name;
+    let u = out.var.universe;
+    let h = 2.0 / f64::from(n);
+    let product = matches!(sys.output_ops(o).implication, Implication::Product);
+    let mut vars = Vec::with_capacity(sets.len());
+    for &(t, _) in sets {
+        let v = term_variation(&out.var.terms[t].shape, u)
+            .map_err(|why| format!("output `{name}`: the exact centroid needs terms whose slope has a bounded variation ({why}); `centroid(N)` samples any"))?;
+        vars.push(implied_variation(v, product));
     }
-    if matches!(
-        ops.aggregation.named(),
-        Some(SNorm::ProbSum | SNorm::EinsteinSum | SNorm::HamacherSum)
-    ) {
-        let sampled = if ops.aggregation.named() == Some(SNorm::ProbSum) {
-            " (`centroid(N)` samples it)"
-        } else {
-            ""
+    let f = aggregate_variation(&vars, max, probor);
+    // A jump J inside a cell moves the midpoint rule by at most J h/2 (J h/2 (1 + h) for
+    // the moment); the rest is the continuous part's `h²/8` times its slope's variation
+    // (`(u f)' = f + u f'` varies by at most `tv + 4 l + jump`).
+    let by_variation = (
+        h * h / 8.0 * f.tv + f.jump * h / 2.0,
+        h * h / 8.0 * (f.tv + 4.0 * f.l + f.jump) + f.jump * h / 2.0 * (1.0 + h),
+    );
+    let by_kinks = (!probor).then(|| kink_bound(out, sets, max, h)).flatten();
+    Ok(match by_kinks {
+        Some((a, m)) => (a.min(by_variation.0), m.min(by_variation.1)),
+        None => by_variation,
+    })
+}
+
+/// The kink count's bound `(K L h²/4, (2K + 4) L h²/8)` where every term of the sets is
+/// continuous piecewise linear (`None` where one is not).
+fn kink_bound(out: &Output, sets: &[(usize, Vec<String>)], max: bool, h: f64) -> Option<(f64, f64)> {
+    let u = out.var.universe;
+    let (mut l, mut p) = (0.0f64, 0.0f64);
+    for &(t, _) in sets {
+        let pts = breakpoints(&out.var.terms[t].shape, u.lo, u.hi).ok()?;
+        let slope = pwl_variation(&pts, u).l;
+        l = if max { l.max(slope) } else { l + slope };
+        p += (2 * pts.len()) as f64;
+    }
+    let m = sets.len() as f64;
+    let k = if max { p + (p + 1.0) * (m - 1.0).max(0.0) } else { p };
+    Some((k * l * h * h / 4.0, (2.0 * k + 4.0) * l * h * h / 8.0))
+}
+
+/// Bounds on a function's slope over the normalised universe `[-1, 1]`: `tv` on the total
+/// variation of `f'` (its jumps included), `l` on `|f'|`; `jump` on the sum of the jumps of
+/// `f` itself inside the universe, `n` on their number (a `points` term's vertical edges,
+/// a `rectangle`'s sides).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Variation {
+    tv: f64,
+    l: f64,
+    jump: f64,
+    n: f64,
+}
+
+/// [`Variation`] of an output term over its universe: a piecewise-linear term's slope
+/// changes, largest slope and vertical edges; a smooth term's `∫|μ''| <= 2 C` (`C` its
+/// [`curvature`] in normalised units) plus a jump of at most `2 l` at its [`kink`], and
+/// `l = √(2C)` (a slope `s` with `|μ''| <= C` keeps `|μ'| >= s - C |x - x0|` on one side,
+/// where `μ` would move by `s²/(2C)`, which the range `[0, 1]` caps at 1).
+fn term_variation(shape: &Shape, u: Universe) -> Result<Variation, String> {
+    match breakpoints(shape, u.lo, u.hi) {
+        Ok(pts) => Ok(pwl_variation(&pts, u)),
+        Err(NotPwl::Jumps(why)) => match shape {
+            Shape::Points { points } => Ok(pwl_variation(points, u)),
+            Shape::Rectangle { start, end } => Ok(pwl_variation(
+                &[(*start, 0.0), (*start, 1.0), (*end, 1.0), (*end, 0.0)],
+                u,
+            )),
+            _ => Err(why),
+        },
+        Err(NotPwl::Curved(why)) => {
+            if let Some(why) = untabled(shape) {
+                return Err(why.into());
+            }
+            let c = curvature(shape).ok_or(why)? * (0.5 * u.width()).powi(2);
+            let l = (2.0 * c).sqrt();
+            let inside = kink(shape).is_some_and(|x| x > u.lo && x < u.hi);
+            Ok(Variation {
+                tv: 2.0 * c + if inside { 2.0 * l } else { 0.0 },
+                l,
+                jump: 0.0,
+                n: 0.0,
+            })
+        }
+    }
+}
+
+/// [`Variation`] of the piecewise-linear function through `pts` (sorted by `x`, constant
+/// before the first and after the last; two points at one `x` a vertical edge).
+fn pwl_variation(pts: &[(f64, f64)], u: Universe) -> Variation {
+    let mut slopes = vec![0.0];
+    let (mut jump, mut n) = (0.0, 0.0);
+    for w in pts.windows(2) {
+        let dx = norm(u, w[1].0, 0) - norm(u, w[0].0, 0);
+        if dx > 0.0 {
+            slopes.push((w[1].1 - w[0].1) / dx);
+        } else if w[0].0 > u.lo && w[0].0 < u.hi && w[1].1 != w[0].1 {
+            jump += (w[1].1 - w[0].1).abs();
+            n += 1.0;
+        }
+    }
+    slopes.push(0.0);
+    Variation {
+        tv: slopes.windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
+        l: slopes.iter().fold(0.0, |a: f64, s| a.max(s.abs())),
+        jump,
+        n,
+    }
+}
+
+/// [`Variation`] of one implied set from its term's: `w μ` (product) scales all by
+/// `w <= 1`; `min(w, μ)` keeps `l` and the jumps, and its slope jumps by `|μ'|` where `μ`
+/// crosses `w`: between consecutive crossings with no jump of `μ` between them `μ'`
+/// changes sign, so `|μ'(z_i)| + |μ'(z_i+1)|` is at most the variation of `μ'` there, and
+/// `Σ |μ'(z_i)| <= (tv + 2 l + 2 n l) / 2`.
+fn implied_variation(v: Variation, product: bool) -> Variation {
+    if product {
+        v
+    } else {
+        Variation {
+            tv: 1.5 * v.tv + v.l * (1.0 + v.n),
+            ..v
+        }
+    }
+}
+
+/// [`Variation`] of the aggregate. `sum` adds all. `max` switches between sets only
+/// upwards where it is continuous (the new set's slope is the larger), so its slope's
+/// upward moves are the sets' own, the switches' and at most `2 l` at each jump, and its
+/// downward ones the sets' and at most `2 l` at each jump; as they differ by
+/// `f'(1) - f'(-1) <= 2 l`, `tv <= 2 Σ tv + 2 l + 4 n l`. `probor` (`a + b - ab`, folded as
+/// the C does): `a'(1 - b) + b'(1 - a)` varies by at most `tv_a + tv_b + l_a TV(b) + l_b
+/// TV(a)`, with `TV(b) <= 2 l_b + jump_b`. Jumps add (every aggregation here is 1-Lipschitz
+/// in each set, or their sum).
+fn aggregate_variation(sets: &[Variation], max: bool, probor: bool) -> Variation {
+    let total = |f: fn(&Variation) -> f64| sets.iter().map(f).sum::<f64>();
+    if max {
+        let l = sets.iter().fold(0.0, |a: f64, v| a.max(v.l));
+        let n = total(|v| v.n);
+        return Variation {
+            tv: 2.0 * total(|v| v.tv) + 2.0 * l + 4.0 * n * l,
+            l,
+            jump: total(|v| v.jump),
+            n,
         };
-        return Some(format!(
-            "the exact centroid needs a piecewise-linear aggregate, and `aggregation = {}` multiplies or divides the implied sets, which makes it curved, {then}{sampled}",
-            crate::norms::snorm(ops.aggregation).fz
-        ));
     }
-    None
+    let zero = Variation {
+        tv: 0.0,
+        l: 0.0,
+        jump: 0.0,
+        n: 0.0,
+    };
+    sets.iter().fold(zero, |a, b| Variation {
+        tv: a.tv
+            + b.tv
+            + if probor {
+                a.l * (2.0 * b.l + b.jump) + b.l * (2.0 * a.l + a.jump)
+            } else {
+                0.0
+            },
+        l: a.l + b.l,
+        jump: a.jump + b.jump,
+        n: a.n + b.n,
+    })
 }
 
 /// The stated bounds of a general system's outputs.
@@ -1412,6 +1546,95 @@ mod tests {
         }
     }
 
+    /// The midpoint rule's errors against [`discretisation`]'s bound, in exact arithmetic:
+    /// for smooth, kinked, stepped and piecewise-linear terms under min and product
+    /// implication and max, sum and probor aggregation, at seeded strengths, the 1024
+    /// midpoints' area and moment against the kernel's quadrature (to 1e-10).
+    #[test]
+    fn the_midpoint_rule_errs_within_the_discretisation_bound() {
+        use fuzzy_kernel::{SNormOp as _, TNormOp as _};
+        let terms = "g = gaussian(0.2, 0.05)\n s = sigmoid(30, 0.6)\n d = dsigmoid(20, 0.3, 25, 0.5)\n k = spike(0.7, 0.2)\n p = points(0.1, 0, 0.4, 1, 0.4, 0.6, 0.9, 0)\n r = rectangle(0.55, 0.8)\n t = triangle(0.3, 0.5, 0.9)\n b = bell(0.1, 2, 0.45)";
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for (imp, agg) in [
+            ("min", "max"),
+            ("product", "sum"),
+            ("min", "probor"),
+            ("product", "max"),
+        ] {
+            let sys = system(&format!(
+                "system s {{ input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 {{ {terms} }}\n implication = {imp}\n aggregation = {agg}\n if a is lo then y is g\n if a is hi then y is s }}"
+            ));
+            let (out, n) = (&sys.outputs[0], EXACT_SAMPLES);
+            let u = out.var.universe;
+            let mf: Vec<fuzzy_kernel::Mf<'_, f64>> = out.var.terms.iter().map(|t| t.shape.to_mf()).collect();
+            let (max, probor) = (agg == "max", agg == "probor");
+            let (ti, tn) = (sys.tnorm_op(sys.ops.implication), sys.snorm_op(sys.ops.aggregation));
+            let (Some(ti), Some(tn)) = (ti.named_t(), tn.named_s()) else {
+                panic!("named norms")
+            };
+            for trial in 0..40 {
+                // A random subset of the terms (two at least), each at a random level.
+                let picked: Vec<usize> = (0..mf.len()).filter(|&t| t < 2 + trial % 3 || next() < 0.5).collect();
+                let sets: Vec<fuzzy_kernel::ImpliedSet<f64>> = picked
+                    .iter()
+                    .map(|&t| fuzzy_kernel::ImpliedSet {
+                        term: t,
+                        strength: 0.05 + 0.95 * next(),
+                    })
+                    .collect();
+                let names: Vec<(usize, Vec<String>)> = picked.iter().map(|&t| (t, vec![])).collect();
+                let (d_a, d_m) = discretisation(&sys, 0, out, &names, max, probor, n).unwrap();
+                let at = |y: f64| fuzzy_kernel::aggregate_at(&mf, &sets, ti, tn, y);
+                let (mut a_n, mut m_n) = (0.0, 0.0);
+                for k in 0..n {
+                    let y = fuzzy_kernel::Grid::Midpoint.point(u.lo, u.hi, n, k);
+                    a_n += 2.0 / f64::from(n) * at(y);
+                    m_n += 2.0 / f64::from(n) * norm(u, y, 0) * at(y);
+                }
+                let sizes = crate::interpret::scratch_sizes(out, sys.ops, sets.len());
+                let (mut points, mut pieces) = (vec![0.0; sizes.points], vec![fuzzy_kernel::Piece::ZERO; sizes.pieces]);
+                let mut scratch = fuzzy_kernel::defuzzify::SmoothScratch {
+                    points: &mut points,
+                    pieces: &mut pieces,
+                };
+                // Normalised: dy = hw du, and ∫ y f = mid A + hw ∫ u f.
+                let hw = 0.5 * u.width();
+                let area = fuzzy_kernel::defuzzify::smooth_area(&mf, &sets, ti, tn, u.lo, u.hi, &mut scratch) / hw;
+                let moment = {
+                    // ∫ u f du by the same midpoints at 64 times the resolution (its own
+                    // bound, 1/4096 of the one checked, covers the rest).
+                    let fine = 64 * n;
+                    (0..fine)
+                        .map(|k| {
+                            let y = fuzzy_kernel::Grid::Midpoint.point(u.lo, u.hi, fine, k);
+                            2.0 / f64::from(fine) * norm(u, y, 0) * at(y)
+                        })
+                        .sum::<f64>()
+                };
+                let (ea, em) = ((a_n - area).abs(), (m_n - moment).abs());
+                assert!(
+                    ea <= d_a,
+                    "{imp}/{agg} trial {trial}: area error {ea:e} > bound {d_a:e}"
+                );
+                assert!(
+                    em <= d_m + d_m / 4096.0,
+                    "{imp}/{agg} trial {trial}: moment error {em:e} > bound {d_m:e}"
+                );
+                worst = worst.max(ea / d_a).max(em / d_m);
+            }
+        }
+        // The bound is not vacuous: some error reaches a visible part of it.
+        eprintln!("largest error/bound {worst:e}");
+        assert!(worst > 1e-3, "largest error/bound {worst:e}");
+    }
+
     #[test]
     fn what_is_not_covered_is_refused_by_name() {
         let src = |cond: &str, defuzz: &str| {
@@ -1458,12 +1681,12 @@ mod tests {
             (
                 "a is lo",
                 "centroid\n implication = hamacher_product",
-                "output `y`: the exact centroid needs a piecewise-linear aggregate, and `implication = hamacher_product` makes each implied set a rational",
+                "output `y`: only min and product implication have a fixed-point form yet",
             ),
             (
                 "a is lo",
                 "centroid\n aggregation = einstein_sum",
-                "`aggregation = einstein_sum` multiplies or divides the implied sets",
+                "output `y`: only max, sum and probor aggregation have a fixed-point form yet",
             ),
         ] {
             let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)
