@@ -144,10 +144,15 @@
 //! (the integer area or `Σ w` is 0) an output with `lock_previous` keeps its previous
 //! value (`fz_set_<output>` says whether there is one; none before the first step or after
 //! a NaN default), else takes its default, as the interpreter's `settle`. Where every
-//! strength concluding it is within one unit (`e_s < 2^-F`), an integer strength is 0
-//! wherever the exact one is, so the C keeps its value wherever the interpreter does, and
-//! the value kept is within the bound of the step that computed it (none where that step
-//! had none). With `e_s` of a unit or more it is refused, with that reason.
+//! strength concluding it is 0 wherever the exact one is, the C keeps its value wherever
+//! the interpreter does (where the C keeps and the interpreter does not, the exact area or
+//! `Σ w` is at most its error, where the step has no bound anyway), and the value kept is
+//! within the bound of the step that computed it (none where that step had none). Two
+//! sufficient conditions, either: every such strength within one unit (`e_s < 2^-F`, so
+//! its rounding cannot leave 0), or every one 0 by construction ([`Extremes`]): built from
+//! segments whose integer value is 0 (`FZ_ONE`) at every integer where the exact
+//! membership is 0 (1), checked at each segment's ends, by norms and hedges that map 0 to
+//! 0 and 1 to 1 exactly, `not` swapping the two. Else it is refused, with that reason.
 //!
 //! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
 //! other than the centroid and the Sugeno ones, implications other than min and product,
@@ -591,6 +596,111 @@ fn concluded(r: usize, hedges: &Hedges, rules: &[RuleFixed], lsb: f64) -> Result
 pub(crate) struct RuleFixed {
     pub(crate) text: String,
     pub(crate) e: f64,
+    /// Its integer strength is 0 wherever the exact one is, and `FZ_ONE` wherever the
+    /// exact one is 1 ([`Extremes`]).
+    pub(crate) kept: Extremes,
+}
+
+/// Whether an integer value is exactly 0 wherever the exact value is (`zero`), and exactly
+/// `FZ_ONE` wherever the exact value is 1 (`one`): what `lock_previous` needs of the
+/// strengths concluding an output whose errors reach a unit (see the module doc, "State").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Extremes {
+    pub(crate) zero: bool,
+    pub(crate) one: bool,
+}
+
+impl Extremes {
+    const BOTH: Extremes = Extremes { zero: true, one: true };
+    const NEITHER: Extremes = Extremes {
+        zero: false,
+        one: false,
+    };
+
+    /// `1 - x`: a 0 where `x` is 1 and the reverse.
+    fn not(self) -> Extremes {
+        Extremes {
+            zero: self.one,
+            one: self.zero,
+        }
+    }
+
+    fn and(self, other: Extremes) -> Extremes {
+        Extremes {
+            zero: self.zero && other.zero,
+            one: self.one && other.one,
+        }
+    }
+}
+
+/// [`Extremes`] of an input term's integer membership: a table's are not known (linear
+/// interpolation across a cell where the exact membership reaches 0 or 1 need not); a
+/// segment's are checked at its first and last integers, the only ones where a linear
+/// piece can be 0 or 1 without being constant (a constant one is exact): where the
+/// interpreter's membership is within `2^-(F+10)` of 0 (of 1) the integer must be 0
+/// (`FZ_ONE`).
+fn term_extremes(v: &Variable, term: usize, tf: &TermFixed, fx: Fx) -> Extremes {
+    if tf.lut.is_some() {
+        return Extremes::NEITHER;
+    }
+    let top = 1i64 << fx.b;
+    let one = 1u64 << fx.f;
+    let u = v.universe;
+    // Far below a unit, above the few rounding errors of the interpreter at the point.
+    let tiny = 1.0 / (1024.0 * one as f64);
+    let mut kept = Extremes::BOTH;
+    for k in 0..tf.t.len() {
+        let end = tf.t.get(k + 1).copied().unwrap_or(top);
+        for q in [tf.t[k], end - 1] {
+            let x = 0.5 * (u.lo + u.hi) + 0.5 * u.width() * q as f64 / top as f64;
+            let mu = crate::interpret::membership(&v.terms[term].shape, x);
+            let m = pwl_at(tf, k, q, one);
+            kept.zero &= mu > tiny || m == 0;
+            kept.one &= mu < 1.0 - tiny || m == one;
+        }
+    }
+    kept
+}
+
+/// [`Extremes`] of a condition's integer value, from its terms' (`term`): `not` swaps
+/// them; `any` and the hedges other than `not` keep both (each maps 0 to 0 and 1 to 1, in
+/// the C as exactly); an `and` whose value is 0 iff an argument is (min, product, Einstein,
+/// Hamacher) keeps `zero` where every argument does, and `one` (1 iff every argument is);
+/// `bounded_difference` (0 also where `a + b <= 1`) only `one`; an `or` that is 0 iff
+/// every argument is and 1 iff one is (max, probor, Einstein, Hamacher) keeps both,
+/// `bounded_sum` (1 also where `a + b >= 1`) only `zero`.
+fn condition_extremes(sys: &System, a: &Antecedent, term: &dyn Fn(usize, usize) -> Extremes) -> Extremes {
+    use fuzzy_kernel::{SNorm as S, TNorm as T};
+    let all = |ps: &[Antecedent]| {
+        ps.iter()
+            .fold(Extremes::BOTH, |k, p| k.and(condition_extremes(sys, p, term)))
+    };
+    match a {
+        Antecedent::Is { input, term: t } => term(*input, *t),
+        Antecedent::Any { .. } => Extremes::BOTH,
+        Antecedent::Not(x) | Antecedent::Hedge(Hedge::Not, x) => condition_extremes(sys, x, term).not(),
+        Antecedent::Hedge(_, x) => condition_extremes(sys, x, term),
+        Antecedent::And(ps) => match sys.ops.and.named() {
+            Some(T::Min | T::Product | T::EinsteinProduct | T::HamacherProduct) => all(ps),
+            Some(T::BoundedDifference) => Extremes { zero: false, ..all(ps) },
+            _ => Extremes::NEITHER,
+        },
+        Antecedent::Or(ps) => match sys.ops.or.named() {
+            Some(S::Max | S::ProbSum | S::EinsteinSum | S::HamacherSum) => all(ps),
+            Some(S::BoundedSum) => Extremes { one: false, ..all(ps) },
+            _ => Extremes::NEITHER,
+        },
+        _ => Extremes::NEITHER,
+    }
+}
+
+/// The C's `fz_pwl` at `q` in segment `k`: `(d R + O + 2^(S-1)) >> S`, clamped to `[0, 1]`.
+fn pwl_at(tf: &TermFixed, k: usize, q: i64, one: u64) -> u64 {
+    let v = i128::from(q - tf.t[k]) * i128::from(tf.r[k]) + i128::from(tf.o[k]) + (1i128 << (tf.s - 1));
+    if v <= 0 {
+        return 0;
+    }
+    ((v >> tf.s) as u64).min(one)
 }
 
 /// One Mamdani output's sampled centroid.
@@ -636,12 +746,18 @@ pub(crate) fn plan(sys: &System, number: Number) -> Result<GenPlan, Refusal> {
     for r in &sys.rules {
         let errs = |i: usize, t: usize| -> Result<f64, Refusal> { term_fixed(&sys.inputs[i], t, fx).map(|p| p.e) };
         let (mut text, mut e) = condition(sys, &r.antecedent, &mut used_terms, &errs, lsb)?;
+        let ext = |i: usize, t: usize| {
+            term_fixed(&sys.inputs[i], t, fx).map_or(Extremes::NEITHER, |tf| term_extremes(&sys.inputs[i], t, &tf, fx))
+        };
+        let mut kept = condition_extremes(sys, &r.antecedent, &ext);
         if r.weight != 1.0 {
             let w = (r.weight * fx_one(fx)).round() as u64;
             text = format!("fz_mul({text}, {w}u)");
             e += lsb + 1e-9 * lsb;
+            // w s is 0 where s is, never 1.
+            kept.one = false;
         }
-        rules.push(RuleFixed { text, e });
+        rules.push(RuleFixed { text, e, kept });
     }
     for &(i, t) in &used_terms {
         cache.insert((i, t), term_fixed(&sys.inputs[i], t, fx)?);
@@ -682,8 +798,27 @@ fn out_plan(
         .into_iter()
         .unzip();
     let e_s = strengths.iter().map(|s| s.1).fold(0.0, f64::max);
-    if out.ops.lock_previous && e_s >= lsb {
-        return Err(format!("output `{name}`: `lock_previous` keeps the previous value where nothing fires, and a strength concluding it may be off by {:.2} units, so an integer strength need not be 0 where the exact one is: the C could compute a value where the interpreter keeps its own, and fixed point states no bound for the value kept", e_s / lsb));
+    // An integer strength 0 wherever the exact one is: within a unit, or by structure.
+    let zeros_kept = || {
+        sys.rules.iter().enumerate().all(|(r, rule)| {
+            rule.consequents.iter().filter(|c| c.output == o).all(|c| {
+                let nots = c
+                    .hedges
+                    .as_slice()
+                    .iter()
+                    .filter(|h| matches!(h, HedgeOp::Named(Hedge::Not)))
+                    .count();
+                let k = if nots % 2 == 1 {
+                    rules[r].kept.not()
+                } else {
+                    rules[r].kept
+                };
+                k.zero
+            })
+        })
+    };
+    if out.ops.lock_previous && e_s >= lsb && !zeros_kept() {
+        return Err(format!("output `{name}`: `lock_previous` keeps the previous value where nothing fires, and a strength concluding it may be off by {:.2} units and is not 0 by construction wherever the exact one is (a table, a `bounded_difference` or `bounded_sum` where a `not` reads it, or a segment end where the integer misses 0 or 1), so the C could compute a value where the interpreter keeps its own, and fixed point states no bound for the value kept", e_s / lsb));
     }
     if sys.is_tsukamoto(o) || sys.is_inverse_tsukamoto(o) {
         return Err(format!("output `{name}`: a Tsukamoto output (a weighted mean of where its monotone terms reach the strengths: the terms' inverses) has no fixed-point form yet"));
@@ -1633,6 +1768,42 @@ mod tests {
         // The bound is not vacuous: some error reaches a visible part of it.
         eprintln!("largest error/bound {worst:e}");
         assert!(worst > 1e-3, "largest error/bound {worst:e}");
+    }
+
+    /// `lock_previous` where a strength's error reaches a unit (q31): emitted where every
+    /// strength concluding the output is 0 by construction wherever the exact one is,
+    /// refused where a table, or a `not` over a `bounded_sum`, could make it positive.
+    #[test]
+    fn lock_previous_in_q31_needs_strengths_zero_by_construction() {
+        let src = |b_terms: &str, or: &str, cond: &str| {
+            format!(
+                "system s {{ input a in [0, 10] {{ lo = triangle(0, 1, 3)\n hi = triangle(6, 8, 9) }}\n input b in [-1, 1] {{ {b_terms} }}\n output y in [0, 10] default 5 with lock_previous {{ l = triangle(0, 2, 5)\n h = ramp(5, 10) }}\n or = {or}\n if a is lo then y is l\n if {cond} then y is h }}"
+            )
+        };
+        let ramps = "n = ramp(0, -1)\n p = ramp(0.2, 1)";
+        for (b_terms, or, cond, ok) in [
+            (ramps, "max", "a is hi and b is p", true),
+            (ramps, "probor", "not (a is lo or b is n)", true),
+            (ramps, "bounded_sum", "a is hi or b is p", true),
+            (ramps, "bounded_sum", "not (a is lo or b is n)", false),
+            (
+                "n = ramp(0, -1)\n p = gaussian(0.6, 0.2)",
+                "max",
+                "a is hi and b is p",
+                false,
+            ),
+        ] {
+            let sys = system(&src(b_terms, or, cond));
+            let r = emit_system(&sys, Number::Q31);
+            match (ok, r) {
+                (true, Ok(f)) => assert!(f.source.contains("fz_set_y"), "{cond}: {}", f.source),
+                (false, Err(e)) => assert!(e.to_string().contains("is not 0 by construction"), "{cond}: {e}"),
+                (ok, r) => panic!(
+                    "{or}, {cond}: expected ok = {ok}, got {:?}",
+                    r.map(|_| ()).map_err(|e| e.to_string())
+                ),
+            }
+        }
     }
 
     #[test]
