@@ -32,7 +32,13 @@ tmp=$(mktemp -d)
 unset INSTA_UPDATE INSTA_FORCE_PASS INSTA_GLOB_FILTER || true
 fail() { echo "review_loop: FAILED: $*" >&2; exit 1; }
 step() { echo; echo "== [${SECONDS}s] $*"; }
-fz() { cargo run -q --locked -p fuzzy-dsl --bin fz -- "$@"; }
+# `fz` is the binary `cargo test --workspace` builds (the README's `cargo run -q -p fuzzy-dsl
+# --bin fz --` is the same program, but `-p` resolves the dependencies' features without the
+# other members and dev-dependencies, so it would build fuzzy-dsl and some of its
+# dependencies once more).
+fz_bin=$(cargo metadata --locked --format-version 1 --no-deps \
+    | python3 -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')/debug/fz
+fz() { "$fz_bin" "$@"; }
 mine=rules/my_controller.fz
 mine_snap=tests/snapshots/rule_snapshots__rules_behaviour@my_controller.fz.snap
 
@@ -75,7 +81,12 @@ src_readers=$(grep -rl 'rules/self_tuning.fz")' fuzzy-dsl/src | LC_ALL=C sort | 
 # binaries named in $1 (a subset of $dsl_tests and $int_tests), or with `all` on every one of
 # them, the long codegen_agree and fuzzy-dsl's unit tests only on their tests of the paper's
 # file (the other tests cannot see the edit); print "target test" for each failing test,
-# sorted.
+# sorted. Every run selects `--workspace` and the binaries by name (`--test NAME`, `--lib`),
+# so the features resolve as for `cargo test --workspace` and CI's build of that is reused
+# (with `-p fuzzy-dsl -p integration-tests` they resolve without the other members, and
+# fuzzy-dsl and its dependents built again). A name selects that binary in every member:
+# `cli` and `hostile` also run hybrid-sim's, and `--lib` every member's unit tests with the
+# same filters.
 run_tests() {
     local which=$1 log=$tmp/test.log args=()
     for t in $dsl_tests $int_tests; do
@@ -90,11 +101,11 @@ run_tests() {
     # The f32 worst-error table (codegen_f32) is a deployment measurement over every fixture,
     # not a behaviour to review; its two-digit figures for the paper's file may move with an
     # edit, so the loop leaves that one test out (session 5: not yet measured whether they do).
-    env -u CI cargo test --locked --no-fail-fast -p fuzzy-dsl -p integration-tests "${args[@]}" \
+    env -u CI cargo test --locked --no-fail-fast --workspace "${args[@]}" \
         -- --skip f32_agrees_with_the_f64_interpreter_on_every_fixture >> "$log" 2>&1
     if [ "$which" = all ]; then
-        env -u CI cargo test --locked --no-fail-fast -p fuzzy-dsl --lib -- lsp::analysis codegen::fixed >> "$log" 2>&1
-        env -u CI cargo test --locked --no-fail-fast -p integration-tests --test codegen_agree -- self_tuning per_output >> "$log" 2>&1
+        env -u CI cargo test --locked --no-fail-fast --workspace --lib -- lsp::analysis codegen::fixed >> "$log" 2>&1
+        env -u CI cargo test --locked --no-fail-fast --workspace --test codegen_agree -- self_tuning per_output >> "$log" 2>&1
     fi
     set -e
     grep -q '^error\[E[0-9]*\]\|^error: could not compile\|^error: no \(test \)\?target' "$log" && { cat "$log" >&2; fail "cargo test did not build"; }
@@ -166,8 +177,8 @@ diff_names_the_cell() {
 }
 
 step "0. build fz and the tests that read the rule files (no-op when CI has built them)"
-cargo build -q --locked -p fuzzy-dsl --bin fz
-failed=$(run_tests "$dir_tests")
+failed=$(run_tests "$dir_tests") # fmt is fuzzy-dsl's: its build builds fz
+[ -x "$fz_bin" ] || fail "cargo test did not build $fz_bin"
 [ -z "$failed" ] || { tail -100 "$tmp/test.log"; fail "the tests fail before any edit: $failed"; }
 
 # --- A. a rule file of the user's own --------------------------------------------------
