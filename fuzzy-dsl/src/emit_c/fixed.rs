@@ -368,16 +368,16 @@ pub(crate) fn check_output_ops(sys: &System, number: Number) -> Result<(), EmitC
 }
 
 /// An output with `lock_previous` (a state) sends the system to the general strategy
-/// ([`super::general_fixed`]: the reason starts with "only"), which keeps the state; checked
-/// after the refusals both strategies share (function terms).
+/// ([`EmitCError::OutsideGrid`], see [`super::general_fixed`]), which keeps the state;
+/// checked after the refusals both strategies share (function terms).
 pub(crate) fn check_state(sys: &System, number: Number) -> Result<(), EmitCError> {
     match sys.outputs.iter().position(|out| out.ops.lock_previous) {
-        Some(o) => Err(output_error(
-            sys,
-            o,
-            number,
-            "only the general strategy keeps a state (`lock_previous`)",
-        )),
+        Some(o) => Err(EmitCError::OutsideGrid {
+            system: sys.name.clone(),
+            output: sys.outputs[o].var.name.clone(),
+            number: number.name(),
+            why: "only the general strategy keeps a state (`lock_previous`)".into(),
+        }),
         None => Ok(()),
     }
 }

@@ -176,7 +176,7 @@ pub enum EmitCError {
         /// The operator's `.fz` name.
         name: &'static str,
     },
-    /// One output needs a defuzzifier the C emitter does not have in closed form.
+    /// One output has a setting fixed point refuses by name (both strategies).
     #[error("output `{output}` of system `{system}` cannot be emitted as {number}: {why}")]
     Output {
         /// The system.
@@ -186,6 +186,21 @@ pub enum EmitCError {
         /// The number type asked for.
         number: &'static str,
         /// What is missing.
+        why: String,
+    },
+    /// One output is outside what the grid strategy computes (a defuzzifier or aggregation
+    /// without its closed form, or a state); the message is [`EmitCError::Output`]'s. Where
+    /// the number type has a general strategy, that one takes the system instead
+    /// ([`general_fixed`]).
+    #[error("output `{output}` of system `{system}` cannot be emitted as {number}: {why}")]
+    OutsideGrid {
+        /// The system.
+        system: String,
+        /// The output.
+        output: String,
+        /// The number type asked for.
+        number: &'static str,
+        /// What the grid strategy lacks.
         why: String,
     },
     /// A construct the C general strategy does not have yet.
@@ -386,16 +401,16 @@ fn activation_jumps(a: fuzzy_kernel::Activation, rules: usize) -> Option<String>
 }
 
 /// Whether a fixed-point refusal of the grid path leaves the general fixed-point strategy
-/// to try: not a grid, an output without a closed form on it, or operators the grid's
+/// to try: not a grid, an output outside it ([`EmitCError::OutsideGrid`]: no closed form,
+/// or a state), or operators the grid's
 /// closed form does not have (the general strategy folds the conditions with the `and`,
 /// implies and aggregates with the output's operators and applies the activation method,
 /// or refuses each by name with its reason).
 pub(crate) fn general_fixed(e: &EmitCError) -> bool {
-    match e {
-        EmitCError::NotGrid { .. } | EmitCError::Operators { .. } => true,
-        EmitCError::Output { why, .. } => why.starts_with("only "),
-        _ => false,
-    }
+    matches!(
+        e,
+        EmitCError::NotGrid { .. } | EmitCError::Operators { .. } | EmitCError::OutsideGrid { .. }
+    )
 }
 
 /// The grid of `sys` and the plan of each output.
@@ -570,7 +585,7 @@ pub(crate) enum Piece {
 
 /// The plan of one output: the same closed forms as the Rust grid generator.
 pub(crate) fn plan_output(sys: &System, out: &Output, number: Number) -> Result<OutPlan, EmitCError> {
-    let err = |why: &str| EmitCError::Output {
+    let err = |why: &str| EmitCError::OutsideGrid {
         system: sys.name.clone(),
         output: out.var.name.clone(),
         number: number.name(),
