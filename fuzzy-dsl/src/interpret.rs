@@ -664,6 +664,17 @@ impl<'s> Evaluator<'s> {
         }
     }
 
+    /// This evaluator with every block's activation method taken as `general`: each rule's
+    /// strength as its antecedent and weight give it (none divided by their sum, none left
+    /// out), as the system with `activation = general` everywhere evaluates, without a copy
+    /// of it. (A gated system has no grid fast path, so none is left to bypass.)
+    pub fn ungated(self) -> Self {
+        Evaluator {
+            activations: Vec::new(),
+            ..self
+        }
+    }
+
     /// Whether [`Evaluator::evaluate`] takes the grid fast path (the rules of the system
     /// form a grid over triangular partitions, as the generator's specialised strategy
     /// requires).

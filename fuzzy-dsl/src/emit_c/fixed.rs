@@ -889,18 +889,20 @@ fn grid_stated(o: &Option<OutFixed>) -> Stated {
 /// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms: the
 /// kernel's segments of the aggregate); 0 where an input is NaN.
 pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
-    let Ok(sets) = crate::interpret::implied_sets(sys, o, x) else {
+    let ops = sys.output_ops(o);
+    let mut eval = crate::interpret::Evaluator::new(sys);
+    // A proportional activation divides a Sugeno output's strengths by their sum: the bound
+    // reads the sum before it (the general strategy's weighted average, `fixed_general`).
+    if ops.defuzzifier.is_sugeno()
+        && sys.blocks.is_empty()
+        && sys.ops.activation == fuzzy_kernel::Activation::Proportional
+    {
+        eval = eval.ungated();
+    }
+    let Ok(sets) = eval.implied_sets(o, x) else {
         return 0.0;
     };
-    let ops = sys.output_ops(o);
     if ops.defuzzifier.is_sugeno() {
-        // A proportional activation divides the strengths by their sum: the bound reads
-        // the sum before it (the general strategy's weighted average, `fixed_general`).
-        if sys.blocks.is_empty() && sys.ops.activation == fuzzy_kernel::Activation::Proportional {
-            let mut raw = sys.clone();
-            raw.ops.activation = fuzzy_kernel::Activation::General;
-            return mass_at(&raw, o, x);
-        }
         return sets.iter().map(|s| s.strength).sum();
     }
     let out = &sys.outputs[o];
@@ -910,7 +912,7 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     if let Some(s) = ops.defuzzifier.resolution() {
         let n = s.n;
         let sum: f64 = (0..n)
-            .map(|k| fuzzy_kernel::aggregate_at(&mf, &sets, imp, agg, s.grid.kernel().point(u.lo, u.hi, n, k)))
+            .map(|k| fuzzy_kernel::aggregate_at(&mf, sets, imp, agg, s.grid.kernel().point(u.lo, u.hi, n, k)))
             .sum();
         return 2.0 * sum / n as f64;
     }
@@ -926,7 +928,7 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
         splits: &mut splits,
     };
     let mut area = 0.0;
-    fuzzy_kernel::defuzzify::segments(&mf, &sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
+    fuzzy_kernel::defuzzify::segments(&mf, sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
         area += 0.5 * (g.x1 - g.x0) * (g.f0 + g.f1);
     });
     area / (0.5 * u.width())

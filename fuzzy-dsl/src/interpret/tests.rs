@@ -1440,3 +1440,31 @@ fn random_smooth_crossings_exact_centroid_vs_fine_sampling() {
         }
     }
 }
+
+/// `ungated` gives the implied sets of the same system with `activation = general`, exactly,
+/// where the activation method changes them (proportional: divided by their sum; highest:
+/// one rule left out).
+#[test]
+fn ungated_evaluates_as_activation_general() {
+    for activation in ["proportional", "highest(1)"] {
+        let src = format!(
+            "system g {{\n input a in [0, 1] = triangles(lo, mid, hi)\n input b in [0, 1] = triangles(lo, hi)\n \
+             output y in [0, 10] {{\n s = singleton(1)\n m = constant(5)\n l = linear(4, 2, 3)\n }}\n \
+             activation = {activation}\n defuzzifier = weighted_sum\n if a is lo or b is hi then y is s\n \
+             if a is mid and b is lo then y is m\n if a is hi and b is hi then y is l\n}}\n"
+        );
+        let (model, _) = crate::load("g.fz", &src).unwrap();
+        let sys = &model.systems[0];
+        assert_ne!(sys.ops.activation, Activation::General);
+        let mut general = sys.clone();
+        general.ops.activation = Activation::General;
+        let mut changed = false;
+        for x in [[0.1, 0.2], [0.4, 0.3], [0.7, 0.6], [0.9, 0.9], [0.5, 0.5]] {
+            let want = implied_sets(&general, 0, &x).unwrap();
+            let got = Evaluator::new(sys).ungated().implied_sets(0, &x).unwrap().to_vec();
+            assert_eq!(got, want, "{activation} at {x:?}");
+            changed |= implied_sets(sys, 0, &x).unwrap() != want;
+        }
+        assert!(changed, "{activation}: the method changes no point's sets");
+    }
+}
