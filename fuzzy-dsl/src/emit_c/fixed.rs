@@ -368,16 +368,16 @@ pub(crate) fn check_output_ops(sys: &System, number: Number) -> Result<(), EmitC
 }
 
 /// An output with `lock_previous` (a state) sends the system to the general strategy
-/// ([`super::general_fixed`]: the reason starts with "only"), which keeps the state; checked
-/// after the refusals both strategies share (function terms).
+/// ([`EmitCError::OutsideGrid`], see [`super::general_fixed`]), which keeps the state;
+/// checked after the refusals both strategies share (function terms).
 pub(crate) fn check_state(sys: &System, number: Number) -> Result<(), EmitCError> {
     match sys.outputs.iter().position(|out| out.ops.lock_previous) {
-        Some(o) => Err(output_error(
-            sys,
-            o,
-            number,
-            "only the general strategy keeps a state (`lock_previous`)",
-        )),
+        Some(o) => Err(EmitCError::OutsideGrid {
+            system: sys.name.clone(),
+            output: sys.outputs[o].var.name.clone(),
+            number: number.name(),
+            why: "only the general strategy keeps a state (`lock_previous`)".into(),
+        }),
         None => Ok(()),
     }
 }
@@ -890,18 +890,20 @@ fn grid_stated(o: &Option<OutFixed>) -> Stated {
 /// norms: the kernel's segments of the aggregate; else its adaptive quadrature, to within
 /// `1e-10`); 0 where an input is NaN.
 pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
-    let Ok(sets) = crate::interpret::implied_sets(sys, o, x) else {
+    let ops = sys.output_ops(o);
+    let mut eval = crate::interpret::Evaluator::new(sys);
+    // A proportional activation divides a Sugeno output's strengths by their sum: the bound
+    // reads the sum before it (the general strategy's weighted average, `fixed_general`).
+    if ops.defuzzifier.is_sugeno()
+        && sys.blocks.is_empty()
+        && sys.ops.activation == fuzzy_kernel::Activation::Proportional
+    {
+        eval = eval.ungated();
+    }
+    let Ok(sets) = eval.implied_sets(o, x) else {
         return 0.0;
     };
-    let ops = sys.output_ops(o);
     if ops.defuzzifier.is_sugeno() {
-        // A proportional activation divides the strengths by their sum: the bound reads
-        // the sum before it (the general strategy's weighted average, `fixed_general`).
-        if sys.blocks.is_empty() && sys.ops.activation == fuzzy_kernel::Activation::Proportional {
-            let mut raw = sys.clone();
-            raw.ops.activation = fuzzy_kernel::Activation::General;
-            return mass_at(&raw, o, x);
-        }
         return sets.iter().map(|s| s.strength).sum();
     }
     let out = &sys.outputs[o];
@@ -911,7 +913,7 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     if let Some(s) = ops.defuzzifier.resolution() {
         let n = s.n;
         let sum: f64 = (0..n)
-            .map(|k| fuzzy_kernel::aggregate_at(&mf, &sets, imp, agg, s.grid.kernel().point(u.lo, u.hi, n, k)))
+            .map(|k| fuzzy_kernel::aggregate_at(&mf, sets, imp, agg, s.grid.kernel().point(u.lo, u.hi, n, k)))
             .sum();
         return 2.0 * sum / n as f64;
     }
@@ -937,7 +939,7 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
         splits: &mut splits,
     };
     let mut area = 0.0;
-    fuzzy_kernel::defuzzify::segments(&mf, &sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
+    fuzzy_kernel::defuzzify::segments(&mf, sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
         area += 0.5 * (g.x1 - g.x0) * (g.f0 + g.f1);
     });
     area / (0.5 * u.width())
