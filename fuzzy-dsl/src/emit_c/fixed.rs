@@ -925,7 +925,7 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
             points: &mut points,
             pieces: &mut pieces,
         };
-        let area = fuzzy_kernel::defuzzify::smooth_area(&mf, &sets, imp, agg, u.lo, u.hi, &mut scratch);
+        let area = fuzzy_kernel::defuzzify::smooth_area(&mf, sets, imp, agg, u.lo, u.hi, &mut scratch);
         return area / (0.5 * u.width());
     }
     let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
