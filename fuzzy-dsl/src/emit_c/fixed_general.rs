@@ -88,9 +88,11 @@
 //!
 //! - `centroid(N)` (the interpreter's own samples, midpoint or linspace): the C sums the
 //!   very samples the interpreter does, so only roundings differ. With `e_v` the error of
-//!   one sample (the levels' `e_s`, plus half a unit for the table, plus half for a
-//!   product implication; `max` keeps it, `sum` adds it per set), `E_A = 2 e_v` and
-//!   `E_M = 2 e_v + (2/N) Σ v_k |U_k 2^-U - u_k|`.
+//!   one sample (the levels' `e_s`, plus half a unit for the table, plus the
+//!   implication's rounding: half a unit for product and Hamacher, one for Einstein, each
+//!   1-Lipschitz in both arguments; `max` keeps it, `sum`, `probor` and `einstein_sum` add
+//!   it per set, with their rounding: half a unit, one), `E_A = 2 e_v` and
+//!   `E_M = 2 e_v + (2/N) Σ v_k |U_k 2^-U - u_k|` (`e_v` the aggregate's).
 //! - `centroid` (exact): `N = 1024` midpoints, and the discretisation on top. On a cell of
 //!   width `h = 2/N` the midpoint rule errs by at most `h²/8` times the total variation of
 //!   `f'` there (`f(x) - f(m) - c (x - m)` with `c` the midrange of `f'` on the cell is at
@@ -155,10 +157,12 @@
 //! 0 and 1 to 1 exactly, `not` swapping the two. Else it is refused, with that reason.
 //!
 //! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
-//! other than the centroid and the Sugeno ones, implications other than min and product,
-//! aggregations other than max, sum and probor, output terms whose slope has no bounded
+//! other than the centroid and the Sugeno ones, implications other than min, product,
+//! einstein_product and hamacher_product, aggregations other than max, sum, probor and
+//! einstein_sum, with the exact centroid output terms whose slope has no bounded
 //! variation (`semi_ellipse`, `arc`, `bell` with `b < 1`, `binary`, singletons, function
-//! terms) with the exact centroid, and what the grid path refuses. The discontinuous constructs are refused with that reason
+//! terms) and `dsigmoid` under an Einstein or Hamacher implication (its monotone pieces
+//! are not known), and what the grid path refuses. The discontinuous constructs are refused with that reason
 //! (`emit_c::discontinuity`): the drastic and nilpotent norms, the maximum-based
 //! defuzzifiers (`mom`, `som`, `lom`), and the activation methods that choose rules by
 //! comparing strengths (`highest`, `lowest`, `first`, `last`, `threshold`: where two
@@ -703,6 +707,69 @@ fn pwl_at(tf: &TermFixed, k: usize, q: i64, one: u64) -> u64 {
     ((v >> tf.s) as u64).min(one)
 }
 
+/// The implication of a sampled centroid, as the C writes it per sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ImpOp {
+    Min,
+    Product,
+    Einstein,
+    Hamacher,
+}
+
+impl ImpOp {
+    fn of(i: Implication) -> Option<ImpOp> {
+        use fuzzy_kernel::TNorm as T;
+        Some(match i.named()? {
+            T::Min => ImpOp::Min,
+            T::Product => ImpOp::Product,
+            T::EinsteinProduct => ImpOp::Einstein,
+            T::HamacherProduct => ImpOp::Hamacher,
+            _ => return None,
+        })
+    }
+
+    /// The rounding one implied sample adds (units of 1; see the module doc, "Strengths").
+    fn rounding(self, lsb: f64) -> f64 {
+        match self {
+            ImpOp::Min => 0.0,
+            ImpOp::Product => 0.5 * lsb,
+            ImpOp::Einstein => lsb * (1.0 + 1e-6),
+            ImpOp::Hamacher => 0.5 * lsb * (1.0 + 1e-6),
+        }
+    }
+}
+
+/// The aggregation of a sampled centroid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AggOp {
+    Max,
+    Sum,
+    Probor,
+    Einstein,
+}
+
+impl AggOp {
+    fn of(a: Aggregation) -> Option<AggOp> {
+        use fuzzy_kernel::SNorm as S;
+        Some(match a.named()? {
+            S::Max => AggOp::Max,
+            S::Sum => AggOp::Sum,
+            S::ProbSum => AggOp::Probor,
+            S::EinsteinSum => AggOp::Einstein,
+            _ => return None,
+        })
+    }
+
+    /// The rounding one fold adds (units of 1).
+    fn rounding(self, lsb: f64) -> f64 {
+        match self {
+            AggOp::Max | AggOp::Sum => 0.0,
+            AggOp::Probor => 0.5 * lsb,
+            AggOp::Einstein => lsb * (1.0 + 1e-6),
+        }
+    }
+}
+
 /// One Mamdani output's sampled centroid.
 pub(crate) struct SampledFixed {
     /// Per set: the term, and the (hedged) strengths it takes, as C text (max of them for
@@ -713,7 +780,9 @@ pub(crate) struct SampledFixed {
     /// The samples' normalised positions at scale 2^U.
     pub(crate) u: Vec<i64>,
     pub(crate) u_bits: u32,
-    pub(crate) product: bool,
+    pub(crate) imp: ImpOp,
+    /// The aggregation.
+    pub(crate) agg: AggOp,
 }
 
 /// How one output is computed.
@@ -872,17 +941,15 @@ fn out_plan(
     let Defuzzifier::Centroid(res) = ops.defuzzifier else {
         return refuse("only the centroid and the Sugeno defuzzifiers have a fixed-point form yet");
     };
-    let product = match ops.implication {
-        Implication::Min => false,
-        Implication::Product => true,
-        _ => return refuse("only min and product implication have a fixed-point form yet"),
+    let Some(imp) = ImpOp::of(ops.implication) else {
+        return refuse(
+            "only min, product, einstein_product and hamacher_product implication have a fixed-point form yet",
+        );
     };
-    let (max, probor) = match ops.aggregation {
-        Aggregation::Max => (true, false),
-        Aggregation::Sum => (false, false),
-        Aggregation::ProbSum => (false, true),
-        _ => return refuse("only max, sum and probor aggregation have a fixed-point form yet"),
+    let Some(agg) = AggOp::of(ops.aggregation) else {
+        return refuse("only max, sum, probor and einstein_sum aggregation have a fixed-point form yet");
     };
+    let (max, bounded) = (agg == AggOp::Max, matches!(agg, AggOp::Probor | AggOp::Einstein));
     let u = out.var.universe;
     let (n, grid) = match res {
         Some(s) => (s.n, s.grid.kernel()),
@@ -927,8 +994,8 @@ fn out_plan(
         })
         .collect();
     let nsets = if max { 1.0 } else { sets.len() as f64 };
-    // probor stays in [0, 1].
-    let agg_max = if probor { 1.0 } else { nsets } * (1.0 + 4.0 * lsb);
+    // probor and einstein_sum stay in [0, 1].
+    let agg_max = if bounded { 1.0 } else { nsets } * (1.0 + 4.0 * lsb);
     // U: as many bits as keep N · agg_max · 2^F · 2^U below 2^62.
     let u_bits = (61 - fx.f as i32 - (n as f64 * agg_max).log2().ceil() as i32).min(fx.b as i32 + 8);
     if u_bits < 8 {
@@ -945,14 +1012,16 @@ fn out_plan(
         .map(|(&x, &q)| (q as f64 * 2f64.powi(-(u_bits as i32)) - x).abs())
         .fold(0.0, f64::max)
         + 1e-15;
-    let e_v = e_s + 0.5 * lsb + if product { 0.5 * lsb } else { 0.0 };
-    // max keeps the error; sum adds it per set; probor too (1-Lipschitz in each argument on
-    // [0, 1]²), plus half a unit per rounded product.
-    let e_agg = nsets * e_v + if probor { 0.5 * lsb * nsets } else { 0.0 };
+    // The table's half unit, and the implication's rounding (each 1-Lipschitz in both
+    // arguments on [0, 1]², see "Strengths").
+    let e_v = e_s + 0.5 * lsb + imp.rounding(lsb);
+    // max keeps the error; sum adds it per set; probor and einstein_sum too (1-Lipschitz in
+    // each argument on [0, 1]²), plus their rounding per set.
+    let e_agg = nsets * e_v + nsets * agg.rounding(lsb);
     let mut e_a = 2.0 * e_agg;
     let mut e_m = 2.0 * e_agg + 2.0 * agg_max * u_err;
     if res.is_none() {
-        let (d_a, d_m) = discretisation(sys, o, out, &sets, max, probor, n)?;
+        let (d_a, d_m) = discretisation(out, &sets, imp, agg, n)?;
         e_a += d_a;
         e_m += d_m;
     }
@@ -968,7 +1037,8 @@ fn out_plan(
             mu,
             u: ui,
             u_bits,
-            product,
+            imp,
+            agg,
         }),
         stated,
     ))
@@ -978,25 +1048,26 @@ fn out_plan(
 /// (see the module doc): the smaller of the kink count's bound (piecewise-linear terms,
 /// `max` or `sum`) and the total variation's (any term [`term_variation`] bounds).
 fn discretisation(
-    sys: &System,
-    o: usize,
     out: &Output,
     sets: &[(usize, Vec<String>)],
-    max: bool,
-    probor: bool,
+    imp: ImpOp,
+    agg: AggOp,
     n: u32,
 ) -> Result<(f64, f64), Refusal> {
     let name = &out.var.name;
     let u = out.var.universe;
     let h = 2.0 / f64::from(n);
-    let product = matches!(sys.output_ops(o).implication, Implication::Product);
     let mut vars = Vec::with_capacity(sets.len());
     for &(t, _) in sets {
-        let v = term_variation(&out.var.terms[t].shape, u)
+        let shape = &out.var.terms[t].shape;
+        let v = term_variation(shape, u)
             .map_err(|why| format!("output `{name}`: the exact centroid needs terms whose slope has a bounded variation ({why}); `centroid(N)` samples any"))?;
-        vars.push(implied_variation(v, product));
+        if v.mono.is_infinite() && matches!(imp, ImpOp::Einstein | ImpOp::Hamacher) {
+            return Err(format!("output `{name}`: the exact centroid with `implication = {}` needs the number of monotone pieces of each term, which fixed point does not know for `{}`; `centroid(N)` samples it", if imp == ImpOp::Einstein { "einstein_product" } else { "hamacher_product" }, shape.keyword()));
+        }
+        vars.push(implied_variation(v, imp));
     }
-    let f = aggregate_variation(&vars, max, probor);
+    let f = aggregate_variation(&vars, agg);
     // A jump J inside a cell moves the midpoint rule by at most J h/2 (J h/2 (1 + h) for
     // the moment); the rest is the continuous part's `h²/8` times its slope's variation
     // (`(u f)' = f + u f'` varies by at most `tv + 4 l + jump`).
@@ -1004,7 +1075,8 @@ fn discretisation(
         h * h / 8.0 * f.tv + f.jump * h / 2.0,
         h * h / 8.0 * (f.tv + 4.0 * f.l + f.jump) + f.jump * h / 2.0 * (1.0 + h),
     );
-    let by_kinks = (!probor).then(|| kink_bound(out, sets, max, h)).flatten();
+    let pwl = matches!(imp, ImpOp::Min | ImpOp::Product) && matches!(agg, AggOp::Max | AggOp::Sum);
+    let by_kinks = pwl.then(|| kink_bound(out, sets, agg == AggOp::Max, h)).flatten();
     Ok(match by_kinks {
         Some((a, m)) => (a.min(by_variation.0), m.min(by_variation.1)),
         None => by_variation,
@@ -1037,13 +1109,16 @@ struct Variation {
     l: f64,
     jump: f64,
     n: f64,
+    /// The number of pieces on which `f` is monotone (infinite: not known).
+    mono: f64,
 }
 
 /// [`Variation`] of an output term over its universe: a piecewise-linear term's slope
 /// changes, largest slope and vertical edges; a smooth term's `∫|μ''| <= 2 C` (`C` its
 /// [`curvature`] in normalised units) plus a jump of at most `2 l` at its [`kink`], and
 /// `l = √(2C)` (a slope `s` with `|μ''| <= C` keeps `|μ'| >= s - C |x - x0|` on one side,
-/// where `μ` would move by `s²/(2C)`, which the range `[0, 1]` caps at 1).
+/// where `μ` would move by `s²/(2C)`, which the range `[0, 1]` caps at 1), and its
+/// [`monotone_pieces`].
 fn term_variation(shape: &Shape, u: Universe) -> Result<Variation, String> {
     match breakpoints(shape, u.lo, u.hi) {
         Ok(pts) => Ok(pwl_variation(&pts, u)),
@@ -1067,6 +1142,7 @@ fn term_variation(shape: &Shape, u: Universe) -> Result<Variation, String> {
                 l,
                 jump: 0.0,
                 n: 0.0,
+                mono: monotone_pieces(shape),
             })
         }
     }
@@ -1087,11 +1163,33 @@ fn pwl_variation(pts: &[(f64, f64)], u: Universe) -> Variation {
         }
     }
     slopes.push(0.0);
+    // Direction changes of the values (vertical edges included), flat parts skipped.
+    let steps: Vec<f64> = pts.windows(2).map(|w| w[1].1 - w[0].1).filter(|d| *d != 0.0).collect();
+    let turns = steps.windows(2).filter(|w| (w[0] > 0.0) != (w[1] > 0.0)).count();
     Variation {
         tv: slopes.windows(2).map(|w| (w[1] - w[0]).abs()).sum(),
         l: slopes.iter().fold(0.0, |a: f64, s| a.max(s.abs())),
         jump,
         n,
+        mono: (turns + 1) as f64,
+    }
+}
+
+/// On how many pieces a smooth shape is monotone over the line: one for the sigmoids, the
+/// s and z shapes and concave; two for the bumps (gaussian, bell, cosine, pi_shape, spike,
+/// gauss2: a nondecreasing flank times a nonincreasing one, both log-concave, and psigmoid:
+/// two sigmoids, log-concave, so unimodal); not known for dsigmoid.
+fn monotone_pieces(shape: &Shape) -> f64 {
+    match shape {
+        Shape::Sigmoid { .. } | Shape::SShape { .. } | Shape::ZShape { .. } | Shape::Concave { .. } => 1.0,
+        Shape::Gaussian { .. }
+        | Shape::Bell { .. }
+        | Shape::Cosine { .. }
+        | Shape::PiShape { .. }
+        | Shape::Spike { .. }
+        | Shape::Gauss2 { .. }
+        | Shape::ProdSigmoid { .. } => 2.0,
+        _ => f64::INFINITY,
     }
 }
 
@@ -1099,15 +1197,21 @@ fn pwl_variation(pts: &[(f64, f64)], u: Universe) -> Variation {
 /// `w <= 1`; `min(w, μ)` keeps `l` and the jumps, and its slope jumps by `|μ'|` where `μ`
 /// crosses `w`: between consecutive crossings with no jump of `μ` between them `μ'`
 /// changes sign, so `|μ'(z_i)| + |μ'(z_i+1)|` is at most the variation of `μ'` there, and
-/// `Σ |μ'(z_i)| <= (tv + 2 l + 2 n l) / 2`.
-fn implied_variation(v: Variation, product: bool) -> Variation {
-    if product {
-        v
-    } else {
-        Variation {
+/// `Σ |μ'(z_i)| <= (tv + 2 l + 2 n l) / 2`. The Einstein and Hamacher products `T(w, μ)`:
+/// `(T(w, μ))' = T_μ μ'` with `T_μ` in `[0, 1]` and monotone in `μ` (`w (2 - w) / D²`,
+/// `D = 1 + (1 - w)(1 - μ)`; `w² / (w + μ (1 - w))²`), so `T_μ(w, μ(x))` varies by at most
+/// 1 on each monotone piece of `μ`: `tv + l mono`.
+fn implied_variation(v: Variation, imp: ImpOp) -> Variation {
+    match imp {
+        ImpOp::Product => v,
+        ImpOp::Min => Variation {
             tv: 1.5 * v.tv + v.l * (1.0 + v.n),
             ..v
-        }
+        },
+        ImpOp::Einstein | ImpOp::Hamacher => Variation {
+            tv: v.tv + v.l * v.mono,
+            ..v
+        },
     }
 }
 
@@ -1117,11 +1221,13 @@ fn implied_variation(v: Variation, product: bool) -> Variation {
 /// downward ones the sets' and at most `2 l` at each jump; as they differ by
 /// `f'(1) - f'(-1) <= 2 l`, `tv <= 2 Σ tv + 2 l + 4 n l`. `probor` (`a + b - ab`, folded as
 /// the C does): `a'(1 - b) + b'(1 - a)` varies by at most `tv_a + tv_b + l_a TV(b) + l_b
-/// TV(a)`, with `TV(b) <= 2 l_b + jump_b`. Jumps add (every aggregation here is 1-Lipschitz
-/// in each set, or their sum).
-fn aggregate_variation(sets: &[Variation], max: bool, probor: bool) -> Variation {
+/// TV(a)`, with `TV(b) <= 2 l_b + jump_b`; `einstein_sum`: `S_a a' + S_b b'` with `S_a`,
+/// `S_b` in `[0, 1]` and Lipschitz in `(a, b)` ([`EINSTEIN_SA_A`], 4), so
+/// `tv_a + tv_b + l_a (0.77 TV(a) + 4 TV(b)) + l_b (0.77 TV(b) + 4 TV(a))`. Jumps add
+/// (every aggregation here is 1-Lipschitz in each set, or their sum).
+fn aggregate_variation(sets: &[Variation], agg: AggOp) -> Variation {
     let total = |f: fn(&Variation) -> f64| sets.iter().map(f).sum::<f64>();
-    if max {
+    if agg == AggOp::Max {
         let l = sets.iter().fold(0.0, |a: f64, v| a.max(v.l));
         let n = total(|v| v.n);
         return Variation {
@@ -1129,6 +1235,7 @@ fn aggregate_variation(sets: &[Variation], max: bool, probor: bool) -> Variation
             l,
             jump: total(|v| v.jump),
             n,
+            mono: f64::INFINITY,
         };
     }
     let zero = Variation {
@@ -1136,20 +1243,31 @@ fn aggregate_variation(sets: &[Variation], max: bool, probor: bool) -> Variation
         l: 0.0,
         jump: 0.0,
         n: 0.0,
+        mono: f64::INFINITY,
     };
+    // The variation of the function itself.
+    let var = |v: &Variation| 2.0 * v.l + v.jump;
     sets.iter().fold(zero, |a, b| Variation {
         tv: a.tv
             + b.tv
-            + if probor {
-                a.l * (2.0 * b.l + b.jump) + b.l * (2.0 * a.l + a.jump)
-            } else {
-                0.0
+            + match agg {
+                AggOp::Probor => a.l * var(b) + b.l * var(&a),
+                AggOp::Einstein => {
+                    a.l * (EINSTEIN_SA_A * var(&a) + 4.0 * var(b)) + b.l * (EINSTEIN_SA_A * var(b) + 4.0 * var(&a))
+                }
+                AggOp::Max | AggOp::Sum => 0.0,
             },
         l: a.l + b.l,
         jump: a.jump + b.jump,
         n: a.n + b.n,
+        mono: f64::INFINITY,
     })
 }
+
+/// `max |∂S_a/∂a|` of the Einstein sum `S = (a + b) / (1 + ab)` on `[0, 1]²`:
+/// `S_a = (1 - b²) / (1 + ab)²`, `∂S_a/∂a = -2b (1 - b²) / (1 + ab)³`, at most
+/// `2 max b (1 - b²) = 4 / (3√3)`; `|∂S_a/∂b| = 2 (a + b) / (1 + ab)³ <= 4`.
+const EINSTEIN_SA_A: f64 = 0.769_800_358_919_501_4;
 
 /// The stated bounds of a general system's outputs.
 pub(crate) fn bounds(sys: &System, number: Number) -> Result<Vec<Stated>, Refusal> {
@@ -1324,17 +1442,18 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                 }
                 let _ = writeln!(body, "        for (k = 0; k < {n}; k++) {{\n            {uty} v = 0;");
                 for (j, (t, _)) in sf.sets.iter().enumerate() {
-                    let set = if sf.product {
-                        format!("fz_mul(l{j}, ({uty})OUT_{o}_MU_{t}[k])")
-                    } else {
-                        format!("fz_min(l{j}, ({uty})OUT_{o}_MU_{t}[k])")
+                    let f = match sf.imp {
+                        ImpOp::Min => "fz_min",
+                        ImpOp::Product => "fz_mul",
+                        ImpOp::Einstein => "fz_eprod",
+                        ImpOp::Hamacher => "fz_hprod",
                     };
-                    let agg = if matches!(sys.output_ops(o).aggregation, Aggregation::Max) {
-                        format!("v = fz_max(v, {set});")
-                    } else if matches!(sys.output_ops(o).aggregation, Aggregation::ProbSum) {
-                        format!("v = fz_probor(v, {set});")
-                    } else {
-                        format!("v += {set};")
+                    let set = format!("{f}(l{j}, ({uty})OUT_{o}_MU_{t}[k])");
+                    let agg = match sf.agg {
+                        AggOp::Max => format!("v = fz_max(v, {set});"),
+                        AggOp::Probor => format!("v = fz_probor(v, {set});"),
+                        AggOp::Einstein => format!("v = fz_esum(v, {set});"),
+                        AggOp::Sum => format!("v += {set};"),
                     };
                     let _ = writeln!(body, "            {agg}");
                 }
@@ -1688,7 +1807,7 @@ mod tests {
     #[test]
     fn the_midpoint_rule_errs_within_the_discretisation_bound() {
         use fuzzy_kernel::{SNormOp as _, TNormOp as _};
-        let terms = "g = gaussian(0.2, 0.05)\n s = sigmoid(30, 0.6)\n d = dsigmoid(20, 0.3, 25, 0.5)\n k = spike(0.7, 0.2)\n p = points(0.1, 0, 0.4, 1, 0.4, 0.6, 0.9, 0)\n r = rectangle(0.55, 0.8)\n t = triangle(0.3, 0.5, 0.9)\n b = bell(0.1, 2, 0.45)";
+        let terms = "g = gaussian(0.2, 0.05)\n s = sigmoid(30, 0.6)\n k = spike(0.7, 0.2)\n p = points(0.1, 0, 0.4, 1, 0.4, 0.6, 0.9, 0)\n r = rectangle(0.55, 0.8)\n t = triangle(0.3, 0.5, 0.9)\n b = bell(0.1, 2, 0.45)\n d = dsigmoid(20, 0.3, 25, 0.5)";
         let mut seed = 0x2545_f491_4f6c_dd1du64;
         let mut next = move || {
             seed ^= seed << 13;
@@ -1702,6 +1821,9 @@ mod tests {
             ("product", "sum"),
             ("min", "probor"),
             ("product", "max"),
+            ("hamacher_product", "einstein_sum"),
+            ("einstein_product", "probor"),
+            ("hamacher_product", "max"),
         ] {
             let sys = system(&format!(
                 "system s {{ input a in [0, 1] = triangles(lo, hi)\n output y in [0, 1] default 0 {{ {terms} }}\n implication = {imp}\n aggregation = {agg}\n if a is lo then y is g\n if a is hi then y is s }}"
@@ -1709,11 +1831,15 @@ mod tests {
             let (out, n) = (&sys.outputs[0], EXACT_SAMPLES);
             let u = out.var.universe;
             let mf: Vec<fuzzy_kernel::Mf<'_, f64>> = out.var.terms.iter().map(|t| t.shape.to_mf()).collect();
-            let (max, probor) = (agg == "max", agg == "probor");
+            let (ops, aggs) = (
+                ImpOp::of(sys.ops.implication).unwrap(),
+                AggOp::of(sys.ops.aggregation).unwrap(),
+            );
             let (ti, tn) = (sys.tnorm_op(sys.ops.implication), sys.snorm_op(sys.ops.aggregation));
             let (Some(ti), Some(tn)) = (ti.named_t(), tn.named_s()) else {
                 panic!("named norms")
             };
+            let mut checked = 0;
             for trial in 0..40 {
                 // A random subset of the terms (two at least), each at a random level.
                 let picked: Vec<usize> = (0..mf.len()).filter(|&t| t < 2 + trial % 3 || next() < 0.5).collect();
@@ -1725,7 +1851,12 @@ mod tests {
                     })
                     .collect();
                 let names: Vec<(usize, Vec<String>)> = picked.iter().map(|&t| (t, vec![])).collect();
-                let (d_a, d_m) = discretisation(&sys, 0, out, &names, max, probor, n).unwrap();
+                let (d_a, d_m) = match discretisation(out, &names, ops, aggs, n) {
+                    Ok(d) => d,
+                    // dsigmoid's monotone pieces are not known: refused for these two.
+                    Err(why) if why.contains("does not know for `dsigmoid`") => continue,
+                    Err(why) => panic!("{why}"),
+                };
                 let at = |y: f64| fuzzy_kernel::aggregate_at(&mf, &sets, ti, tn, y);
                 let (mut a_n, mut m_n) = (0.0, 0.0);
                 for k in 0..n {
@@ -1763,7 +1894,9 @@ mod tests {
                     "{imp}/{agg} trial {trial}: moment error {em:e} > bound {d_m:e}"
                 );
                 worst = worst.max(ea / d_a).max(em / d_m);
+                checked += 1;
             }
+            assert!(checked >= 10, "{imp}/{agg}: {checked} trials checked");
         }
         // The bound is not vacuous: some error reaches a visible part of it.
         eprintln!("largest error/bound {worst:e}");
@@ -1851,13 +1984,13 @@ mod tests {
             ),
             (
                 "a is lo",
-                "centroid\n implication = hamacher_product",
-                "output `y`: only min and product implication have a fixed-point form yet",
+                "centroid\n implication = bounded_difference",
+                "output `y`: only min, product, einstein_product and hamacher_product implication have a fixed-point form yet",
             ),
             (
                 "a is lo",
-                "centroid\n aggregation = einstein_sum",
-                "output `y`: only max, sum and probor aggregation have a fixed-point form yet",
+                "centroid\n aggregation = hamacher_sum",
+                "output `y`: only max, sum, probor and einstein_sum aggregation have a fixed-point form yet",
             ),
         ] {
             let e = emit_system(&system(&src(cond, defuzz)), Number::Q15)
