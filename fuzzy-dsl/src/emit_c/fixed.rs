@@ -888,7 +888,8 @@ fn grid_stated(o: &Option<OutFixed>) -> Stated {
 /// normalised area, `(2/N) Σ_k agg(y_k)` over the interpreter's `N` samples for
 /// `centroid(N)`, else `∫ agg(y) dy / hw` over the universe (piecewise-linear terms and
 /// norms: the kernel's segments of the aggregate; else its adaptive quadrature, to within
-/// `1e-10`); 0 where an input is NaN.
+/// `1e-10`); for the exact bisector, the aggregate's smallest value within
+/// `BISECTOR_WINDOW` (normalised) of the interpreter's bisector; 0 where an input is NaN.
 pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     let ops = sys.output_ops(o);
     let mut eval = crate::interpret::Evaluator::new(sys);
@@ -931,6 +932,18 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
         return 0.0;
     };
+    let bisector = matches!(ops.defuzzifier, crate::model::Defuzzifier::Bisector(None));
+    // The exact bisector's window (physical units), from the interpreter's value.
+    let window = if bisector {
+        let b = match crate::interpret::Evaluator::new(sys).evaluate(x) {
+            Ok(v) => v[o],
+            Err(_) => return 0.0,
+        };
+        let half = super::fixed_general::BISECTOR_WINDOW * 0.5 * u.width();
+        Some(((b - half).max(u.lo), (b + half).min(u.hi)))
+    } else {
+        None
+    };
     let cap = 64 * (out.var.terms.len() + sets.len() + 4) * (sets.len() + 4);
     let (mut points, mut lines, mut splits) = (vec![0.0; cap], vec![(0.0, 0.0); cap], vec![0.0; cap]);
     let mut scratch = fuzzy_kernel::defuzzify::PwlScratch {
@@ -938,11 +951,47 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
         lines: &mut lines,
         splits: &mut splits,
     };
+    if let Some((a, b)) = window {
+        return window_min(&mf, sets, imp, agg, u, a, b, &mut scratch);
+    }
     let mut area = 0.0;
     fuzzy_kernel::defuzzify::segments(&mf, sets, imp, agg, u.lo, u.hi, &mut scratch, |g| {
         area += 0.5 * (g.x1 - g.x0) * (g.f0 + g.f1);
     });
     area / (0.5 * u.width())
+}
+
+/// The smallest value of a piecewise-linear aggregate on `[a, b]`: 0 where its nonzero
+/// segments leave a gap there, else the least of their values at the ends of their overlaps
+/// with `[a, b]` (a line's minimum on an interval is at an end).
+#[allow(clippy::too_many_arguments)]
+fn window_min(
+    mf: &[fuzzy_kernel::Mf<'_, f64>],
+    sets: &[fuzzy_kernel::ImpliedSet<f64>],
+    imp: fuzzy_kernel::TNorm,
+    agg: fuzzy_kernel::SNorm,
+    u: Universe,
+    a: f64,
+    b: f64,
+    scratch: &mut fuzzy_kernel::defuzzify::PwlScratch<'_, f64>,
+) -> f64 {
+    let (mut least, mut reached) = (f64::INFINITY, a);
+    let mut gap = false;
+    fuzzy_kernel::defuzzify::segments(mf, sets, imp, agg, u.lo, u.hi, scratch, |g| {
+        let (x0, x1) = (g.x0.max(a), g.x1.min(b));
+        if x1 < x0 || g.x1 <= g.x0 {
+            return;
+        }
+        let at = |x: f64| g.f0 + (g.f1 - g.f0) * (x - g.x0) / (g.x1 - g.x0);
+        gap |= x0 > reached + 1e-12 * u.width();
+        reached = reached.max(x1);
+        least = least.min(at(x0)).min(at(x1));
+    });
+    if gap || reached < b - 1e-12 * u.width() || !least.is_finite() {
+        0.0
+    } else {
+        least
+    }
 }
 
 /// The scaling and the bounds, for the header comment.

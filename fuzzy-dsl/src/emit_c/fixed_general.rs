@@ -126,6 +126,17 @@
 //! that small (nothing, or almost nothing, fires). The header states `E_A` and `E_M`;
 //! [`super::fixed::mass_at`] gives `A` at a point.
 //!
+//! The exact bisector (piecewise-linear aggregates: min or product implication, max, sum or
+//! bounded_sum aggregation, piecewise-linear terms, vertical edges included) runs over the
+//! same 1024 midpoints twice: the area, then the cell where twice the running area passes
+//! it, the position in it linear (one rounded division). With `F` the exact running area
+//! and `E_F = E_A + h (l h + J)` a bound on the C's (the cells' errors add up to at most
+//! `E_A`; inside the last cell the C's running area is linear, off by at most `h` times the
+//! aggregate's oscillation there), `|F(b̃) - F(b)| <= E_F + E_A/2 <= 1.5 E_F`; where the
+//! aggregate is at least `m` within `BISECTOR_WINDOW` of `b`, and `1.5 E_F / m` is inside
+//! that window, `|b̃ - b| <= 1.5 E_F / m`. So the per-point bound reads `m`
+//! ([`super::fixed::mass_at`]): `e_num = 1.5 E_F`, `e_den = 1.5 E_F / BISECTOR_WINDOW`.
+//!
 //! # Sugeno outputs
 //!
 //! The term values are those of the grid path (`fixed::sugeno_fixed`, the same tables and
@@ -157,9 +168,9 @@
 //! 0 and 1 to 1 exactly, `not` swapping the two. Else it is refused, with that reason.
 //!
 //! Refused by name: rule blocks, rules reading outputs, Tsukamoto outputs, defuzzifiers
-//! other than the centroid and the Sugeno ones, implications other than min, product,
-//! einstein_product and hamacher_product, aggregations other than max, sum, probor and
-//! einstein_sum, with the exact centroid output terms whose slope has no bounded
+//! other than the centroid, the exact bisector and the Sugeno ones, implications other than
+//! min, product, einstein_product and hamacher_product, aggregations other than max, sum,
+//! probor, einstein_sum and bounded_sum, with the exact centroid output terms whose slope has no bounded
 //! variation (`semi_ellipse`, `arc`, `bell` with `b < 1`, `binary`, singletons, function
 //! terms) and `dsigmoid` under an Einstein or Hamacher implication (its monotone pieces
 //! are not known), and what the grid path refuses. The discontinuous constructs are refused with that reason
@@ -175,8 +186,12 @@ use super::{Number, OutPlan};
 use crate::model::*;
 use std::fmt::Write as _;
 
-/// Midpoint samples of an exact centroid.
+/// Midpoint samples of an exact centroid or bisector.
 const EXACT_SAMPLES: u32 = 1024;
+
+/// The half-width, in normalised units, of the window around the exact bisector whose
+/// smallest aggregate value its per-point bound reads ([`super::fixed::mass_at`]).
+pub(crate) const BISECTOR_WINDOW: f64 = 1.0 / 32.0;
 
 /// One input term's integer segments (see the module doc).
 pub(crate) struct TermFixed {
@@ -746,6 +761,8 @@ pub(crate) enum AggOp {
     Sum,
     Probor,
     Einstein,
+    /// `bounded_sum`: `min(1, a + b)`, exact in integers.
+    Bounded,
 }
 
 impl AggOp {
@@ -756,6 +773,7 @@ impl AggOp {
             S::Sum => AggOp::Sum,
             S::ProbSum => AggOp::Probor,
             S::EinsteinSum => AggOp::Einstein,
+            S::BoundedSum => AggOp::Bounded,
             _ => return None,
         })
     }
@@ -763,7 +781,7 @@ impl AggOp {
     /// The rounding one fold adds (units of 1).
     fn rounding(self, lsb: f64) -> f64 {
         match self {
-            AggOp::Max | AggOp::Sum => 0.0,
+            AggOp::Max | AggOp::Sum | AggOp::Bounded => 0.0,
             AggOp::Probor => 0.5 * lsb,
             AggOp::Einstein => lsb * (1.0 + 1e-6),
         }
@@ -783,6 +801,8 @@ pub(crate) struct SampledFixed {
     pub(crate) imp: ImpOp,
     /// The aggregation.
     pub(crate) agg: AggOp,
+    /// The exact bisector instead of the centroid.
+    pub(crate) bisector: bool,
 }
 
 /// How one output is computed.
@@ -938,8 +958,14 @@ fn out_plan(
     if proportional {
         return refuse("`activation = proportional` divides each strength by the sum over every rule, which fixed point writes only for a Sugeno output (as a weighted average)");
     }
-    let Defuzzifier::Centroid(res) = ops.defuzzifier else {
-        return refuse("only the centroid and the Sugeno defuzzifiers have a fixed-point form yet");
+    let (res, bisector) = match ops.defuzzifier {
+        Defuzzifier::Centroid(res) => (res, false),
+        Defuzzifier::Bisector(None) => (None, true),
+        _ => {
+            return refuse(
+                "only the centroid, the exact bisector and the Sugeno defuzzifiers have a fixed-point form yet",
+            )
+        }
     };
     let Some(imp) = ImpOp::of(ops.implication) else {
         return refuse(
@@ -949,7 +975,24 @@ fn out_plan(
     let Some(agg) = AggOp::of(ops.aggregation) else {
         return refuse("only max, sum, probor and einstein_sum aggregation have a fixed-point form yet");
     };
-    let (max, bounded) = (agg == AggOp::Max, matches!(agg, AggOp::Probor | AggOp::Einstein));
+    let (max, bounded) = (
+        agg == AggOp::Max,
+        matches!(agg, AggOp::Probor | AggOp::Einstein | AggOp::Bounded),
+    );
+    if bisector {
+        if out.ops.lock_previous {
+            return refuse("the bisector's bound reads the aggregate near the bisector, not its area, so `lock_previous` (which keeps the value where the area is 0) has no fixed-point form with it yet");
+        }
+        let pwl = matches!(imp, ImpOp::Min | ImpOp::Product)
+            && matches!(agg, AggOp::Max | AggOp::Sum | AggOp::Bounded)
+            && out.var.terms.iter().all(|t| {
+                matches!(t.shape, Shape::Points { .. } | Shape::Rectangle { .. })
+                    || breakpoints(&t.shape, out.var.universe.lo, out.var.universe.hi).is_ok()
+            });
+        if !pwl {
+            return refuse("the exact bisector in fixed point needs a piecewise-linear aggregate (piecewise-linear terms, min or product implication, max, sum or bounded_sum aggregation): its bound reads the aggregate's smallest value near the bisector");
+        }
+    }
     let u = out.var.universe;
     let (n, grid) = match res {
         Some(s) => (s.n, s.grid.kernel()),
@@ -1020,16 +1063,31 @@ fn out_plan(
     let e_agg = nsets * e_v + nsets * agg.rounding(lsb);
     let mut e_a = 2.0 * e_agg;
     let mut e_m = 2.0 * e_agg + 2.0 * agg_max * u_err;
+    let mut e_f = 0.0;
     if res.is_none() {
-        let (d_a, d_m) = discretisation(out, &sets, imp, agg, n)?;
+        let (d_a, d_m, f) = discretisation(out, &sets, imp, agg, n)?;
         e_a += d_a;
         e_m += d_m;
+        // The running area inside a cell: linear in the C, off by at most h (l h + jump).
+        let h = 2.0 / f64::from(n);
+        e_f = e_a + h * (f.l * h + f.jump);
     }
-    let stated = Stated::PerPoint(PerPoint {
-        e_const: 2f64.powi(-(fx.b as i32)) + 1e-12,
-        e_num: e_m + e_a,
-        e_den: e_a,
-        hw: 0.5 * u.width(),
+    let stated = Stated::PerPoint(if bisector {
+        // |F(b̃) - F(b)| <= E_F + E_A/2 <= 1.5 E_F; where the aggregate is at least m within
+        // BISECTOR_WINDOW of b (and 1.5 E_F / m below that window), |b̃ - b| <= 1.5 E_F / m.
+        PerPoint {
+            e_const: 2f64.powi(-(fx.b as i32)) + 1e-12,
+            e_num: 1.5 * e_f,
+            e_den: 1.5 * e_f / BISECTOR_WINDOW,
+            hw: 0.5 * u.width(),
+        }
+    } else {
+        PerPoint {
+            e_const: 2f64.powi(-(fx.b as i32)) + 1e-12,
+            e_num: e_m + e_a,
+            e_den: e_a,
+            hw: 0.5 * u.width(),
+        }
     });
     Ok((
         GenOut::Sampled(SampledFixed {
@@ -1039,6 +1097,7 @@ fn out_plan(
             u_bits,
             imp,
             agg,
+            bisector,
         }),
         stated,
     ))
@@ -1053,7 +1112,7 @@ fn discretisation(
     imp: ImpOp,
     agg: AggOp,
     n: u32,
-) -> Result<(f64, f64), Refusal> {
+) -> Result<(f64, f64, Variation), Refusal> {
     let name = &out.var.name;
     let u = out.var.universe;
     let h = 2.0 / f64::from(n);
@@ -1078,8 +1137,8 @@ fn discretisation(
     let pwl = matches!(imp, ImpOp::Min | ImpOp::Product) && matches!(agg, AggOp::Max | AggOp::Sum);
     let by_kinks = pwl.then(|| kink_bound(out, sets, agg == AggOp::Max, h)).flatten();
     Ok(match by_kinks {
-        Some((a, m)) => (a.min(by_variation.0), m.min(by_variation.1)),
-        None => by_variation,
+        Some((a, m)) => (a.min(by_variation.0), m.min(by_variation.1), f),
+        None => (by_variation.0, by_variation.1, f),
     })
 }
 
@@ -1224,7 +1283,8 @@ fn implied_variation(v: Variation, imp: ImpOp) -> Variation {
 /// TV(a)`, with `TV(b) <= 2 l_b + jump_b`; `einstein_sum`: `S_a a' + S_b b'` with `S_a`,
 /// `S_b` in `[0, 1]` and Lipschitz in `(a, b)` ([`EINSTEIN_SA_A`], 4), so
 /// `tv_a + tv_b + l_a (0.77 TV(a) + 4 TV(b)) + l_b (0.77 TV(b) + 4 TV(a))`. Jumps add
-/// (every aggregation here is 1-Lipschitz in each set, or their sum).
+/// (every aggregation here is 1-Lipschitz in each set, or their sum). `bounded_sum` folds to
+/// `min(1, Σ)`: the sum's, clipped at 1 as [`implied_variation`] clips at a level.
 fn aggregate_variation(sets: &[Variation], agg: AggOp) -> Variation {
     let total = |f: fn(&Variation) -> f64| sets.iter().map(f).sum::<f64>();
     if agg == AggOp::Max {
@@ -1247,7 +1307,7 @@ fn aggregate_variation(sets: &[Variation], agg: AggOp) -> Variation {
     };
     // The variation of the function itself.
     let var = |v: &Variation| 2.0 * v.l + v.jump;
-    sets.iter().fold(zero, |a, b| Variation {
+    let sum = sets.iter().fold(zero, |a, b| Variation {
         tv: a.tv
             + b.tv
             + match agg {
@@ -1255,13 +1315,19 @@ fn aggregate_variation(sets: &[Variation], agg: AggOp) -> Variation {
                 AggOp::Einstein => {
                     a.l * (EINSTEIN_SA_A * var(&a) + 4.0 * var(b)) + b.l * (EINSTEIN_SA_A * var(b) + 4.0 * var(&a))
                 }
-                AggOp::Max | AggOp::Sum => 0.0,
+                AggOp::Max | AggOp::Sum | AggOp::Bounded => 0.0,
             },
         l: a.l + b.l,
         jump: a.jump + b.jump,
         n: a.n + b.n,
         mono: f64::INFINITY,
-    })
+    });
+    // bounded_sum folds to min(1, Σ): the sum clipped at 1, as `min` implication clips.
+    if agg == AggOp::Bounded {
+        implied_variation(sum, ImpOp::Min)
+    } else {
+        sum
+    }
 }
 
 /// `max |∂S_a/∂a|` of the Einstein sum `S = (a + b) / (1 + ab)` on `[0, 1]²`:
@@ -1417,12 +1483,14 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
             }
             GenOut::Sampled(sf) => {
                 let n = sf.u.len();
-                let _ = writeln!(
-                    tables,
-                    "/* `{oname}`: the samples' normalised positions (scale 2^{}). */\nstatic const int64_t OUT_{o}_U[{n}] = {{{}}};",
-                    sf.u_bits,
-                    sf.u.iter().map(|&x| il(x)).collect::<Vec<_>>().join(", ")
-                );
+                if !sf.bisector {
+                    let _ = writeln!(
+                        tables,
+                        "/* `{oname}`: the samples' normalised positions (scale 2^{}). */\nstatic const int64_t OUT_{o}_U[{n}] = {{{}}};",
+                        sf.u_bits,
+                        sf.u.iter().map(|&x| il(x)).collect::<Vec<_>>().join(", ")
+                    );
+                }
                 for (t, mu) in &sf.mu {
                     let _ = writeln!(
                         tables,
@@ -1440,7 +1508,7 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                         .unwrap_or_else(|| "0u".into());
                     let _ = writeln!(body, "        const {uty} l{j} = {lv};");
                 }
-                let _ = writeln!(body, "        for (k = 0; k < {n}; k++) {{\n            {uty} v = 0;");
+                let mut sample = format!("            {uty} v = 0;\n");
                 for (j, (t, _)) in sf.sets.iter().enumerate() {
                     let f = match sf.imp {
                         ImpOp::Min => "fz_min",
@@ -1454,19 +1522,35 @@ pub(crate) fn source(sys: &System, number: Number) -> Result<String, Refusal> {
                         AggOp::Probor => format!("v = fz_probor(v, {set});"),
                         AggOp::Einstein => format!("v = fz_esum(v, {set});"),
                         AggOp::Sum => format!("v += {set};"),
+                        AggOp::Bounded => format!("v = fz_bsum(v, {set});"),
                     };
-                    let _ = writeln!(body, "            {agg}");
+                    let _ = writeln!(sample, "            {agg}");
                 }
-                let _ = writeln!(
-                    body,
-                    "            area += (int64_t)v;\n            moment += (int64_t)v * OUT_{o}_U[k];\n        }}\n{}    }}",
-                    settle(
-                        out,
-                        "area",
-                        &format!("fz_quot(moment, area, {}, ({io}){qd})", fx.b as i32 - sf.u_bits as i32),
-                        &format!("({io}){qd}")
-                    )
-                );
+                if sf.bisector {
+                    // The cell where twice the running area passes the whole, and the
+                    // position in it: u = (2kv + area - 2 cum - N v) / (N v), N = 2^10.
+                    let _ = writeln!(
+                        body,
+                        "        int64_t cum = 0, num = 0, vk = 0;\n        (void)moment;\n        for (k = 0; k < {n}; k++) {{\n{sample}            area += (int64_t)v;\n        }}\n        for (k = 0; k < {n} && vk == 0; k++) {{\n{sample}            if (2 * (cum + (int64_t)v) > area) {{\n                vk = (int64_t)v;\n                num = 2 * (int64_t)k * vk + area - 2 * cum - {n}LL * vk;\n            }} else {{\n                cum += (int64_t)v;\n            }}\n        }}\n{}    }}",
+                        settle(
+                            out,
+                            "area",
+                            &format!("fz_quot(num, vk, {}, ({io}){qd})", fx.b as i32 - 10),
+                            &format!("({io}){qd}")
+                        )
+                    );
+                } else {
+                    let _ = writeln!(
+                        body,
+                        "        for (k = 0; k < {n}; k++) {{\n{sample}            area += (int64_t)v;\n            moment += (int64_t)v * OUT_{o}_U[k];\n        }}\n{}    }}",
+                        settle(
+                            out,
+                            "area",
+                            &format!("fz_quot(moment, area, {}, ({io}){qd})", fx.b as i32 - sf.u_bits as i32),
+                            &format!("({io}){qd}")
+                        )
+                    );
+                }
             }
             GenOut::Sugeno(of, rs) => {
                 let sg = of.sugeno.as_ref().expect("a Sugeno plan");
@@ -1852,7 +1936,7 @@ mod tests {
                     .collect();
                 let names: Vec<(usize, Vec<String>)> = picked.iter().map(|&t| (t, vec![])).collect();
                 let (d_a, d_m) = match discretisation(out, &names, ops, aggs, n) {
-                    Ok(d) => d,
+                    Ok((a, m, _)) => (a, m),
                     // dsigmoid's monotone pieces are not known: refused for these two.
                     Err(why) if why.contains("does not know for `dsigmoid`") => continue,
                     Err(why) => panic!("{why}"),
@@ -1954,7 +2038,11 @@ mod tests {
                 "centroid",
                 "`rectangle` is discontinuous (a rounding of one unit of the input can move the membership by a finite jump)",
             ),
-            ("a is lo", "bisector", "only the centroid and the Sugeno defuzzifiers"),
+            (
+                "a is lo",
+                "bisector(100)",
+                "only the centroid, the exact bisector and the Sugeno defuzzifiers",
+            ),
             ("a is lo", "mom", "output `y`: the defuzzifier `mom` is discontinuous"),
             ("a is lo", "lom(100)", "the defuzzifier `lom` is discontinuous"),
             (
