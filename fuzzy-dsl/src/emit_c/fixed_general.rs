@@ -1348,7 +1348,7 @@ pub(crate) fn header_doc(sys: &System, number: Number) -> String {
         h,
         " * General strategy (not a grid): the bound of a divided output holds per point,\n *   |error| <= hw * (E_CONST + E_NUM / (A - E_DEN))  where A > E_DEN,\n * A the exact normalised area of the aggregate (centroid: (2/N) * sum of the samples, or\n * the integral over the normalised universe [-1, 1]) or the exact sum of the weights\n * (weighted average); no bound where A <= E_DEN (almost nothing fires)."
     );
-    for (out, (_, s)) in sys.outputs.iter().zip(&p.outputs) {
+    for (o, (out, (_, s))) in sys.outputs.iter().zip(&p.outputs).enumerate() {
         let _ = match s {
             Stated::Global(Some(b)) => writeln!(h, " * {:<10} error <= {b:.3e} everywhere", out.var.name),
             Stated::Global(None) => writeln!(h, " * {:<10} no error bound", out.var.name),
@@ -1358,6 +1358,13 @@ pub(crate) fn header_doc(sys: &System, number: Number) -> String {
                 out.var.name, pp.e_const, pp.e_num, pp.e_den
             ),
         };
+        if matches!(sys.output_ops(o).defuzzifier, Defuzzifier::Bisector(None)) {
+            let _ = writeln!(
+                h,
+                " * {:<10} (the exact bisector: A is the aggregate's smallest value within {BISECTOR_WINDOW}\n *            of the exact bisector, both normalised)",
+                ""
+            );
+        }
         if out.ops.lock_previous {
             let _ = writeln!(
                 h,
@@ -1885,9 +1892,11 @@ mod tests {
     }
 
     /// The midpoint rule's errors against [`discretisation`]'s bound, in exact arithmetic:
-    /// for smooth, kinked, stepped and piecewise-linear terms under min and product
-    /// implication and max, sum and probor aggregation, at seeded strengths, the 1024
-    /// midpoints' area and moment against the kernel's quadrature (to 1e-10).
+    /// for smooth, kinked, stepped and piecewise-linear terms under min, product, Einstein
+    /// and Hamacher implication and max, sum, probor and einstein_sum aggregation, at
+    /// seeded strengths, the 1024 midpoints' area against the kernel's quadrature (to
+    /// 1e-10) and their moment against 65,536 midpoints' (whose own error, by the same
+    /// bound, is at most 1/64 of the one checked: `h` is 64 times smaller).
     #[test]
     fn the_midpoint_rule_errs_within_the_discretisation_bound() {
         use fuzzy_kernel::{SNormOp as _, TNormOp as _};
@@ -1959,7 +1968,7 @@ mod tests {
                 let area = fuzzy_kernel::defuzzify::smooth_area(&mf, &sets, ti, tn, u.lo, u.hi, &mut scratch) / hw;
                 let moment = {
                     // ∫ u f du by the same midpoints at 64 times the resolution (its own
-                    // bound, 1/4096 of the one checked, covers the rest).
+                    // bound, at most 1/64 of the one checked, covers the rest).
                     let fine = 64 * n;
                     (0..fine)
                         .map(|k| {
@@ -1974,7 +1983,7 @@ mod tests {
                     "{imp}/{agg} trial {trial}: area error {ea:e} > bound {d_a:e}"
                 );
                 assert!(
-                    em <= d_m + d_m / 4096.0,
+                    em <= d_m + d_m / 64.0,
                     "{imp}/{agg} trial {trial}: moment error {em:e} > bound {d_m:e}"
                 );
                 worst = worst.max(ea / d_a).max(em / d_m);
