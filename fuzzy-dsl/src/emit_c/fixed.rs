@@ -901,6 +901,13 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     {
         eval = eval.ungated();
     }
+    let bisector = matches!(ops.defuzzifier, crate::model::Defuzzifier::Bisector(None));
+    // The exact bisector's bound reads the aggregate around the interpreter's bisector.
+    let at = match bisector.then(|| eval.evaluate(x).map(|v| v[o])) {
+        Some(Ok(b)) => b,
+        Some(Err(_)) => return 0.0,
+        None => f64::NAN,
+    };
     let Ok(sets) = eval.implied_sets(o, x) else {
         return 0.0;
     };
@@ -932,18 +939,9 @@ pub fn mass_at(sys: &System, o: usize, x: &[f64]) -> f64 {
     let (Some(imp), Some(agg)) = (imp.named_t(), agg.named_s()) else {
         return 0.0;
     };
-    let bisector = matches!(ops.defuzzifier, crate::model::Defuzzifier::Bisector(None));
-    // The exact bisector's window (physical units), from the interpreter's value.
-    let window = if bisector {
-        let b = match crate::interpret::Evaluator::new(sys).evaluate(x) {
-            Ok(v) => v[o],
-            Err(_) => return 0.0,
-        };
-        let half = super::fixed_general::BISECTOR_WINDOW * 0.5 * u.width();
-        Some(((b - half).max(u.lo), (b + half).min(u.hi)))
-    } else {
-        None
-    };
+    // The exact bisector's window (physical units).
+    let half = super::fixed_general::BISECTOR_WINDOW * 0.5 * u.width();
+    let window = bisector.then(|| ((at - half).max(u.lo), (at + half).min(u.hi)));
     let cap = 64 * (out.var.terms.len() + sets.len() + 4) * (sets.len() + 4);
     let (mut points, mut lines, mut splits) = (vec![0.0; cap], vec![(0.0, 0.0); cap], vec![0.0; cap]);
     let mut scratch = fuzzy_kernel::defuzzify::PwlScratch {
